@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs every system and Python package mipwarp's build, tests and tools need.
+# Idempotent: a second run only checks that everything is present.
+set -euo pipefail
+
+debian_packages=(
+  build-essential cmake ninja-build pkg-config
+  libopencv-dev libopenimageio-dev openimageio-tools libglm-dev
+  libgtest-dev libbenchmark-dev imagemagick
+)
+missing=()
+for p in "${debian_packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -q
+  apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+python_packages=(
+  nanobind scikit-build-core numpy opencv-python-headless OpenImageIO
+  pytest matplotlib tqdm
+)
+python3 -m pip install -q --disable-pip-version-check "${python_packages[@]}"

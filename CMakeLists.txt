@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.18)
+project(mipwarp VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MIPWARP_BUILD_TESTS   "Build the C++ test suite (GoogleTest)" ON)
+option(MIPWARP_BUILD_SAMPLES "Build the sample tools (needs OpenImageIO)" ON)
+option(MIPWARP_BUILD_BENCH   "Build the benchmarks" ON)
+option(MIPWARP_BUILD_PYTHON  "Build the Python extension (nanobind)" OFF)
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
+find_package(glm REQUIRED)
+
+add_subdirectory(modules/mipwarp)
+
+if(MIPWARP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MIPWARP_BUILD_SAMPLES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/samples/CMakeLists.txt)
+  add_subdirectory(samples)
+endif()
+if(MIPWARP_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
+if(MIPWARP_BUILD_PYTHON OR SKBUILD)
+  add_subdirectory(python)
+endif()

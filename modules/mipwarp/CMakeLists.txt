@@ -1,0 +1,30 @@
+# The core library: OpenCV (core, imgproc) and GLM, nothing else.
+add_library(mipwarp
+  src/mipmap.cpp
+  src/warp.cpp
+  src/warp_driver.cpp
+  src/homography_footprints.cpp
+)
+add_library(mipwarp::mipwarp ALIAS mipwarp)
+target_include_directories(mipwarp PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(mipwarp PUBLIC opencv_core opencv_imgproc PRIVATE glm::glm)
+target_compile_options(mipwarp PRIVATE -Wall -Wextra)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS mipwarp EXPORT mipwarpTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES include/opencv2/mipwarp.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/opencv2)
+install(EXPORT mipwarpTargets NAMESPACE mipwarp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mipwarp)
+configure_package_config_file(cmake/mipwarpConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/mipwarpConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mipwarp)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mipwarpConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mipwarpConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/mipwarpConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mipwarp)

@@ -1,0 +1,145 @@
+// mipwarp: antialiased perspective and affine warps for OpenCV pipelines.
+//
+// The whole public C++ API. It depends on OpenCV's core types only; GLM and
+// OpenImageIO stay inside the implementation and the sample tools.
+#ifndef OPENCV_MIPWARP_HPP
+#define OPENCV_MIPWARP_HPP
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <vector>
+
+/**
+@defgroup mipwarp Footprint-filtered warps on a MIPmap pyramid
+
+cv::warpPerspective reconstructs every output pixel from a fixed 2x2, 4x4 or
+8x8 neighbourhood around one point, so a homography that shrinks the image
+aliases. The functions here take the same arguments but filter every output
+pixel over its true footprint: the pixel's unit square mapped into the source
+(a quad), read on the level of a MIPmap pyramid that holds about `texels`
+texels under it, weighted by a Gaussian of the normalised distance to the
+projected centre @cite Zhou2007Mipmap.
+
+For a destination pixel with centre \f$(x, y)\f$ the footprint is the quad
+\f$P_0 P_1 P_2 P_3 = M^{-1}(x \pm \tfrac12, y \pm \tfrac12)\f$ and the output is
+
+\f[ P(x, y) = \frac{\sum_l T(l)\, W(l)}{\sum_l W(l)}, \qquad W(l) = e^{-a\, d(l)} \f]
+
+over the texels \f$l\f$ of the chosen level inside the quad (Eqs. 2-3 of the
+paper), where \f$d\f$ is 0 at the projected centre and 1 on the quad's boundary
+(Eqs. 4-5).
+*/
+
+namespace cv {
+namespace mipwarp {
+
+//! @addtogroup mipwarp
+//! @{
+
+//! How each output pixel is filtered over its footprint (WarpParams::filter).
+enum FootprintFilter {
+    FILTER_GAUSSIAN  = 0, //!< the paper: quad footprint, weights exp(-alpha d), texel budget `texels`
+    FILTER_TRILINEAR = 1, //!< classic MIPmap: bilinear on the two levels around log2 of the Jacobian's longer axis
+    FILTER_EWA       = 2  //!< Heckbert's elliptical weighted average with the unit-texel clamp: the quality reference
+};
+
+//! How FILTER_GAUSSIAN chooses its pyramid level (WarpParams::lod).
+enum LevelOfDetail {
+    LOD_PAPER = 0, //!< Eq. 1 exactly: floor(log2(longest bounding-box side / sqrt(texels)))
+    LOD_AREA  = 1  //!< the level whose quad holds about `texels` texels (its area), with a bounded scan
+};
+
+/** @brief Options of the footprint filter, in the spirit of OpenImageIO's TextureOpt.
+
+Every member has a default; a default-constructed WarpParams gives the
+recommended filter.
+*/
+struct CV_EXPORTS_W_SIMPLE WarpParams {
+    CV_WRAP WarpParams() {}
+    CV_PROP_RW int   filter = FILTER_GAUSSIAN; ///< a FootprintFilter
+    CV_PROP_RW int   texels = 32;              ///< the paper's M: texels read per pixel at the chosen level, in [1, 1024]
+    CV_PROP_RW float alpha  = 2.0f;            ///< the paper's a in W = exp(-a d), in [0, 32]; 0 gives a box filter
+    CV_PROP_RW int   lod    = LOD_AREA;        ///< a LevelOfDetail, used by FILTER_GAUSSIAN
+};
+
+/** @brief A MIPmap pyramid of a source image: build it once, warp it many times.
+
+Level 0 is the source itself (sharing its data, like a cv::Mat copy does);
+level i+1 has size ((w_i + 1) / 2, (h_i + 1) / 2) and each of its texels is the
+mean of the level-0 pixels it covers, so odd sizes keep exact weights and the
+last level (1x1) is the mean of the whole image. Levels keep the source's type.
+A Mipmap is immutable once built and may be shared by any number of threads.
+*/
+class CV_EXPORTS_W Mipmap {
+public:
+    /** @brief Builds the pyramid.
+    @param src image of depth CV_8U, CV_16U, CV_32F or CV_64F with 1 to 4 channels.
+    */
+    CV_WRAP explicit Mipmap(InputArray src);
+    CV_WRAP int levels() const;               //!< number of levels, the source included
+    CV_WRAP const Mat& level(int i) const;    //!< level i, 0 being the source
+    CV_WRAP Size size() const;                //!< size of level 0
+    CV_WRAP int type() const;                 //!< type of every level
+private:
+    std::vector<Mat> levels_;
+};
+
+/** @brief Applies a perspective transformation with footprint filtering.
+
+Same arguments and conventions as cv::warpPerspective: pixel centres at
+integer coordinates, `dst(x, y) = src(M^-1 (x, y))` unless `flags` has
+WARP_INVERSE_MAP, in which case M itself maps destination to source.
+
+@param src input image: CV_8U, CV_16U, CV_32F or CV_64F, 1 to 4 channels; may be a ROI.
+@param dst output image of size `dsize` and the type of `src`; may be `src` itself.
+@param M 3x3 CV_32F or CV_64F transformation matrix, finite and invertible.
+@param dsize size of the output; an empty size means the size of `src`.
+@param flags the interpolation used where a pixel is smaller than a texel
+(INTER_NEAREST, INTER_LINEAR, INTER_CUBIC, INTER_LANCZOS4; INTER_AREA means
+INTER_LINEAR, since the footprint filter already integrates the area),
+optionally combined with WARP_INVERSE_MAP.
+@param borderMode BORDER_CONSTANT, BORDER_REPLICATE, BORDER_REFLECT,
+BORDER_REFLECT_101, BORDER_WRAP (periodic over any number of periods) or
+BORDER_TRANSPARENT (pixels whose centre maps outside the source are left
+untouched). Points at or behind the line at infinity get the border value
+(BORDER_CONSTANT), are left untouched (BORDER_TRANSPARENT), or get the mean of
+the texture (the limit of an ever larger footprint) for the other modes.
+@param borderValue value used with BORDER_CONSTANT.
+@param params the footprint filter's options.
+*/
+CV_EXPORTS_W void warpPerspective(InputArray src, OutputArray dst, InputArray M, Size dsize,
+                                  int flags = INTER_LINEAR, int borderMode = BORDER_CONSTANT,
+                                  const Scalar& borderValue = Scalar(),
+                                  const WarpParams& params = WarpParams());
+
+/** @overload
+@param src a pyramid built once by Mipmap, for warping one texture many times.
+*/
+CV_EXPORTS void warpPerspective(const Mipmap& src, OutputArray dst, InputArray M, Size dsize,
+                                int flags = INTER_LINEAR, int borderMode = BORDER_CONSTANT,
+                                const Scalar& borderValue = Scalar(),
+                                const WarpParams& params = WarpParams());
+
+/** @brief Applies an affine transformation with footprint filtering.
+
+Same arguments and conventions as cv::warpAffine; `M` is 2x3. See
+warpPerspective for the other parameters.
+*/
+CV_EXPORTS_W void warpAffine(InputArray src, OutputArray dst, InputArray M, Size dsize,
+                             int flags = INTER_LINEAR, int borderMode = BORDER_CONSTANT,
+                             const Scalar& borderValue = Scalar(),
+                             const WarpParams& params = WarpParams());
+
+/** @overload */
+CV_EXPORTS void warpAffine(const Mipmap& src, OutputArray dst, InputArray M, Size dsize,
+                           int flags = INTER_LINEAR, int borderMode = BORDER_CONSTANT,
+                           const Scalar& borderValue = Scalar(),
+                           const WarpParams& params = WarpParams());
+
+//! @}
+
+} // namespace mipwarp
+} // namespace cv
+
+#endif // OPENCV_MIPWARP_HPP

@@ -1,0 +1,78 @@
+// The footprint of a destination pixel in the source, and the level of detail
+// at which each filter reads it.
+#ifndef MIPWARP_FOOTPRINT_HPP
+#define MIPWARP_FOOTPRINT_HPP
+
+#include "precomp.hpp"
+
+#include <glm/glm.hpp>
+
+namespace cv {
+namespace mipwarp {
+
+//! A destination pixel's unit square mapped into level-0 texel coordinates:
+//! the projected centre and the corners P0..P3, clockwise on the screen from
+//! the top-left (x - 1/2, y - 1/2). Under a homography the quad is convex.
+struct Quad {
+    glm::vec2 centre;
+    glm::vec2 p[4];
+};
+
+inline float cross(glm::vec2 a, glm::vec2 b) { return a.x * b.y - a.y * b.x; }
+
+//! Area in level-0 texels (half the cross product of the diagonals).
+inline float quadArea(const Quad& q) { return 0.5f * std::abs(cross(q.p[2] - q.p[0], q.p[3] - q.p[1])); }
+
+//! Central differences of the quad's corners: the Jacobian of the
+//! destination-to-source map at the pixel, columns d(u,v)/dx and d(u,v)/dy.
+inline glm::mat2 quadJacobian(const Quad& q) {
+    return glm::mat2(0.5f * (q.p[1] - q.p[0] + q.p[2] - q.p[3]), 0.5f * (q.p[3] - q.p[0] + q.p[2] - q.p[1]));
+}
+
+struct Box {
+    glm::vec2 lo, hi;
+};
+
+inline Box boundingBox(const Quad& q) {
+    Box b{q.p[0], q.p[0]};
+    for (int i = 1; i < 4; ++i) {
+        b.lo = glm::min(b.lo, q.p[i]);
+        b.hi = glm::max(b.hi, q.p[i]);
+    }
+    return b;
+}
+
+//! The quad in the coordinates of level k (see toLevel).
+inline Quad quadAtLevel(const Quad& q, int k) {
+    const float s = std::ldexp(1.0f, -k);
+    Quad r;
+    r.centre = (q.centre + 0.5f) * s - 0.5f;
+    for (int i = 0; i < 4; ++i) r.p[i] = (q.p[i] + 0.5f) * s - 0.5f;
+    return r;
+}
+
+//! Eq. 1: lambda = floor(log2(max(Width D_U, Height D_V) / sqrt(M))), the
+//! level at which the longest side of the bounding box spans sqrt(M) to
+//! 2 sqrt(M) texels. Not clamped.
+inline int lodPaper(const Quad& q, int texels) {
+    const Box b = boundingBox(q);
+    const float side = std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y);
+    return (int)std::floor(std::log2(std::max(side, 1e-30f) / std::sqrt((float)texels)));
+}
+
+//! The finest level at which the quad covers at most M texels (its area over
+//! 4^lambda) and its bounding box is at most `maxSide` texels long, so that a
+//! long thin footprint keeps its short side instead of being read at the level
+//! its long side asks for (Eq. 1). Not clamped.
+inline int lodArea(const Quad& q, int texels, float maxSide) {
+    const Box b = boundingBox(q);
+    const float side = std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y);
+    const float byArea = 0.5f * std::log2(std::max(quadArea(q), 1e-30f) / (float)texels);
+    const float bySide = std::log2(std::max(side, 1e-30f) / maxSide);
+    return (int)std::ceil(std::max(byArea, bySide));
+}
+
+} // namespace mipwarp
+} // namespace cv
+
+#endif

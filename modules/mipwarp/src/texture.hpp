@@ -1,0 +1,178 @@
+// Read access to the pyramid: texels with border extrapolation at any level,
+// row scans for the footprint filters, and point reconstruction (nearest,
+// bilinear, bicubic, Lanczos) for magnification and for the trilinear filter.
+#ifndef MIPWARP_TEXTURE_HPP
+#define MIPWARP_TEXTURE_HPP
+
+#include "border.hpp"
+#include "precomp.hpp"
+
+#include <vector>
+
+namespace cv {
+namespace mipwarp {
+
+//! Accumulation type: float, or double for CV_64F sources.
+template <typename T>
+using WorkType = typename std::conditional<std::is_same<T, double>::value, double, float>::type;
+
+//! A weighted sum of texels. Texels of the constant border only add weight;
+//! the border value joins in at the end, so the scan needs no branch on it.
+template <typename T, int CN>
+struct Accumulator {
+    using WT = WorkType<T>;
+    WT sum[CN] = {};
+    WT weight = 0;       //!< weight of texels inside the image
+    WT borderWeight = 0; //!< weight of BORDER_CONSTANT texels
+
+    void add(const T* texel, WT w) {
+        if (texel) {
+            for (int c = 0; c < CN; ++c) sum[c] += w * (WT)texel[c];
+            weight += w;
+        } else {
+            borderWeight += w;
+        }
+    }
+    WT total() const { return weight + borderWeight; }
+    //! The normalised sum (Eq. 2); the caller checks total() > 0.
+    void result(const WT* borderValue, WT* out) const {
+        const WT norm = WT(1) / total();
+        for (int c = 0; c < CN; ++c) out[c] = (sum[c] + borderWeight * borderValue[c]) * norm;
+    }
+};
+
+//! Level-0 coordinate to the coordinate of level k: texel j of level k covers
+//! level-0 pixels [j 2^k, (j+1) 2^k), so its centre is at (j + 1/2) 2^k - 1/2.
+inline float toLevel(float x0, int k) { return (x0 + 0.5f) * std::ldexp(1.0f, -k) - 0.5f; }
+
+template <typename T, int CN>
+class Texture {
+public:
+    using WT = WorkType<T>;
+
+    Texture(const Mipmap& pyramid, int borderMode, const Scalar& borderValue) : mode_(borderMode) {
+        for (int k = 0; k < pyramid.levels(); ++k) levels_.push_back(pyramid.level(k));
+        for (int c = 0; c < CN; ++c) border_[c] = (WT)borderValue[c];
+        const T* topTexel = levels_.back().template ptr<T>(0);
+        for (int c = 0; c < CN; ++c) mean_[c] = (WT)topTexel[c];
+    }
+
+    int top() const { return (int)levels_.size() - 1; }
+    int cols(int k) const { return levels_[k].cols; }
+    int rows(int k) const { return levels_[k].rows; }
+    int borderMode() const { return mode_; }
+    const WT* borderValue() const { return border_; }
+    //! The mean of the whole image: the top level's single texel.
+    const WT* mean() const { return mean_; }
+
+    //! Texel (i, j) of level k after border extrapolation; nullptr for the constant border.
+    const T* texel(int k, int i, int j) const {
+        const Mat& m = levels_[k];
+        const int ii = borderIndex(i, m.cols, mode_), jj = borderIndex(j, m.rows, mode_);
+        if (ii < 0 || jj < 0) return nullptr;
+        return m.template ptr<T>(jj) + ii * CN;
+    }
+
+    //! Calls visit(i, texel) for i = i0, i0 + stride, ... <= i1 on row j of level k,
+    //! reading straight from the row where the span lies inside the image.
+    template <class Visit>
+    void scanRow(int k, int j, int i0, int i1, int stride, Visit&& visit) const {
+        const Mat& m = levels_[k];
+        const int jj = borderIndex(j, m.rows, mode_);
+        if (jj < 0) {
+            for (int i = i0; i <= i1; i += stride) visit(i, (const T*)nullptr);
+            return;
+        }
+        const T* row = m.template ptr<T>(jj);
+        if (i0 >= 0 && i1 < m.cols) {
+            for (int i = i0; i <= i1; i += stride) visit(i, row + i * CN);
+        } else {
+            for (int i = i0; i <= i1; i += stride) {
+                const int ii = borderIndex(i, m.cols, mode_);
+                visit(i, ii < 0 ? (const T*)nullptr : row + ii * CN);
+            }
+        }
+    }
+
+    //! Bilinear reconstruction at level-k coordinates (x, y).
+    void bilinear(int k, float x, float y, WT* out) const {
+        float wx[2], wy[2];
+        const float fx = std::floor(x), fy = std::floor(y);
+        linearWeights(x - fx, wx);
+        linearWeights(y - fy, wy);
+        separable<2>(k, (int)fx, (int)fy, wx, wy, out);
+    }
+
+    //! Reconstruction at level-0 coordinates with an OpenCV interpolation flag
+    //! (INTER_NEAREST, INTER_LINEAR, INTER_CUBIC or INTER_LANCZOS4).
+    void interpolate(int interpolation, float x, float y, WT* out) const {
+        const float fx = std::floor(x), fy = std::floor(y);
+        const int ix = (int)fx, iy = (int)fy;
+        switch (interpolation) {
+        case INTER_NEAREST: {
+            const T* t = texel(0, cvRound(x), cvRound(y));
+            for (int c = 0; c < CN; ++c) out[c] = t ? (WT)t[c] : border_[c];
+            return;
+        }
+        case INTER_CUBIC: {
+            float wx[4], wy[4];
+            cubicWeights(x - fx, wx);
+            cubicWeights(y - fy, wy);
+            separable<4>(0, ix - 1, iy - 1, wx, wy, out);
+            return;
+        }
+        case INTER_LANCZOS4: {
+            float wx[8], wy[8];
+            lanczos4Weights(x - fx, wx);
+            lanczos4Weights(y - fy, wy);
+            separable<8>(0, ix - 3, iy - 3, wx, wy, out);
+            return;
+        }
+        default: bilinear(0, x, y, out); return;
+        }
+    }
+
+private:
+    static void linearWeights(float f, float* w) { w[0] = 1.f - f; w[1] = f; }
+    // OpenCV's bicubic kernel (A = -0.75), as in cv::remap.
+    static void cubicWeights(float f, float* w) {
+        const float A = -0.75f;
+        w[0] = ((A * (f + 1) - 5 * A) * (f + 1) + 8 * A) * (f + 1) - 4 * A;
+        w[1] = ((A + 2) * f - (A + 3)) * f * f + 1;
+        w[2] = ((A + 2) * (1 - f) - (A + 3)) * (1 - f) * (1 - f) + 1;
+        w[3] = 1.f - w[0] - w[1] - w[2];
+    }
+    // OpenCV's 8-tap Lanczos window sinc(t) sinc(t / 4), normalised to sum 1.
+    static void lanczos4Weights(float f, float* w) {
+        if (f < FLT_EPSILON) {
+            for (int i = 0; i < 8; ++i) w[i] = 0.f;
+            w[3] = 1.f;
+            return;
+        }
+        double sum = 0;
+        for (int i = 0; i < 8; ++i) {
+            const double t = CV_PI * (i - 3 - f);
+            w[i] = (float)(4.0 * std::sin(t) * std::sin(t / 4) / (t * t));
+            sum += w[i];
+        }
+        for (int i = 0; i < 8; ++i) w[i] = (float)(w[i] / sum);
+    }
+
+    template <int TAPS>
+    void separable(int k, int x0, int y0, const float* wx, const float* wy, WT* out) const {
+        Accumulator<T, CN> acc;
+        for (int r = 0; r < TAPS; ++r)
+            for (int c = 0; c < TAPS; ++c) acc.add(texel(k, x0 + c, y0 + r), (WT)(wx[c] * wy[r]));
+        acc.result(border_, out);
+    }
+
+    std::vector<Mat> levels_;
+    int mode_;
+    WT border_[CN];
+    WT mean_[CN];
+};
+
+} // namespace mipwarp
+} // namespace cv
+
+#endif

@@ -1,0 +1,153 @@
+// The entry points, in the shape of cv::warpPerspective: validate every
+// argument here (the kernels trust their inputs), resolve dsize, invert M
+// unless WARP_INVERSE_MAP, then hand over to the driver.
+#include "homography_footprints.hpp"
+#include "warp_driver.hpp"
+
+namespace cv {
+namespace mipwarp {
+namespace {
+
+struct WarpCall {
+    Matx33d toSource; //!< destination to source, w > 0 in front of the camera
+    Size dsize;
+    int interpolation;
+};
+
+void checkSource(InputArray src) {
+    CV_Assert(!src.empty() && "src is empty");
+    const int depth = src.depth(), cn = src.channels();
+    CV_CheckDepth(depth, depth == CV_8U || depth == CV_16U || depth == CV_32F || depth == CV_64F,
+                  "src depth must be CV_8U, CV_16U, CV_32F or CV_64F");
+    CV_Check(cn, cn >= 1 && cn <= 4, "src must have 1 to 4 channels");
+}
+
+// The reconstruction under magnification. INTER_AREA means INTER_LINEAR (the
+// footprint filter is the area filter); the _EXACT variants mean their plain twins.
+int interpolationOf(int flags) {
+    switch (flags & INTER_MAX) {
+    case INTER_NEAREST:
+    case INTER_NEAREST_EXACT: return INTER_NEAREST;
+    case INTER_LINEAR:
+    case INTER_AREA:
+    case INTER_LINEAR_EXACT: return INTER_LINEAR;
+    case INTER_CUBIC: return INTER_CUBIC;
+    case INTER_LANCZOS4: return INTER_LANCZOS4;
+    default: CV_Error(Error::StsBadFlag, format("flags: unknown interpolation %d", flags & INTER_MAX));
+    }
+}
+
+void checkParams(const WarpParams& p) {
+    CV_Check(p.filter, p.filter == FILTER_GAUSSIAN || p.filter == FILTER_TRILINEAR || p.filter == FILTER_EWA,
+             "params.filter must be FILTER_GAUSSIAN, FILTER_TRILINEAR or FILTER_EWA");
+    CV_Check(p.texels, p.texels >= 1 && p.texels <= 1024, "params.texels must be in [1, 1024]");
+    CV_Check(p.alpha, std::isfinite(p.alpha) && p.alpha >= 0.f && p.alpha <= 32.f,
+             "params.alpha must be a finite number in [0, 32]");
+    CV_Check(p.lod, p.lod == LOD_PAPER || p.lod == LOD_AREA, "params.lod must be LOD_PAPER or LOD_AREA");
+}
+
+void checkBorder(int borderMode) {
+    CV_Check(borderMode,
+             borderMode == BORDER_CONSTANT || borderMode == BORDER_REPLICATE || borderMode == BORDER_REFLECT ||
+                 borderMode == BORDER_REFLECT_101 || borderMode == BORDER_WRAP || borderMode == BORDER_TRANSPARENT,
+             "borderMode must be BORDER_CONSTANT, BORDER_REPLICATE, BORDER_REFLECT, BORDER_REFLECT_101, "
+             "BORDER_WRAP or BORDER_TRANSPARENT");
+}
+
+// M as a 3x3 double matrix; `rows` is 3 for a homography and 2 for an affine map.
+Matx33d readMatrix(InputArray M, int rows) {
+    CV_Assert(!M.empty() && "M is empty");
+    CV_CheckType(M.type(), M.type() == CV_32FC1 || M.type() == CV_64FC1, "M must be CV_32F or CV_64F");
+    const Mat m = M.getMat();
+    if (m.rows != rows || m.cols != 3)
+        CV_Error(Error::StsBadSize, format("M must be %dx3, got %dx%d", rows, m.rows, m.cols));
+    Matx33d out = Matx33d::eye();
+    for (int r = 0; r < rows; ++r)
+        for (int c = 0; c < 3; ++c) out(r, c) = m.depth() == CV_32F ? m.at<float>(r, c) : m.at<double>(r, c);
+    for (int i = 0; i < 9; ++i)
+        if (!std::isfinite(out.val[i])) CV_Error(Error::StsBadArg, "M must hold finite numbers (no NaN or Inf)");
+    return out;
+}
+
+WarpCall prepare(Size srcSize, InputArray M, int matrixRows, Size dsize, int flags, int borderMode,
+                 const WarpParams& params) {
+    CV_Check(flags, (flags & ~(INTER_MAX | WARP_FILL_OUTLIERS | WARP_INVERSE_MAP)) == 0,
+             "flags may only combine an INTER_* value, WARP_FILL_OUTLIERS and WARP_INVERSE_MAP");
+    checkBorder(borderMode);
+    checkParams(params);
+    if (dsize.width < 0 || dsize.height < 0 || (dsize.area() == 0 && dsize != Size()))
+        CV_Error(Error::StsBadSize, format("dsize must be positive, or (0, 0) for the size of src; got %dx%d",
+                                           dsize.width, dsize.height));
+    WarpCall call;
+    call.dsize = dsize == Size() ? srcSize : dsize;
+    call.interpolation = interpolationOf(flags);
+
+    const Matx33d m = readMatrix(M, matrixRows);
+    Matx33d inverse;
+    const double conditioning = invert(m, inverse, DECOMP_SVD); // smallest / largest singular value
+    if (!(conditioning > 1e-13)) CV_Error(Error::StsBadArg, "M is singular (or nearly so): it has no inverse");
+    call.toSource = (flags & WARP_INVERSE_MAP) ? m : inverse;
+    const Matx33d toDestination = (flags & WARP_INVERSE_MAP) ? inverse : m;
+
+    // A homography and its negation map alike, but only one sign of w marks the
+    // points in front of the camera. Where the line at infinity misses the
+    // destination, every pixel is in front; where it crosses it, the source's
+    // centre is taken to be in front (w = 1 / depth there).
+    const Size d = call.dsize;
+    int positive = 0;
+    for (const Point2d corner : {Point2d(-0.5, -0.5), Point2d(d.width - 0.5, -0.5), Point2d(-0.5, d.height - 0.5),
+                                 Point2d(d.width - 0.5, d.height - 0.5)})
+        positive += call.toSource(2, 0) * corner.x + call.toSource(2, 1) * corner.y + call.toSource(2, 2) > 0;
+    const double sourceCentreDepth = toDestination(2, 0) * (srcSize.width - 1) * 0.5 +
+                                     toDestination(2, 1) * (srcSize.height - 1) * 0.5 + toDestination(2, 2);
+    if (positive == 0 || (positive < 4 && sourceCentreDepth < 0)) call.toSource *= -1.0;
+    return call;
+}
+
+bool overlaps(const Mat& a, const Mat& b) { return a.datastart < b.dataend && b.datastart < a.dataend; }
+
+void warp(const Mipmap& src, OutputArray _dst, const WarpCall& call, int borderMode, const Scalar& borderValue,
+          const WarpParams& params) {
+    _dst.create(call.dsize, src.type());
+    Mat dst = _dst.getMat();
+    const HomographyFootprints footprints(call.toSource, src.size(), borderMode);
+    // dst may be src itself (or share its memory): render aside, then copy.
+    if (overlaps(dst, src.level(0))) {
+        Mat aside = borderMode == BORDER_TRANSPARENT ? dst.clone() : Mat(dst.size(), dst.type());
+        runWarp(src, footprints, aside, call.interpolation, borderMode, borderValue, params);
+        aside.copyTo(dst);
+        return;
+    }
+    runWarp(src, footprints, dst, call.interpolation, borderMode, borderValue, params);
+}
+
+} // namespace
+
+void warpPerspective(const Mipmap& src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
+                     const Scalar& borderValue, const WarpParams& params) {
+    const WarpCall call = prepare(src.size(), M, 3, dsize, flags, borderMode, params);
+    warp(src, dst, call, borderMode, borderValue, params);
+}
+
+void warpPerspective(InputArray src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
+                     const Scalar& borderValue, const WarpParams& params) {
+    checkSource(src);
+    const WarpCall call = prepare(src.size(), M, 3, dsize, flags, borderMode, params);
+    warp(Mipmap(src), dst, call, borderMode, borderValue, params);
+}
+
+void warpAffine(const Mipmap& src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
+                const Scalar& borderValue, const WarpParams& params) {
+    const WarpCall call = prepare(src.size(), M, 2, dsize, flags, borderMode, params);
+    warp(src, dst, call, borderMode, borderValue, params);
+}
+
+void warpAffine(InputArray src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
+                const Scalar& borderValue, const WarpParams& params) {
+    checkSource(src);
+    const WarpCall call = prepare(src.size(), M, 2, dsize, flags, borderMode, params);
+    warp(Mipmap(src), dst, call, borderMode, borderValue, params);
+}
+
+} // namespace mipwarp
+} // namespace cv

@@ -1,0 +1,113 @@
+// The per-pixel pipeline shared by every filter: status -> hand-over between
+// interpolation and footprint filtering -> saturating store.
+#include "warp_driver.hpp"
+
+#include "filter_ewa.hpp"
+#include "filter_gaussian.hpp"
+#include "filter_trilinear.hpp"
+
+#include <vector>
+
+namespace cv {
+namespace mipwarp {
+namespace {
+
+template <typename T, int CN, template <typename, int> class Filter>
+class WarpRows : public ParallelLoopBody {
+public:
+    using WT = WorkType<T>;
+
+    WarpRows(const Texture<T, CN>& tex, const FilterSetup& setup, const FootprintSource& footprints, Mat& dst)
+        : tex_(tex), filter_(tex, setup), setup_(setup), footprints_(footprints), dst_(dst) {}
+
+    void operator()(const Range& rows) const override {
+        std::vector<Quad> quads(dst_.cols);
+        std::vector<uchar> status(dst_.cols);
+        for (int y = rows.start; y < rows.end; ++y) {
+            footprints_.row(y, dst_.cols, quads.data(), status.data());
+            T* out = dst_.ptr<T>(y);
+            for (int x = 0; x < dst_.cols; ++x) {
+                if (status[x] == FOOTPRINT_SKIP) continue;
+                WT value[CN];
+                shade(quads[x], status[x], value);
+                for (int c = 0; c < CN; ++c) out[x * CN + c] = saturate_cast<T>(value[c]);
+            }
+        }
+    }
+
+private:
+    void shade(const Quad& q, uchar status, WT* value) const {
+        if (status != FOOTPRINT_FILTER) {
+            const WT* fill = status == FOOTPRINT_BORDER ? tex_.borderValue() : tex_.mean();
+            for (int c = 0; c < CN; ++c) value[c] = fill[c];
+            return;
+        }
+        if (!Filter<T, CN>::kHandover) return filter_.apply(q, value);
+        // The hand-over from interpolation to footprint filtering, which the
+        // paper leaves open: a footprint of one texel or less is reconstructed
+        // by the interpolation flag, one of four texels or more is filtered, and
+        // in between the two blend linearly in the footprint's side sqrt(area),
+        // so that no seam shows where the magnification ends.
+        const float side = std::sqrt(quadArea(q));
+        if (!(side > 1.0f)) return tex_.interpolate(setup_.interpolation, q.centre.x, q.centre.y, value);
+        filter_.apply(q, value);
+        if (side < 2.0f) {
+            WT interpolated[CN];
+            tex_.interpolate(setup_.interpolation, q.centre.x, q.centre.y, interpolated);
+            const WT t = (WT)(side - 1.0f);
+            for (int c = 0; c < CN; ++c) value[c] = interpolated[c] + t * (value[c] - interpolated[c]);
+        }
+    }
+
+    const Texture<T, CN>& tex_;
+    Filter<T, CN> filter_;
+    const FilterSetup& setup_;
+    const FootprintSource& footprints_;
+    Mat& dst_;
+};
+
+template <typename T, int CN>
+void runTyped(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst, int borderMode,
+              const Scalar& borderValue, const FilterSetup& setup) {
+    const Texture<T, CN> tex(pyramid, borderMode, borderValue);
+    const Range rows(0, dst.rows);
+    const double stripes = std::max(1.0, dst.total() / 16384.0);
+    switch (setup.params.filter) {
+    case FILTER_TRILINEAR:
+        parallel_for_(rows, WarpRows<T, CN, TrilinearFilter>(tex, setup, footprints, dst), stripes);
+        break;
+    case FILTER_EWA:
+        parallel_for_(rows, WarpRows<T, CN, EwaFilter>(tex, setup, footprints, dst), stripes);
+        break;
+    default:
+        parallel_for_(rows, WarpRows<T, CN, GaussianFilter>(tex, setup, footprints, dst), stripes);
+        break;
+    }
+}
+
+template <typename T>
+void runDepth(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst, int borderMode,
+              const Scalar& borderValue, const FilterSetup& setup) {
+    switch (dst.channels()) {
+    case 1: return runTyped<T, 1>(pyramid, footprints, dst, borderMode, borderValue, setup);
+    case 2: return runTyped<T, 2>(pyramid, footprints, dst, borderMode, borderValue, setup);
+    case 3: return runTyped<T, 3>(pyramid, footprints, dst, borderMode, borderValue, setup);
+    default: return runTyped<T, 4>(pyramid, footprints, dst, borderMode, borderValue, setup);
+    }
+}
+
+} // namespace
+
+void runWarp(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst, int interpolation,
+             int borderMode, const Scalar& borderValue, const WarpParams& params) {
+    const FilterSetup setup(params, interpolation);
+    switch (dst.depth()) {
+    case CV_8U: return runDepth<uchar>(pyramid, footprints, dst, borderMode, borderValue, setup);
+    case CV_16U: return runDepth<ushort>(pyramid, footprints, dst, borderMode, borderValue, setup);
+    case CV_32F: return runDepth<float>(pyramid, footprints, dst, borderMode, borderValue, setup);
+    default: return runDepth<double>(pyramid, footprints, dst, borderMode, borderValue, setup);
+    }
+}
+
+} // namespace mipwarp
+} // namespace cv

@@ -1,0 +1,35 @@
+// The raw layer under the entry points: footprints come from a FootprintSource
+// (a homography here; remap's maps could be another), the driver dispatches on
+// type, channels and filter once and runs parallel_for_ over rows.
+#ifndef MIPWARP_WARP_DRIVER_HPP
+#define MIPWARP_WARP_DRIVER_HPP
+
+#include "footprint.hpp"
+
+namespace cv {
+namespace mipwarp {
+
+//! What to do with one destination pixel, decided with its footprint.
+enum FootprintStatus : uchar {
+    FOOTPRINT_FILTER = 0, //!< filter the quad
+    FOOTPRINT_SKIP,       //!< leave the pixel untouched (BORDER_TRANSPARENT)
+    FOOTPRINT_BORDER,     //!< write the border value (BORDER_CONSTANT)
+    FOOTPRINT_MEAN        //!< unbounded footprint under a periodic or extending border: the image's mean
+};
+
+//! Footprints of the destination pixels, one row at a time; thread-safe.
+class FootprintSource {
+public:
+    virtual ~FootprintSource() {}
+    //! Fills quads[x] and status[x] for x in [0, width) of destination row y.
+    virtual void row(int y, int width, Quad* quads, uchar* status) const = 0;
+};
+
+//! Fills every pixel of `dst` (allocated, the pyramid's type) from `pyramid`.
+void runWarp(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst, int interpolation,
+             int borderMode, const Scalar& borderValue, const WarpParams& params);
+
+} // namespace mipwarp
+} // namespace cv
+
+#endif

@@ -1,0 +1,40 @@
+// Weight profiles tabulated once per call, outside the pixel loops (the
+// paper's look-up table, Sec. 2.3, in place of exp per texel).
+#ifndef MIPWARP_WEIGHTS_HPP
+#define MIPWARP_WEIGHTS_HPP
+
+#include "precomp.hpp"
+
+namespace cv {
+namespace mipwarp {
+
+//! A profile w(t) for t in [0, 1], sampled at kSize + 1 points.
+class WeightTable {
+public:
+    static constexpr int kSize = 256;
+
+    //! Eq. 3: W = exp(-a d), d the normalised distance of Eqs. 4-5.
+    static WeightTable exponential(float a) {
+        WeightTable t;
+        for (int i = 0; i <= kSize; ++i) t.w_[i] = std::exp(-a * (float)i / kSize);
+        return t;
+    }
+    //! Heckbert's EWA Gaussian over the squared radius r2 = Q / F, shifted to
+    //! reach zero on the ellipse's edge: exp(-a r2) - exp(-a).
+    static WeightTable gaussianOfSquaredRadius(float a) {
+        WeightTable t;
+        for (int i = 0; i <= kSize; ++i) t.w_[i] = std::exp(-a * (float)i / kSize) - std::exp(-a);
+        return t;
+    }
+
+    //! w(t) for t in [0, 1] (callers clamp).
+    float operator()(float t) const { return w_[(int)(t * kSize + 0.5f)]; }
+
+private:
+    float w_[kSize + 1];
+};
+
+} // namespace mipwarp
+} // namespace cv
+
+#endif
