@@ -1,5 +1,6 @@
 # The core library: OpenCV (core, imgproc) and GLM, nothing else.
 add_library(mipwarp
+  src/arguments.cpp
   src/mipmap.cpp
   src/warp.cpp
   src/warp_driver.cpp

@@ -96,17 +96,32 @@ void runDepth(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst
     }
 }
 
-} // namespace
-
-void runWarp(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst, int interpolation,
-             int borderMode, const Scalar& borderValue, const WarpParams& params) {
-    const FilterSetup setup(params, interpolation);
+void runWarp(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst, int borderMode,
+             const Scalar& borderValue, const FilterSetup& setup) {
     switch (dst.depth()) {
     case CV_8U: return runDepth<uchar>(pyramid, footprints, dst, borderMode, borderValue, setup);
     case CV_16U: return runDepth<ushort>(pyramid, footprints, dst, borderMode, borderValue, setup);
     case CV_32F: return runDepth<float>(pyramid, footprints, dst, borderMode, borderValue, setup);
     default: return runDepth<double>(pyramid, footprints, dst, borderMode, borderValue, setup);
     }
+}
+
+bool overlaps(const Mat& a, const Mat& b) { return a.datastart < b.dataend && b.datastart < a.dataend; }
+
+} // namespace
+
+void renderWarp(const Mipmap& pyramid, const FootprintSource& footprints, OutputArray _dst, Size dsize,
+                int interpolation, int borderMode, const Scalar& borderValue, const WarpParams& params) {
+    const FilterSetup setup(params, interpolation);
+    _dst.create(dsize, pyramid.type());
+    Mat dst = _dst.getMat();
+    if (overlaps(dst, pyramid.level(0))) {
+        Mat aside = borderMode == BORDER_TRANSPARENT ? dst.clone() : Mat(dst.size(), dst.type());
+        runWarp(pyramid, footprints, aside, borderMode, borderValue, setup);
+        aside.copyTo(dst);
+        return;
+    }
+    runWarp(pyramid, footprints, dst, borderMode, borderValue, setup);
 }
 
 } // namespace mipwarp

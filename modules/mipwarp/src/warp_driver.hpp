@@ -25,9 +25,11 @@ public:
     virtual void row(int y, int width, Quad* quads, uchar* status) const = 0;
 };
 
-//! Fills every pixel of `dst` (allocated, the pyramid's type) from `pyramid`.
-void runWarp(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst, int interpolation,
-             int borderMode, const Scalar& borderValue, const WarpParams& params);
+//! Creates `dst` of size `dsize` and the pyramid's type and fills it from
+//! `pyramid` through `footprints`. A `dst` that shares memory with the source
+//! (level 0) is rendered aside and copied, so dst may be src itself.
+void renderWarp(const Mipmap& pyramid, const FootprintSource& footprints, OutputArray dst, Size dsize,
+                int interpolation, int borderMode, const Scalar& borderValue, const WarpParams& params);
 
 } // namespace mipwarp
 } // namespace cv

@@ -1,0 +1,49 @@
+// Checks of the arguments every entry point shares, each with a message that
+// says what is wrong. The kernels below trust what passes them.
+#include "arguments.hpp"
+
+namespace cv {
+namespace mipwarp {
+
+void checkSource(InputArray src) {
+    CV_Assert(!src.empty() && "src is empty");
+    const int depth = src.depth(), cn = src.channels();
+    CV_CheckDepth(depth, depth == CV_8U || depth == CV_16U || depth == CV_32F || depth == CV_64F,
+                  "src depth must be CV_8U, CV_16U, CV_32F or CV_64F");
+    CV_Check(cn, cn >= 1 && cn <= 4, "src must have 1 to 4 channels");
+}
+
+// The reconstruction under magnification. INTER_AREA means INTER_LINEAR (the
+// footprint filter is the area filter); the _EXACT variants mean their plain twins.
+int interpolationOf(int flags) {
+    switch (flags & INTER_MAX) {
+    case INTER_NEAREST:
+    case INTER_NEAREST_EXACT: return INTER_NEAREST;
+    case INTER_LINEAR:
+    case INTER_AREA:
+    case INTER_LINEAR_EXACT: return INTER_LINEAR;
+    case INTER_CUBIC: return INTER_CUBIC;
+    case INTER_LANCZOS4: return INTER_LANCZOS4;
+    default: CV_Error(Error::StsBadFlag, format("flags: unknown interpolation %d", flags & INTER_MAX));
+    }
+}
+
+void checkParams(const WarpParams& p) {
+    CV_Check(p.filter, p.filter == FILTER_GAUSSIAN || p.filter == FILTER_TRILINEAR || p.filter == FILTER_EWA,
+             "params.filter must be FILTER_GAUSSIAN, FILTER_TRILINEAR or FILTER_EWA");
+    CV_Check(p.texels, p.texels >= 1 && p.texels <= 1024, "params.texels must be in [1, 1024]");
+    CV_Check(p.alpha, std::isfinite(p.alpha) && p.alpha >= 0.f && p.alpha <= 32.f,
+             "params.alpha must be a finite number in [0, 32]");
+    CV_Check(p.lod, p.lod == LOD_PAPER || p.lod == LOD_AREA, "params.lod must be LOD_PAPER or LOD_AREA");
+}
+
+void checkBorder(int borderMode) {
+    CV_Check(borderMode,
+             borderMode == BORDER_CONSTANT || borderMode == BORDER_REPLICATE || borderMode == BORDER_REFLECT ||
+                 borderMode == BORDER_REFLECT_101 || borderMode == BORDER_WRAP || borderMode == BORDER_TRANSPARENT,
+             "borderMode must be BORDER_CONSTANT, BORDER_REPLICATE, BORDER_REFLECT, BORDER_REFLECT_101, "
+             "BORDER_WRAP or BORDER_TRANSPARENT");
+}
+
+} // namespace mipwarp
+} // namespace cv
