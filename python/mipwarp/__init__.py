@@ -1,0 +1,21 @@
+"""mipwarp: antialiased drop-ins for cv2.warpPerspective and cv2.warpAffine.
+
+    import mipwarp
+    out = mipwarp.warpPerspective(img, H, (w, h))           # as cv2.warpPerspective
+    pyr = mipwarp.Mipmap(img)                               # build once ...
+    out = mipwarp.warpPerspective(pyr, H, (w, h), texels=64) # ... warp many times
+
+Every output pixel is filtered over its footprint (its unit square mapped into
+the source) on a MIPmap pyramid, so a homography that shrinks the image does not
+alias. Arguments, constants and conventions are cv2's; the filter's options are
+keyword-only arguments (filter, texels, alpha, lod).
+"""
+
+from importlib.metadata import PackageNotFoundError, version
+
+from ._mipwarp import *  # noqa: F401,F403 - the compiled module holds the whole API
+
+try:
+    __version__ = version("mipwarp")
+except PackageNotFoundError:  # imported from a build tree rather than installed
+    __version__ = "unknown"

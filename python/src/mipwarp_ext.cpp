@@ -1,0 +1,433 @@
+// Python bindings of mipwarp (nanobind): numpy arrays in and out, with the
+// argument order, keywords and constants of cv2.warpPerspective.
+//
+// Each call checks and wraps its arguments while holding the GIL (a numpy
+// array becomes a cv::Mat header over the same memory, copied only when its
+// pixels are not laid out row by row), runs the warp with the GIL released,
+// and returns a new array that owns the cv::Mat the warp allocated.
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <opencv2/mipwarp.hpp>
+
+#include <algorithm>
+#include <climits>
+#include <sstream>
+#include <string>
+#include <type_traits>
+#include <utility>
+
+namespace nb = nanobind;
+using namespace nb::literals;
+namespace mw = cv::mipwarp;
+
+namespace {
+
+// ---------------------------------------------------------------- images
+
+//! The numpy dtypes mipwarp works in, with their OpenCV depths.
+const std::pair<nb::dlpack::dtype, int> kDepths[] = {
+    {nb::dtype<uint8_t>(), CV_8U},
+    {nb::dtype<uint16_t>(), CV_16U},
+    {nb::dtype<float>(), CV_32F},
+    {nb::dtype<double>(), CV_64F},
+};
+
+int depthOf(nb::dlpack::dtype dtype) {
+    for (const auto &[d, depth] : kDepths)
+        if (d == dtype) return depth;
+    return -1;
+}
+
+nb::dlpack::dtype dtypeOf(int depth) {
+    for (const auto &[dtype, d] : kDepths)
+        if (d == depth) return dtype;
+    throw std::logic_error("mipwarp: no numpy dtype for this depth");
+}
+
+//! str(obj) (nb::str converts only from a plain handle).
+std::string text(nb::handle obj) { return nb::str(obj).c_str(); }
+
+//! What a Python object is, for error messages: its dtype if it has one.
+std::string describe(nb::handle obj) {
+    if (nb::hasattr(obj, "dtype")) return "an array of dtype " + text(obj.attr("dtype"));
+    return text(nb::type_name(obj.type()));
+}
+
+nb::object numpy() { return nb::module_::import_("numpy"); }
+
+//! An image handed in from Python: the array that owns the pixels (kept alive
+//! as long as the image) and a cv::Mat header over them.
+struct Image {
+    nb::ndarray<nb::ro, nb::device::cpu> array;
+    cv::Mat mat;
+    bool hasChannelAxis; //!< shaped (h, w, c) rather than (h, w)
+};
+
+// A cv::Mat can only describe rows of contiguous pixels at a positive,
+// non-overlapping row step; any other layout (Fortran order, a reversed or
+// column-strided slice, a broadcast) has to be copied.
+template <typename Array>
+bool rowsOfPixels(const Array &a, int cn) {
+    const int64_t h = (int64_t)a.shape(0), w = (int64_t)a.shape(1);
+    return (cn == 1 || a.stride(2) == 1) && (w == 1 || a.stride(1) == cn) && (h == 1 || a.stride(0) >= w * cn);
+}
+
+template <typename Array>
+cv::Mat header(const Array &a, int depth, int cn) {
+    const int h = (int)a.shape(0), w = (int)a.shape(1);
+    const size_t step = h > 1 ? (size_t)a.stride(0) * a.itemsize() : cv::Mat::AUTO_STEP;
+    return cv::Mat(h, w, CV_MAKETYPE(depth, cn), (void *)a.data(), step);
+}
+
+//! Casts `obj` to an array and checks its dtype and shape; `name` is the
+//! argument's name in the messages.
+template <typename Array>
+Array readArray(nb::handle obj, const char *name, int &depth, int &cn) {
+    Array a;
+    nb::ndarray<nb::ro> readable;
+    if (!nb::try_cast(obj, a) && nb::try_cast(obj, readable)) // only when Array must be writable
+        throw nb::value_error(("mipwarp: " + std::string(name) + " must be a writable array").c_str());
+    if (!a.is_valid() || (depth = depthOf(a.dtype())) < 0)
+        throw nb::type_error(("mipwarp: " + std::string(name) +
+                              " must be a numpy array of dtype uint8, uint16, float32 or float64, got " +
+                              describe(obj)).c_str());
+    if (a.ndim() != 2 && a.ndim() != 3)
+        throw nb::value_error(("mipwarp: " + std::string(name) + " must be shaped (h, w) or (h, w, c), got " +
+                               std::to_string(a.ndim()) + " dimensions").c_str());
+    cn = a.ndim() == 3 ? (int)a.shape(2) : 1;
+    if (cn < 1 || cn > 4)
+        throw nb::value_error(("mipwarp: " + std::string(name) + " must have 1 to 4 channels, got " +
+                               std::to_string(cn)).c_str());
+    if (a.shape(0) == 0 || a.shape(1) == 0 || a.shape(0) > INT_MAX || a.shape(1) > INT_MAX)
+        throw nb::value_error(("mipwarp: " + std::string(name) + " must have between 1 and INT_MAX rows and columns, got " +
+                               std::to_string(a.shape(0)) + "x" + std::to_string(a.shape(1))).c_str());
+    return a;
+}
+
+Image readImage(nb::handle obj) {
+    int depth, cn;
+    auto a = readArray<nb::ndarray<nb::ro, nb::device::cpu>>(obj, "src", depth, cn);
+    if (!rowsOfPixels(a, cn)) return readImage(numpy().attr("ascontiguousarray")(obj));
+    cv::Mat mat = header(a, depth, cn);
+    const bool hasChannelAxis = a.ndim() == 3;
+    return {std::move(a), std::move(mat), hasChannelAxis};
+}
+
+//! `mat` as a numpy array of the given layout whose memory is kept alive by
+//! `owner`; read-only when Flags has nb::ro.
+template <typename... Flags>
+nb::object toArray(const cv::Mat &mat, bool hasChannelAxis, nb::handle owner) {
+    const size_t shape[3] = {(size_t)mat.rows, (size_t)mat.cols, (size_t)mat.channels()};
+    const int64_t strides[3] = {(int64_t)(mat.step[0] / mat.elemSize1()), mat.channels(), 1};
+    return nb::ndarray<nb::numpy, Flags...>(mat.data, hasChannelAxis ? 3 : 2, shape, owner, strides,
+                                            dtypeOf(mat.depth()))
+        .cast();
+}
+
+//! A new array that owns `mat` (the cv::Mat's reference count is held by a capsule).
+nb::object ownedArray(cv::Mat mat, bool hasChannelAxis) {
+    auto *kept = new cv::Mat(std::move(mat));
+    nb::capsule owner(kept, [](void *p) noexcept { delete static_cast<cv::Mat *>(p); });
+    return toArray<>(*kept, hasChannelAxis, owner);
+}
+
+// ---------------------------------------------------------------- the pyramid
+
+//! mipwarp.Mipmap: the C++ pyramid and the array its level 0 shares.
+struct Pyramid {
+    Image source;
+    mw::Mipmap mipmap;
+
+    explicit Pyramid(Image image) : source(std::move(image)), mipmap(build(source.mat)) {}
+
+    static mw::Mipmap build(const cv::Mat &src) {
+        nb::gil_scoped_release release;
+        return mw::Mipmap(src);
+    }
+};
+
+// ---------------------------------------------------------------- other arguments
+
+//! M as a CV_64F matrix (any real array or nested list); the C++ core checks its size.
+struct Matrix {
+    nb::object array;
+    cv::Mat mat;
+};
+
+Matrix readMatrix(nb::handle obj) {
+    nb::object a;
+    try {
+        a = numpy().attr("asarray")(obj);
+    } catch (nb::python_error &e) {
+        const std::string message = "mipwarp: M must be a matrix of numbers: " + text(e.value());
+        if (e.matches(PyExc_TypeError)) throw nb::type_error(message.c_str());
+        throw nb::value_error(message.c_str());
+    }
+    const std::string kind = text(a.attr("dtype").attr("kind"));
+    if (kind.size() != 1 || std::string("biuf").find(kind) == std::string::npos)
+        throw nb::type_error(("mipwarp: M must hold real numbers, got " + describe(a)).c_str());
+    if (nb::cast<int>(a.attr("ndim")) != 2)
+        throw nb::value_error(("mipwarp: M must be a 2-D matrix, got shape " +
+                               text(a.attr("shape"))).c_str());
+    a = numpy().attr("ascontiguousarray")(a, "dtype"_a = "float64");
+    const auto m = nb::cast<nb::ndarray<nb::ro, const double, nb::ndim<2>, nb::c_contig>>(a);
+    return {a, cv::Mat((int)m.shape(0), (int)m.shape(1), CV_64F, (void *)m.data())};
+}
+
+int readInt(nb::handle obj, const char *what) {
+    int v;
+    if (!nb::try_cast(obj, v)) throw nb::type_error(("mipwarp: " + std::string(what) + ", got " + describe(obj)).c_str());
+    return v;
+}
+
+cv::Size readSize(nb::handle obj) {
+    const char *what = "dsize must be a (width, height) pair of integers";
+    if (!PySequence_Check(obj.ptr()) || PyUnicode_Check(obj.ptr()))
+        throw nb::type_error(("mipwarp: " + std::string(what) + ", got " + describe(obj)).c_str());
+    if (nb::len(obj) != 2)
+        throw nb::value_error(("mipwarp: " + std::string(what) + ", got " + std::to_string(nb::len(obj)) + " values").c_str());
+    return cv::Size(readInt(obj[0], what), readInt(obj[1], what));
+}
+
+//! A number fills the first channel only and a sequence its first 1 to 4, as
+//! cv2 converts a Python object to cv::Scalar.
+cv::Scalar readScalar(nb::handle obj) {
+    const char *what = "borderValue must be a number or a sequence of 1 to 4 numbers";
+    const auto wrongType = [&](nb::handle o) {
+        return nb::type_error(("mipwarp: " + std::string(what) + ", got " + describe(o)).c_str());
+    };
+    double v;
+    if (PyUnicode_Check(obj.ptr())) throw wrongType(obj);
+    if (!PySequence_Check(obj.ptr())) {
+        if (!nb::try_cast(obj, v)) throw wrongType(obj);
+        return cv::Scalar(v);
+    }
+    const size_t n = nb::len(obj);
+    if (n < 1 || n > 4)
+        throw nb::value_error(("mipwarp: " + std::string(what) + ", got " + std::to_string(n) + " numbers").c_str());
+    cv::Scalar s;
+    for (size_t i = 0; i < n; ++i)
+        if (!nb::try_cast(obj[i], s[(int)i])) throw wrongType(obj[i]);
+    return s;
+}
+
+// ---------------------------------------------------------------- WarpParams keywords
+
+//! A member of WarpParams as a keyword-only argument of the warp functions.
+struct Keyword {
+    const char *name;
+    const char *type; //!< its Python type, for the signature
+    const char *doc;
+    bool (*set)(mw::WarpParams &, nb::handle); //!< false if the value has the wrong type
+    nb::object (*get)(const mw::WarpParams &);
+};
+
+template <auto Member>
+Keyword keyword(const char *name, const char *doc) {
+    using T = std::remove_reference_t<decltype(std::declval<mw::WarpParams &>().*Member)>;
+    constexpr const char *type = std::is_floating_point_v<T> ? "float" : "int";
+    return {name, type, doc,
+            [](mw::WarpParams &p, nb::handle v) { return nb::try_cast(v, p.*Member); },
+            [](const mw::WarpParams &p) { return nb::cast(p.*Member); }};
+}
+
+// Adding a member to WarpParams means adding one line here.
+#define MIPWARP_KEYWORD(member, doc) keyword<&mw::WarpParams::member>(#member, doc)
+const Keyword kKeywords[] = {
+    MIPWARP_KEYWORD(filter, "FILTER_GAUSSIAN (the paper), FILTER_TRILINEAR or FILTER_EWA (the quality reference)"),
+    MIPWARP_KEYWORD(texels, "texels read per output pixel at the chosen pyramid level (the paper's M), in [1, 1024]"),
+    MIPWARP_KEYWORD(alpha, "a in the Gaussian weight exp(-a d), in [0, 32]; 0 gives a box filter"),
+    MIPWARP_KEYWORD(lod, "how FILTER_GAUSSIAN picks its level: LOD_AREA (the default) or LOD_PAPER (Eq. 1 exactly)"),
+};
+#undef MIPWARP_KEYWORD
+
+mw::WarpParams readParams(const nb::kwargs &kwargs, const char *function) {
+    mw::WarpParams params;
+    for (auto [key, value] : kwargs) {
+        const std::string name = nb::str(key).c_str();
+        const auto k = std::find_if(std::begin(kKeywords), std::end(kKeywords),
+                                    [&](const Keyword &k) { return name == k.name; });
+        if (k == std::end(kKeywords))
+            throw nb::type_error((std::string(function) + "() got an unexpected keyword argument '" + name + "'").c_str());
+        if (!k->set(params, value))
+            throw nb::type_error(("mipwarp: " + name + " must be of type " + k->type + ", got " + describe(value)).c_str());
+    }
+    return params;
+}
+
+// ---------------------------------------------------------------- the warps
+
+enum class Transform { Perspective, Affine };
+
+template <Transform transform>
+nb::object warp(nb::handle src, nb::handle M, nb::handle dsizeArg, nb::handle dst, int flags, int borderMode,
+                nb::handle borderValueArg, const nb::kwargs &kwargs) {
+    const char *function = transform == Transform::Perspective ? "warpPerspective" : "warpAffine";
+    Pyramid *pyramid = nb::isinstance<Pyramid>(src) ? nb::cast<Pyramid *>(src) : nullptr;
+    Image image;
+    if (!pyramid) image = readImage(src);
+    const Matrix matrix = readMatrix(M);
+    const cv::Size dsize = readSize(dsizeArg);
+    const cv::Scalar borderValue = readScalar(borderValueArg);
+    const mw::WarpParams params = readParams(kwargs, function);
+
+    const Image &source = pyramid ? pyramid->source : image;
+    const int type = source.mat.type();
+    const cv::Size size = dsize == cv::Size() ? source.mat.size() : dsize;
+    cv::Mat out;
+    if (!dst.is_none()) {
+        int depth, cn;
+        const auto d = readArray<nb::ndarray<nb::device::cpu>>(dst, "dst", depth, cn);
+        if (depth != source.mat.depth())
+            throw nb::type_error(("mipwarp: dst must have the dtype of src, got " + describe(dst)).c_str());
+        if ((int)d.shape(0) != size.height || (int)d.shape(1) != size.width || cn != source.mat.channels())
+            throw nb::value_error(("mipwarp: dst must be shaped (" + std::to_string(size.height) + ", " +
+                                   std::to_string(size.width) + ", " + std::to_string(source.mat.channels()) +
+                                   ") for this src and dsize, got " + text(dst.attr("shape")))
+                                      .c_str());
+        if (!rowsOfPixels(d, cn))
+            throw nb::value_error("mipwarp: dst must hold its pixels row by row (C order, or a slice of rows and "
+                                  "columns of such an array)");
+        out = header(d, depth, cn);
+    } else if (borderMode == cv::BORDER_TRANSPARENT && size.width > 0 && size.height > 0) {
+        // Pixels left untouched read 0 rather than whatever the allocation held.
+        out = cv::Mat::zeros(size, type);
+    }
+
+    {
+        nb::gil_scoped_release release;
+        const auto run = [&](const auto &from) {
+            if constexpr (transform == Transform::Perspective)
+                mw::warpPerspective(from, out, matrix.mat, dsize, flags, borderMode, borderValue, params);
+            else
+                mw::warpAffine(from, out, matrix.mat, dsize, flags, borderMode, borderValue, params);
+        };
+        if (pyramid) run(pyramid->mipmap);
+        else run(source.mat);
+    }
+    return dst.is_none() ? ownedArray(std::move(out), source.hasChannelAxis) : nb::borrow(dst);
+}
+
+//! The signature shown by help() and written to the stub: the keyword-only
+//! filter options come from kKeywords.
+std::string warpSignature(const char *function) {
+    std::string s = std::string("def ") + function +
+                    "(src: numpy.ndarray | Mipmap, M: numpy.typing.ArrayLike, dsize: tuple[int, int], "
+                    "dst: numpy.ndarray | None = None, flags: int = INTER_LINEAR, "
+                    "borderMode: int = BORDER_CONSTANT, borderValue: float | collections.abc.Sequence[float] = 0, *";
+    const mw::WarpParams defaults;
+    for (const Keyword &k : kKeywords)
+        s += std::string(", ") + k.name + ": " + k.type + " = " + nb::repr(k.get(defaults)).c_str();
+    return s + ") -> numpy.ndarray";
+}
+
+std::string warpDoc(const char *summary) {
+    std::string doc = std::string(summary) + R"(
+
+Same arguments and conventions as the cv2 function of the same name (pixel
+centres at integers, dsize as (width, height), WARP_INVERSE_MAP, border modes),
+but every output pixel is filtered over its footprint in the source, read on a
+MIPmap pyramid, so minification does not alias.
+
+src: a (h, w) or (h, w, c) array (c = 1..4) of dtype uint8, uint16, float32 or
+    float64, any strides, or a Mipmap built once to warp it many times.
+M: the transformation matrix, any array of real numbers or nested list.
+dsize: (width, height) of the output; (0, 0) means the size of src.
+dst: an array to fill, of the output's shape and the dtype of src (returned);
+    if None, a new array is returned.
+flags: an INTER_* value (the reconstruction where a pixel is smaller than a
+    texel), optionally | WARP_INVERSE_MAP. cv2's constants work too.
+borderMode: a BORDER_* value; with BORDER_TRANSPARENT pixels mapped outside
+    src are left as they are in dst (0 in a new array).
+borderValue: the BORDER_CONSTANT colour; like cv2, a number sets the first
+    channel and the others are 0, a sequence sets channel by channel.
+
+Filter options, keyword only:)";
+    for (const Keyword &k : kKeywords) doc += std::string("\n") + k.name + ": " + k.doc;
+    return doc + R"(
+
+Returns the warped image, of the dtype and channel layout of src. Raises
+TypeError for an argument of the wrong type or dtype and ValueError for a wrong
+shape or value. The warp runs with the GIL released.)";
+}
+
+template <Transform transform>
+void defineWarp(nb::module_ &m, const char *function, const char *summary) {
+    // None is let through to the argument readers, whose messages are clearer than nanobind's.
+    m.def(function, &warp<transform>, "src"_a.none(), "M"_a.none(), "dsize"_a.none(), "dst"_a.none() = nb::none(),
+          "flags"_a = (int)cv::INTER_LINEAR, "borderMode"_a = (int)cv::BORDER_CONSTANT, "borderValue"_a.none() = 0,
+          "kwargs"_a, nb::sig(warpSignature(function).c_str()), warpDoc(summary).c_str());
+}
+
+// cv2's values, read from the same OpenCV headers cv2 is built from.
+#define MIPWARP_CONSTANT(scope, name) std::pair<const char *, int>(#name, (int)scope::name)
+const std::pair<const char *, int> kConstants[] = {
+    MIPWARP_CONSTANT(cv, INTER_NEAREST),       MIPWARP_CONSTANT(cv, INTER_LINEAR),
+    MIPWARP_CONSTANT(cv, INTER_CUBIC),         MIPWARP_CONSTANT(cv, INTER_AREA),
+    MIPWARP_CONSTANT(cv, INTER_LANCZOS4),      MIPWARP_CONSTANT(cv, INTER_LINEAR_EXACT),
+    MIPWARP_CONSTANT(cv, INTER_NEAREST_EXACT), MIPWARP_CONSTANT(cv, WARP_INVERSE_MAP),
+    MIPWARP_CONSTANT(cv, BORDER_CONSTANT),     MIPWARP_CONSTANT(cv, BORDER_REPLICATE),
+    MIPWARP_CONSTANT(cv, BORDER_REFLECT),      MIPWARP_CONSTANT(cv, BORDER_WRAP),
+    MIPWARP_CONSTANT(cv, BORDER_REFLECT_101),  MIPWARP_CONSTANT(cv, BORDER_REFLECT101),
+    MIPWARP_CONSTANT(cv, BORDER_DEFAULT),      MIPWARP_CONSTANT(cv, BORDER_TRANSPARENT),
+    MIPWARP_CONSTANT(mw, FILTER_GAUSSIAN),     MIPWARP_CONSTANT(mw, FILTER_TRILINEAR),
+    MIPWARP_CONSTANT(mw, FILTER_EWA),          MIPWARP_CONSTANT(mw, LOD_PAPER),
+    MIPWARP_CONSTANT(mw, LOD_AREA),
+};
+#undef MIPWARP_CONSTANT
+
+} // namespace
+
+NB_MODULE(_mipwarp, m) {
+    m.doc() = "The compiled core of mipwarp; import mipwarp instead.";
+
+    // Type problems are caught above, before the core runs; what the core
+    // rejects is a value (flags, border, M singular, an option out of range).
+    nb::register_exception_translator([](const std::exception_ptr &p, void *) {
+        try {
+            std::rethrow_exception(p);
+        } catch (const cv::Exception &e) {
+            // CV_Check's multi-line message quotes every line with "> ".
+            std::string message = "mipwarp: ";
+            std::istringstream lines(e.err);
+            for (std::string line, separator; std::getline(lines, line); separator = "\n")
+                message += separator + line.substr(line.rfind("> ", 0) == 0 ? 2 : 0);
+            PyErr_SetString(e.code == cv::Error::StsNoMem ? PyExc_MemoryError : PyExc_ValueError, message.c_str());
+        }
+    });
+
+    for (const auto &[name, value] : kConstants) m.attr(name) = value;
+
+    nb::class_<Pyramid>(m, "Mipmap", R"(A MIPmap pyramid of an image: build it once, warp it many times.
+
+Level 0 is the source array itself (shared, not copied: do not modify it while
+the Mipmap is in use); level i+1 halves level i, rounding up, down to 1x1.
+A Mipmap is immutable and may be shared by any number of threads.)")
+        .def(
+            "__init__", [](Pyramid *self, nb::handle src) { new (self) Pyramid(readImage(src)); }, "src"_a,
+            nb::sig("def __init__(self, src: numpy.ndarray) -> None"),
+            "Builds the pyramid of src, a (h, w) or (h, w, c) array (c = 1..4) of dtype uint8, uint16, float32 or "
+            "float64. The work runs with the GIL released.")
+        .def_prop_ro(
+            "levels", [](const Pyramid &p) { return p.mipmap.levels(); },
+            "The number of levels, the source included.")
+        .def(
+            "level",
+            [](const Pyramid &p, int i) {
+                return toArray<nb::ro>(p.mipmap.level(i), p.source.hasChannelAxis, nb::find(p));
+            },
+            "i"_a, nb::sig("def level(self, i: int) -> numpy.ndarray"),
+            "Level i (0 being the source) as a read-only array of the source's dtype and channel layout, "
+            "sharing the pyramid's memory.");
+
+    defineWarp<Transform::Perspective>(m, "warpPerspective",
+                                       "Applies a perspective transformation (3x3 M) with footprint filtering.");
+    defineWarp<Transform::Affine>(m, "warpAffine",
+                                  "Applies an affine transformation (2x3 M) with footprint filtering.");
+
+    m.def("setNumThreads", &cv::setNumThreads, "nthreads"_a,
+          "Sets the number of threads of mipwarp's own OpenCV thread pool (not cv2's, which is a separate "
+          "copy of OpenCV): 0 runs everything on the calling thread, a negative value restores the default.");
+    m.def("getNumThreads", &cv::getNumThreads,
+          "The number of threads of mipwarp's own OpenCV thread pool (see setNumThreads).");
+}
