@@ -1,0 +1,105 @@
+"""Bad arguments raise TypeError (wrong type or dtype) or ValueError (wrong
+shape or value) with a message naming the argument; never a crash or None."""
+
+import numpy as np
+import pytest
+
+import mipwarp
+from conftest import random_image
+
+SRC = random_image((20, 30, 3), np.uint8)
+H = np.eye(3)
+
+
+def warp(*args, **kwargs):
+    return mipwarp.warpPerspective(*args, **kwargs)
+
+
+@pytest.mark.parametrize("args, kwargs, error, words", [
+    # src
+    ((None, H, (30, 20)), {}, TypeError, "src must be a numpy array"),
+    (([[1, 2], [3, 4]], H, (30, 20)), {}, TypeError, "got list"),
+    ((SRC.astype(np.int32), H, (30, 20)), {}, TypeError, "dtype int32"),
+    ((SRC.astype(np.float16), H, (30, 20)), {}, TypeError, "dtype float16"),
+    ((SRC.astype(bool), H, (30, 20)), {}, TypeError, "dtype bool"),
+    ((SRC.astype(object), H, (30, 20)), {}, TypeError, "dtype object"),
+    ((SRC[:, :, 0].ravel(), H, (30, 20)), {}, ValueError, "shaped (h, w) or (h, w, c)"),
+    ((SRC[None], H, (30, 20)), {}, ValueError, "4 dimensions"),
+    ((np.zeros((20, 30, 5), np.uint8), H, (30, 20)), {}, ValueError, "1 to 4 channels"),
+    ((np.zeros((0, 30, 3), np.uint8), H, (30, 20)), {}, ValueError, "rows and columns"),
+    # M
+    ((SRC, None, (30, 20)), {}, TypeError, "M must hold real numbers"),
+    ((SRC, "abc", (30, 20)), {}, TypeError, "M must hold real numbers"),
+    ((SRC, np.eye(3) * 1j, (30, 20)), {}, TypeError, "complex"),
+    ((SRC, [[1, 0], [0, 1, 0]], (30, 20)), {}, ValueError, "M must be a matrix of numbers"),
+    ((SRC, np.ones(9), (30, 20)), {}, ValueError, "M must be a 2-D matrix"),
+    ((SRC, np.eye(2), (30, 20)), {}, ValueError, "M must be 3x3"),
+    ((SRC, np.eye(3)[:2], (30, 20)), {}, ValueError, "M must be 3x3"),
+    ((SRC, np.zeros((3, 3)), (30, 20)), {}, ValueError, "singular"),
+    ((SRC, np.full((3, 3), np.nan), (30, 20)), {}, ValueError, "finite"),
+    # dsize
+    ((SRC, H, None), {}, TypeError, "dsize must be a (width, height) pair"),
+    ((SRC, H, 30), {}, TypeError, "dsize"),
+    ((SRC, H, "ab"), {}, TypeError, "dsize"),
+    ((SRC, H, (30.5, 20)), {}, TypeError, "dsize"),
+    ((SRC, H, (30,)), {}, ValueError, "dsize"),
+    ((SRC, H, (30, 20, 1)), {}, ValueError, "dsize"),
+    ((SRC, H, (-30, 20)), {}, ValueError, "dsize must be positive"),
+    ((SRC, H, (30, 0)), {}, ValueError, "dsize must be positive"),
+    # dst
+    ((SRC, H, (30, 20), np.zeros((20, 30, 3), np.float32)), {}, TypeError, "dtype of src"),
+    ((SRC, H, (30, 20), [[0]]), {}, TypeError, "dst must be a numpy array"),
+    ((SRC, H, (30, 20), np.zeros((20, 31, 3), np.uint8)), {}, ValueError, "dst must be shaped (20, 30, 3)"),
+    ((SRC, H, (30, 20), np.zeros((20, 30, 4), np.uint8)), {}, ValueError, "dst must be shaped"),
+    ((SRC, H, (30, 20), np.zeros((20, 30, 3), np.uint8)[::-1]), {}, ValueError, "row by row"),
+    ((SRC, H, (30, 20), np.broadcast_to(np.zeros((1, 30, 3), np.uint8), (20, 30, 3))), {}, ValueError,
+     "writable"),
+    # flags, borderMode, borderValue
+    ((SRC, H, (30, 20)), {"flags": 7}, ValueError, "unknown interpolation"),
+    ((SRC, H, (30, 20)), {"flags": 1 << 10}, ValueError, "flags may only combine"),
+    ((SRC, H, (30, 20)), {"flags": 1.0}, TypeError, "incompatible function arguments"),
+    ((SRC, H, (30, 20)), {"borderMode": 16}, ValueError, "borderMode must be"),
+    ((SRC, H, (30, 20)), {"borderMode": None}, TypeError, "incompatible function arguments"),
+    ((SRC, H, (30, 20)), {"borderValue": "white"}, TypeError, "borderValue must be a number"),
+    ((SRC, H, (30, 20)), {"borderValue": None}, TypeError, "borderValue"),
+    ((SRC, H, (30, 20)), {"borderValue": (1, "a")}, TypeError, "borderValue"),
+    ((SRC, H, (30, 20)), {"borderValue": ()}, ValueError, "1 to 4 numbers"),
+    ((SRC, H, (30, 20)), {"borderValue": (1, 2, 3, 4, 5)}, ValueError, "1 to 4 numbers"),
+    # filter options
+    ((SRC, H, (30, 20)), {"filter": 3}, ValueError, "params.filter"),
+    ((SRC, H, (30, 20)), {"texels": 0}, ValueError, "params.texels must be in [1, 1024]"),
+    ((SRC, H, (30, 20)), {"texels": 2000}, ValueError, "params.texels"),
+    ((SRC, H, (30, 20)), {"texels": 8.5}, TypeError, "texels must be of type int"),
+    ((SRC, H, (30, 20)), {"alpha": -1.0}, ValueError, "params.alpha"),
+    ((SRC, H, (30, 20)), {"alpha": float("nan")}, ValueError, "params.alpha"),
+    ((SRC, H, (30, 20)), {"alpha": "2"}, TypeError, "alpha must be of type float"),
+    ((SRC, H, (30, 20)), {"lod": 2}, ValueError, "params.lod"),
+    ((SRC, H, (30, 20)), {"texel": 8}, TypeError, "unexpected keyword argument 'texel'"),
+    ((SRC, H, (30, 20), None, 1, 0, 0, 0), {}, TypeError, "incompatible function arguments"),
+])
+def test_bad_argument(args, kwargs, error, words):
+    with pytest.raises(error) as raised:
+        warp(*args, **kwargs)
+    assert words in str(raised.value)
+
+
+def test_affine_wants_2x3():
+    with pytest.raises(ValueError, match="M must be 2x3"):
+        mipwarp.warpAffine(SRC, np.eye(3), (30, 20))
+
+
+def test_bad_mipmap_arguments():
+    with pytest.raises(TypeError, match="src must be a numpy array"):
+        mipwarp.Mipmap([1, 2, 3])
+    with pytest.raises(TypeError, match="dtype int8"):
+        mipwarp.Mipmap(np.zeros((4, 4), np.int8))
+    with pytest.raises(ValueError, match="1 to 4 channels"):
+        mipwarp.Mipmap(np.zeros((4, 4, 6), np.uint8))
+    pyramid = mipwarp.Mipmap(SRC)
+    with pytest.raises(ValueError, match="index must be below levels"):
+        pyramid.level(pyramid.levels)
+    with pytest.raises(ValueError, match="index must not be negative"):
+        pyramid.level(-1)
+    with pytest.raises(TypeError):
+        pyramid.level("0")
+
