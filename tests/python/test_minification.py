@@ -1,5 +1,5 @@
-"""Where cv2 aliases: a checkerboard on a receding plane, minified 4 to 28
-times. The reference is the exact area average of each output pixel's
+"""Where cv2 aliases: a checkerboard on a receding plane, minified several
+times over, more at its far edge. The reference is the exact area average of each output pixel's
 footprint, computed by supersampling 16x16 per pixel."""
 
 import cv2
