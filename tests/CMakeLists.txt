@@ -1,6 +1,9 @@
 find_package(GTest REQUIRED)
 add_executable(mipwarp_test
-  test_main.cpp
+  test_mipmap.cpp
+  test_exact.cpp
+  test_borders.cpp
+  test_filters.cpp
 )
 target_link_libraries(mipwarp_test PRIVATE mipwarp GTest::gtest_main)
 target_compile_options(mipwarp_test PRIVATE -Wall -Wextra)

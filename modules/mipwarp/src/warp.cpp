@@ -44,9 +44,10 @@ WarpCall prepare(Size srcSize, InputArray M, int matrixRows, Size dsize, int fla
     call.interpolation = interpolationOf(flags);
 
     const Matx33d m = readMatrix(M, matrixRows);
-    Matx33d inverse;
-    const double conditioning = invert(m, inverse, DECOMP_SVD); // smallest / largest singular value
+    Matx33d unused, inverse;
+    const double conditioning = invert(m, unused, DECOMP_SVD); // smallest / largest singular value
     if (!(conditioning > 1e-13)) CV_Error(Error::StsBadArg, "M is singular (or nearly so): it has no inverse");
+    invert(m, inverse, DECOMP_LU); // exact for translations and scales by powers of two
     call.toSource = (flags & WARP_INVERSE_MAP) ? m : inverse;
     const Matx33d toDestination = (flags & WARP_INVERSE_MAP) ? inverse : m;
 

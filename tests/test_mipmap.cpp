@@ -1,0 +1,72 @@
+// The pyramid: sizes, types, exact area weights at odd sizes.
+#include "test_util.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+using namespace mipwarp_test;
+namespace mw = cv::mipwarp;
+
+TEST(Mipmap, LevelSizesRoundUpToOneByOne) {
+    const mw::Mipmap pyr(randomImage(cv::Size(37, 10), CV_8UC3));
+    ASSERT_EQ(pyr.levels(), 7); // 37 19 10 5 3 2 1
+    const int widths[] = {37, 19, 10, 5, 3, 2, 1}, heights[] = {10, 5, 3, 2, 1, 1, 1};
+    for (int i = 0; i < pyr.levels(); ++i) {
+        EXPECT_EQ(pyr.level(i).size(), cv::Size(widths[i], heights[i])) << "level " << i;
+        EXPECT_EQ(pyr.level(i).type(), CV_8UC3);
+    }
+    EXPECT_EQ(pyr.size(), cv::Size(37, 10));
+    EXPECT_EQ(pyr.type(), CV_8UC3);
+}
+
+TEST(Mipmap, LevelZeroSharesTheSource) {
+    const cv::Mat src = randomImage(cv::Size(16, 16), CV_32FC1);
+    const mw::Mipmap pyr(src);
+    EXPECT_EQ(pyr.level(0).data, src.data);
+}
+
+TEST(Mipmap, EvenLevelIsTheTwoByTwoMean) {
+    const cv::Mat src = randomImage(cv::Size(32, 16), CV_32FC2);
+    const mw::Mipmap pyr(src);
+    cv::Mat expected;
+    cv::resize(src, expected, cv::Size(16, 8), 0, 0, cv::INTER_AREA);
+    EXPECT_LE(maxDiff(pyr.level(1), expected), 1e-6);
+}
+
+TEST(Mipmap, EightBitLevelRoundsTheMean) {
+    const cv::Mat src = randomImage(cv::Size(8, 8), CV_8UC1);
+    const mw::Mipmap pyr(src);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x) {
+            const int sum = src.at<uchar>(2 * y, 2 * x) + src.at<uchar>(2 * y, 2 * x + 1) +
+                            src.at<uchar>(2 * y + 1, 2 * x) + src.at<uchar>(2 * y + 1, 2 * x + 1);
+            EXPECT_EQ(pyr.level(1).at<uchar>(y, x), (sum + 2) / 4);
+        }
+}
+
+// With exact area weights the single texel of the top level is the mean of
+// the whole image, whatever the size.
+TEST(Mipmap, TopLevelIsTheMeanAtOddSizes) {
+    for (const cv::Size size : {cv::Size(37, 10), cv::Size(5, 3), cv::Size(1, 9), cv::Size(255, 1)}) {
+        const cv::Mat src = randomImage(size, CV_64FC3);
+        const mw::Mipmap pyr(src);
+        const cv::Mat& top = pyr.level(pyr.levels() - 1);
+        ASSERT_EQ(top.size(), cv::Size(1, 1));
+        const cv::Scalar mean = cv::mean(src);
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(top.at<cv::Vec3d>(0, 0)[c], mean[c], 1e-12) << size;
+    }
+}
+
+TEST(Mipmap, OddLastTexelAveragesOnlyWhatItCovers) {
+    // Level 1 of a 3x1 image: texel 0 averages pixels 0 and 1, texel 1 is pixel 2 alone.
+    const cv::Mat src = (cv::Mat_<float>(1, 3) << 1, 3, 8);
+    const mw::Mipmap pyr(src);
+    EXPECT_FLOAT_EQ(pyr.level(1).at<float>(0, 0), 2.f);
+    EXPECT_FLOAT_EQ(pyr.level(1).at<float>(0, 1), 8.f);
+    // Level 2 weighs them by the two and one pixels they cover.
+    EXPECT_FLOAT_EQ(pyr.level(2).at<float>(0, 0), 4.f);
+}
+
+TEST(Mipmap, OneByOneSourceHasOneLevel) {
+    const mw::Mipmap pyr(cv::Mat(1, 1, CV_16UC4, cv::Scalar(1, 2, 3, 4)));
+    EXPECT_EQ(pyr.levels(), 1);
+}
