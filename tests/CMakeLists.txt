@@ -9,3 +9,13 @@ target_link_libraries(mipwarp_test PRIVATE mipwarp GTest::gtest_main)
 target_compile_options(mipwarp_test PRIVATE -Wall -Wextra)
 include(GoogleTest)
 gtest_discover_tests(mipwarp_test DISCOVERY_TIMEOUT 60)
+
+# find_package(mipwarp) from another project: install into a scratch prefix,
+# then configure, build and run tests/consumer against it.
+add_test(NAME InstalledPackage.FindPackageAndLink
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.cmake)
+set_tests_properties(InstalledPackage.FindPackageAndLink PROPERTIES TIMEOUT 300)

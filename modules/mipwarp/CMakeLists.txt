@@ -10,7 +10,7 @@ add_library(mipwarp::mipwarp ALIAS mipwarp)
 target_include_directories(mipwarp PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(mipwarp PUBLIC opencv_core opencv_imgproc PRIVATE glm::glm)
+target_link_libraries(mipwarp PUBLIC opencv_core opencv_imgproc PRIVATE $<BUILD_INTERFACE:glm::glm>) # header-only: nothing to export
 target_compile_options(mipwarp PRIVATE -Wall -Wextra)
 
 include(GNUInstallDirs)

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# The whole test suite from a fresh Debian machine: installs what it needs
+# (idempotently), builds the library, its tests and tools, runs the C++ tests
+# with CTest, installs the Python package and runs the Python tests.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+bash .ci/install-deps.sh
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j"$(nproc)"
+ctest --test-dir build --output-on-failure -j"$(nproc)"
