@@ -427,7 +427,8 @@ A Mipmap is immutable and may be shared by any number of threads.)")
 
     m.def("setNumThreads", &cv::setNumThreads, "nthreads"_a,
           "Sets the number of threads of mipwarp's own OpenCV thread pool (not cv2's, which is a separate "
-          "copy of OpenCV): 0 runs everything on the calling thread, a negative value restores the default.");
+          "copy of OpenCV). nthreads means what it means to cv2.setNumThreads: 0 disables threading, a "
+          "negative value restores the default.");
     m.def("getNumThreads", &cv::getNumThreads,
           "The number of threads of mipwarp's own OpenCV thread pool (see setNumThreads).");
 }

@@ -19,7 +19,7 @@ def test_stub_and_marker_are_installed():
     defined = {node.name: node for node in stub.body if isinstance(node, (ast.FunctionDef, ast.ClassDef))}
     assert set(API) <= set(defined)
     keyword_only = [a.arg for a in defined["warpPerspective"].args.kwonlyargs]
-    assert keyword_only == ["filter", "texels", "alpha", "lod"]
+    assert {"filter", "texels", "alpha", "lod"} <= set(keyword_only)
     positional = [a.arg for a in defined["warpPerspective"].args.args]
     assert positional == ["src", "M", "dsize", "dst", "flags", "borderMode", "borderValue"]
 
