@@ -4,6 +4,7 @@ add_library(mipwarp
   src/mipmap.cpp
   src/warp.cpp
   src/warp_driver.cpp
+  src/footprint_status.cpp
   src/homography_footprints.cpp
 )
 add_library(mipwarp::mipwarp ALIAS mipwarp)

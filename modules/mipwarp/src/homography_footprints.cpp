@@ -4,11 +4,6 @@ namespace cv {
 namespace mipwarp {
 namespace {
 
-//! Beyond this many texels a footprint counts as unbounded.
-constexpr double kFar = 4194304.0;
-//! Texels that a reconstruction kernel reaches beyond its centre (Lanczos-4).
-constexpr double kKernelReach = 4.0;
-
 struct Projected {
     glm::dvec2 p;
     bool valid; //!< in front of the line at infinity
@@ -17,23 +12,6 @@ struct Projected {
 inline Projected project(const glm::dvec3& h) {
     if (!(h.z > 0)) return {glm::dvec2(0.0), false};
     return {glm::dvec2(h.x / h.z, h.y / h.z), true};
-}
-
-//! The period of the source along an axis of n pixels under a border mode, or
-//! 0 where the border does not repeat.
-inline double borderPeriod(int n, int mode) {
-    switch (mode) {
-    case BORDER_WRAP: return n;
-    case BORDER_REFLECT: return 2.0 * n;
-    case BORDER_REFLECT_101: return n > 1 ? 2.0 * n - 2 : 1.0;
-    default: return 0.0;
-    }
-}
-
-//! The whole number of periods that brings `c` into [-1/2, period - 1/2): the
-//! footprint moves by it in double precision before it is stored as float.
-inline double periodicShift(double c, double period) {
-    return period > 0 ? std::floor((c + 0.5) / period) * period : 0.0;
 }
 
 } // namespace
@@ -45,51 +23,17 @@ void HomographyFootprints::row(int y, int width, Quad* quads, uchar* status) con
                           H_(2, 0) * X + H_(2, 1) * Y + H_(2, 2));
     };
     const glm::dvec3 top0 = at(-0.5, y - 0.5), bottom0 = at(-0.5, y + 0.5), centre0 = at(0.0, y);
-    const int mode = borderMode_;
-    const FootprintStatus unbounded = mode == BORDER_CONSTANT ? FOOTPRINT_BORDER : FOOTPRINT_MEAN;
-    const glm::dvec2 period(borderPeriod(srcSize_.width, mode), borderPeriod(srcSize_.height, mode));
-    const glm::dvec2 lo(-0.5), hi(srcSize_.width - 0.5, srcSize_.height - 0.5);
 
     Projected topLeft = project(top0), bottomLeft = project(bottom0);
     for (int x = 0; x < width; ++x) {
         const Projected topRight = project(top0 + (x + 1.0) * dx);
         const Projected bottomRight = project(bottom0 + (x + 1.0) * dx);
         const Projected centre = project(centre0 + (double)x * dx);
-        const Projected corners[4] = {topLeft, topRight, bottomRight, bottomLeft};
+        const glm::dvec2 corners[4] = {topLeft.p, topRight.p, bottomRight.p, bottomLeft.p};
+        const bool cornersValid = topLeft.valid && topRight.valid && bottomRight.valid && bottomLeft.valid;
         topLeft = topRight;
         bottomLeft = bottomRight;
-
-        const bool inside = centre.valid && centre.p.x >= lo.x && centre.p.x < hi.x && centre.p.y >= lo.y &&
-                            centre.p.y < hi.y;
-        if (!centre.valid) {
-            // At or behind the line at infinity.
-            status[x] = mode == BORDER_TRANSPARENT ? FOOTPRINT_SKIP : unbounded;
-            continue;
-        }
-        if (mode == BORDER_TRANSPARENT && !inside) {
-            status[x] = FOOTPRINT_SKIP;
-            continue;
-        }
-        const glm::dvec2 shift(periodicShift(centre.p.x, period.x), periodicShift(centre.p.y, period.y));
-        const glm::dvec2 c = centre.p - shift;
-        bool bounded = std::abs(c.x) < kFar && std::abs(c.y) < kFar;
-        glm::dvec2 boxLo = c, boxHi = c;
-        Quad& q = quads[x];
-        q.centre = glm::vec2(c);
-        for (int i = 0; i < 4; ++i) {
-            const glm::dvec2 p = corners[i].p - shift;
-            bounded = bounded && corners[i].valid && std::abs(p.x - c.x) < kFar && std::abs(p.y - c.y) < kFar;
-            boxLo = glm::min(boxLo, p);
-            boxHi = glm::max(boxHi, p);
-            q.p[i] = glm::vec2(p);
-        }
-        if (!bounded) {
-            status[x] = unbounded;
-            continue;
-        }
-        const bool missesSource = boxHi.x < lo.x - kKernelReach || boxHi.y < lo.y - kKernelReach ||
-                                  boxLo.x > hi.x + kKernelReach || boxLo.y > hi.y + kKernelReach;
-        status[x] = mode == BORDER_CONSTANT && missesSource ? FOOTPRINT_BORDER : FOOTPRINT_FILTER;
+        status[x] = centre.valid ? classifier_.classify(centre.p, corners, cornersValid, quads[x]) : classifier_.lost();
     }
 }
 

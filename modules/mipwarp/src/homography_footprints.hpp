@@ -3,7 +3,7 @@
 #ifndef MIPWARP_HOMOGRAPHY_FOOTPRINTS_HPP
 #define MIPWARP_HOMOGRAPHY_FOOTPRINTS_HPP
 
-#include "warp_driver.hpp"
+#include "footprint_status.hpp"
 
 namespace cv {
 namespace mipwarp {
@@ -12,14 +12,13 @@ class HomographyFootprints : public FootprintSource {
 public:
     //! `toSource` maps destination to source with w > 0 in front of the camera.
     HomographyFootprints(const Matx33d& toSource, Size srcSize, int borderMode)
-        : H_(toSource), srcSize_(srcSize), borderMode_(borderMode) {}
+        : H_(toSource), classifier_(srcSize, borderMode) {}
 
     void row(int y, int width, Quad* quads, uchar* status) const override;
 
 private:
     Matx33d H_;
-    Size srcSize_;
-    int borderMode_;
+    FootprintClassifier classifier_;
 };
 
 } // namespace mipwarp

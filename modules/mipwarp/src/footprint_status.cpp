@@ -1,0 +1,59 @@
+#include "footprint_status.hpp"
+
+namespace cv {
+namespace mipwarp {
+namespace {
+
+//! Beyond this many texels a footprint counts as unbounded.
+constexpr double kFar = 4194304.0;
+//! Texels that a reconstruction kernel reaches beyond its centre (Lanczos-4).
+constexpr double kKernelReach = 4.0;
+
+//! The period of the source along an axis of n pixels under a border mode, or
+//! 0 where the border does not repeat.
+inline double borderPeriod(int n, int mode) {
+    switch (mode) {
+    case BORDER_WRAP: return n;
+    case BORDER_REFLECT: return 2.0 * n;
+    case BORDER_REFLECT_101: return n > 1 ? 2.0 * n - 2 : 1.0;
+    default: return 0.0;
+    }
+}
+
+//! The whole number of periods that brings `c` into [-1/2, period - 1/2): the
+//! footprint moves by it in double precision before it is stored as float.
+inline double periodicShift(double c, double period) {
+    return period > 0 ? std::floor((c + 0.5) / period) * period : 0.0;
+}
+
+} // namespace
+
+FootprintClassifier::FootprintClassifier(Size srcSize, int borderMode)
+    : mode_(borderMode), unbounded_(borderMode == BORDER_CONSTANT ? FOOTPRINT_BORDER : FOOTPRINT_MEAN),
+      period_(borderPeriod(srcSize.width, borderMode), borderPeriod(srcSize.height, borderMode)), lo_(-0.5),
+      hi_(srcSize.width - 0.5, srcSize.height - 0.5) {}
+
+uchar FootprintClassifier::classify(const glm::dvec2& centre, const glm::dvec2* corners, bool cornersValid,
+                                    Quad& q) const {
+    const bool inside = centre.x >= lo_.x && centre.x < hi_.x && centre.y >= lo_.y && centre.y < hi_.y;
+    if (mode_ == BORDER_TRANSPARENT && !inside) return FOOTPRINT_SKIP;
+    const glm::dvec2 shift(periodicShift(centre.x, period_.x), periodicShift(centre.y, period_.y));
+    const glm::dvec2 c = centre - shift;
+    bool bounded = cornersValid && std::abs(c.x) < kFar && std::abs(c.y) < kFar;
+    glm::dvec2 boxLo = c, boxHi = c;
+    q.centre = glm::vec2(c);
+    for (int i = 0; i < 4; ++i) {
+        const glm::dvec2 p = corners[i] - shift;
+        bounded = bounded && std::abs(p.x - c.x) < kFar && std::abs(p.y - c.y) < kFar;
+        boxLo = glm::min(boxLo, p);
+        boxHi = glm::max(boxHi, p);
+        q.p[i] = glm::vec2(p);
+    }
+    if (!bounded) return unbounded_;
+    const bool missesSource = boxHi.x < lo_.x - kKernelReach || boxHi.y < lo_.y - kKernelReach ||
+                              boxLo.x > hi_.x + kKernelReach || boxLo.y > hi_.y + kKernelReach;
+    return mode_ == BORDER_CONSTANT && missesSource ? FOOTPRINT_BORDER : FOOTPRINT_FILTER;
+}
+
+} // namespace mipwarp
+} // namespace cv

@@ -1,0 +1,37 @@
+// The status of a destination pixel from its projected footprint, shared by
+// every FootprintSource: what the border mode makes of a footprint outside the
+// source, and the whole-period shift that keeps a footprint under a periodic
+// border near the source, where float coordinates stay precise.
+#ifndef MIPWARP_FOOTPRINT_STATUS_HPP
+#define MIPWARP_FOOTPRINT_STATUS_HPP
+
+#include "warp_driver.hpp"
+
+namespace cv {
+namespace mipwarp {
+
+class FootprintClassifier {
+public:
+    FootprintClassifier(Size srcSize, int borderMode);
+
+    //! The status of a pixel whose centre has no place in the source (at or
+    //! behind the line at infinity, or a map entry that is not a number).
+    uchar lost() const { return mode_ == BORDER_TRANSPARENT ? FOOTPRINT_SKIP : unbounded_; }
+
+    //! Stores the footprint with centre `c` and corners `p` (P0..P3, see Quad)
+    //! in `q`, moved by whole periods under BORDER_WRAP and BORDER_REFLECT*,
+    //! and returns its status. `cornersValid` false marks corners that could
+    //! not be placed, which make the footprint unbounded.
+    uchar classify(const glm::dvec2& c, const glm::dvec2* p, bool cornersValid, Quad& q) const;
+
+private:
+    int mode_;
+    FootprintStatus unbounded_; //!< the status of a footprint without bounds
+    glm::dvec2 period_; //!< the source's period along x and y, 0 where the border does not repeat
+    glm::dvec2 lo_, hi_; //!< the source's extent, pixel edges included
+};
+
+} // namespace mipwarp
+} // namespace cv
+
+#endif
