@@ -6,6 +6,8 @@ add_library(mipwarp
   src/warp_driver.cpp
   src/footprint_status.cpp
   src/homography_footprints.cpp
+  src/remap.cpp
+  src/remap_footprints.cpp
 )
 add_library(mipwarp::mipwarp ALIAS mipwarp)
 target_include_directories(mipwarp PUBLIC

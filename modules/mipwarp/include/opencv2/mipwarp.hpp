@@ -1,4 +1,4 @@
-// mipwarp: antialiased perspective and affine warps for OpenCV pipelines.
+// mipwarp: antialiased perspective, affine and remap warps for OpenCV pipelines.
 //
 // The whole public C++ API. It depends on OpenCV's core types only; GLM and
 // OpenImageIO stay inside the implementation and the sample tools.
@@ -136,6 +136,49 @@ CV_EXPORTS void warpAffine(const Mipmap& src, OutputArray dst, InputArray M, Siz
                            int flags = INTER_LINEAR, int borderMode = BORDER_CONSTANT,
                            const Scalar& borderValue = Scalar(),
                            const WarpParams& params = WarpParams());
+
+/** @brief Applies a generic geometrical transformation with footprint filtering.
+
+Same arguments and conventions as cv::remap, \f$dst(x, y) = src(map_x(x, y), map_y(x, y))\f$,
+so it takes the maps of cv::initUndistortRectifyMap, cv::fisheye::initUndistortRectifyMap
+or cv::convertMaps unchanged. The maps give only the source point of each
+pixel centre; the footprint's corners \f$(x \pm \tfrac12, y \pm \tfrac12)\f$ are
+the means of the four map entries around them, exact for an affine map. Where
+the map does not continue smoothly through a pixel (a seam, where one
+neighbouring entry lies more than 4 times as far as the opposite one plus a
+texel; an entry that marks an invalid pixel by a point far away or by NaN; the
+map's edge) the footprint is taken from the other side, and where neither
+side can be trusted the pixel is plain interpolation at its map point, as in
+cv::remap. A pixel whose map entry is NaN is treated as one that maps to
+infinity (see warpPerspective).
+
+@param src input image: CV_8U, CV_16U, CV_32F or CV_64F, 1 to 4 channels; may be a ROI.
+@param dst output image of the size of the maps and the type of `src`; may be
+`src` itself, but not one of the maps.
+@param map1 the x coordinates (CV_32FC1), the (x, y) points (CV_32FC2), or the
+fixed-point points of cv::convertMaps (CV_16SC2, integer parts).
+@param map2 the y coordinates (CV_32FC1) with a CV_32FC1 `map1`; empty with a
+CV_32FC2 `map1`; with a CV_16SC2 `map1`, the CV_16UC1 subpixel index
+y * INTER_TAB_SIZE + x in 1/32 of a pixel, or empty for integer points. Of
+the same size as `map1`.
+@param interpolation the interpolation used where a pixel is smaller than a
+texel (INTER_NEAREST, INTER_LINEAR, INTER_CUBIC, INTER_LANCZOS4; INTER_AREA
+means INTER_LINEAR).
+@param borderMode as in warpPerspective; with BORDER_TRANSPARENT, pixels whose
+map point lies outside the source are left untouched.
+@param borderValue value used with BORDER_CONSTANT.
+@param params the footprint filter's options.
+*/
+CV_EXPORTS_W void remap(InputArray src, OutputArray dst, InputArray map1, InputArray map2,
+                        int interpolation, int borderMode = BORDER_CONSTANT,
+                        const Scalar& borderValue = Scalar(),
+                        const WarpParams& params = WarpParams());
+
+/** @overload */
+CV_EXPORTS void remap(const Mipmap& src, OutputArray dst, InputArray map1, InputArray map2,
+                      int interpolation, int borderMode = BORDER_CONSTANT,
+                      const Scalar& borderValue = Scalar(),
+                      const WarpParams& params = WarpParams());
 
 //! @}
 
