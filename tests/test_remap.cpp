@@ -61,6 +61,9 @@ TEST(Remap, IdentityMapsReturnTheInputExactly) {
             cv::mipwarp::remap(src, dst, fixed1, fixed2, interpolation, cv::BORDER_REFLECT_101, cv::Scalar(),
                                withFilter(filter));
             EXPECT_EQ(maxDiff(src, dst), 0) << "fixed-point, filter " << filter;
+            cv::mipwarp::remap(src, dst, fixed1, cv::noArray(), interpolation, cv::BORDER_REFLECT_101, cv::Scalar(),
+                               withFilter(filter));
+            EXPECT_EQ(maxDiff(src, dst), 0) << "integer points, filter " << filter;
         }
 }
 

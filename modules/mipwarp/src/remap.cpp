@@ -24,7 +24,8 @@ Mat pointMap(InputArray map1, InputArray map2) {
     // pixel) in CV_16UC1, or no index for integer maps.
     if ((t1 == CV_32FC1 && t2 == CV_32FC1) || (t1 == CV_16SC2 && (t2 == CV_16UC1 || t2 == -1))) {
         Mat points;
-        convertMaps(map1, map2, points, noArray(), CV_32FC2);
+        // convertMaps takes a CV_16SC2 map alone only when told it is for INTER_NEAREST.
+        convertMaps(map1, map2, points, noArray(), CV_32FC2, t2 == -1);
         return points;
     }
     CV_Error(Error::StsUnsupportedFormat,
