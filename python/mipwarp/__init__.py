@@ -1,14 +1,15 @@
-"""mipwarp: antialiased drop-ins for cv2.warpPerspective and cv2.warpAffine.
+"""mipwarp: antialiased drop-ins for cv2.warpPerspective, cv2.warpAffine and cv2.remap.
 
     import mipwarp
     out = mipwarp.warpPerspective(img, H, (w, h))           # as cv2.warpPerspective
     pyr = mipwarp.Mipmap(img)                               # build once ...
     out = mipwarp.warpPerspective(pyr, H, (w, h), texels=64) # ... warp many times
+    out = mipwarp.remap(img, map1, map2, mipwarp.INTER_LINEAR)  # as cv2.remap
 
 Every output pixel is filtered over its footprint (its unit square mapped into
-the source) on a MIPmap pyramid, so a homography that shrinks the image does not
-alias. Arguments, constants and conventions are cv2's; the filter's options are
-keyword-only arguments (filter, texels, alpha, lod).
+the source) on a MIPmap pyramid, so a homography (or remap's maps) that shrinks
+the image does not alias. Arguments, constants and conventions are cv2's; the
+filter's options are keyword-only arguments (filter, texels, alpha, lod).
 """
 
 from importlib.metadata import PackageNotFoundError, version

@@ -174,6 +174,35 @@ Matrix readMatrix(nb::handle obj) {
     return {a, cv::Mat((int)m.shape(0), (int)m.shape(1), CV_64F, (void *)m.data())};
 }
 
+//! A map of remap: a (h, w) or (h, w, 2) array of dtype float32, int16 or
+//! uint16 as a cv::Mat header (an empty one for None); the C++ core checks
+//! which combinations of the two maps are valid.
+struct Map {
+    nb::ndarray<nb::ro, nb::device::cpu> array;
+    cv::Mat mat;
+};
+
+Map readMap(nb::handle obj, const char *name) {
+    if (obj.is_none()) return {};
+    nb::ndarray<nb::ro, nb::device::cpu> a;
+    const std::string what = "mipwarp: " + std::string(name);
+    if (!nb::try_cast(obj, a))
+        throw nb::type_error((what + " must be a numpy array, got " + describe(obj)).c_str());
+    const int depth = a.dtype() == nb::dtype<float>()      ? CV_32F
+                      : a.dtype() == nb::dtype<int16_t>()  ? CV_16S
+                      : a.dtype() == nb::dtype<uint16_t>() ? CV_16U
+                                                           : -1;
+    if (depth < 0)
+        throw nb::type_error((what + " must be of dtype float32, int16 or uint16 (as cv2.remap takes), got " +
+                              describe(obj)).c_str());
+    const int cn = a.ndim() == 3 ? (int)a.shape(2) : 1;
+    if ((a.ndim() != 2 && a.ndim() != 3) || cn > 2 || a.shape(0) > INT_MAX || a.shape(1) > INT_MAX)
+        throw nb::value_error((what + " must be shaped (h, w) or (h, w, 2), got " + text(obj.attr("shape"))).c_str());
+    if (!rowsOfPixels(a, cn)) return readMap(numpy().attr("ascontiguousarray")(obj), name);
+    cv::Mat mat = header(a, depth, cn);
+    return {std::move(a), std::move(mat)};
+}
+
 int readInt(nb::handle obj, const char *what) {
     int v;
     if (!nb::try_cast(obj, v)) throw nb::type_error(("mipwarp: " + std::string(what) + ", got " + describe(obj)).c_str());
@@ -257,6 +286,30 @@ mw::WarpParams readParams(const nb::kwargs &kwargs, const char *function) {
 
 // ---------------------------------------------------------------- the warps
 
+//! The cv::Mat the warp writes to: a header over `dst` after checking it
+//! fits a `size` output of `source`, or a new image where `dst` is None.
+cv::Mat outputFor(nb::handle dst, const Image &source, cv::Size size, int borderMode) {
+    if (!dst.is_none()) {
+        int depth, cn;
+        const auto d = readArray<nb::ndarray<nb::device::cpu>>(dst, "dst", depth, cn);
+        if (depth != source.mat.depth())
+            throw nb::type_error(("mipwarp: dst must have the dtype of src, got " + describe(dst)).c_str());
+        if ((int)d.shape(0) != size.height || (int)d.shape(1) != size.width || cn != source.mat.channels())
+            throw nb::value_error(("mipwarp: dst must be shaped (" + std::to_string(size.height) + ", " +
+                                   std::to_string(size.width) + ", " + std::to_string(source.mat.channels()) +
+                                   ") for this src and dsize, got " + text(dst.attr("shape")))
+                                      .c_str());
+        if (!rowsOfPixels(d, cn))
+            throw nb::value_error("mipwarp: dst must hold its pixels row by row (C order, or a slice of rows and "
+                                  "columns of such an array)");
+        return header(d, depth, cn);
+    }
+    // Pixels left untouched read 0 rather than whatever the allocation held.
+    if (borderMode == cv::BORDER_TRANSPARENT && size.width > 0 && size.height > 0)
+        return cv::Mat::zeros(size, source.mat.type());
+    return cv::Mat();
+}
+
 enum class Transform { Perspective, Affine };
 
 template <Transform transform>
@@ -272,27 +325,7 @@ nb::object warp(nb::handle src, nb::handle M, nb::handle dsizeArg, nb::handle ds
     const mw::WarpParams params = readParams(kwargs, function);
 
     const Image &source = pyramid ? pyramid->source : image;
-    const int type = source.mat.type();
-    const cv::Size size = dsize == cv::Size() ? source.mat.size() : dsize;
-    cv::Mat out;
-    if (!dst.is_none()) {
-        int depth, cn;
-        const auto d = readArray<nb::ndarray<nb::device::cpu>>(dst, "dst", depth, cn);
-        if (depth != source.mat.depth())
-            throw nb::type_error(("mipwarp: dst must have the dtype of src, got " + describe(dst)).c_str());
-        if ((int)d.shape(0) != size.height || (int)d.shape(1) != size.width || cn != source.mat.channels())
-            throw nb::value_error(("mipwarp: dst must be shaped (" + std::to_string(size.height) + ", " +
-                                   std::to_string(size.width) + ", " + std::to_string(source.mat.channels()) +
-                                   ") for this src and dsize, got " + text(dst.attr("shape")))
-                                      .c_str());
-        if (!rowsOfPixels(d, cn))
-            throw nb::value_error("mipwarp: dst must hold its pixels row by row (C order, or a slice of rows and "
-                                  "columns of such an array)");
-        out = header(d, depth, cn);
-    } else if (borderMode == cv::BORDER_TRANSPARENT && size.width > 0 && size.height > 0) {
-        // Pixels left untouched read 0 rather than whatever the allocation held.
-        out = cv::Mat::zeros(size, type);
-    }
+    cv::Mat out = outputFor(dst, source, dsize == cv::Size() ? source.mat.size() : dsize, borderMode);
 
     {
         nb::gil_scoped_release release;
@@ -308,21 +341,36 @@ nb::object warp(nb::handle src, nb::handle M, nb::handle dsizeArg, nb::handle ds
     return dst.is_none() ? ownedArray(std::move(out), source.hasChannelAxis) : nb::borrow(dst);
 }
 
-//! The signature shown by help() and written to the stub: the keyword-only
-//! filter options come from kKeywords.
-std::string warpSignature(const char *function) {
-    std::string s = std::string("def ") + function +
-                    "(src: numpy.ndarray | Mipmap, M: numpy.typing.ArrayLike, dsize: tuple[int, int], "
-                    "dst: numpy.ndarray | None = None, flags: int = INTER_LINEAR, "
-                    "borderMode: int = BORDER_CONSTANT, borderValue: float | collections.abc.Sequence[float] = 0, *";
+//! The signature shown by help() and written to the stub: `head` (the
+//! positional arguments) and the keyword-only filter options from kKeywords.
+std::string signature(const std::string &head) {
+    std::string s = head + ", *";
     const mw::WarpParams defaults;
     for (const Keyword &k : kKeywords)
         s += std::string(", ") + k.name + ": " + k.type + " = " + nb::repr(k.get(defaults)).c_str();
     return s + ") -> numpy.ndarray";
 }
 
+std::string warpSignature(const char *function) {
+    return signature(std::string("def ") + function +
+                     "(src: numpy.ndarray | Mipmap, M: numpy.typing.ArrayLike, dsize: tuple[int, int], "
+                     "dst: numpy.ndarray | None = None, flags: int = INTER_LINEAR, "
+                     "borderMode: int = BORDER_CONSTANT, borderValue: float | collections.abc.Sequence[float] = 0");
+}
+
+//! The end of every warp's docstring: the filter options and what it returns.
+std::string optionsDoc() {
+    std::string doc = "\n\nFilter options, keyword only:";
+    for (const Keyword &k : kKeywords) doc += std::string("\n") + k.name + ": " + k.doc;
+    return doc + R"(
+
+Returns the warped image, of the dtype and channel layout of src. Raises
+TypeError for an argument of the wrong type or dtype and ValueError for a wrong
+shape or value. The warp runs with the GIL released.)";
+}
+
 std::string warpDoc(const char *summary) {
-    std::string doc = std::string(summary) + R"(
+    return std::string(summary) + R"(
 
 Same arguments and conventions as the cv2 function of the same name (pixel
 centres at integers, dsize as (width, height), WARP_INVERSE_MAP, border modes),
@@ -340,15 +388,8 @@ flags: an INTER_* value (the reconstruction where a pixel is smaller than a
 borderMode: a BORDER_* value; with BORDER_TRANSPARENT pixels mapped outside
     src are left as they are in dst (0 in a new array).
 borderValue: the BORDER_CONSTANT colour; like cv2, a number sets the first
-    channel and the others are 0, a sequence sets channel by channel.
-
-Filter options, keyword only:)";
-    for (const Keyword &k : kKeywords) doc += std::string("\n") + k.name + ": " + k.doc;
-    return doc + R"(
-
-Returns the warped image, of the dtype and channel layout of src. Raises
-TypeError for an argument of the wrong type or dtype and ValueError for a wrong
-shape or value. The warp runs with the GIL released.)";
+    channel and the others are 0, a sequence sets channel by channel.)" +
+           optionsDoc();
 }
 
 template <Transform transform>
@@ -358,6 +399,56 @@ void defineWarp(nb::module_ &m, const char *function, const char *summary) {
           "flags"_a = (int)cv::INTER_LINEAR, "borderMode"_a = (int)cv::BORDER_CONSTANT, "borderValue"_a.none() = 0,
           "kwargs"_a, nb::sig(warpSignature(function).c_str()), warpDoc(summary).c_str());
 }
+
+nb::object remap(nb::handle src, nb::handle map1Arg, nb::handle map2Arg, nb::handle interpolationArg, nb::handle dst,
+                 int borderMode, nb::handle borderValueArg, const nb::kwargs &kwargs) {
+    Pyramid *pyramid = nb::isinstance<Pyramid>(src) ? nb::cast<Pyramid *>(src) : nullptr;
+    Image image;
+    if (!pyramid) image = readImage(src);
+    const Map map1 = readMap(map1Arg, "map1"), map2 = readMap(map2Arg, "map2");
+    const int interpolation = readInt(interpolationArg, "interpolation must be an INTER_* integer");
+    const cv::Scalar borderValue = readScalar(borderValueArg);
+    const mw::WarpParams params = readParams(kwargs, "remap");
+
+    // The maps are read while dst is written.
+    for (nb::handle map : {map1Arg, map2Arg})
+        if (!dst.is_none() && !map.is_none() && nb::cast<bool>(numpy().attr("may_share_memory")(dst, map)))
+            throw nb::value_error("mipwarp: dst must not share memory with map1 or map2");
+    const Image &source = pyramid ? pyramid->source : image;
+    cv::Mat out = outputFor(dst, source, map1.mat.size(), borderMode);
+    {
+        nb::gil_scoped_release release;
+        if (pyramid) mw::remap(pyramid->mipmap, out, map1.mat, map2.mat, interpolation, borderMode, borderValue, params);
+        else mw::remap(source.mat, out, map1.mat, map2.mat, interpolation, borderMode, borderValue, params);
+    }
+    return dst.is_none() ? ownedArray(std::move(out), source.hasChannelAxis) : nb::borrow(dst);
+}
+
+const char *const kRemapDoc = R"(Applies a generic geometrical transformation with footprint filtering.
+
+Same arguments and conventions as cv2.remap: dst(x, y) = src(map1(x, y),
+map2(x, y)), so the maps of cv2.initUndistortRectifyMap,
+cv2.fisheye.initUndistortRectifyMap or cv2.convertMaps work unchanged. Every
+output pixel is filtered over its footprint in the source, the pixel's square
+mapped through the maps (its corners interpolated from neighbouring entries;
+seams, invalid entries and the maps' edges fall back to one-sided
+differences), so where the maps shrink the image it does not alias.
+
+src: a (h, w) or (h, w, c) array (c = 1..4) of dtype uint8, uint16, float32 or
+    float64, any strides, or a Mipmap built once to warp it many times.
+map1: the x coordinates, (h, w) float32; or the points, (h, w, 2) float32; or
+    the fixed-point points of cv2.convertMaps, (h, w, 2) int16.
+map2: the y coordinates, (h, w) float32, with a float32 x map; None with
+    float32 points; with int16 points, the (h, w) uint16 subpixel index of
+    cv2.convertMaps, or None for integer points.
+interpolation: an INTER_* value, the reconstruction where a pixel is smaller
+    than a texel. cv2's constants work too.
+dst: an array to fill, shaped like the maps with the channels and dtype of
+    src (returned); if None, a new array is returned.
+borderMode: a BORDER_* value; with BORDER_TRANSPARENT pixels mapped outside
+    src are left as they are in dst (0 in a new array).
+borderValue: the BORDER_CONSTANT colour; like cv2, a number sets the first
+    channel and the others are 0, a sequence sets channel by channel.)";
 
 // cv2's values, read from the same OpenCV headers cv2 is built from.
 #define MIPWARP_CONSTANT(scope, name) std::pair<const char *, int>(#name, (int)scope::name)
@@ -424,6 +515,16 @@ A Mipmap is immutable and may be shared by any number of threads.)")
                                        "Applies a perspective transformation (3x3 M) with footprint filtering.");
     defineWarp<Transform::Affine>(m, "warpAffine",
                                   "Applies an affine transformation (2x3 M) with footprint filtering.");
+
+    m.def("remap", &remap, "src"_a.none(), "map1"_a.none(), "map2"_a.none(), "interpolation"_a.none(),
+          "dst"_a.none() = nb::none(), "borderMode"_a = (int)cv::BORDER_CONSTANT, "borderValue"_a.none() = 0,
+          "kwargs"_a,
+          nb::sig(signature("def remap(src: numpy.ndarray | Mipmap, map1: numpy.ndarray, map2: numpy.ndarray | None, "
+                            "interpolation: int, dst: numpy.ndarray | None = None, "
+                            "borderMode: int = BORDER_CONSTANT, "
+                            "borderValue: float | collections.abc.Sequence[float] = 0")
+                      .c_str()),
+          (kRemapDoc + optionsDoc()).c_str());
 
     m.def("setNumThreads", &cv::setNumThreads, "nthreads"_a,
           "Sets the number of threads of mipwarp's own OpenCV thread pool (not cv2's, which is a separate "
