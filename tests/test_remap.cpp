@@ -1,13 +1,14 @@
 // cv::mipwarp::remap: the map formats, agreement with the warps for maps made
 // from a matrix, and seams and invalid entries.
-#include <gtest/gtest.h>
-#include <opencv2/mipwarp.hpp>
+#include "test_util.hpp"
 
 #include <cmath>
 
 namespace {
 
 using cv::mipwarp::WarpParams;
+using mipwarp_test::maxDiff;
+using mipwarp_test::randomImage;
 
 const int kFilters[] = {cv::mipwarp::FILTER_GAUSSIAN, cv::mipwarp::FILTER_TRILINEAR, cv::mipwarp::FILTER_EWA};
 
@@ -39,11 +40,8 @@ cv::Mat mapOf(const cv::Matx33d& H, cv::Size dsize) {
     return map;
 }
 
-double maxDiff(const cv::Mat& a, const cv::Mat& b) { return cv::norm(a, b, cv::NORM_INF); }
-
 TEST(Remap, IdentityMapsReturnTheInputExactly) {
-    cv::Mat src(37, 53, CV_8UC3);
-    cv::randu(src, 0, 256);
+    const cv::Mat src = randomImage(cv::Size(53, 37), CV_8UC3);
     cv::Mat mapx(src.size(), CV_32FC1), mapy(src.size(), CV_32FC1);
     for (int y = 0; y < src.rows; ++y)
         for (int x = 0; x < src.cols; ++x) {

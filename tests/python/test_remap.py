@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import mipwarp
+from conftest import random_image
 
 FILTERS = [mipwarp.FILTER_GAUSSIAN, mipwarp.FILTER_TRILINEAR, mipwarp.FILTER_EWA]
 
@@ -22,7 +23,7 @@ def smooth_image(h, w):
 
 @pytest.mark.parametrize("filter", FILTERS)
 def test_identity_maps_of_every_format_return_the_input(filter):
-    src = np.random.default_rng(1).integers(0, 256, (30, 41, 3), dtype=np.uint8)
+    src = random_image((30, 41, 3), np.uint8)
     mapx, mapy = grid(30, 41)
     points = np.dstack([mapx, mapy])
     fixed1, fixed2 = cv2.convertMaps(mapx, mapy, cv2.CV_16SC2)
@@ -47,7 +48,7 @@ def test_magnification_matches_cv2_remap():
 def test_minification_is_filtered(filter):
     # A 4x shrink of noise: the exact answer is the mean of each 4x4 block
     # (cv2.resize INTER_AREA); cv2.remap samples one point of it.
-    src = np.random.default_rng(2).random((128, 128)).astype(np.float32)
+    src = random_image((128, 128), np.float32)
     mapx, mapy = grid(32, 32, scale=4.0, offset=1.5)
     area = cv2.resize(src, (32, 32), interpolation=cv2.INTER_AREA)
     ours = mipwarp.remap(src, mapx, mapy, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REFLECT, filter=filter)
@@ -59,7 +60,7 @@ def test_fisheye_maps_in_both_formats_agree():
     K = np.array([[160.0, 0, 127.5], [0, 160.0, 127.5], [0, 0, 1]])
     D = np.array([0.05, -0.01, 0.0, 0.0])
     P = np.array([[40.0, 0, 49.5], [0, 40.0, 39.5], [0, 0, 1]])
-    src = np.random.default_rng(3).integers(0, 256, (256, 256), dtype=np.uint8)
+    src = random_image((256, 256), np.uint8)
     mapx, mapy = cv2.fisheye.initUndistortRectifyMap(K, D, np.eye(3), P, (100, 80), cv2.CV_32FC1)
     fixed1, fixed2 = cv2.fisheye.initUndistortRectifyMap(K, D, np.eye(3), P, (100, 80), cv2.CV_16SC2)
     a = mipwarp.remap(src, mapx, mapy, cv2.INTER_LINEAR).astype(float)
