@@ -9,3 +9,5 @@ bash .ci/install-deps.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
+python3 -m pip install --root-user-action=ignore --disable-pip-version-check -q .
+python3 -m pytest tests/python -q
