@@ -2,6 +2,8 @@
 // says what is wrong. The kernels below trust what passes them.
 #include "arguments.hpp"
 
+#include <limits>
+
 namespace cv {
 namespace mipwarp {
 
@@ -11,6 +13,7 @@ void checkSource(InputArray src) {
     CV_CheckDepth(depth, depth == CV_8U || depth == CV_16U || depth == CV_32F || depth == CV_64F,
                   "src depth must be CV_8U, CV_16U, CV_32F or CV_64F");
     CV_Check(cn, cn >= 1 && cn <= 4, "src must have 1 to 4 channels");
+    CV_Assert(src.dims() <= 2 && "src must be a 2-D image");
 }
 
 // The reconstruction under magnification. INTER_AREA means INTER_LINEAR (the
@@ -43,6 +46,21 @@ void checkBorder(int borderMode) {
                  borderMode == BORDER_REFLECT_101 || borderMode == BORDER_WRAP || borderMode == BORDER_TRANSPARENT,
              "borderMode must be BORDER_CONSTANT, BORDER_REPLICATE, BORDER_REFLECT, BORDER_REFLECT_101, "
              "BORDER_WRAP or BORDER_TRANSPARENT");
+}
+
+void createDestination(OutputArray dst, Size dsize, int type) {
+    // OpenCV's own byte count wraps around for such sizes instead of failing.
+    const double bytes = (double)dsize.width * dsize.height * CV_ELEM_SIZE(type);
+    if (bytes >= (double)std::numeric_limits<size_t>::max() / 2)
+        CV_Error(Error::StsNoMem, format("dsize %dx%d: the destination's %.3g bytes do not fit in memory",
+                                         dsize.width, dsize.height, bytes));
+    try {
+        dst.create(dsize, type);
+    } catch (const cv::Exception& e) {
+        if (e.code != Error::StsNoMem) throw;
+        CV_Error(Error::StsNoMem, format("dsize %dx%d: cannot allocate the destination's %.3g bytes",
+                                         dsize.width, dsize.height, bytes));
+    }
 }
 
 } // namespace mipwarp

@@ -17,6 +17,9 @@ int interpolationOf(int flags);
 void checkParams(const WarpParams& params);
 //! Throws unless borderMode is one that mipwarp supports.
 void checkBorder(int borderMode);
+//! dst.create(dsize, type), throwing a message that names dsize where the
+//! destination's bytes overflow size_t or cannot be allocated.
+void createDestination(OutputArray dst, Size dsize, int type);
 
 } // namespace mipwarp
 } // namespace cv

@@ -36,7 +36,8 @@ WarpCall prepare(Size srcSize, InputArray M, int matrixRows, Size dsize, int fla
              "flags may only combine an INTER_* value, WARP_FILL_OUTLIERS and WARP_INVERSE_MAP");
     checkBorder(borderMode);
     checkParams(params);
-    if (dsize.width < 0 || dsize.height < 0 || (dsize.area() == 0 && dsize != Size()))
+    // Not dsize.area(), which overflows int above 2^31 pixels.
+    if (dsize.width < 0 || dsize.height < 0 || ((dsize.width == 0) != (dsize.height == 0)))
         CV_Error(Error::StsBadSize, format("dsize must be positive, or (0, 0) for the size of src; got %dx%d",
                                            dsize.width, dsize.height));
     WarpCall call;

@@ -2,6 +2,8 @@
 // interpolation and footprint filtering -> saturating store.
 #include "warp_driver.hpp"
 
+#include "arguments.hpp"
+
 #include "filter_ewa.hpp"
 #include "filter_gaussian.hpp"
 #include "filter_trilinear.hpp"
@@ -113,7 +115,7 @@ bool overlaps(const Mat& a, const Mat& b) { return a.datastart < b.dataend && b.
 void renderWarp(const Mipmap& pyramid, const FootprintSource& footprints, OutputArray _dst, Size dsize,
                 int interpolation, int borderMode, const Scalar& borderValue, const WarpParams& params) {
     const FilterSetup setup(params, interpolation);
-    _dst.create(dsize, pyramid.type());
+    createDestination(_dst, dsize, pyramid.type());
     Mat dst = _dst.getMat();
     if (overlaps(dst, pyramid.level(0))) {
         Mat aside = borderMode == BORDER_TRANSPARENT ? dst.clone() : Mat(dst.size(), dst.type());
