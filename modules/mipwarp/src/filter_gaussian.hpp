@@ -67,16 +67,22 @@ public:
         if (!edges.build(q)) return tex_.bilinear(k, q.centre.x, q.centre.y, out);
 
         // Bounded work even where the top level cannot shrink the quad enough
-        // (a footprint larger than the whole texture): scan every stride-th texel.
+        // (a footprint larger than the whole texture): scan every stride-th
+        // texel, so that at most maxSide_ rows of at most maxSide_ texels and
+        // about 4 texels_ in all are read. Below the top level both levels of
+        // detail already keep the side under maxSide_ and the area under
+        // 4 texels_, and the stride is 1.
         const Box box = boundingBox(q);
         const float side = std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
-        const int stride = std::max(1, (int)std::ceil(side / maxSide_));
+        const float byArea = std::sqrt(quadArea(q) / (4.0f * (float)texels_));
+        const int stride = std::max(1, (int)std::ceil(std::max(side / maxSide_, byArea)));
 
         Accumulator<T, CN> acc;
         const int j1 = (int)std::floor(box.hi.y);
         for (int j = (int)std::ceil(box.lo.y); j <= j1; j += stride) {
             float lo = box.lo.x, hi = box.hi.x;
             edges.span((float)j, lo, hi);
+            if (!(lo <= hi)) continue; // also keeps the casts below inside the box
             const int i0 = (int)std::ceil(lo), i1 = (int)std::floor(hi);
             tex_.scanRow(k, j, i0, i1, stride, [&](int i, const T* texel) {
                 const float d = 1.0f - edges.minRatio((float)i, (float)j);
