@@ -160,9 +160,14 @@ private:
 
     template <int TAPS>
     void separable(int k, int x0, int y0, const float* wx, const float* wy, WT* out) const {
+        // Taps of weight zero are skipped: at a centre that falls on a texel
+        // they would turn a NaN or Inf neighbour into 0 * NaN = NaN.
         Accumulator<T, CN> acc;
         for (int r = 0; r < TAPS; ++r)
-            for (int c = 0; c < TAPS; ++c) acc.add(texel(k, x0 + c, y0 + r), (WT)(wx[c] * wy[r]));
+            for (int c = 0; c < TAPS; ++c) {
+                const WT w = (WT)(wx[c] * wy[r]);
+                if (w != 0) acc.add(texel(k, x0 + c, y0 + r), w);
+            }
         acc.result(border_, out);
     }
 
