@@ -410,7 +410,14 @@ bool identical(const cv::Mat& a, const cv::Mat& b) {
     return true;
 }
 
-TEST(ReliabilityConcurrency, SharedMipmapAcrossThreads) {
+// Eight threads warp two shared pyramids; each call may itself run on
+// OpenCV's pool (DefaultPool) or not (SerialPool, the run ThreadSanitizer
+// checks, since Debian's OpenCV pool is TBB, which TSan cannot see into).
+class ReliabilityConcurrency : public ::testing::TestWithParam<int> {};
+
+TEST_P(ReliabilityConcurrency, SharedMipmapAcrossThreads) {
+    const int saved = cv::getNumThreads();
+    cv::setNumThreads(GetParam());
     const cv::Mat src8 = randomImage(cv::Size(211, 157), CV_8UC3, 7);
     cv::Mat src32;
     src8.convertTo(src32, CV_32F, 1.0 / 255);
@@ -432,7 +439,13 @@ TEST(ReliabilityConcurrency, SharedMipmapAcrossThreads) {
         });
     for (std::thread& th : threads) th.join();
     for (int t = 0; t < kThreads; ++t) EXPECT_EQ(mismatches[t], 0) << "thread " << t;
+    cv::setNumThreads(saved);
 }
+
+INSTANTIATE_TEST_SUITE_P(Reliability, ReliabilityConcurrency, ::testing::Values(-1, 1),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                             return std::string(info.param == 1 ? "SerialPool" : "DefaultPool");
+                         });
 
 TEST(ReliabilityDeterminism, SameBitsForAnyThreadCount) {
     const cv::Mat src = randomImage(cv::Size(301, 203), CV_32FC3, 3);
