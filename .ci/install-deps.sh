@@ -7,6 +7,7 @@ debian_packages=(
   build-essential cmake ninja-build pkg-config
   libopencv-dev libopenimageio-dev openimageio-tools libglm-dev
   libgtest-dev libbenchmark-dev imagemagick
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${debian_packages[@]}"; do
@@ -20,6 +21,6 @@ fi
 
 python_packages=(
   nanobind scikit-build-core numpy opencv-python-headless OpenImageIO
-  pytest matplotlib tqdm
+  pytest matplotlib tqdm hypothesis
 )
 python3 -m pip install -q --disable-pip-version-check "${python_packages[@]}"
