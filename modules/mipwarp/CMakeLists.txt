@@ -4,13 +4,16 @@ add_library(mipwarp
   src/mipmap.cpp
   src/warp.cpp
   src/warp_driver.cpp
+  src/footprint_status.cpp
   src/homography_footprints.cpp
+  src/remap.cpp
+  src/remap_footprints.cpp
 )
 add_library(mipwarp::mipwarp ALIAS mipwarp)
 target_include_directories(mipwarp PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(mipwarp PUBLIC opencv_core opencv_imgproc PRIVATE glm::glm)
+target_link_libraries(mipwarp PUBLIC opencv_core opencv_imgproc PRIVATE $<BUILD_INTERFACE:glm::glm>) # header-only: nothing to export
 target_compile_options(mipwarp PRIVATE -Wall -Wextra)
 
 include(GNUInstallDirs)
