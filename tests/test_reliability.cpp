@@ -4,8 +4,7 @@
 // anisotropy) gives finite output in the range of the inputs with bounded
 // work; sides above 32767 work; one Mipmap shared by many threads gives the
 // single-threaded result; the output does not depend on the thread count.
-#include <gtest/gtest.h>
-#include <opencv2/mipwarp.hpp>
+#include "test_util.hpp"
 
 #include <climits>
 #include <functional>
@@ -13,6 +12,8 @@
 #include <thread>
 
 namespace mw = cv::mipwarp;
+using mipwarp_test::maxDiff;
+using mipwarp_test::randomImage;
 
 namespace {
 
@@ -22,24 +23,10 @@ const int kBorders[] = {cv::BORDER_CONSTANT,    cv::BORDER_REPLICATE, cv::BORDER
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
-// The largest absolute difference, or infinity where `a` holds NaN or Inf
-// (cv::norm lets a NaN through).
-double maxError(const cv::Mat& a, const cv::Mat& b) {
-    if (!cv::checkRange(a)) return std::numeric_limits<double>::infinity();
-    return cv::norm(a, b, cv::NORM_INF);
-}
-
 mw::WarpParams withFilter(int filter) {
     mw::WarpParams p;
     p.filter = filter;
     return p;
-}
-
-cv::Mat randomImage(cv::Size size, int type, uint64 seed = 1) {
-    cv::Mat m(size, type);
-    cv::RNG rng(seed);
-    rng.fill(m, cv::RNG::UNIFORM, 0, 255);
-    return m;
 }
 
 // ---------------------------------------------------------------------------
@@ -71,6 +58,14 @@ std::function<void()> affine(cv::Mat M) {
     return [=] {
         cv::Mat dst;
         mw::warpAffine(kSrc, dst, M, cv::Size(8, 8));
+    };
+}
+
+std::function<void()> remapWith(cv::Mat src, cv::Mat map1, cv::Mat map2 = cv::Mat(),
+                                int interpolation = cv::INTER_LINEAR, int border = cv::BORDER_CONSTANT) {
+    return [=] {
+        cv::Mat dst;
+        mw::remap(src, dst, map1, map2, interpolation, border);
     };
 }
 
@@ -160,6 +155,26 @@ std::vector<BadInput> badInputs() {
         {"FlagsUnknownBit", "flags", perspective(kSrc, eye, cv::Size(8, 8), cv::INTER_LINEAR | 32)},
         {"FlagsNegative", "flags", perspective(kSrc, eye, cv::Size(8, 8), -1)},
         {"FlagsPolar", "flags", perspective(kSrc, eye, cv::Size(8, 8), cv::INTER_LINEAR | cv::WARP_POLAR_LOG)},
+        {"RemapEmptySource", "src", remapWith(cv::Mat(), cv::Mat(4, 4, CV_32FC2, cv::Scalar(1, 1)))},
+        {"RemapEmptyMap1", "map1", remapWith(kSrc, cv::Mat())},
+        {"RemapMap2SizeMismatch", "map2", remapWith(kSrc, cv::Mat(4, 4, CV_32FC1, cv::Scalar(1)), cv::Mat(4, 5, CV_32FC1, cv::Scalar(1)))},
+        {"RemapMapType64F", "maps", remapWith(kSrc, cv::Mat(4, 4, CV_64FC2, cv::Scalar(1, 1)))},
+        {"RemapMap1AloneOneChannel", "maps", remapWith(kSrc, cv::Mat(4, 4, CV_32FC1, cv::Scalar(1)))},
+        {"RemapMapPair32FC2With32FC1", "maps", remapWith(kSrc, cv::Mat(4, 4, CV_32FC2, cv::Scalar(1, 1)), cv::Mat(4, 4, CV_32FC1, cv::Scalar(1)))},
+        {"RemapInterpolationWarpFlag", "interpolation", remapWith(kSrc, cv::Mat(4, 4, CV_32FC2, cv::Scalar(1, 1)), cv::Mat(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP)},
+        {"RemapInterpolationMax", "interpolation", remapWith(kSrc, cv::Mat(4, 4, CV_32FC2, cv::Scalar(1, 1)), cv::Mat(), cv::INTER_MAX)},
+        {"RemapBorder", "borderMode", remapWith(kSrc, cv::Mat(4, 4, CV_32FC2, cv::Scalar(1, 1)), cv::Mat(), cv::INTER_LINEAR, 9)},
+        {"RemapTexels", "texels", [] {
+             cv::Mat d;
+             mw::WarpParams p;
+             p.texels = 2000;
+             mw::remap(kSrc, d, cv::Mat(4, 4, CV_32FC2, cv::Scalar(1, 1)), cv::noArray(), cv::INTER_LINEAR,
+                       cv::BORDER_CONSTANT, cv::Scalar(), p);
+         }},
+        {"RemapDstIsMap", "dst", [] {
+             cv::Mat map(4, 4, CV_32FC2, cv::Scalar(1, 1));
+             mw::remap(kSrc, map, map, cv::noArray(), cv::INTER_LINEAR);
+         }},
         {"MipmapOverloadBadM", "M", [] { cv::Mat d; mw::warpPerspective(mw::Mipmap(kSrc), d, cv::Mat::zeros(3, 3, CV_64F), cv::Size(4, 4)); }},
         {"MipmapOverloadBadDsize", "dsize", [] { cv::Mat d; mw::warpAffine(mw::Mipmap(kSrc), d, cv::Matx23d(1, 0, 0, 0, 1, 0), cv::Size(-3, 4)); }},
         {"MipmapOverloadBadTexels", "texels", [] {
@@ -249,7 +264,34 @@ TEST(ReliabilityGeometry, AlmostZeroArea) {
                         cv::INTER_LINEAR | cv::WARP_INVERSE_MAP);
     const float expected = 0.75f * (0.5f * src.at<float>(4, 9) + 0.5f * src.at<float>(4, 10)) +
                            0.25f * (0.5f * src.at<float>(5, 9) + 0.5f * src.at<float>(5, 10));
-    EXPECT_LE(maxError(dst, cv::Mat(dst.size(), CV_32F, cv::Scalar(expected))), 1e-3);
+    EXPECT_LE(maxDiff(dst, cv::Mat(dst.size(), CV_32F, cv::Scalar(expected))), 1e-3);
+}
+
+// Maps holding NaN, Inf, far points, points behind one another and a fold:
+// remap's footprints come from neighbouring entries, so every kind of
+// neighbour must give a defined pixel.
+TEST(ReliabilityGeometry, RemapWithDegenerateMaps) {
+    const cv::Mat src = randomImage(cv::Size(37, 23), CV_32FC1);
+    const float kSpecial[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                              -std::numeric_limits<float>::infinity(), 1e30f, -1e30f, 4e6f, 0.0f};
+    cv::Mat map(24, 32, CV_32FC2);
+    cv::RNG rng(5);
+    for (int y = 0; y < map.rows; ++y)
+        for (int x = 0; x < map.cols; ++x) {
+            cv::Vec2f& p = map.at<cv::Vec2f>(y, x);
+            // A smooth shrink folded back on itself at x = 16, with special entries sprinkled in.
+            p = cv::Vec2f(1.5f * (x < 16 ? x : 32 - x), 0.9f * y);
+            if (rng.uniform(0, 5) == 0) p[rng.uniform(0, 2)] = kSpecial[rng.uniform(0, 7)];
+        }
+    const double border = 300.0;
+    for (int filter : kFilters)
+        for (int mode : kBorders) {
+            cv::Mat dst(map.size(), CV_32FC1, cv::Scalar(border));
+            mw::remap(src, dst, map, cv::noArray(), cv::INTER_LINEAR, mode, cv::Scalar::all(border),
+                      withFilter(filter));
+            expectFiniteWithin(dst, {0, border}, "remap filter " + std::to_string(filter) + " border " +
+                                                     std::to_string(mode));
+        }
 }
 
 // A 64x64 destination whose every footprint covers the 64x64 texture about a
@@ -267,7 +309,7 @@ TEST(ReliabilityGeometry, FootprintCoversTheTextureAMillionTimes) {
             cv::Mat dst;
             mw::warpPerspective(src, dst, toSource, cv::Size(64, 64), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
                                 cv::BORDER_WRAP, cv::Scalar(), p);
-            EXPECT_LE(maxError(dst, cv::Mat(dst.size(), CV_32F, cv::Scalar(mean))), 1e-2)
+            EXPECT_LE(maxDiff(dst, cv::Mat(dst.size(), CV_32F, cv::Scalar(mean))), 1e-2)
                 << "filter " << filter << " texels " << texels;
         }
 }
@@ -284,7 +326,7 @@ TEST(ReliabilityTextures, OneByOneIsConstant) {
                                          cv::Matx33d(1, 0.2, 3, 0.1, 1, -2, 0.01, 0.02, 1)}) {
                 cv::Mat dst;
                 mw::warpPerspective(src, dst, M, cv::Size(9, 5), cv::INTER_LINEAR, mode, cv::Scalar(), withFilter(filter));
-                EXPECT_LE(maxError(dst, cv::Mat(dst.size(), dst.type(), cv::Scalar(7, 8, 9))), 1e-4)
+                EXPECT_LE(maxDiff(dst, cv::Mat(dst.size(), dst.type(), cv::Scalar(7, 8, 9))), 1e-4)
                     << "filter " << filter << " border " << mode;
             }
 }
@@ -298,7 +340,7 @@ TEST(ReliabilityTextures, OneByNAndNByOne) {
             cv::Mat dst;
             mw::warpPerspective(pyramid, dst, cv::Matx33d::eye(), size, cv::INTER_LINEAR, cv::BORDER_REPLICATE,
                                 cv::Scalar(), withFilter(filter));
-            EXPECT_EQ(maxError(src, dst), 0) << size << " filter " << filter;
+            EXPECT_EQ(maxDiff(src, dst), 0) << size << " filter " << filter;
             mw::warpPerspective(pyramid, dst, cv::Matx33d(0.25, 0.1, 0, 0.05, 0.25, 0, 0.001, 0.002, 1),
                                 cv::Size(33, 21), cv::INTER_LINEAR, cv::BORDER_REFLECT, cv::Scalar(),
                                 withFilter(filter));
@@ -324,7 +366,7 @@ TEST(ReliabilityTextures, SidesAbove32767) {
             cv::Mat dst;
             mw::warpPerspective(ramp, dst, cv::Matx33d::eye(), cv::Size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE,
                                 cv::Scalar(), withFilter(filter));
-            EXPECT_EQ(maxError(ramp, dst), 0) << "identity, filter " << filter;
+            EXPECT_EQ(maxDiff(ramp, dst), 0) << "identity, filter " << filter;
             mw::warpPerspective(ramp, dst, cv::Matx33d(0.5, 0, 0, 0, 0.5, 0, 0, 0, 1), half, cv::INTER_LINEAR,
                                 cv::BORDER_REPLICATE, cv::Scalar(), withFilter(filter));
             cv::Mat expected(half, CV_32FC1);
@@ -332,11 +374,11 @@ TEST(ReliabilityTextures, SidesAbove32767) {
             // The first and last pixels see the replicated edge.
             const cv::Rect inner = vertical ? cv::Rect(0, 2, 1, n / 2 - 4) : cv::Rect(2, 0, n / 2 - 4, 1);
             // Float coordinates near 40000 are 1/256 apart, which tilts the weights a little.
-            EXPECT_LE(maxError(dst(inner), expected(inner)), 0.125) << "halving, filter " << filter;
+            EXPECT_LE(maxDiff(dst(inner), expected(inner)), 0.125) << "halving, filter " << filter;
             // And a destination above 32767 from a small source.
             mw::warpPerspective(cv::Mat(3, 2, CV_32FC1, cv::Scalar(5)), dst, cv::Matx33d::eye(), full,
                                 cv::INTER_LINEAR, cv::BORDER_REPLICATE, cv::Scalar(), withFilter(filter));
-            EXPECT_EQ(maxError(dst, cv::Mat(full, CV_32FC1, cv::Scalar(5))), 0);
+            EXPECT_EQ(maxDiff(dst, cv::Mat(full, CV_32FC1, cv::Scalar(5))), 0);
         }
     }
 }
@@ -355,7 +397,7 @@ TEST(ReliabilityTextures, NaNAndInfStayLocal) {
             // Identity: only the two pixels themselves are not 1.
             cv::Mat ones = same.clone();
             ones.at<float>(40, 40) = ones.at<float>(10, 50) = 1.0f;
-            EXPECT_EQ(maxError(ones, cv::Mat(ones.size(), CV_32F, cv::Scalar(1))), 0)
+            EXPECT_EQ(maxDiff(ones, cv::Mat(ones.size(), CV_32F, cv::Scalar(1))), 0)
                 << "identity, filter " << filter << " interpolation " << interpolation;
             // A 2x shrink: pixels whose source centre is 16 texels or more
             // from both stay 1.

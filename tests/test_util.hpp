@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/mipwarp.hpp>
 
+#include <limits>
+
 namespace mipwarp_test {
 
 //! Random image of the given type; values span the depth's usual range
@@ -41,8 +43,12 @@ inline cv::Matx33d groundPlane(cv::Size size, double h, double pitchDeg, double 
     return K * Rt;
 }
 
-//! Largest absolute difference, as a double.
-inline double maxDiff(const cv::Mat& a, const cv::Mat& b) { return cv::norm(a, b, cv::NORM_INF); }
+//! Largest absolute difference, as a double; infinity where `a` holds NaN or
+//! Inf, which cv::norm would let through.
+inline double maxDiff(const cv::Mat& a, const cv::Mat& b) {
+    if (!cv::checkRange(a)) return std::numeric_limits<double>::infinity();
+    return cv::norm(a, b, cv::NORM_INF);
+}
 
 } // namespace mipwarp_test
 
