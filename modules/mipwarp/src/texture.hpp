@@ -144,9 +144,11 @@ private:
     }
     // OpenCV's 8-tap Lanczos window sinc(t) sinc(t / 4), normalised to sum 1.
     static void lanczos4Weights(float f, float* w) {
-        if (f < FLT_EPSILON) {
+        // On a texel centre sinc is 0/0 and its limit a delta. x - floor(x)
+        // rounds to 1 for a float just below an integer, so both ends count.
+        if (f < FLT_EPSILON || f > 1.f - FLT_EPSILON) {
             for (int i = 0; i < 8; ++i) w[i] = 0.f;
-            w[3] = 1.f;
+            w[f < 0.5f ? 3 : 4] = 1.f;
             return;
         }
         double sum = 0;
