@@ -383,6 +383,21 @@ TEST(ReliabilityTextures, SidesAbove32767) {
     }
 }
 
+// A point a hair below a texel centre: x - floor(x) rounds to 1 in float and
+// Lanczos' sinc meets 0/0 there (found by the hypothesis property test).
+TEST(ReliabilityTextures, InterpolationJustBelowATexelCentre) {
+    const cv::Mat src(3, 3, CV_32FC1, cv::Scalar(0.25));
+    for (int interpolation : {cv::INTER_NEAREST, cv::INTER_LINEAR, cv::INTER_CUBIC, cv::INTER_LANCZOS4})
+        for (const cv::Matx33d& toSource : {cv::Matx33d(1, 0, 0, 0, 1, -1e-9, 0, 0, 1),
+                                            cv::Matx33d(1, 0, -1e-30, 0, 1, 0, 0, 0, 1),
+                                            cv::Matx33d(1, 0, 1e-9, 0, 1, 1e-30, 0, 0, 1)}) {
+            cv::Mat dst;
+            mw::warpPerspective(src, dst, toSource, src.size(), interpolation | cv::WARP_INVERSE_MAP,
+                                cv::BORDER_REPLICATE);
+            EXPECT_LE(maxDiff(dst, src), 1e-6) << "interpolation " << interpolation << " M " << toSource;
+        }
+}
+
 // A float texture holding NaN and Inf: pixels whose footprints avoid them stay finite.
 TEST(ReliabilityTextures, NaNAndInfStayLocal) {
     cv::Mat src(64, 64, CV_32FC1, cv::Scalar(1));

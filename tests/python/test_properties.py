@@ -1,0 +1,130 @@
+"""Property tests (hypothesis): for random images, homographies, sizes,
+dtypes, filters, border modes and options, the invariants every warp keeps.
+
+- the output has the requested shape and the source's dtype;
+- a float output is finite, and with a convex reconstruction (INTER_NEAREST,
+  INTER_LINEAR) it lies between the smallest and largest of the source, the
+  border value and what BORDER_TRANSPARENT leaves;
+- a constant image stays constant (with the border value and the untouched
+  pixels set to the same constant);
+- the identity reproduces the source exactly;
+- a pyramid built once gives the bits of a warp from the array, every time.
+"""
+
+import cv2
+import numpy as np
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import mipwarp
+from conftest import DTYPES, random_image
+
+FILTERS = [mipwarp.FILTER_GAUSSIAN, mipwarp.FILTER_TRILINEAR, mipwarp.FILTER_EWA]
+BORDERS = [cv2.BORDER_CONSTANT, cv2.BORDER_REPLICATE, cv2.BORDER_REFLECT, cv2.BORDER_REFLECT_101,
+           cv2.BORDER_WRAP, cv2.BORDER_TRANSPARENT]
+INTERPOLATIONS = [cv2.INTER_NEAREST, cv2.INTER_LINEAR, cv2.INTER_CUBIC, cv2.INTER_LANCZOS4, cv2.INTER_AREA]
+CONVEX = {cv2.INTER_NEAREST, cv2.INTER_LINEAR, cv2.INTER_AREA}
+
+PROPERTY = settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+@st.composite
+def homographies(draw):
+    """A well-conditioned homography: per-axis scales exp(+-4), rotation, shear,
+    translation and a perspective row that may put the horizon in the image."""
+    sx, sy = np.exp(draw(st.floats(-4, 4))), np.exp(draw(st.floats(-4, 4)))
+    a, k = draw(st.floats(-np.pi, np.pi)), draw(st.floats(-1, 1))
+    tx, ty = draw(st.floats(-100, 100)), draw(st.floats(-100, 100))
+    px, py = draw(st.floats(-0.05, 0.05)), draw(st.floats(-0.05, 0.05))
+    R = np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])
+    H = np.array([[sx, k * sx, tx], [0, sy, ty], [px, py, 1]]) @ R
+    singular = np.linalg.svd(H, compute_uv=False)
+    if singular[-1] < 1e-9 * singular[0]:
+        H = np.eye(3)  # too close to singular: mipwarp rightly refuses it (test_reliability.py)
+    return H
+
+
+@st.composite
+def warps(draw):
+    dtype = draw(st.sampled_from(DTYPES))
+    h, w = draw(st.integers(1, 24)), draw(st.integers(1, 24))
+    channels = draw(st.sampled_from([None, 1, 2, 3, 4]))
+    shape = (h, w) if channels is None else (h, w, channels)
+    return {
+        "shape": shape,
+        "dtype": dtype,
+        "seed": draw(st.integers(0, 2**16)),
+        "M": draw(homographies()),
+        "dsize": (draw(st.integers(1, 24)), draw(st.integers(1, 24))),
+        "flags": draw(st.sampled_from(INTERPOLATIONS)) | draw(st.sampled_from([0, cv2.WARP_INVERSE_MAP])),
+        "borderMode": draw(st.sampled_from(BORDERS)),
+        "options": {
+            "filter": draw(st.sampled_from(FILTERS)),
+            "texels": draw(st.integers(1, 1024)),
+            "alpha": draw(st.floats(0, 32)),
+            "lod": draw(st.sampled_from([mipwarp.LOD_AREA, mipwarp.LOD_PAPER])),
+        },
+    }
+
+
+def scale(dtype):
+    return float(np.iinfo(dtype).max) if np.issubdtype(dtype, np.integer) else 1.0
+
+
+def warp(src, w, fill, border_value):
+    """The warp of `w` on `src` into a destination pre-filled with `fill`."""
+    out_shape = (w["dsize"][1], w["dsize"][0]) + src.shape[2:]
+    dst = np.full(out_shape, fill, src.dtype)
+    return mipwarp.warpPerspective(src, w["M"], w["dsize"], dst, w["flags"], w["borderMode"], border_value,
+                                   **w["options"])
+
+
+@PROPERTY
+@given(warps(), st.floats(0, 1), st.floats(0, 1))
+def test_shape_dtype_finite_and_in_range(w, border_fraction, fill_fraction):
+    src = random_image(w["shape"], w["dtype"], seed=w["seed"])
+    border, fill = border_fraction * scale(w["dtype"]), fill_fraction * scale(w["dtype"])
+    if np.issubdtype(w["dtype"], np.integer):
+        border, fill = round(border), round(fill)
+    out = warp(src, w, fill, (border,) * 4)
+    assert out.shape == (w["dsize"][1], w["dsize"][0]) + w["shape"][2:]
+    assert out.dtype == w["dtype"]
+    if np.issubdtype(w["dtype"], np.floating):
+        assert np.isfinite(out).all()
+        if w["flags"] & cv2.INTER_MAX in CONVEX:
+            lo, hi = min(src.min(), border, fill), max(src.max(), border, fill)
+            slack = 1e-5 * (hi - lo) + 1e-6
+            assert lo - slack <= out.min() and out.max() <= hi + slack
+
+
+@PROPERTY
+@given(warps(), st.floats(0, 1))
+def test_constant_image_stays_constant(w, level):
+    value = level * scale(w["dtype"])
+    if np.issubdtype(w["dtype"], np.integer):
+        value = round(value)
+    src = np.full(w["shape"], value, w["dtype"])
+    out = warp(src, w, value, (value,) * 4)
+    # Weights that sum to one up to float rounding; integers round it away.
+    tolerance = 0 if np.issubdtype(w["dtype"], np.integer) else 1e-5 * max(value, 1e-3)
+    np.testing.assert_allclose(out.astype(np.float64), value, rtol=0, atol=tolerance)
+
+
+@PROPERTY
+@given(warps())
+def test_identity_reproduces_the_source(w):
+    src = random_image(w["shape"], w["dtype"], seed=w["seed"])
+    out = mipwarp.warpPerspective(src, np.eye(3), (0, 0), None, w["flags"], w["borderMode"], **w["options"])
+    np.testing.assert_array_equal(out, src)
+
+
+@settings(max_examples=60, deadline=None)
+@given(warps())
+def test_pyramid_and_array_give_the_same_bits_every_time(w):
+    src = random_image(w["shape"], w["dtype"], seed=w["seed"])
+    pyramid = mipwarp.Mipmap(src)
+    first = warp(src, w, 0, (0,) * 4)
+    for source in (pyramid, src, pyramid):
+        again = mipwarp.warpPerspective(source, w["M"], w["dsize"], np.zeros_like(first), w["flags"],
+                                        w["borderMode"], (0,) * 4, **w["options"])
+        np.testing.assert_array_equal(again, first)
