@@ -144,9 +144,11 @@ private:
     }
     // OpenCV's 8-tap Lanczos window sinc(t) sinc(t / 4), normalised to sum 1.
     static void lanczos4Weights(float f, float* w) {
-        if (f < FLT_EPSILON) {
+        // On a texel centre sinc is 0/0 and its limit a delta. x - floor(x)
+        // rounds to 1 for a float just below an integer, so both ends count.
+        if (f < FLT_EPSILON || f > 1.f - FLT_EPSILON) {
             for (int i = 0; i < 8; ++i) w[i] = 0.f;
-            w[3] = 1.f;
+            w[f < 0.5f ? 3 : 4] = 1.f;
             return;
         }
         double sum = 0;
@@ -160,9 +162,14 @@ private:
 
     template <int TAPS>
     void separable(int k, int x0, int y0, const float* wx, const float* wy, WT* out) const {
+        // Taps of weight zero are skipped: at a centre that falls on a texel
+        // they would turn a NaN or Inf neighbour into 0 * NaN = NaN.
         Accumulator<T, CN> acc;
         for (int r = 0; r < TAPS; ++r)
-            for (int c = 0; c < TAPS; ++c) acc.add(texel(k, x0 + c, y0 + r), (WT)(wx[c] * wy[r]));
+            for (int c = 0; c < TAPS; ++c) {
+                const WT w = (WT)(wx[c] * wy[r]);
+                if (w != 0) acc.add(texel(k, x0 + c, y0 + r), w);
+            }
         acc.result(border_, out);
     }
 
