@@ -14,87 +14,82 @@ namespace {
 // level-0 pixels, in an image `full` pixels long.
 inline int coverage(int j, int span, int full) { return std::min(span, full - j * span); }
 
+// Texels of a level, along one axis of `n` children, whose two children both
+// exist and cover equal areas: all but the last where n is odd, or where n is
+// even but the last child is cut short by the image's end.
+inline int evenParents(int n, int span, int full) {
+    return (n % 2 == 0 && coverage(n - 1, span, full) < span) ? n / 2 - 1 : n / 2;
+}
+
+// A texel at an odd edge: children weighted by the level-0 area they cover.
 template <typename T>
-struct BoxAverage4;
-template <>
-struct BoxAverage4<uchar> {
-    static uchar run(int a, int b, int c, int d) { return (uchar)((a + b + c + d + 2) >> 2); }
-};
-template <>
-struct BoxAverage4<ushort> {
-    static ushort run(int a, int b, int c, int d) { return (ushort)((a + b + c + d + 2) >> 2); }
-};
-template <>
-struct BoxAverage4<float> {
-    static float run(float a, float b, float c, float d) { return (a + b + c + d) * 0.25f; }
-};
-template <>
-struct BoxAverage4<double> {
-    static double run(double a, double b, double c, double d) { return (a + b + c + d) * 0.25; }
-};
+void weightedTexel(const Mat& src, Mat& dst, int x, int y, int span, Size full) {
+    const int cn = src.channels();
+    const int x0 = 2 * x, x1 = std::min(2 * x + 1, src.cols - 1);
+    const int y0 = 2 * y, y1 = std::min(2 * y + 1, src.rows - 1);
+    const double wx0 = coverage(x0, span, full.width), wx1 = x1 != x0 ? coverage(x1, span, full.width) : 0.0;
+    const double wy0 = coverage(y0, span, full.height), wy1 = y1 != y0 ? coverage(y1, span, full.height) : 0.0;
+    const double norm = 1.0 / ((wx0 + wx1) * (wy0 + wy1));
+    const T* s0 = src.ptr<T>(y0);
+    const T* s1 = src.ptr<T>(y1);
+    T* out = dst.ptr<T>(y) + x * cn;
+    for (int c = 0; c < cn; ++c) {
+        const double sum = wy0 * (wx0 * s0[x0 * cn + c] + wx1 * s0[x1 * cn + c]) +
+                           wy1 * (wx0 * s1[x0 * cn + c] + wx1 * s1[x1 * cn + c]);
+        out[c] = saturate_cast<T>(sum * norm);
+    }
+}
+
+// The plain mean of four equal children, rounded half up for integer types as
+// cv::resize rounds it.
+template <typename T>
+inline T mean4(T a, T b, T c, T d) {
+    if constexpr (std::is_integral<T>::value) return (T)((a + b + c + d + 2) >> 2);
+    else return (a + b + c + d) * T(0.25);
+}
+
+// The equal-children block for two channels, which cv::resize's exact 2x path
+// leaves out (it falls back to generic area weights that round differently).
+template <typename T>
+void equalBlockTwoChannels(const Mat& src, Mat& dst, int evenCols, int evenRows) {
+    for (int y = 0; y < evenRows; ++y) {
+        const T* s0 = src.ptr<T>(2 * y);
+        const T* s1 = src.ptr<T>(2 * y + 1);
+        T* d = dst.ptr<T>(y);
+        for (int i = 0; i < 2 * evenCols; ++i) {
+            const int j = 2 * (i & ~1) + (i & 1); // first child's element of output element i
+            d[i] = mean4<T>(s0[j], s0[j + 2], s1[j], s1[j + 2]);
+        }
+    }
+}
+
+template <typename T>
+void finishLevel(const Mat& src, Mat& dst, int evenCols, int evenRows, int span, Size full) {
+    if (src.channels() == 2) equalBlockTwoChannels<T>(src, dst, evenCols, evenRows);
+    for (int y = 0; y < dst.rows; ++y)
+        for (int x = y < evenRows ? evenCols : 0; x < dst.cols; ++x) weightedTexel<T>(src, dst, x, y, span, full);
+}
 
 // One level from the one below: `span` is the level-0 extent of a child texel.
-template <typename T>
-class Downsample : public ParallelLoopBody {
-public:
-    Downsample(const Mat& src, Mat& dst, int span, Size full)
-        : src_(src), dst_(dst), span_(span), full_(full) {}
-
-    void operator()(const Range& rows) const override {
-        const int cn = src_.channels();
-        const int dw = dst_.cols;
-        // Columns whose two children both exist and cover equal areas.
-        const int evenCols = (src_.cols % 2 == 0 && coverage(src_.cols - 1, span_, full_.width) < span_)
-                                 ? dw - 1 : src_.cols / 2;
-        for (int y = rows.start; y < rows.end; ++y) {
-            const int y0 = 2 * y, y1 = std::min(2 * y + 1, src_.rows - 1);
-            const double wy0 = coverage(y0, span_, full_.height);
-            const double wy1 = y1 != y0 ? coverage(y1, span_, full_.height) : 0.0;
-            const T* s0 = src_.ptr<T>(y0);
-            const T* s1 = src_.ptr<T>(y1);
-            T* d = dst_.ptr<T>(y);
-            const bool evenRow = wy0 == wy1;
-            int x = 0;
-            if (evenRow) {
-                for (; x < evenCols; ++x)
-                    for (int c = 0; c < cn; ++c) {
-                        const int i0 = 2 * x * cn + c, i1 = i0 + cn;
-                        d[x * cn + c] = BoxAverage4<T>::run(s0[i0], s0[i1], s1[i0], s1[i1]);
-                    }
-            }
-            for (; x < dw; ++x) weightedTexel(s0, s1, wy0, wy1, x, d + x * cn, cn);
-        }
-    }
-
-private:
-    // A texel at an odd edge: children weighted by the level-0 area they cover.
-    void weightedTexel(const T* s0, const T* s1, double wy0, double wy1, int x, T* out, int cn) const {
-        const int x0 = 2 * x, x1 = std::min(2 * x + 1, src_.cols - 1);
-        const double wx0 = coverage(x0, span_, full_.width);
-        const double wx1 = x1 != x0 ? coverage(x1, span_, full_.width) : 0.0;
-        const double norm = 1.0 / ((wx0 + wx1) * (wy0 + wy1));
-        for (int c = 0; c < cn; ++c) {
-            const double sum = wy0 * (wx0 * s0[x0 * cn + c] + wx1 * s0[x1 * cn + c]) +
-                               wy1 * (wx0 * s1[x0 * cn + c] + wx1 * s1[x1 * cn + c]);
-            out[c] = saturate_cast<T>(sum * norm);
-        }
-    }
-
-    const Mat& src_;
-    Mat& dst_;
-    int span_;
-    Size full_;
-};
-
+// Where a parent's four children cover equal areas its texel is their plain
+// mean, which is what cv::resize computes with INTER_AREA at an exact 2x
+// (vectorised, and for integer types rounded as (a + b + c + d + 2) >> 2);
+// the odd last column and row weigh their children by area.
+// Two-channel images take a plain loop (see equalBlockTwoChannels).
 void downsample(const Mat& src, Mat& dst, int span, Size full) {
     dst.create((src.rows + 1) / 2, (src.cols + 1) / 2, src.type());
-    const Range rows(0, dst.rows);
-    const double stripes = std::max(1.0, dst.total() / 65536.0);
+    const int evenCols = evenParents(src.cols, span, full.width);
+    const int evenRows = evenParents(src.rows, span, full.height);
+    if (evenCols > 0 && evenRows > 0 && src.channels() != 2) {
+        Mat inner = dst(Rect(0, 0, evenCols, evenRows));
+        resize(src(Rect(0, 0, 2 * evenCols, 2 * evenRows)), inner, inner.size(), 0, 0, INTER_AREA);
+    }
+    const int cols = evenRows > 0 ? evenCols : 0;
     switch (src.depth()) {
-    case CV_8U: parallel_for_(rows, Downsample<uchar>(src, dst, span, full), stripes); break;
-    case CV_16U: parallel_for_(rows, Downsample<ushort>(src, dst, span, full), stripes); break;
-    case CV_32F: parallel_for_(rows, Downsample<float>(src, dst, span, full), stripes); break;
-    default: parallel_for_(rows, Downsample<double>(src, dst, span, full), stripes); break;
+    case CV_8U: return finishLevel<uchar>(src, dst, cols, evenRows, span, full);
+    case CV_16U: return finishLevel<ushort>(src, dst, cols, evenRows, span, full);
+    case CV_32F: return finishLevel<float>(src, dst, cols, evenRows, span, full);
+    default: return finishLevel<double>(src, dst, cols, evenRows, span, full);
     }
 }
 

@@ -1,0 +1,67 @@
+// The optimised paths against scalar references written out here, the plain
+// loops that the library's fast code must reproduce.
+#include <gtest/gtest.h>
+#include <opencv2/mipwarp.hpp>
+
+namespace mw = cv::mipwarp;
+
+namespace {
+
+// Level k+1 from level k, texel by texel: children weighted by the level-0
+// area they cover; four equal children give their plain mean, rounded half up
+// for integer types.
+template <typename T>
+cv::Mat referenceDownsample(const cv::Mat& src, int span, cv::Size full) {
+    const int cn = src.channels();
+    cv::Mat dst((src.rows + 1) / 2, (src.cols + 1) / 2, src.type());
+    const auto coverage = [&](int j, int n) { return std::min(span, n - j * span); };
+    for (int y = 0; y < dst.rows; ++y)
+        for (int x = 0; x < dst.cols; ++x) {
+            const int x0 = 2 * x, x1 = std::min(2 * x + 1, src.cols - 1);
+            const int y0 = 2 * y, y1 = std::min(2 * y + 1, src.rows - 1);
+            const double wx0 = coverage(x0, full.width), wx1 = x1 != x0 ? coverage(x1, full.width) : 0.0;
+            const double wy0 = coverage(y0, full.height), wy1 = y1 != y0 ? coverage(y1, full.height) : 0.0;
+            const bool equal = wx0 == wx1 && wy0 == wy1;
+            for (int c = 0; c < cn; ++c) {
+                const double a = src.ptr<T>(y0)[x0 * cn + c], b = src.ptr<T>(y0)[x1 * cn + c];
+                const double d = src.ptr<T>(y1)[x0 * cn + c], e = src.ptr<T>(y1)[x1 * cn + c];
+                T& out = dst.ptr<T>(y)[x * cn + c];
+                if (equal && std::is_integral<T>::value) out = (T)(((int)(a + b + d + e) + 2) >> 2);
+                else if (equal) out = (T)((a + b + d + e) * 0.25);
+                else out = cv::saturate_cast<T>((wy0 * (wx0 * a + wx1 * b) + wy1 * (wx0 * d + wx1 * e)) /
+                                                ((wx0 + wx1) * (wy0 + wy1)));
+            }
+        }
+    return dst;
+}
+
+cv::Mat referenceLevel(const cv::Mat& below, int depth, int span, cv::Size full) {
+    switch (depth) {
+    case CV_8U: return referenceDownsample<uchar>(below, span, full);
+    case CV_16U: return referenceDownsample<ushort>(below, span, full);
+    case CV_32F: return referenceDownsample<float>(below, span, full);
+    default: return referenceDownsample<double>(below, span, full);
+    }
+}
+
+TEST(FastPaths, MipmapMatchesTheScalarReference) {
+    // Sizes with odd sides at several levels, and an image one pixel high.
+    const cv::Size sizes[] = {{64, 48}, {97, 61}, {1, 37}, {255, 2}, {130, 7}};
+    for (const int depth : {CV_8U, CV_16U, CV_32F, CV_64F})
+        for (int cn = 1; cn <= 4; ++cn)
+            for (const cv::Size size : sizes) {
+                cv::Mat src(size, CV_MAKETYPE(depth, cn));
+                cv::randu(src, 0, depth == CV_16U ? 65535 : 255);
+                const mw::Mipmap pyramid(src);
+                cv::Mat expected = src;
+                for (int k = 1, span = 1; k < pyramid.levels(); ++k, span *= 2) {
+                    expected = referenceLevel(expected, depth, span, size);
+                    // Floats may differ in the last place, with the summation order.
+                    const double tolerance = depth == CV_32F ? 1e-4 : depth == CV_64F ? 1e-10 : 0.0;
+                    EXPECT_LE(cv::norm(pyramid.level(k), expected, cv::NORM_INF), tolerance)
+                        << "depth " << depth << " cn " << cn << " size " << size << " level " << k;
+                }
+            }
+}
+
+} // namespace
