@@ -1,6 +1,7 @@
 # The core library: OpenCV (core, imgproc) and GLM, nothing else.
 add_library(mipwarp
   src/arguments.cpp
+  src/border.cpp
   src/mipmap.cpp
   src/warp.cpp
   src/warp_driver.cpp

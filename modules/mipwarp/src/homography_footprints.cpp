@@ -72,13 +72,15 @@ void HomographyFootprints::row(int y, int width, Quad* quads, uchar* status) con
         }
         const glm::dvec2 shift(periodicShift(centre.p.x, period.x), periodicShift(centre.p.y, period.y));
         const glm::dvec2 c = centre.p - shift;
-        bool bounded = std::abs(c.x) < kFar && std::abs(c.y) < kFar;
+        // Bitwise &, not &&: every operand is cheap and safe to evaluate (an
+        // invalid corner holds (0, 0)), and a chain of branches costs more.
+        bool bounded = (std::abs(c.x) < kFar) & (std::abs(c.y) < kFar);
         glm::dvec2 boxLo = c, boxHi = c;
         Quad& q = quads[x];
         q.centre = glm::vec2(c);
         for (int i = 0; i < 4; ++i) {
             const glm::dvec2 p = corners[i].p - shift;
-            bounded = bounded && corners[i].valid && std::abs(p.x - c.x) < kFar && std::abs(p.y - c.y) < kFar;
+            bounded &= corners[i].valid & (std::abs(p.x - c.x) < kFar) & (std::abs(p.y - c.y) < kFar);
             boxLo = glm::min(boxLo, p);
             boxHi = glm::max(boxHi, p);
             q.p[i] = glm::vec2(p);

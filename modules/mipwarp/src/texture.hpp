@@ -7,6 +7,8 @@
 #include "border.hpp"
 #include "precomp.hpp"
 
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace cv {
@@ -26,12 +28,13 @@ struct Accumulator {
     WT borderWeight = 0; //!< weight of BORDER_CONSTANT texels
 
     void add(const T* texel, WT w) {
-        if (texel) {
-            for (int c = 0; c < CN; ++c) sum[c] += w * (WT)texel[c];
-            weight += w;
-        } else {
-            borderWeight += w;
-        }
+        if (texel) addInside(texel, w);
+        else borderWeight += w;
+    }
+    //! add() for a texel known to lie inside the image.
+    void addInside(const T* texel, WT w) {
+        for (int c = 0; c < CN; ++c) sum[c] += w * (WT)texel[c];
+        weight += w;
     }
     WT total() const { return weight + borderWeight; }
     //! The normalised sum (Eq. 2); the caller checks total() > 0.
@@ -41,9 +44,18 @@ struct Accumulator {
     }
 };
 
+//! 2^-k, the size of a level-0 texel at level k (0 <= k < 127), built from its
+//! exponent bits: exactly std::ldexp(1.0f, -k), which is a libm call per use.
+inline float levelScale(int k) {
+    const uint32_t bits = (uint32_t)(127 - k) << 23;
+    float s;
+    std::memcpy(&s, &bits, sizeof s);
+    return s;
+}
+
 //! Level-0 coordinate to the coordinate of level k: texel j of level k covers
 //! level-0 pixels [j 2^k, (j+1) 2^k), so its centre is at (j + 1/2) 2^k - 1/2.
-inline float toLevel(float x0, int k) { return (x0 + 0.5f) * std::ldexp(1.0f, -k) - 0.5f; }
+inline float toLevel(float x0, int k) { return (x0 + 0.5f) * levelScale(k) - 0.5f; }
 
 template <typename T, int CN>
 class Texture {
@@ -97,17 +109,18 @@ public:
     //! Bilinear reconstruction at level-k coordinates (x, y).
     void bilinear(int k, float x, float y, WT* out) const {
         float wx[2], wy[2];
-        const float fx = std::floor(x), fy = std::floor(y);
-        linearWeights(x - fx, wx);
-        linearWeights(y - fy, wy);
-        separable<2>(k, (int)fx, (int)fy, wx, wy, out);
+        const int ix = cvFloor(x), iy = cvFloor(y);
+        linearWeights(x - (float)ix, wx);
+        linearWeights(y - (float)iy, wy);
+        separable<2>(k, ix, iy, wx, wy, out);
     }
 
     //! Reconstruction at level-0 coordinates with an OpenCV interpolation flag
     //! (INTER_NEAREST, INTER_LINEAR, INTER_CUBIC or INTER_LANCZOS4).
     void interpolate(int interpolation, float x, float y, WT* out) const {
-        const float fx = std::floor(x), fy = std::floor(y);
-        const int ix = (int)fx, iy = (int)fy;
+        // Footprints are bounded well inside int's range (HomographyFootprints).
+        const int ix = cvFloor(x), iy = cvFloor(y);
+        const float fx = (float)ix, fy = (float)iy;
         switch (interpolation) {
         case INTER_NEAREST: {
             const T* t = texel(0, cvRound(x), cvRound(y));
@@ -158,11 +171,21 @@ private:
         for (int i = 0; i < 8; ++i) w[i] = (float)(w[i] / sum);
     }
 
+    //! The TAPS x TAPS kernel with corner (x0, y0), reading rows straight
+    //! where it lies inside the level (the texels and their order are the same).
     template <int TAPS>
     void separable(int k, int x0, int y0, const float* wx, const float* wy, WT* out) const {
         Accumulator<T, CN> acc;
-        for (int r = 0; r < TAPS; ++r)
-            for (int c = 0; c < TAPS; ++c) acc.add(texel(k, x0 + c, y0 + r), (WT)(wx[c] * wy[r]));
+        const Mat& m = levels_[k];
+        if (x0 >= 0 && y0 >= 0 && x0 + TAPS <= m.cols && y0 + TAPS <= m.rows) {
+            for (int r = 0; r < TAPS; ++r) {
+                const T* row = m.template ptr<T>(y0 + r) + x0 * CN;
+                for (int c = 0; c < TAPS; ++c) acc.addInside(row + c * CN, (WT)(wx[c] * wy[r]));
+            }
+        } else {
+            for (int r = 0; r < TAPS; ++r)
+                for (int c = 0; c < TAPS; ++c) acc.add(texel(k, x0 + c, y0 + r), (WT)(wx[c] * wy[r]));
+        }
         acc.result(border_, out);
     }
 
