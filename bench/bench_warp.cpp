@@ -11,6 +11,7 @@
 //   mipwarp_bench --pyramid [--texture N] [--types ...] [--threads ...] [--reps R]
 //   mipwarp_bench --memory METHOD [--texture N] [--workloads a] [--types 8UC3]
 //   mipwarp_bench --info
+//   mipwarp_bench --matrices [--texture N] [--workloads ...]   (for bench_python.py)
 //
 // Output: one JSON object per line, for bench/run_perf.py.
 #include <opencv2/mipwarp.hpp>
@@ -236,6 +237,7 @@ Options parse(int argc, char** argv) {
         else if (a == "--methods") o.methods = split(next());
         else if (a == "--pyramid") o.mode = "pyramid";
         else if (a == "--info") o.mode = "info";
+        else if (a == "--matrices") o.mode = "matrices";
         else if (a == "--memory") o.mode = "memory", o.memoryMethod = next();
         else throw std::runtime_error("unknown option " + a);
     }
@@ -257,6 +259,18 @@ void info() {
         std::printf(", \"threads_seen_at_%d\": %d", n, threadsSeen());
     }
     std::printf("}\n");
+}
+
+// The workloads' destination-to-source matrices, so that other harnesses
+// (bench_python.py) time the same warps.
+void printMatrices(const Options& o) {
+    for (const std::string& w : o.workloads) {
+        const cv::Matx33d H = workload(w[0], o.texture);
+        std::printf("{\"kind\": \"matrix\", \"workload\": \"%s\", \"texture\": %d, \"dsize\": [%d, %d], \"M\": [",
+                    w.c_str(), o.texture, kDst.width, kDst.height);
+        for (int i = 0; i < 9; ++i) std::printf("%s%.17g", i ? ", " : "", H.val[i]);
+        std::printf("]}\n");
+    }
 }
 
 void runWarps(const Options& o) {
@@ -319,11 +333,13 @@ void runMemory(const Options& o) {
     dst.setTo(0);
     const cv::Matx33d H = workload(o.workloads.front()[0], o.texture);
     std::vector<cv::Mat> cvLevels;
+    int depth = 0; // Mipmap's: halvings down to 1x1
+    for (int n = o.texture; n > 1; n = (n + 1) / 2) ++depth;
     const long before = statusKb("VmRSS:");
     if (o.memoryMethod == "mw_mipmap") {
         mw::Mipmap m(tex);
     } else if (o.memoryMethod == "cv_buildPyramid") {
-        cv::buildPyramid(tex, cvLevels, mw::Mipmap(cv::Mat(tex.size(), CV_8U, cv::Scalar(0))).levels() - 1);
+        cv::buildPyramid(tex, cvLevels, depth);
     } else {
         const mw::Mipmap none(cv::Mat(1, 1, tex.type(), cv::Scalar::all(0)));
         const auto m = warpMethods({o.memoryMethod}, tex, none, H, dst);
@@ -344,6 +360,7 @@ int main(int argc, char** argv) {
         if (o.mode == "info") info();
         else if (o.mode == "pyramid") runPyramid(o);
         else if (o.mode == "memory") runMemory(o);
+        else if (o.mode == "matrices") printMatrices(o);
         else runWarps(o);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "mipwarp_bench: %s\n", e.what());

@@ -1,0 +1,116 @@
+"""mipwarp.warpPerspective beside cv2.warpPerspective, in one Python process.
+
+The workloads' matrices come from the C++ harness (`mipwarp_bench --matrices`),
+so both harnesses time the same warps; like it, the methods of one cell run
+interleaved and the medians are taken over repetitions after a warm-up.
+Prints one JSON object per line, for run_perf.py.
+
+    python3 bench/bench_python.py --bench-exe build/bench/mipwarp_bench \
+        [--workloads a] [--types 8UC3] [--threads 1,2] [--reps 5]
+
+Note that pip's cv2 is its own OpenCV build (its version is printed), not the
+one mipwarp links; the thread counts of both are set (cv2.setNumThreads and
+mipwarp.setNumThreads, which sets the pool of mipwarp's OpenCV).
+"""
+
+import argparse
+import json
+import statistics
+import subprocess
+import time
+
+import cv2
+import numpy as np
+
+import mipwarp
+
+TYPES = {"8UC1": (np.uint8, 1), "8UC3": (np.uint8, 3), "8UC4": (np.uint8, 4), "32FC1": (np.float32, 1)}
+
+
+def texture(n, type_name):
+    dtype, cn = TYPES[type_name]
+    rng = np.random.default_rng(12345)
+    shape = (n, n) if cn == 1 else (n, n, cn)
+    if dtype == np.uint8:
+        return rng.integers(0, 256, size=shape, dtype=np.uint8)
+    return rng.random(size=shape, dtype=np.float32)
+
+
+def methods(src, pyramid, M, dsize, dst):
+    flags = cv2.WARP_INVERSE_MAP
+    border = cv2.BORDER_REPLICATE
+
+    def cv_warp(interp):
+        return lambda: cv2.warpPerspective(src, M, dsize, dst=dst, flags=interp | flags, borderMode=border)
+
+    def mw_warp(source, **kw):
+        return lambda: mipwarp.warpPerspective(source, M, dsize, dst=dst, flags=cv2.INTER_LINEAR | flags,
+                                               borderMode=border, **kw)
+
+    return {
+        "cv_linear": cv_warp(cv2.INTER_LINEAR),
+        "cv_cubic": cv_warp(cv2.INTER_CUBIC),
+        "cv_lanczos4": cv_warp(cv2.INTER_LANCZOS4),
+        "mw_gauss16": mw_warp(src, texels=16),
+        "mw_gauss32": mw_warp(src, texels=32),
+        "mw_gauss32_pre": mw_warp(pyramid, texels=32),
+        "mw_trilinear": mw_warp(src, filter=mipwarp.FILTER_TRILINEAR),
+    }
+
+
+def measure(named, warmup, reps):
+    times = {name: [] for name in named}
+    for r in range(warmup + reps):
+        for name, run in named.items():
+            t0 = time.perf_counter()
+            run()
+            t = time.perf_counter() - t0
+            if r >= warmup:
+                times[name].append(t)
+    return times
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--bench-exe", required=True)
+    ap.add_argument("--texture", type=int, default=4096)
+    ap.add_argument("--workloads", default="a")
+    ap.add_argument("--types", default="8UC3")
+    ap.add_argument("--threads", default="1,2")
+    ap.add_argument("--reps", type=int, default=5)
+    ap.add_argument("--warmup", type=int, default=1)
+    args = ap.parse_args()
+
+    out = subprocess.run([args.bench_exe, "--matrices", "--texture", str(args.texture), "--workloads",
+                          args.workloads], check=True, capture_output=True, text=True).stdout
+    matrices = [json.loads(line) for line in out.splitlines()]
+    print(json.dumps({"kind": "python_info", "cv2": cv2.__version__, "numpy": np.__version__,
+                      "mipwarp": mipwarp.__version__}), flush=True)
+    for type_name in args.types.split(","):
+        src = texture(args.texture, type_name)
+        pyramid = mipwarp.Mipmap(src)
+        for m in matrices:
+            M = np.array(m["M"], dtype=np.float64).reshape(3, 3)
+            dsize = tuple(m["dsize"])
+            dst = np.zeros((dsize[1], dsize[0]) + src.shape[2:], src.dtype)
+            # The result is dst itself: no copy of the output on the way back.
+            same = np.shares_memory(mipwarp.warpPerspective(src, M, dsize, dst=dst), dst)
+            for threads in args.threads.split(","):
+                cv2.setNumThreads(int(threads))
+                mipwarp.setNumThreads(int(threads))
+                times = measure(methods(src, pyramid, M, dsize, dst), args.warmup, args.reps)
+                for name, t in times.items():
+                    print(json.dumps({"kind": "python_warp", "workload": m["workload"], "type": type_name,
+                                      "threads": int(threads), "texture": args.texture, "method": name,
+                                      "median_ms": 1e3 * statistics.median(t), "min_ms": 1e3 * min(t),
+                                      "reps": args.reps, "dst_returned_in_place": bool(same)}), flush=True)
+        # The fixed cost of a call: a 1x1 destination.
+        tiny = np.zeros((1, 1) + src.shape[2:], src.dtype)
+        M = np.eye(3)
+        t = measure({"call": lambda: mipwarp.warpPerspective(pyramid, M, (1, 1), dst=tiny)}, 10, 201)["call"]
+        print(json.dumps({"kind": "python_call_overhead", "type": type_name, "median_us": 1e6 * statistics.median(t)}),
+              flush=True)
+
+
+if __name__ == "__main__":
+    main()

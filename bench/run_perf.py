@@ -1,0 +1,329 @@
+"""Regenerates docs/performance.md: mipwarp's speed beside OpenCV's warps.
+
+    python3 bench/run_perf.py [--build build] [--out docs/performance.md] [--reps 5] [--quick]
+
+Runs the C++ harness (build/bench/mipwarp_bench, built with the library), the
+Python one (bench/bench_python.py, if `import mipwarp` works), callgrind
+instruction counts (if valgrind is installed) and writes the tables with the
+command behind every number. Timings on a shared machine are noisy: the ratios
+are taken within one process from interleaved runs, and the instruction
+counts are the stable measure of the library's own code.
+"""
+import argparse
+import datetime
+import json
+import os
+import platform
+import shlex
+import shutil
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+WORKLOADS = {
+    "a": "ground plane, 1 texel per pixel across the bottom, 2.1 x 8 at the top",
+    "b": "document in keystone perspective, about 2x across and 3.3-3.8x down",
+    "c": "uniform 2x shrink per axis (3840x2160 to 1920x1080)",
+    "d": "uniform 2x magnification",
+}
+GAUSS = ["mw_gauss16", "mw_gauss32", "mw_gauss64"]
+MATRIX_METHODS = ["cv_linear", "cv_cubic", "cv_lanczos4"] + GAUSS + ["mw_trilinear"]
+HEADLINE_METHODS = MATRIX_METHODS + ["mw_gauss32_pre", "mw_trilinear_pre", "mw_ewa"]
+LABELS = {
+    "cv_linear": "cv::warpPerspective INTER_LINEAR",
+    "cv_cubic": "cv::warpPerspective INTER_CUBIC",
+    "cv_lanczos4": "cv::warpPerspective INTER_LANCZOS4",
+    "mw_gauss16": "mipwarp FILTER_GAUSSIAN M=16",
+    "mw_gauss32": "mipwarp FILTER_GAUSSIAN M=32 (default)",
+    "mw_gauss64": "mipwarp FILTER_GAUSSIAN M=64",
+    "mw_trilinear": "mipwarp FILTER_TRILINEAR",
+    "mw_gauss32_pre": "mipwarp FILTER_GAUSSIAN M=32, Mipmap built beforehand",
+    "mw_trilinear_pre": "mipwarp FILTER_TRILINEAR, Mipmap built beforehand",
+    "mw_ewa": "mipwarp FILTER_EWA",
+}
+
+
+class Runner:
+    """Runs commands, keeps their JSON lines and the command lines for the report."""
+
+    def __init__(self, env=None):
+        self.commands = []
+        self.env = env
+
+    def json_lines(self, cmd, **kw):
+        shown = " ".join(shlex.quote(os.path.relpath(c, ROOT) if os.path.isabs(c) else c) for c in cmd)
+        self.commands.append(shown)
+        print("+", shown, file=sys.stderr, flush=True)
+        out = subprocess.run(cmd, check=True, capture_output=True, text=True, env=self.env, **kw).stdout
+        return [json.loads(line) for line in out.splitlines() if line.startswith("{")]
+
+
+def by(rows, **key):
+    return [r for r in rows if all(r.get(k) == v for k, v in key.items())]
+
+
+def one(rows, **key):
+    found = by(rows, **key)
+    return found[0] if found else None
+
+
+def ms(rows, **key):
+    r = one(rows, **key)
+    return r["median_ms"] if r else float("nan")
+
+
+def fmt(x, digits=1):
+    return "n/a" if x != x else f"{x:.{digits}f}"
+
+
+def verdict(ok):
+    return "met" if ok else "**missed**"
+
+
+def cpu_model():
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor()
+
+
+def callgrind_ir(exe, method, texture, pattern):
+    """Instructions executed inside `pattern` (a function glob) for one call."""
+    out = os.path.join("/tmp", f"mipwarp_callgrind_{method}.out")
+    cmd = ["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", f"--toggle-collect={pattern}",
+           exe, "--texture", str(texture), "--workloads", "a", "--types", "8UC3", "--threads", "1", "--reps", "1",
+           "--warmup", "0", "--methods", method]
+    log = subprocess.run(cmd, check=True, capture_output=True, text=True).stderr
+    for line in log.splitlines():
+        if "Collected :" in line:
+            return int(line.split(":")[-1].strip()), " ".join(shlex.quote(c) for c in cmd)
+    return None, " ".join(cmd)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "docs", "performance.md"))
+    ap.add_argument("--texture", type=int, default=4096)
+    ap.add_argument("--reps", type=int, default=5, help="repetitions of the headline cell")
+    ap.add_argument("--matrix-reps", type=int, default=3, help="repetitions of every other cell")
+    ap.add_argument("--quick", action="store_true", help="headline cell, pyramid and memory only")
+    ap.add_argument("--no-python", action="store_true")
+    ap.add_argument("--no-callgrind", action="store_true")
+    args = ap.parse_args()
+
+    exe = os.path.join(args.build, "bench", "mipwarp_bench")
+    run = Runner()
+    common = ["--texture", str(args.texture)]
+    info = run.json_lines([exe, "--info"])[0]
+
+    headline = run.json_lines([exe, *common, "--workloads", "a", "--types", "8UC3", "--threads", "1,2", "--reps",
+                               str(args.reps), "--methods", ",".join(HEADLINE_METHODS)])
+    matrix = []
+    if not args.quick:
+        matrix = run.json_lines([exe, *common, "--workloads", "a,b,c,d", "--types", "8UC1,8UC3,8UC4,32FC1",
+                                 "--threads", "1,2", "--reps", str(args.matrix_reps), "--methods",
+                                 ",".join(MATRIX_METHODS)])
+    pyramid = run.json_lines([exe, *common, "--pyramid", "--types", "8UC1,8UC3,8UC4,32FC1", "--threads", "1,2",
+                              "--reps", str(args.reps)])
+    memory = []
+    for method in ["mw_mipmap", "cv_buildPyramid", "cv_linear", "cv_lanczos4", "mw_gauss32", "mw_trilinear"]:
+        memory += run.json_lines([exe, *common, "--memory", method, "--workloads", "a", "--types", "8UC3",
+                                  "--threads", "1"])
+
+    python_rows, python_error = [], None
+    if not args.no_python:
+        try:
+            python_rows = run.json_lines([sys.executable, os.path.join(HERE, "bench_python.py"), "--bench-exe", exe,
+                                          *common, "--workloads", "a", "--types", "8UC3", "--threads", "1,2",
+                                          "--reps", str(args.reps)])
+        except subprocess.CalledProcessError as e:
+            python_error = (e.stderr or "").strip().splitlines()[-1:] or ["failed"]
+
+    profile = []
+    if not args.no_callgrind and shutil.which("valgrind"):
+        for method, pattern in [("cv_linear", "cv::warpPerspective*"), ("cv_cubic", "cv::warpPerspective*"),
+                                ("cv_lanczos4", "cv::warpPerspective*"),
+                                ("mw_gauss16_pre", "cv::mipwarp::renderWarp*"),
+                                ("mw_gauss32_pre", "cv::mipwarp::renderWarp*"),
+                                ("mw_trilinear_pre", "cv::mipwarp::renderWarp*")]:
+            ir, cmd = callgrind_ir(exe, method, args.texture, pattern)
+            profile.append((method, ir, cmd))
+
+    write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, run.commands)
+    print("wrote", os.path.relpath(args.out, ROOT), file=sys.stderr)
+
+
+def write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, commands):
+    L = []
+    w = L.append
+    w("# Performance")
+    w("")
+    w("mipwarp's warps timed beside `cv::warpPerspective` and its pyramid beside `cv::buildPyramid`, from the")
+    w(f"same OpenCV build ({info['opencv']}, parallel framework {info['parallel_framework']}) in one process.")
+    w("Regenerate this page with")
+    w("")
+    w("    cmake -S . -B build -G Ninja && cmake --build build && python3 bench/run_perf.py")
+    w("")
+    w(f"Measured {datetime.datetime.utcnow():%Y-%m-%d %H:%M} UTC on {cpu_model()}, {os.cpu_count()} cores shared "
+      "with other jobs: absolute times are noisy, the ratios less so (the methods of one cell run interleaved, "
+      "one call of each per round, medians over the rounds), and the callgrind instruction counts at the end "
+      "are exact. `cv::setNumThreads(n)` sets the threads of both libraries (mipwarp runs on `cv::parallel_for_`); "
+      f"a parallel_for_ in the benchmark process ran on {info['threads_seen_at_1']} thread at n = 1 and "
+      f"{info['threads_seen_at_2']} at n = 2.")
+    w("")
+    w(f"The texture is {args.texture}x{args.texture} uniform noise, the destination 1920x1080, covered completely "
+      "by the texture (the matrices are destination-to-source, used with `WARP_INVERSE_MAP` by both libraries, "
+      "`BORDER_REPLICATE`). The workloads, with the footprint side sqrt(|det J|) in texels that each spans:")
+    w("")
+    scale = {r["workload"]: (r["scale_lo"], r["scale_hi"]) for r in headline + matrix}
+    for k, text in WORKLOADS.items():
+        lo, hi = scale.get(k, (float("nan"), float("nan")))
+        w(f"- ({k}) {text}: {fmt(lo, 2)} to {fmt(hi, 2)}")
+    w("")
+    w("A 4096-texel texture cannot cover 1920 columns at more than a 2.13x shrink across, so the issue's "
+      "\"3-4x\" (b) is the shrink down the page and its \"4x\" (c) is 4x fewer pixels (2x per axis).")
+    w("")
+
+    # Headline and targets.
+    cell = dict(workload="a", type="8UC3")
+    t1 = lambda m, n=1: ms(headline, method=m, threads=n, **cell)  # noqa: E731
+    w("## Workload (a), 8UC3, the targets")
+    w("")
+    w("| method | 1 thread, ms | / LINEAR | / CUBIC | / LANCZOS4 | 2 threads, ms | speed-up |")
+    w("|---|---|---|---|---|---|---|")
+    for m in HEADLINE_METHODS:
+        a, b = t1(m), t1(m, 2)
+        w(f"| {LABELS[m]} | {fmt(a)} | {fmt(a / t1('cv_linear'), 2)} | {fmt(a / t1('cv_cubic'), 2)} | "
+          f"{fmt(a / t1('cv_lanczos4'), 2)} | {fmt(b)} | {fmt(a / b, 2)} |")
+    w("")
+    pyr = {(r["type"], r["threads"], r["method"]): r["median_ms"] for r in pyramid if r["kind"] == "pyramid"}
+    sizes = {r["type"]: r for r in pyramid if r["kind"] == "pyramid_bytes"}
+    build_ratio = pyr.get(("8UC3", 1, "mw_mipmap"), float("nan")) / pyr.get(("8UC3", 1, "cv_buildPyramid"),
+                                                                            float("nan"))
+    extra = sizes["8UC3"]["mipmap_extra_bytes"] / sizes["8UC3"]["source_bytes"] if "8UC3" in sizes else float("nan")
+    speedups = [t1(m) / t1(m, 2) for m in ["mw_gauss32", "mw_gauss16", "mw_trilinear"]]
+    w("| target | measured | |")
+    w("|---|---|---|")
+    g16c = t1("mw_gauss16") / t1("cv_cubic")
+    g32l = t1("mw_gauss32") / t1("cv_lanczos4")
+    tril = t1("mw_trilinear") / t1("cv_linear")
+    w(f"| GAUSSIAN M=16 no slower than INTER_CUBIC | {fmt(g16c, 2)}x | {verdict(g16c <= 1)} |")
+    w(f"| GAUSSIAN M=32 no slower than INTER_LANCZOS4 | {fmt(g32l, 2)}x | {verdict(g32l <= 1)} |")
+    w("| GAUSSIAN against INTER_LINEAR, M = 16 / 32 / 64 | " +
+      " / ".join(fmt(t1(m) / t1("cv_linear"), 1) + "x" for m in GAUSS) + " | reported |")
+    w(f"| TRILINEAR at most 2x INTER_LINEAR | {fmt(tril, 2)}x | {verdict(tril <= 2)} |")
+    w(f"| Mipmap at most half of cv::buildPyramid | {fmt(build_ratio, 2)}x | {verdict(build_ratio <= 0.5)} |")
+    w(f"| Mipmap memory at most 1/3 of the source above it | {fmt(extra, 4)} | {verdict(extra <= 1 / 3 + 1e-12)} |")
+    w(f"| 2 threads at least 1.8x faster than 1 (M=32, M=16, trilinear) | "
+      f"{' / '.join(fmt(s, 2) + 'x' for s in speedups)} | {verdict(min(speedups) >= 1.8)} |")
+    py = one(python_rows, kind="python_warp", method="mw_gauss32", threads=1, **cell)
+    if py:
+        ratio = py["median_ms"] / t1("mw_gauss32")
+        w(f"| Python call within 5% of the C++ call (M=32, separate processes) | {fmt(ratio, 3)}x | "
+          f"{verdict(abs(ratio - 1) <= 0.05)} |")
+    w("")
+
+    if matrix:
+        w("## Every workload, type and thread count")
+        w("")
+        w("Times in ms; the ratios are mipwarp over OpenCV in the same run.")
+        w("")
+        w("| wl | type | thr | LINEAR | CUBIC | LANCZOS4 | M=16 | M=32 | M=64 | TRILIN | M=16/CUBIC | "
+          "M=32/LANCZOS4 | M=16/LIN | M=32/LIN | M=64/LIN | TRILIN/LIN |")
+        w("|" + "---|" * 16)
+        for wl in WORKLOADS:
+            for ty in ["8UC1", "8UC3", "8UC4", "32FC1"]:
+                for n in (1, 2):
+                    t = {m: ms(matrix, method=m, workload=wl, type=ty, threads=n) for m in MATRIX_METHODS}
+                    lin = t["cv_linear"]
+                    w(f"| {wl} | {ty} | {n} | " + " | ".join(fmt(t[m]) for m in MATRIX_METHODS) + " | " +
+                      f"{fmt(t['mw_gauss16'] / t['cv_cubic'], 2)} | {fmt(t['mw_gauss32'] / t['cv_lanczos4'], 2)} | " +
+                      " | ".join(fmt(t[m] / lin, 1) for m in GAUSS + ["mw_trilinear"]) + " |")
+        w("")
+
+    w("## Pyramid build")
+    w("")
+    w("`cv::mipwarp::Mipmap` (2x2 box with exact area weights at odd edges, new levels allocated on every call) "
+      "against `cv::buildPyramid` (5x5 Gaussian, its level buffers reused across calls) to the same depth, "
+      "down to 1x1.")
+    w("")
+    w("| type | threads | Mipmap, ms | buildPyramid, ms | ratio | levels above the source / source bytes |")
+    w("|---|---|---|---|---|---|")
+    for ty in ["8UC1", "8UC3", "8UC4", "32FC1"]:
+        for n in (1, 2):
+            a, b = pyr.get((ty, n, "mw_mipmap"), float("nan")), pyr.get((ty, n, "cv_buildPyramid"), float("nan"))
+            s = sizes.get(ty)
+            frac = s["mipmap_extra_bytes"] / s["source_bytes"] if s else float("nan")
+            w(f"| {ty} | {n} | {fmt(a)} | {fmt(b)} | {fmt(a / b, 2)} | {fmt(frac, 4)} |")
+    w("")
+
+    w("## Peak memory")
+    w("")
+    w("The resident memory that one call adds above the texture and the destination (the kernel's high-water "
+      "mark, one process per method; workload (a), 8UC3, one thread).")
+    w("")
+    w("| method | peak above, MB | / source |")
+    w("|---|---|---|")
+    for r in memory:
+        w(f"| {r['method']} | {fmt(r['peak_above_kb'] / 1024)} | "
+          f"{fmt(r['peak_above_kb'] * 1024 / r['source_bytes'], 3)} |")
+    w("")
+
+    w("## Python")
+    w("")
+    if python_rows:
+        pinfo = one(python_rows, kind="python_info")
+        over = one(python_rows, kind="python_call_overhead")
+        w(f"`mipwarp.warpPerspective` beside `cv2.warpPerspective` (pip's cv2 {pinfo['cv2']}, its own OpenCV "
+          "build, not the one mipwarp links), workload (a), 8UC3, in one Python process; the C++ column is the "
+          "C++ harness's run above. The destination array is filled in place and returned "
+          f"({'checked' if py and py['dst_returned_in_place'] else 'not the case'}: `np.shares_memory`), the "
+          "source is wrapped without a copy, and the fixed cost of a call (a 1x1 warp of a prebuilt Mipmap) is "
+          f"{fmt(over['median_us'])} us.")
+        w("")
+        w("| method | threads | Python, ms | C++, ms | Python / C++ |")
+        w("|---|---|---|---|---|")
+        for r in by(python_rows, kind="python_warp"):
+            c = ms(headline, method=r["method"], threads=r["threads"], **cell) if r["method"].startswith("mw") \
+                else float("nan")
+            w(f"| {r['method']} | {r['threads']} | {fmt(r['median_ms'])} | {fmt(c)} | {fmt(r['median_ms'] / c, 3)} |")
+    else:
+        w(f"Not run ({' '.join(python_error) if python_error else 'disabled'}).")
+    w("")
+
+    if profile:
+        w("## Instruction counts (callgrind)")
+        w("")
+        w("Instructions executed inside the warp call (`--toggle-collect`), workload (a), 8UC3, one thread, the "
+          "Mipmap built beforehand for mipwarp; stable where the times are not.")
+        w("")
+        w("| method | instructions | per destination pixel | / INTER_LINEAR |")
+        w("|---|---|---|---|")
+        lin = next((ir for m, ir, _ in profile if m == "cv_linear"), None)
+        for m, ir, _ in profile:
+            w(f"| {m} | {ir:,} | {ir / (1920 * 1080):.0f} | {ir / lin:.1f} |" if ir and lin else f"| {m} | n/a | | |")
+        w("")
+
+    w("## Commands")
+    w("")
+    w("Every number above comes from one of these (run by bench/run_perf.py from the repository's root):")
+    w("")
+    for c in commands:
+        w(f"    {c}")
+    for _, _, c in profile:
+        w(f"    {c}")
+    w("")
+    os.makedirs(os.path.dirname(args.out), exist_ok=True)
+    with open(args.out, "w") as f:
+        f.write("\n".join(L))
+
+
+if __name__ == "__main__":
+    main()
