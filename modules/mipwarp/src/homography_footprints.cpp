@@ -9,15 +9,32 @@ constexpr double kFar = 4194304.0;
 //! Texels that a reconstruction kernel reaches beyond its centre (Lanczos-4).
 constexpr double kKernelReach = 4.0;
 
+//! Points of a line of the destination, x0 + i for i < n, projected into the
+//! source: homogeneous h = h0 + x dx, then (h.x / h.z, h.y / h.z), valid where
+//! h.z > 0 (in front of the line at infinity). Plain loops over arrays, which
+//! the compiler vectorises; an invalid point keeps whatever the division gave,
+//! since it marks its footprint unbounded before its position is used.
+constexpr int kChunk = 64;
+
 struct Projected {
     glm::dvec2 p;
     bool valid; //!< in front of the line at infinity
 };
 
-inline Projected project(const glm::dvec3& h) {
-    if (!(h.z > 0)) return {glm::dvec2(0.0), false};
-    return {glm::dvec2(h.x / h.z, h.y / h.z), true};
-}
+struct ProjectedLine {
+    double u[kChunk + 1], v[kChunk + 1], w[kChunk + 1];
+
+    void project(const glm::dvec3& h0, const glm::dvec3& dx, int x0, int n) {
+        for (int i = 0; i < n; ++i) {
+            const double X = x0 + i;
+            const double hz = h0.z + X * dx.z;
+            u[i] = (h0.x + X * dx.x) / hz;
+            v[i] = (h0.y + X * dx.y) / hz;
+            w[i] = hz;
+        }
+    }
+    Projected at(int i) const { return {glm::dvec2(u[i], v[i]), w[i] > 0}; }
+};
 
 //! The period of the source along an axis of n pixels under a border mode, or
 //! 0 where the border does not repeat.
@@ -50,30 +67,26 @@ void HomographyFootprints::row(int y, int width, Quad* quads, uchar* status) con
     const glm::dvec2 period(borderPeriod(srcSize_.width, mode), borderPeriod(srcSize_.height, mode));
     const glm::dvec2 lo(-0.5), hi(srcSize_.width - 0.5, srcSize_.height - 0.5);
 
-    Projected topLeft = project(top0), bottomLeft = project(bottom0);
-    for (int x = 0; x < width; ++x) {
-        const Projected topRight = project(top0 + (x + 1.0) * dx);
-        const Projected bottomRight = project(bottom0 + (x + 1.0) * dx);
-        const Projected centre = project(centre0 + (double)x * dx);
-        const Projected corners[4] = {topLeft, topRight, bottomRight, bottomLeft};
-        topLeft = topRight;
-        bottomLeft = bottomRight;
-
+    const auto pixel = [&](const ProjectedLine& top, const ProjectedLine& bottom, const ProjectedLine& centres, int i,
+                           int x) {
+        const Projected centre = centres.at(i);
+        const Projected corners[4] = {top.at(i), top.at(i + 1), bottom.at(i + 1), bottom.at(i)};
         const bool inside = centre.valid && centre.p.x >= lo.x && centre.p.x < hi.x && centre.p.y >= lo.y &&
                             centre.p.y < hi.y;
         if (!centre.valid) {
             // At or behind the line at infinity.
             status[x] = mode == BORDER_TRANSPARENT ? FOOTPRINT_SKIP : unbounded;
-            continue;
+            return;
         }
         if (mode == BORDER_TRANSPARENT && !inside) {
             status[x] = FOOTPRINT_SKIP;
-            continue;
+            return;
         }
         const glm::dvec2 shift(periodicShift(centre.p.x, period.x), periodicShift(centre.p.y, period.y));
         const glm::dvec2 c = centre.p - shift;
         // Bitwise &, not &&: every operand is cheap and safe to evaluate (an
-        // invalid corner holds (0, 0)), and a chain of branches costs more.
+        // invalid corner holds a meaningless but harmless number), and a chain
+        // of branches costs more.
         bool bounded = (std::abs(c.x) < kFar) & (std::abs(c.y) < kFar);
         glm::dvec2 boxLo = c, boxHi = c;
         Quad& q = quads[x];
@@ -87,11 +100,22 @@ void HomographyFootprints::row(int y, int width, Quad* quads, uchar* status) con
         }
         if (!bounded) {
             status[x] = unbounded;
-            continue;
+            return;
         }
         const bool missesSource = boxHi.x < lo.x - kKernelReach || boxHi.y < lo.y - kKernelReach ||
                                   boxLo.x > hi.x + kKernelReach || boxLo.y > hi.y + kKernelReach;
         status[x] = mode == BORDER_CONSTANT && missesSource ? FOOTPRINT_BORDER : FOOTPRINT_FILTER;
+    };
+
+    // Chunks of the row: pixel x has the corners x and x + 1 of the top and
+    // bottom lines (at x - 1/2 and x + 1/2), shared with its neighbours.
+    ProjectedLine top, bottom, centres;
+    for (int x0 = 0; x0 < width; x0 += kChunk) {
+        const int n = std::min(kChunk, width - x0);
+        top.project(top0, dx, x0, n + 1);
+        bottom.project(bottom0, dx, x0, n + 1);
+        centres.project(centre0, dx, x0, n);
+        for (int i = 0; i < n; ++i) pixel(top, bottom, centres, i, x0 + i);
     }
 }
 
