@@ -59,14 +59,16 @@ def methods(src, pyramid, M, dsize, dst):
 
 
 def measure(named, warmup, reps):
-    times = {name: [] for name in named}
+    """Wall and CPU (all threads) seconds of every call after the warm-up, as the C++ harness takes them."""
+    times = {name: ([], []) for name in named}
     for r in range(warmup + reps):
         for name, run in named.items():
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             run()
-            t = time.perf_counter() - t0
+            wall, cpu = time.perf_counter() - t0, time.process_time() - c0
             if r >= warmup:
-                times[name].append(t)
+                times[name][0].append(wall)
+                times[name][1].append(cpu)
     return times
 
 
@@ -99,15 +101,16 @@ def main():
                 cv2.setNumThreads(int(threads))
                 mipwarp.setNumThreads(int(threads))
                 times = measure(methods(src, pyramid, M, dsize, dst), args.warmup, args.reps)
-                for name, t in times.items():
+                for name, (wall, cpu) in times.items():
                     print(json.dumps({"kind": "python_warp", "workload": m["workload"], "type": type_name,
                                       "threads": int(threads), "texture": args.texture, "method": name,
-                                      "median_ms": 1e3 * statistics.median(t), "min_ms": 1e3 * min(t),
-                                      "reps": args.reps, "dst_returned_in_place": bool(same)}), flush=True)
+                                      "median_ms": 1e3 * statistics.median(wall), "min_ms": 1e3 * min(wall),
+                                      "cpu_ms": 1e3 * statistics.median(cpu), "reps": args.reps,
+                                      "dst_returned_in_place": bool(same)}), flush=True)
         # The fixed cost of a call: a 1x1 destination.
         tiny = np.zeros((1, 1) + src.shape[2:], src.dtype)
         M = np.eye(3)
-        t = measure({"call": lambda: mipwarp.warpPerspective(pyramid, M, (1, 1), dst=tiny)}, 10, 201)["call"]
+        t = measure({"call": lambda: mipwarp.warpPerspective(pyramid, M, (1, 1), dst=tiny)}, 10, 201)["call"][0]
         print(json.dumps({"kind": "python_call_overhead", "type": type_name, "median_us": 1e6 * statistics.median(t)}),
               flush=True)
 

@@ -18,6 +18,8 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -153,10 +155,26 @@ std::vector<Method> warpMethods(const std::vector<std::string>& names, const cv:
     return out;
 }
 
-double seconds(const std::function<void()>& f) {
+// CPU time of the whole process (every thread), in seconds.
+double cpuSeconds() {
+    rusage u;
+    getrusage(RUSAGE_SELF, &u);
+    return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+struct Timing {
+    double wall, cpu;
+};
+
+// Wall time, and the CPU time that all threads spent: on a machine that other
+// jobs share, a second thread may get no core of its own, and cpu / wall then
+// tells a parallel loop that does not scale from one that was not given the cores.
+Timing seconds(const std::function<void()>& f) {
+    const double c0 = cpuSeconds();
     const auto t0 = std::chrono::steady_clock::now();
     f();
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return {wall, cpuSeconds() - c0};
 }
 
 double median(std::vector<double> v) {
@@ -167,17 +185,20 @@ double median(std::vector<double> v) {
 
 // Runs the methods interleaved and prints one JSON line per method.
 void measure(const std::vector<Method>& methods, int warmup, int reps, const std::string& cell) {
-    std::vector<std::vector<double>> times(methods.size());
+    std::vector<std::vector<double>> times(methods.size()), cpu(methods.size());
     for (int r = 0; r < warmup + reps; ++r)
         for (size_t m = 0; m < methods.size(); ++m) {
-            const double t = seconds(methods[m].run);
-            if (r >= warmup) times[m].push_back(t);
+            const Timing t = seconds(methods[m].run);
+            if (r < warmup) continue;
+            times[m].push_back(t.wall);
+            cpu[m].push_back(t.cpu);
         }
     for (size_t m = 0; m < methods.size(); ++m) {
         const auto& t = times[m];
-        std::printf("{%s, \"method\": \"%s\", \"median_ms\": %.3f, \"min_ms\": %.3f, \"max_ms\": %.3f, \"reps\": %d}\n",
+        std::printf("{%s, \"method\": \"%s\", \"median_ms\": %.3f, \"min_ms\": %.3f, \"max_ms\": %.3f, "
+                    "\"cpu_ms\": %.3f, \"reps\": %d}\n",
                     cell.c_str(), methods[m].name.c_str(), 1e3 * median(t), 1e3 * *std::min_element(t.begin(), t.end()),
-                    1e3 * *std::max_element(t.begin(), t.end()), reps);
+                    1e3 * *std::max_element(t.begin(), t.end()), 1e3 * median(cpu[m]), reps);
         std::fflush(stdout);
     }
 }
@@ -258,7 +279,21 @@ void info() {
         cv::setNumThreads(n);
         std::printf(", \"threads_seen_at_%d\": %d", n, threadsSeen());
     }
-    std::printf("}\n");
+    // What the machine gives two threads right now: a loop of pure arithmetic,
+    // no memory traffic, whose speed-up is 2 on two free cores.
+    const auto spin = [] {
+        cv::parallel_for_(cv::Range(0, 64), [](const cv::Range& r) {
+            volatile double x = 0;
+            for (int i = r.start; i < r.end; ++i)
+                for (int k = 0; k < 1000000; ++k) x = x + k;
+        });
+    };
+    double wall[2];
+    for (int n : {1, 2}) {
+        cv::setNumThreads(n);
+        wall[n - 1] = seconds(spin).wall;
+    }
+    std::printf(", \"spin_speedup_at_2\": %.2f}\n", wall[0] / wall[1]);
 }
 
 // The workloads' destination-to-source matrices, so that other harnesses
