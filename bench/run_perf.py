@@ -14,6 +14,7 @@ import datetime
 import json
 import os
 import platform
+import re
 import shlex
 import shutil
 import subprocess
@@ -106,10 +107,36 @@ def callgrind_ir(exe, method, texture, pattern):
            exe, "--texture", str(texture), "--workloads", "a", "--types", "8UC3", "--threads", "1", "--reps", "1",
            "--warmup", "0", "--methods", method]
     log = subprocess.run(cmd, check=True, capture_output=True, text=True).stderr
-    for line in log.splitlines():
-        if "Collected :" in line:
-            return int(line.split(":")[-1].strip()), " ".join(shlex.quote(c) for c in cmd)
-    return None, " ".join(cmd)
+    shown = " ".join(shlex.quote(os.path.relpath(c, ROOT) if os.path.isabs(c) else c) for c in cmd)
+    total = next((int(line.split(":")[-1].strip()) for line in log.splitlines() if "Collected :" in line), None)
+    return total, shown, top_functions(out)
+
+
+def top_functions(path, count=10):
+    """The functions with the most instructions of their own, from callgrind_annotate: (Ir, share, name)."""
+    text = subprocess.run(["callgrind_annotate", "--inclusive=no", path], check=True, capture_output=True,
+                          text=True).stdout
+    rows = []
+    for line in text.splitlines():
+        m = re.match(r"\s*([\d,]+) \(\s*([\d.]+%)\)\s+(\S.*)$", line)
+        if m and "PROGRAM TOTALS" not in line:
+            rows.append((int(m.group(1).replace(",", "")), m.group(2), short(m.group(3).split(" [")[0])))
+    return rows[:count]
+
+
+def short(name):
+    """file: function, without namespaces, template arguments and parameters, for a table cell."""
+    file, _, func = name.partition(":")
+    func = func.replace("(anonymous namespace)::", "").replace("cv::mipwarp::", "")
+    depth, plain = 0, ""
+    for ch in func:  # drop <...>, then the parameter list
+        depth += ch == "<"
+        if depth == 0:
+            plain += ch
+        depth -= ch == ">"
+    call = plain.find("operator()")
+    plain = plain[:call + len("operator()")] if call >= 0 else plain.split("(")[0]
+    return f"{os.path.basename(file)}: {plain}"
 
 
 def main():
@@ -159,8 +186,7 @@ def main():
                                 ("mw_gauss16_pre", "cv::mipwarp::renderWarp*"),
                                 ("mw_gauss32_pre", "cv::mipwarp::renderWarp*"),
                                 ("mw_trilinear_pre", "cv::mipwarp::renderWarp*")]:
-            ir, cmd = callgrind_ir(exe, method, args.texture, pattern)
-            profile.append((method, ir, cmd))
+            profile.append((method, *callgrind_ir(exe, method, args.texture, pattern)))
 
     write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, run.commands)
     print("wrote", os.path.relpath(args.out, ROOT), file=sys.stderr)
@@ -331,10 +357,21 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
         w("")
         w("| method | instructions | per destination pixel | / INTER_LINEAR |")
         w("|---|---|---|---|")
-        lin = next((ir for m, ir, _ in profile if m == "cv_linear"), None)
-        for m, ir, _ in profile:
+        lin = next((ir for m, ir, _, _ in profile if m == "cv_linear"), None)
+        for m, ir, _, _ in profile:
             w(f"| {m} | {ir:,} | {ir / (1920 * 1080):.0f} | {ir / lin:.1f} |" if ir and lin else f"| {m} | n/a | | |")
         w("")
+        for m, ir, _, top in profile:
+            if not m.startswith("mw") or not ir:
+                continue
+            w(f"Where {m} spends its instructions (own instructions per function; inlined code counts where its "
+              "source line is, so a header's share is the code inlined from it):")
+            w("")
+            w("| instructions per pixel | share | function |")
+            w("|---|---|---|")
+            for n, share, name in top:
+                w(f"| {n / (1920 * 1080):.0f} | {share} | `{name}` |")
+            w("")
 
     w("## Commands")
     w("")
@@ -342,7 +379,7 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
     w("")
     for c in commands:
         w(f"    {c}")
-    for _, _, c in profile:
+    for _, _, c, _ in profile:
         w(f"    {c}")
     w("")
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
