@@ -139,6 +139,26 @@ def short(name):
     return f"{os.path.basename(file)}: {plain}"
 
 
+def quality_table(path):
+    """The first PSNR table of the quality harness's table.md: scenes, and per method its PSNRs and ms per call."""
+    if not os.path.exists(path):
+        return None
+    rows, scenes = {}, None
+    with open(path) as f:
+        for line in f:
+            cells = [c.strip().strip("*") for c in line.strip().strip("|").split("|")]
+            if line.startswith("| method"):
+                if scenes is not None:
+                    break  # only the first table (box reference)
+                scenes = cells[1:-1]
+            elif scenes is not None and line.startswith("| ") and not line.startswith("|---"):
+                try:
+                    rows[cells[0]] = ([float(c) for c in cells[1:-1]], float(cells[-1]))
+                except ValueError:
+                    continue
+    return (scenes, rows) if scenes else None
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
@@ -149,6 +169,8 @@ def main():
     ap.add_argument("--quick", action="store_true", help="headline cell, pyramid and memory only")
     ap.add_argument("--no-python", action="store_true")
     ap.add_argument("--no-callgrind", action="store_true")
+    ap.add_argument("--quality-table", default=os.path.join(ROOT, "docs", "quality", "table.md"),
+                    help="the quality harness's output (python bench/quality/run.py), for the peers' times")
     args = ap.parse_args()
 
     exe = os.path.join(args.build, "bench", "mipwarp_bench")
@@ -188,11 +210,14 @@ def main():
                                 ("mw_trilinear_pre", "cv::mipwarp::renderWarp*")]:
             profile.append((method, *callgrind_ir(exe, method, args.texture, pattern)))
 
-    write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, run.commands)
+    quality = quality_table(args.quality_table)
+    write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, quality,
+                 run.commands)
     print("wrote", os.path.relpath(args.out, ROOT), file=sys.stderr)
 
 
-def write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, commands):
+def write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, quality,
+                 commands):
     L = []
     w = L.append
     w("# Performance")
@@ -347,6 +372,31 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
               f"{fmt(cc)} | {fmt(r['cpu_ms'] / cc, 3)} |")
     else:
         w(f"Not run ({' '.join(python_error) if python_error else 'disabled'}).")
+    w("")
+
+    w("## Against ImageMagick's EWA and OpenImageIO")
+    w("")
+    if quality:
+        scenes, rows = quality
+        w(f"From the quality harness's table ({os.path.relpath(args.quality_table, ROOT)}, written by "
+          "`python bench/quality/run.py`): the same output on its scenes, PSNR against its box reference, and "
+          "its time per call (mean over the scenes; ImageMagick's includes its process start and PNG I/O, "
+          "OpenImageIO's is one Python call per pixel, so neither is a pure kernel time).")
+        w("")
+        w("| method | ms per call | ImageMagick EWA time / this | PSNR - ImageMagick's, dB, per scene |")
+        w("|---|---|---|---|")
+        im = rows.get("ImageMagick EWA")
+        for label, (psnrs, t) in rows.items():
+            if not (label.startswith("mipwarp") or label in ("ImageMagick EWA", "OIIO aniso")) or not im:
+                continue
+            deltas = " ".join(f"{a - b:+.1f}" for a, b in zip(psnrs, im[0]))
+            w(f"| {label} | {fmt(t)} | {fmt(im[1] / t, 0)} | {deltas} |")
+        w("")
+        w(f"Scenes: {', '.join(scenes)}. The target is a method at least 100x faster than ImageMagick's EWA at "
+          "equal or better PSNR on the same output.")
+    else:
+        w(f"Not available: {os.path.relpath(args.quality_table, ROOT)} is missing (run "
+          "`python bench/quality/run.py --out docs/quality` first).")
     w("")
 
     if profile:
