@@ -67,6 +67,17 @@ void HomographyFootprints::row(int y, int width, Quad* quads, uchar* status) con
     const glm::dvec2 period(borderPeriod(srcSize_.width, mode), borderPeriod(srcSize_.height, mode));
     const glm::dvec2 lo(-0.5), hi(srcSize_.width - 0.5, srcSize_.height - 0.5);
 
+    // Under BORDER_CONSTANT, a footprint whose bounding box stays clear of the
+    // source by more than a kernel's reach gets the border value unread.
+    const auto missesSource = [&](const glm::dvec2& c, const Projected* corners, const glm::dvec2& shift) {
+        glm::dvec2 boxLo = c, boxHi = c;
+        for (int i = 0; i < 4; ++i) {
+            boxLo = glm::min(boxLo, corners[i].p - shift);
+            boxHi = glm::max(boxHi, corners[i].p - shift);
+        }
+        return boxHi.x < lo.x - kKernelReach || boxHi.y < lo.y - kKernelReach || boxLo.x > hi.x + kKernelReach ||
+               boxLo.y > hi.y + kKernelReach;
+    };
     const auto pixel = [&](const ProjectedLine& top, const ProjectedLine& bottom, const ProjectedLine& centres, int i,
                            int x) {
         const Projected centre = centres.at(i);
@@ -88,23 +99,18 @@ void HomographyFootprints::row(int y, int width, Quad* quads, uchar* status) con
         // invalid corner holds a meaningless but harmless number), and a chain
         // of branches costs more.
         bool bounded = (std::abs(c.x) < kFar) & (std::abs(c.y) < kFar);
-        glm::dvec2 boxLo = c, boxHi = c;
         Quad& q = quads[x];
         q.centre = glm::vec2(c);
         for (int i = 0; i < 4; ++i) {
             const glm::dvec2 p = corners[i].p - shift;
             bounded &= corners[i].valid & (std::abs(p.x - c.x) < kFar) & (std::abs(p.y - c.y) < kFar);
-            boxLo = glm::min(boxLo, p);
-            boxHi = glm::max(boxHi, p);
             q.p[i] = glm::vec2(p);
         }
         if (!bounded) {
             status[x] = unbounded;
             return;
         }
-        const bool missesSource = boxHi.x < lo.x - kKernelReach || boxHi.y < lo.y - kKernelReach ||
-                                  boxLo.x > hi.x + kKernelReach || boxLo.y > hi.y + kKernelReach;
-        status[x] = mode == BORDER_CONSTANT && missesSource ? FOOTPRINT_BORDER : FOOTPRINT_FILTER;
+        status[x] = mode == BORDER_CONSTANT && missesSource(c, corners, shift) ? FOOTPRINT_BORDER : FOOTPRINT_FILTER;
     };
 
     // Chunks of the row: pixel x has the corners x and x + 1 of the top and
