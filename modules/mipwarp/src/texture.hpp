@@ -7,6 +7,8 @@
 #include "border.hpp"
 #include "precomp.hpp"
 
+#include <opencv2/core/hal/intrin.hpp>
+
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -178,6 +180,7 @@ private:
         Accumulator<T, CN> acc;
         const Mat& m = levels_[k];
         if (x0 >= 0 && y0 >= 0 && x0 + TAPS <= m.cols && y0 + TAPS <= m.rows) {
+            if (wideKernel<TAPS>(m, x0, y0, wx, wy, acc)) return acc.result(border_, out);
             for (int r = 0; r < TAPS; ++r) {
                 const T* row = m.template ptr<T>(y0 + r) + x0 * CN;
                 for (int c = 0; c < TAPS; ++c) acc.addInside(row + c * CN, (WT)(wx[c] * wy[r]));
@@ -187,6 +190,36 @@ private:
                 for (int c = 0; c < TAPS; ++c) acc.add(texel(k, x0 + c, y0 + r), (WT)(wx[c] * wy[r]));
         }
         acc.result(border_, out);
+    }
+
+    //! The interior kernel of 8-bit texels of 3 or 4 channels, all channels of
+    //! a texel in one vector: lane c does the scalar loop's arithmetic for
+    //! channel c in the same order (mul then add, no fused multiply-add), so
+    //! the sum is the same to the bit. A 3-channel texel is read as 4 bytes,
+    //! so the kernel needs a texel to its right; false where it has none.
+    template <int TAPS>
+    static bool wideKernel(const Mat& m, int x0, int y0, const float* wx, const float* wy, Accumulator<T, CN>& acc) {
+#if CV_SIMD128
+        if constexpr (std::is_same<T, uchar>::value && (CN == 3 || CN == 4)) {
+            if (CN == 3 && x0 + TAPS >= m.cols) return false;
+            v_float32x4 sum = v_setzero_f32();
+            for (int r = 0; r < TAPS; ++r) {
+                const uchar* row = m.ptr<uchar>(y0 + r) + x0 * CN;
+                for (int c = 0; c < TAPS; ++c) {
+                    const float w = wx[c] * wy[r];
+                    const v_float32x4 texel = v_cvt_f32(v_reinterpret_as_s32(v_load_expand_q(row + c * CN)));
+                    sum = sum + v_setall_f32(w) * texel;
+                    acc.weight += w;
+                }
+            }
+            float lanes[4];
+            v_store(lanes, sum);
+            for (int c = 0; c < CN; ++c) acc.sum[c] = lanes[c];
+            return true;
+        }
+#endif
+        (void)m, (void)x0, (void)y0, (void)wx, (void)wy, (void)acc;
+        return false;
     }
 
     std::vector<Mat> levels_;
