@@ -65,3 +65,40 @@ TEST(FastPaths, MipmapMatchesTheScalarReference) {
 }
 
 } // namespace
+
+namespace {
+
+// Channels never mix, and every weight depends on the footprint alone, so a
+// multi-channel warp is its channels warped one by one, to the bit. The
+// one-channel warps take the scalar loops; the 3- and 4-channel 8-bit ones
+// take the vector kernels that hold a texel's channels in one register.
+// 8-bit only: a float pyramid's levels may differ in the last place between
+// channel counts (cv::resize sums them in another order).
+TEST(FastPaths, ChannelsWarpAsSingleChannelImages) {
+    const cv::Matx33d H(1.7, 0.3, -8, -0.2, 2.9, 4, 0.0004, 0.006, 1); // magnified at the top, shrunk below
+    for (const int type : {CV_8UC3, CV_8UC4})
+        for (const int filter : {mw::FILTER_GAUSSIAN, mw::FILTER_TRILINEAR, mw::FILTER_EWA})
+            for (const int interpolation : {cv::INTER_LINEAR, cv::INTER_CUBIC, cv::INTER_LANCZOS4})
+                for (const int border : {cv::BORDER_REPLICATE, cv::BORDER_CONSTANT}) {
+                    cv::Mat src(90, 130, type);
+                    cv::randu(src, 0, 255);
+                    const cv::Scalar borderValue(30, 60, 90, 120);
+                    mw::WarpParams p;
+                    p.filter = filter;
+                    const int flags = interpolation | cv::WARP_INVERSE_MAP;
+                    cv::Mat whole;
+                    mw::warpPerspective(src, whole, H, cv::Size(70, 50), flags, border, borderValue, p);
+                    std::vector<cv::Mat> planes, warped(src.channels());
+                    cv::split(src, planes);
+                    for (int c = 0; c < src.channels(); ++c)
+                        mw::warpPerspective(planes[c], warped[c], H, cv::Size(70, 50), flags, border,
+                                            cv::Scalar(borderValue[c]), p);
+                    cv::Mat merged;
+                    cv::merge(warped, merged);
+                    EXPECT_EQ(cv::norm(whole, merged, cv::NORM_INF), 0)
+                        << "type " << type << " filter " << filter << " interpolation " << interpolation
+                        << " border " << border;
+                }
+}
+
+} // namespace
