@@ -6,6 +6,7 @@ add_executable(mipwarp_test
   test_filters.cpp
   test_remap.cpp
   test_reliability.cpp
+  test_fast_paths.cpp
 )
 target_link_libraries(mipwarp_test PRIVATE mipwarp GTest::gtest_main)
 target_compile_options(mipwarp_test PRIVATE -Wall -Wextra)
