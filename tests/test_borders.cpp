@@ -21,6 +21,7 @@ cv::Mat shiftedRow(int border, int filter, cv::Mat dst = cv::Mat()) {
                         border, cv::Scalar(99), withFilter(filter));
     return dst;
 }
+cv::Matx33d kPerspectiveNoHorizon() { return cv::Matx33d(0.45, 0.08, 4, -0.05, 0.38, 6, 0.0009, 0.0012, 1); }
 } // namespace
 
 class BorderCase : public ::testing::TestWithParam<int> {};
@@ -134,6 +135,23 @@ TEST_P(BorderCase, BeyondTheHorizonGetsTheBorderTreatment) {
     cv::minMaxLoc(wrap, &lo, &hi);
     EXPECT_GE(lo, 0.0);
     EXPECT_LE(hi, 1.0);
+}
+
+TEST_P(BorderCase, NegatedHomographyShowsTheSameSide) {
+    // -M maps every point as M does. Without a horizon in the image, and with
+    // the horizon in it but the whole source in front, both render alike.
+    const cv::Mat src = randomImage(cv::Size(64, 64), CV_8UC1);
+    const mw::WarpParams p = withFilter(GetParam());
+    const cv::Size dsize(40, 40);
+    for (const cv::Matx33d& M : {kPerspectiveNoHorizon(), groundPlane(dsize, 10, 10, 40)}) {
+        cv::Mat plain, negated;
+        mw::warpPerspective(src, plain, M, dsize, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(3), p);
+        mw::warpPerspective(src, negated, -M, dsize, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(3), p);
+        EXPECT_EQ(maxDiff(plain, negated), 0) << M;
+        mw::warpPerspective(src, negated, (-M).inv(), dsize, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+                            cv::BORDER_CONSTANT, cv::Scalar(3), p);
+        EXPECT_LE(maxDiff(plain, negated), 1) << M;
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(Mipwarp, BorderCase, ::testing::ValuesIn(kFilters));

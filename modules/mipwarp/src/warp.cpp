@@ -30,6 +30,28 @@ Matx33d readMatrix(InputArray M, int rows) {
     return out;
 }
 
+// A homography and its negation map alike, but only one sign of w marks the
+// points in front of the camera. The sign of M itself decides, as for a camera
+// matrix K [r1 r2 t] whose depth is positive in front, except where that would
+// hide what the caller evidently wants to see: where the line at infinity
+// misses the destination every pixel is in front, and where it crosses the
+// destination without a periodic border, the side that holds the whole source
+// (when the source lies on one side of the camera) is the front.
+double frontSign(const Matx33d& toSource, const Matx33d& toDestination, Size srcSize, Size dsize, int borderMode) {
+    const auto frontCount = [](const Matx33d& H, Size size) {
+        int front = 0;
+        for (const Point2d p : {Point2d(-0.5, -0.5), Point2d(size.width - 0.5, -0.5), Point2d(-0.5, size.height - 0.5),
+                                Point2d(size.width - 0.5, size.height - 0.5)})
+            front += H(2, 0) * p.x + H(2, 1) * p.y + H(2, 2) > 0;
+        return front;
+    };
+    const int destination = frontCount(toSource, dsize);
+    if (destination == 0) return -1.0;
+    const bool periodic = borderMode == BORDER_WRAP || borderMode == BORDER_REFLECT || borderMode == BORDER_REFLECT_101;
+    if (destination < 4 && !periodic && frontCount(toDestination, srcSize) == 0) return -1.0;
+    return 1.0;
+}
+
 WarpCall prepare(Size srcSize, InputArray M, int matrixRows, Size dsize, int flags, int borderMode,
                  const WarpParams& params) {
     CV_Check(flags, (flags & ~(INTER_MAX | WARP_FILL_OUTLIERS | WARP_INVERSE_MAP)) == 0,
@@ -52,18 +74,7 @@ WarpCall prepare(Size srcSize, InputArray M, int matrixRows, Size dsize, int fla
     call.toSource = (flags & WARP_INVERSE_MAP) ? m : inverse;
     const Matx33d toDestination = (flags & WARP_INVERSE_MAP) ? inverse : m;
 
-    // A homography and its negation map alike, but only one sign of w marks the
-    // points in front of the camera. Where the line at infinity misses the
-    // destination, every pixel is in front; where it crosses it, the source's
-    // centre is taken to be in front (w = 1 / depth there).
-    const Size d = call.dsize;
-    int positive = 0;
-    for (const Point2d corner : {Point2d(-0.5, -0.5), Point2d(d.width - 0.5, -0.5), Point2d(-0.5, d.height - 0.5),
-                                 Point2d(d.width - 0.5, d.height - 0.5)})
-        positive += call.toSource(2, 0) * corner.x + call.toSource(2, 1) * corner.y + call.toSource(2, 2) > 0;
-    const double sourceCentreDepth = toDestination(2, 0) * (srcSize.width - 1) * 0.5 +
-                                     toDestination(2, 1) * (srcSize.height - 1) * 0.5 + toDestination(2, 2);
-    if (positive == 0 || (positive < 4 && sourceCentreDepth < 0)) call.toSource *= -1.0;
+    call.toSource *= frontSign(call.toSource, toDestination, srcSize, call.dsize, borderMode);
     return call;
 }
 

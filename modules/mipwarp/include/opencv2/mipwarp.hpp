@@ -105,6 +105,10 @@ BORDER_TRANSPARENT (pixels whose centre maps outside the source are left
 untouched). Points at or behind the line at infinity get the border value
 (BORDER_CONSTANT), are left untouched (BORDER_TRANSPARENT), or get the mean of
 the texture (the limit of an ever larger footprint) for the other modes.
+Which side of that line is in front follows the sign of M, as for a camera
+matrix K [r1 r2 t] with positive depth in front, except that a destination the
+line misses is wholly in front, and under a non-periodic border the side that
+holds the whole source is the front (so M and -M render alike there).
 @param borderValue value used with BORDER_CONSTANT.
 @param params the footprint filter's options.
 */
