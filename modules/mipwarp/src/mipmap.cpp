@@ -98,15 +98,19 @@ void downsample(const Mat& src, Mat& dst, int span, Size full) {
     }
 }
 
-} // namespace
-
-Mipmap::Mipmap(InputArray src) {
+void checkLevelZero(InputArray src) {
     CV_Assert(!src.empty() && "Mipmap: the source image is empty");
     const int depth = src.depth(), cn = src.channels();
     CV_CheckDepth(depth, depth == CV_8U || depth == CV_16U || depth == CV_32F || depth == CV_64F,
                   "Mipmap: the source depth must be CV_8U, CV_16U, CV_32F or CV_64F");
     CV_Check(cn, cn >= 1 && cn <= 4, "Mipmap: the source must have 1 to 4 channels");
     CV_Assert(src.dims() <= 2 && "Mipmap: the source must be a 2-D image");
+}
+
+} // namespace
+
+Mipmap::Mipmap(InputArray src) {
+    checkLevelZero(src);
     levels_.push_back(src.getMat());
     const Size full = levels_[0].size();
     for (int span = 1; levels_.back().cols > 1 || levels_.back().rows > 1; span *= 2) {
@@ -114,6 +118,39 @@ Mipmap::Mipmap(InputArray src) {
         downsample(levels_.back(), next, span, full);
         levels_.push_back(next);
     }
+}
+
+// The texture code maps level-0 coordinates to level k by 2^-k and reads the
+// image mean from the top texel, so both the sizes and the 1x1 top are required.
+Mipmap Mipmap::fromLevels(const std::vector<Mat>& levels) {
+    CV_Assert(!levels.empty() && "Mipmap::fromLevels: the list of levels is empty");
+    checkLevelZero(levels[0]);
+    Mipmap pyramid;
+    std::vector<Mat>& out = pyramid.levels_;
+    out.push_back(levels[0]);
+    for (size_t i = 1; i < levels.size(); ++i) {
+        const Mat& prev = out.back();
+        const Mat& next = levels[i];
+        if (prev.size() == Size(1, 1))
+            CV_Error(Error::StsBadSize, format("Mipmap::fromLevels: level %d is 1x1 but %d more levels follow it", (int)i - 1,
+                                               (int)(levels.size() - i)));
+        if (next.type() != out[0].type())
+            CV_Error(Error::StsUnmatchedFormats,
+                     format("Mipmap::fromLevels: level %d has type %s but level 0 has type %s", (int)i,
+                            typeToString(next.type()).c_str(), typeToString(out[0].type()).c_str()));
+        const Size expected((prev.cols + 1) / 2, (prev.rows + 1) / 2);
+        if (next.dims > 2 || next.size() != expected)
+            CV_Error(Error::StsBadSize,
+                     format("Mipmap::fromLevels: level %d is %dx%d but must be %dx%d, half of level %d (%dx%d) rounded up",
+                            (int)i, next.cols, next.rows, expected.width, expected.height, (int)i - 1, prev.cols,
+                            prev.rows));
+        out.push_back(next);
+    }
+    const Size top = out.back().size();
+    if (top != Size(1, 1))
+        CV_Error(Error::StsBadSize, format("Mipmap::fromLevels: the last level (%d) is %dx%d; the pyramid must end at 1x1",
+                                           (int)out.size() - 1, top.width, top.height));
+    return pyramid;
 }
 
 int Mipmap::levels() const { return (int)levels_.size(); }

@@ -77,11 +77,24 @@ public:
     @param src image of depth CV_8U, CV_16U, CV_32F or CV_64F with 1 to 4 channels.
     */
     CV_WRAP explicit Mipmap(InputArray src);
+    /** @brief Wraps a pyramid built elsewhere, such as the MIP levels of a `.tx` file made by maketx.
+
+    The levels are shared, not copied, and their texels are taken as they are
+    (a sharpened or differently filtered pyramid warps as it was made). A named
+    function rather than a constructor, since a Mat converts both to InputArray
+    and to std::vector<Mat>.
+    @param levels level 0 first, each meeting the conditions on `src` above;
+    every next level has size ((w + 1) / 2, (h + 1) / 2) of the one before and
+    the same type, and the last one is 1x1. Pyramids that round odd sizes down
+    (maketx for sizes that are not powers of two) do not fit and are rejected.
+    */
+    CV_WRAP static Mipmap fromLevels(const std::vector<Mat>& levels);
     CV_WRAP int levels() const;               //!< number of levels, the source included
     CV_WRAP const Mat& level(int i) const;    //!< level i, 0 being the source
     CV_WRAP Size size() const;                //!< size of level 0
     CV_WRAP int type() const;                 //!< type of every level
 private:
+    Mipmap() = default;
     std::vector<Mat> levels_;
 };
 
