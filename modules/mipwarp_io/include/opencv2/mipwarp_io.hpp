@@ -1,0 +1,92 @@
+// mipwarp_io: image files and OpenImageIO buffers as cv::Mat, for mipwarp's tools.
+//
+// A bridge of its own, outside the core library: the core depends on OpenCV
+// alone, this library adds OpenImageIO. Pixels keep the file's channel order
+// (RGB, RGBA: not OpenCV's BGR) and a depth that holds the file's format
+// without loss, so a warp reads and writes 8-bit, 16-bit and float files alike.
+#ifndef OPENCV_MIPWARP_IO_HPP
+#define OPENCV_MIPWARP_IO_HPP
+
+#include <opencv2/mipwarp.hpp>
+
+#include <OpenImageIO/imagebuf.h>
+
+#include <string>
+
+namespace cv {
+namespace mipwarp {
+namespace io {
+
+/** @brief The OpenCV depth that holds pixels of an OpenImageIO format.
+
+uint8 and uint16 keep their integers (CV_8U, CV_16U); half and float become
+CV_32F, double CV_64F; the other formats (signed or 32-bit integers) become
+CV_32F, normalised the way OpenImageIO converts them.
+*/
+int depthOf(OIIO::TypeDesc format);
+
+//! The OpenImageIO format of an OpenCV depth (CV_8U is uint8, CV_32F float, ...).
+OIIO::TypeDesc formatOf(int depth);
+
+/** @brief A Mat header over an ImageBuf's pixels: no copy.
+
+@param buf an ImageBuf holding its pixels in memory (not backed by an
+ImageCache), of a format with an OpenCV depth (not half), 2-D, with up to
+CV_CN_MAX channels. It must outlive the Mat, which writes through to it.
+*/
+Mat asMat(OIIO::ImageBuf& buf);
+
+/** @brief An ImageBuf over a Mat's pixels: no copy, strides kept (a ROI works).
+
+@param image a 2-D Mat; it must outlive the ImageBuf, which writes through to it.
+*/
+OIIO::ImageBuf asImageBuf(const Mat& image);
+
+/** @brief Reads level 0 of a file's first subimage straight into a new Mat.
+
+@param path any file OpenImageIO reads.
+@param format if given, receives the file's pixel format (to write results
+back in the same one: half stays half though it is read as CV_32F).
+@return all channels, in the file's order, with depth depthOf(file format).
+Alpha is associated (premultiplied), as OpenImageIO reads it, which is what a
+filter must average; writeImage undoes it for formats that store it unassociated.
+@throws cv::Exception with a one-line message if the file is missing or unreadable.
+*/
+Mat readImage(const std::string& path, OIIO::TypeDesc* format = nullptr);
+
+/** @brief Reads a file as a pyramid: its own MIP levels if it has them, else built from level 0.
+
+A MIPmapped file (a `.tx` made by maketx, a tiled TIFF or EXR with MIP levels)
+gives its levels to Mipmap(const std::vector<Mat>&) as they are; a file with
+one level is read by readImage and the Mipmap built from it.
+@throws cv::Exception if the file's levels round odd sizes down, as maketx does
+for sizes that are not powers of two (make it with `maketx --resize`, or read
+level 0 alone with readImage).
+*/
+Mipmap readMipmap(const std::string& path, OIIO::TypeDesc* format = nullptr);
+
+//! The number of MIP levels of a file's first subimage (1 for a plain image).
+int mipLevels(const std::string& path);
+
+/** @brief Throws unless `path` can receive an image: a writer for its
+extension exists and its folder does. Call it before long work.
+*/
+void checkWritable(const std::string& path);
+
+/** @brief Writes an image file atomically.
+
+The pixels go to a temporary file beside `path`, renamed to `path` once
+complete and removed on any failure, so a failed write leaves no partial file.
+@param path the output; its extension chooses the format.
+@param image 2-D Mat, channels in file order (see readImage).
+@param format the file's pixel format; TypeUnknown means formatOf(image.depth()).
+Values convert as OpenImageIO converts them (a CV_8U image written as float
+is scaled to [0, 1]).
+*/
+void writeImage(const std::string& path, const Mat& image, OIIO::TypeDesc format = OIIO::TypeUnknown);
+
+} // namespace io
+} // namespace mipwarp
+} // namespace cv
+
+#endif // OPENCV_MIPWARP_IO_HPP

@@ -1,0 +1,182 @@
+// Files to Mat and back through OpenImageIO. Pixels are read straight into the
+// Mat that keeps them and written straight from it: no staging buffer.
+#include "opencv2/mipwarp_io.hpp"
+
+#include <OpenImageIO/imageio.h>
+
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include <unistd.h>
+
+namespace cv {
+namespace mipwarp {
+namespace io {
+namespace {
+
+namespace fs = std::filesystem;
+
+[[noreturn]] void fail(const std::string& message) { CV_Error(Error::StsError, message); }
+
+// OpenImageIO's own message, on one line, without the trailing newline it may carry.
+std::string oiioError(const std::string& message) {
+    std::string s = message;
+    for (char& c : s)
+        if (c == '\n') c = ' ';
+    while (!s.empty() && s.back() == ' ') s.pop_back();
+    return s;
+}
+
+std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) fail("cannot read '" + path + "': no such file");
+    if (fs::is_directory(path, ec)) fail("cannot read '" + path + "': it is a folder");
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) fail("cannot read '" + path + "': " + oiioError(OIIO::geterror()));
+    if (in->spec().deep) fail("cannot read '" + path + "': deep images are not supported");
+    return in;
+}
+
+// One level of the open file into a new Mat of the matching depth.
+Mat readLevel(OIIO::ImageInput& in, const std::string& path, int miplevel) {
+    OIIO::ImageSpec spec;
+    if (!in.seek_subimage(0, miplevel, spec)) fail("cannot read '" + path + "': " + oiioError(in.geterror()));
+    if (spec.depth > 1) fail("cannot read '" + path + "': volume images are not supported");
+    const int depth = depthOf(spec.format);
+    Mat m(spec.height, spec.width, CV_MAKETYPE(depth, spec.nchannels));
+    if (!in.read_image(0, miplevel, 0, spec.nchannels, formatOf(depth), m.data, m.elemSize(), m.step[0]))
+        fail("cannot read '" + path + "': " + oiioError(in.geterror()));
+    return m;
+}
+
+} // namespace
+
+int depthOf(OIIO::TypeDesc format) {
+    switch (format.basetype) {
+    case OIIO::TypeDesc::UINT8: return CV_8U;
+    case OIIO::TypeDesc::UINT16: return CV_16U;
+    case OIIO::TypeDesc::DOUBLE: return CV_64F;
+    default: return CV_32F;
+    }
+}
+
+OIIO::TypeDesc formatOf(int depth) {
+    switch (depth) {
+    case CV_8U: return OIIO::TypeDesc::UINT8;
+    case CV_8S: return OIIO::TypeDesc::INT8;
+    case CV_16U: return OIIO::TypeDesc::UINT16;
+    case CV_16S: return OIIO::TypeDesc::INT16;
+    case CV_32S: return OIIO::TypeDesc::INT32;
+    case CV_16F: return OIIO::TypeDesc::HALF;
+    case CV_32F: return OIIO::TypeDesc::FLOAT;
+    case CV_64F: return OIIO::TypeDesc::DOUBLE;
+    default: CV_Error(Error::StsBadArg, format("formatOf: unknown OpenCV depth %d", depth));
+    }
+}
+
+Mat asMat(OIIO::ImageBuf& buf) {
+    const OIIO::ImageSpec& spec = buf.spec();
+    CV_Assert(buf.initialized() && "asMat: the ImageBuf holds no image");
+    void* pixels = buf.localpixels();
+    CV_Assert(pixels && "asMat: the ImageBuf's pixels are not in memory (read it with force, or copy it)");
+    CV_Assert(spec.depth <= 1 && "asMat: the ImageBuf is a volume");
+    CV_Check(spec.nchannels, spec.nchannels >= 1 && spec.nchannels <= CV_CN_MAX,
+             "asMat: too many channels for a Mat");
+    int depth = -1;
+    switch (spec.format.basetype) {
+    case OIIO::TypeDesc::UINT8: depth = CV_8U; break;
+    case OIIO::TypeDesc::INT8: depth = CV_8S; break;
+    case OIIO::TypeDesc::UINT16: depth = CV_16U; break;
+    case OIIO::TypeDesc::INT16: depth = CV_16S; break;
+    case OIIO::TypeDesc::INT32: depth = CV_32S; break;
+    case OIIO::TypeDesc::HALF: depth = CV_16F; break;
+    case OIIO::TypeDesc::FLOAT: depth = CV_32F; break;
+    case OIIO::TypeDesc::DOUBLE: depth = CV_64F; break;
+    default: CV_Error(Error::StsUnsupportedFormat, "asMat: the ImageBuf's pixel format has no OpenCV depth");
+    }
+    const int type = CV_MAKETYPE(depth, spec.nchannels);
+    CV_Assert(buf.pixel_stride() == (OIIO::stride_t)CV_ELEM_SIZE(type) &&
+              "asMat: the ImageBuf's pixels are not packed");
+    return Mat(spec.height, spec.width, type, pixels, (size_t)buf.scanline_stride());
+}
+
+OIIO::ImageBuf asImageBuf(const Mat& image) {
+    CV_Assert(!image.empty() && image.dims == 2 && "asImageBuf: the image must be a non-empty 2-D Mat");
+    const OIIO::ImageSpec spec(image.cols, image.rows, image.channels(), formatOf(image.depth()));
+    return OIIO::ImageBuf(spec, image.data, (OIIO::stride_t)image.elemSize(), (OIIO::stride_t)image.step[0]);
+}
+
+Mat readImage(const std::string& path, OIIO::TypeDesc* format) {
+    auto in = openInput(path);
+    if (format) *format = in->spec().format;
+    return readLevel(*in, path, 0);
+}
+
+int mipLevels(const std::string& path) {
+    auto in = openInput(path);
+    int n = 1;
+    while (in->seek_subimage(0, n)) ++n;
+    return n;
+}
+
+Mipmap readMipmap(const std::string& path, OIIO::TypeDesc* format) {
+    auto in = openInput(path);
+    if (format) *format = in->spec().format;
+    std::vector<Mat> levels{readLevel(*in, path, 0)};
+    while (in->seek_subimage(0, (int)levels.size())) levels.push_back(readLevel(*in, path, (int)levels.size()));
+    if (levels.size() == 1) return Mipmap(levels[0]);
+    for (size_t k = 1; k < levels.size(); ++k) {
+        const Size half((levels[k - 1].cols + 1) / 2, (levels[k - 1].rows + 1) / 2);
+        if (levels[k].size() != half)
+            fail(cv::format("cannot use the MIP levels of '%s': level %d is %dx%d where mipwarp needs %dx%d (half of "
+                        "%dx%d rounded up); maketx rounds down for sizes that are not powers of two, so make it "
+                        "with 'maketx --resize', or read level 0 alone",
+                        path.c_str(), (int)k, levels[k].cols, levels[k].rows, half.width, half.height,
+                        levels[k - 1].cols, levels[k - 1].rows));
+    }
+    return Mipmap::fromLevels(levels);
+}
+
+void checkWritable(const std::string& path) {
+    if (!OIIO::ImageOutput::create(path))
+        fail("cannot write '" + path + "': " + oiioError(OIIO::geterror()));
+    std::error_code ec;
+    const fs::path target(path);
+    const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    if (fs::is_directory(target, ec)) fail("cannot write '" + path + "': it is a folder");
+    if (!fs::is_directory(folder, ec)) fail("cannot write '" + path + "': folder '" + folder.string() + "' does not exist");
+    if (access(folder.c_str(), W_OK) != 0)
+        fail("cannot write '" + path + "': folder '" + folder.string() + "' is not writable");
+}
+
+void writeImage(const std::string& path, const Mat& image, OIIO::TypeDesc format) {
+    checkWritable(path);
+    const fs::path target(path);
+    // Hidden, unique per process, and with the same extension, for writers that look at it.
+    const fs::path temporary =
+        target.parent_path() / ("." + target.stem().string() + ".part" + std::to_string(getpid()) +
+                                target.extension().string());
+    const int cn = image.channels();
+    OIIO::ImageSpec spec(image.cols, image.rows, cn, format == OIIO::TypeUnknown ? formatOf(image.depth()) : format);
+    if (cn == 2) { // grey and alpha, as OpenImageIO reads a two-channel file
+        spec.channelnames = {"Y", "A"};
+        spec.alpha_channel = 1;
+    }
+    auto out = OIIO::ImageOutput::create(path);
+    bool ok = out && out->open(temporary.string(), spec);
+    ok = ok && out->write_image(formatOf(image.depth()), image.data, (OIIO::stride_t)image.elemSize(),
+                                (OIIO::stride_t)image.step[0]);
+    ok = ok && out->close();
+    std::error_code ec;
+    if (ok) fs::rename(temporary, target, ec);
+    if (!ok || ec) {
+        const std::string why = ec ? ec.message() : oiioError(out ? out->geterror() : OIIO::geterror());
+        fs::remove(temporary, ec);
+        fail("cannot write '" + path + "': " + why);
+    }
+}
+
+} // namespace io
+} // namespace mipwarp
+} // namespace cv

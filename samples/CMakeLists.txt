@@ -1,0 +1,18 @@
+# The sample tools: mipwarp_rectify and mipwarp_plane, reading and writing
+# through the OpenImageIO bridge.
+add_subdirectory(${PROJECT_SOURCE_DIR}/modules/mipwarp_io ${PROJECT_BINARY_DIR}/modules/mipwarp_io)
+
+add_library(mipwarp_tools STATIC tools.cpp)
+target_include_directories(mipwarp_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mipwarp_tools PUBLIC mipwarp_io)
+target_compile_options(mipwarp_tools PRIVATE -Wall -Wextra)
+
+foreach(tool rectify plane)
+  add_executable(mipwarp_${tool} ${tool}.cpp)
+  target_link_libraries(mipwarp_${tool} PRIVATE mipwarp_tools)
+  target_compile_options(mipwarp_${tool} PRIVATE -Wall -Wextra)
+  install(TARGETS mipwarp_${tool} RUNTIME DESTINATION bin)
+endforeach()
+if(MIPWARP_BUILD_TESTS)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/tools ${PROJECT_BINARY_DIR}/tests/tools)
+endif()

@@ -1,0 +1,105 @@
+// mipwarp_plane: a texture tiled on an infinite ground plane, seen from a
+// camera above it: the horizon test of the paper's Figure 5, where every
+// level of detail appears in one picture and aliasing shows near the horizon.
+#include "tools.hpp"
+
+#include <OpenImageIO/argparse.h>
+
+#include <chrono>
+#include <iostream>
+
+namespace {
+
+using namespace mipwarp_tools;
+
+// The filter's name in the panel's top-left corner, light on a dark shadow so
+// it reads on any texture; alpha, if any, is opaque under the text.
+void label(cv::Mat& panel, const std::string& text) {
+    const double white = panel.depth() == CV_8U ? 255.0 : panel.depth() == CV_16U ? 65535.0 : 1.0;
+    const double scale = std::max(0.5, panel.rows / 400.0);
+    const int thickness = std::max(1, (int)std::lround(scale * 2));
+    const cv::Point at(int(10 * scale), int(30 * scale));
+    cv::putText(panel, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0, white), thickness + 3,
+                cv::LINE_AA);
+    cv::putText(panel, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar::all(white), thickness, cv::LINE_AA);
+}
+
+// ArgParse keeps its numbers as float; the camera is read at full precision.
+double number(OIIO::ArgParse& ap, const char* name) {
+    const std::vector<double> v = parseNumbers(ap[name].as_string(), std::string("--") + name);
+    if (v.size() != 1) CV_Error(cv::Error::StsBadArg, std::string("--") + name + " takes one number");
+    return v[0];
+}
+
+int plane(int argc, const char** argv) {
+    std::vector<std::string> files;
+    GroundCamera camera;
+    OIIO::ArgParse ap;
+    ap.exit_on_error(false).add_help(false);
+    ap.intro("mipwarp_plane -- a texture tiled on an infinite ground plane, filtered by mipwarp")
+        .usage("mipwarp_plane TEXTURE OUTPUT [options]");
+    ap.arg("--help").help("print this help and exit").store_true();
+    ap.arg("filename").hidden().action([&](OIIO::cspan<const char*> a) { files.emplace_back(a[0]); });
+    ap.arg("--size WxH").help("output size of each view").defaultval("640x400");
+    ap.arg("--height H").help("camera height above the plane, in texture widths").defaultval(camera.height);
+    ap.arg("--pitch DEG").help("degrees the camera looks below the horizon").defaultval(camera.pitch);
+    ap.arg("--yaw DEG").help("degrees the camera turns right").defaultval(camera.yaw);
+    ap.arg("--fov DEG").help("horizontal field of view in degrees").defaultval(camera.fov);
+    ap.arg("--filter NAME").help("gaussian, trilinear, ewa, linear (OpenCV's warp, unfiltered), or all for a "
+                                 "labelled montage of every filter side by side").defaultval("gaussian");
+    ap.arg("--texels M").help("texel budget per pixel of the gaussian filter, in [1, 1024]").defaultval(32);
+    ap.arg("--depth FORMAT").help("output bit depth: same (as TEXTURE), uint8, uint16, half or float").defaultval("same");
+    if (ap.parse_args(argc, argv) < 0) CV_Error(cv::Error::StsBadArg, ap.geterror() + " (see --help)");
+    if (ap["help"].get<int>()) {
+        ap.print_help();
+        return 0;
+    }
+
+    if (files.size() != 2) CV_Error(cv::Error::StsBadArg, "need TEXTURE and OUTPUT (see --help)");
+    const cv::Size size = parseSize(ap["size"].as_string());
+    if (size.width == 0 || size.height == 0) CV_Error(cv::Error::StsBadArg, "--size needs both sides, e.g. 640x400");
+    camera.height = number(ap, "height");
+    camera.pitch = number(ap, "pitch");
+    camera.yaw = number(ap, "yaw");
+    camera.fov = number(ap, "fov");
+    const std::string filterName = ap["filter"].as_string();
+    const std::vector<Filter> chosen = filterName == "all" ? filters() : std::vector<Filter>{parseFilter(filterName)};
+    WarpOptions options;
+    options.texels = ap["texels"].get<int>();
+    options.border = cv::BORDER_WRAP; // the texture tiles the whole plane
+    const OIIO::TypeDesc depth = parseFormat(ap["depth"].as_string());
+    const std::string &input = files[0], &output = files[1];
+    cv::mipwarp::io::checkWritable(output);
+
+    OIIO::TypeDesc fileFormat;
+    const cv::mipwarp::Mipmap pyramid = cv::mipwarp::io::readMipmap(input, &fileFormat);
+    const cv::Matx33d M = groundPlaneHomography(pyramid.size(), size, camera);
+    cv::Mat result(size.height, size.width * (int)chosen.size(), pyramid.type());
+    std::string times;
+    for (size_t i = 0; i < chosen.size(); ++i) {
+        options.filter = chosen[i];
+        const auto start = std::chrono::steady_clock::now();
+        cv::Mat panel = result.colRange((int)i * size.width, (int)(i + 1) * size.width);
+        warp(pyramid, M, size, options).copyTo(panel);
+        times += cv::format(" %s %.1f ms", chosen[i].name.c_str(),
+                            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+        if (chosen.size() > 1) label(panel, chosen[i].name);
+    }
+    const OIIO::TypeDesc outFormat = depth == OIIO::TypeUnknown ? fileFormat : depth;
+    cv::mipwarp::io::writeImage(output, result, outFormat);
+
+    const cv::Mat& src = pyramid.level(0);
+    std::cout << "texture " << input << ": " << src.cols << "x" << src.rows << ", " << src.channels() << " channels, "
+              << fileFormat.c_str() << ", " << pyramid.levels() << " MIP levels\n"
+              << "output  " << output << ": " << result.cols << "x" << result.rows << ", " << outFormat.c_str() << "\n"
+              << cv::format("camera  height %g, pitch %g, yaw %g, fov %g\n", camera.height, camera.pitch, camera.yaw,
+                            camera.fov)
+              << "homography (texture to output pixels):\n" << formatMatrix(M) << "time   " << times << "\n";
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, const char** argv) {
+    return runTool("mipwarp_plane", [&] { return plane(argc, argv); });
+}

@@ -1,0 +1,102 @@
+// mipwarp_rectify: a photo of a planar object (a page, a sign, a facade) and
+// its four corners in, a fronto-parallel image of it out.
+#include "tools.hpp"
+
+#include <opencv2/core/persistence.hpp>
+
+#include <OpenImageIO/argparse.h>
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+
+namespace {
+
+using namespace mipwarp_tools;
+
+// The corners from a JSON file: {"corners": [[x0, y0], [x1, y1], [x2, y2], [x3, y3]]}.
+std::string cornersFromJson(const std::string& path) {
+    cv::FileStorage fs;
+    try {
+        fs.open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_JSON);
+    } catch (const cv::Exception&) {
+    }
+    if (!fs.isOpened()) CV_Error(cv::Error::StsBadArg, "cannot read the corner file '" + path + "' as JSON");
+    const cv::FileNode node = fs["corners"];
+    std::string list;
+    if (node.isSeq())
+        for (const cv::FileNode& point : node)
+            for (const cv::FileNode& v : point) list += (list.empty() ? "" : ",") + cv::format("%.17g", (double)v);
+    if (list.empty())
+        CV_Error(cv::Error::StsBadArg, "the corner file '" + path +
+                                           "' needs {\"corners\": [[x0, y0], [x1, y1], [x2, y2], [x3, y3]]}");
+    return list;
+}
+
+int rectify(int argc, const char** argv) {
+    std::vector<std::string> files;
+    OIIO::ArgParse ap;
+    ap.exit_on_error(false).add_help(false);
+    ap.intro("mipwarp_rectify -- a fronto-parallel image of a planar object in a photo, filtered by mipwarp")
+        .usage("mipwarp_rectify INPUT OUTPUT --corners x0,y0,x1,y1,x2,y2,x3,y3 [options]");
+    ap.arg("--help").help("print this help and exit").store_true();
+    ap.arg("filename").hidden().action([&](OIIO::cspan<const char*> a) { files.emplace_back(a[0]); });
+    ap.arg("--corners CORNERS")
+        .help("the object's corners clockwise from top-left, in pixel coordinates of INPUT: "
+              "x0,y0,x1,y1,x2,y2,x3,y3, or a JSON file {\"corners\": [[x0, y0], ...]}");
+    ap.arg("--size WxH").help("output size (default: implied by the corners; one side 0 keeps their aspect ratio)");
+    ap.arg("--filter NAME").help("gaussian, trilinear, ewa or linear (OpenCV's warp, unfiltered)").defaultval("gaussian");
+    ap.arg("--texels M").help("texel budget per pixel of the gaussian filter, in [1, 1024]").defaultval(32);
+    ap.arg("--border MODE").help("constant, replicate, reflect, reflect101, wrap or transparent").defaultval("constant");
+    ap.arg("--border-value V").help("value outside INPUT with constant border: one number, or one per channel").defaultval("0");
+    ap.arg("--depth FORMAT").help("output bit depth: same (as INPUT), uint8, uint16, half or float").defaultval("same");
+    if (ap.parse_args(argc, argv) < 0) CV_Error(cv::Error::StsBadArg, ap.geterror() + " (see --help)");
+    if (ap["help"].get<int>()) {
+        ap.print_help();
+        return 0;
+    }
+
+    if (files.size() != 2) CV_Error(cv::Error::StsBadArg, "need INPUT and OUTPUT (see --help)");
+    const std::string cornerText = ap["corners"].as_string();
+    if (cornerText.empty()) CV_Error(cv::Error::StsBadArg, "need --corners x0,y0,x1,y1,x2,y2,x3,y3 (see --help)");
+    const Corners corners =
+        parseCorners(std::filesystem::is_regular_file(cornerText) ? cornersFromJson(cornerText) : cornerText);
+    const std::string size = ap["size"].as_string();
+    WarpOptions options;
+    options.filter = parseFilter(ap["filter"].as_string());
+    options.texels = ap["texels"].get<int>();
+    options.border = parseBorder(ap["border"].as_string());
+    options.borderValue = parseScalar(ap["border-value"].as_string());
+    const OIIO::TypeDesc depth = parseFormat(ap["depth"].as_string());
+    const std::string &input = files[0], &output = files[1];
+    cv::mipwarp::io::checkWritable(output);
+
+    const auto start = std::chrono::steady_clock::now();
+    OIIO::TypeDesc fileFormat;
+    const cv::mipwarp::Mipmap pyramid = cv::mipwarp::io::readMipmap(input, &fileFormat);
+    const auto read = std::chrono::steady_clock::now();
+    const cv::Size dsize = rectifiedSize(corners, size.empty() ? cv::Size() : parseSize(size));
+    const cv::Matx33d M = rectifyHomography(corners, dsize);
+    const cv::Mat result = warp(pyramid, M, dsize, options);
+    const auto warped = std::chrono::steady_clock::now();
+    const OIIO::TypeDesc outFormat = depth == OIIO::TypeUnknown ? fileFormat : depth;
+    cv::mipwarp::io::writeImage(output, result, outFormat);
+    const auto written = std::chrono::steady_clock::now();
+
+    const auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+    const cv::Mat& src = pyramid.level(0);
+    std::cout << "input   " << input << ": " << src.cols << "x" << src.rows << ", " << src.channels() << " channels, "
+              << fileFormat.c_str() << ", " << pyramid.levels() << " MIP levels\n"
+              << "output  " << output << ": " << dsize.width << "x" << dsize.height << ", " << outFormat.c_str()
+              << "\nfilter  " << options.filter.name << " (texels " << options.texels << ")\n"
+              << "homography (input to output pixels):\n" << formatMatrix(M)
+              << cv::format("time    read and pyramid %.1f ms, warp %.1f ms, write %.1f ms\n", ms(start, read), ms(read, warped),
+                            ms(warped, written));
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, const char** argv) {
+    return runTool("mipwarp_rectify", [&] { return rectify(argc, argv); });
+}

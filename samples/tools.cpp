@@ -1,0 +1,188 @@
+// Shared pieces of the sample tools: command-line values, the two homographies
+// and the warp call.
+#include "tools.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+
+namespace mipwarp_tools {
+namespace {
+
+[[noreturn]] void fail(const std::string& message) { CV_Error(cv::Error::StsBadArg, message); }
+
+std::string oneLine(std::string s) {
+    std::string out;
+    for (char c : s) {
+        if (c == '\n') c = ' ';
+        if (c == ' ' && !out.empty() && out.back() == ' ') continue;
+        out += c;
+    }
+    while (!out.empty() && out.back() == ' ') out.pop_back();
+    return out;
+}
+
+double radians(double degrees) { return degrees * CV_PI / 180.0; }
+
+} // namespace
+
+const std::vector<Filter>& filters() {
+    static const std::vector<Filter> all = {{"gaussian", cv::mipwarp::FILTER_GAUSSIAN},
+                                            {"trilinear", cv::mipwarp::FILTER_TRILINEAR},
+                                            {"ewa", cv::mipwarp::FILTER_EWA},
+                                            {"linear", -1}};
+    return all;
+}
+
+Filter parseFilter(const std::string& name) {
+    for (const Filter& f : filters())
+        if (f.name == name) return f;
+    fail("unknown filter '" + name + "': use gaussian, trilinear, ewa or linear");
+}
+
+int parseBorder(const std::string& name) {
+    static const std::vector<std::pair<std::string, int>> borders = {
+        {"constant", cv::BORDER_CONSTANT}, {"replicate", cv::BORDER_REPLICATE},
+        {"reflect", cv::BORDER_REFLECT},   {"reflect101", cv::BORDER_REFLECT_101},
+        {"wrap", cv::BORDER_WRAP},         {"transparent", cv::BORDER_TRANSPARENT}};
+    for (const auto& b : borders)
+        if (b.first == name) return b.second;
+    fail("unknown border '" + name + "': use constant, replicate, reflect, reflect101, wrap or transparent");
+}
+
+OIIO::TypeDesc parseFormat(const std::string& name) {
+    if (name == "same") return OIIO::TypeUnknown;
+    if (name == "uint8") return OIIO::TypeDesc::UINT8;
+    if (name == "uint16") return OIIO::TypeDesc::UINT16;
+    if (name == "half") return OIIO::TypeDesc::HALF;
+    if (name == "float") return OIIO::TypeDesc::FLOAT;
+    fail("unknown bit depth '" + name + "': use same, uint8, uint16, half or float");
+}
+
+std::vector<double> parseNumbers(const std::string& text, const std::string& what) {
+    std::vector<double> values;
+    std::stringstream in(text);
+    std::string item;
+    while (std::getline(in, item, ',')) {
+        char* end = nullptr;
+        const double v = std::strtod(item.c_str(), &end);
+        if (item.empty() || *end != '\0' || !std::isfinite(v))
+            fail("bad " + what + " '" + text + "': '" + item + "' is not a number");
+        values.push_back(v);
+    }
+    if (values.empty()) fail("bad " + what + " '" + text + "': no numbers");
+    return values;
+}
+
+cv::Size parseSize(const std::string& text) {
+    const size_t x = text.find('x');
+    int w = -1, h = -1;
+    char* end = nullptr;
+    if (x != std::string::npos) {
+        w = (int)std::strtol(text.c_str(), &end, 10);
+        const bool wOk = end == text.c_str() + x;
+        h = (int)std::strtol(text.c_str() + x + 1, &end, 10);
+        if (!wOk || *end != '\0' || x + 1 == text.size()) w = -1;
+    }
+    if (w < 0 || h < 0 || (w == 0 && h == 0) || w > 65536 || h > 65536)
+        fail("bad size '" + text + "': use WxH, e.g. 640x480 (one side may be 0 to keep the aspect ratio)");
+    return cv::Size(w, h);
+}
+
+cv::Scalar parseScalar(const std::string& text) {
+    const std::vector<double> v = parseNumbers(text, "border value");
+    if (v.size() > 4) fail("bad border value '" + text + "': at most 4 numbers");
+    if (v.size() == 1) return cv::Scalar::all(v[0]);
+    cv::Scalar s;
+    for (size_t i = 0; i < v.size(); ++i) s[(int)i] = v[i];
+    return s;
+}
+
+Corners parseCorners(const std::string& text) {
+    const std::vector<double> v = parseNumbers(text, "corner list");
+    if (v.size() != 8)
+        fail("bad corner list '" + text + "': need 8 numbers x0,y0,x1,y1,x2,y2,x3,y3, got " +
+             std::to_string(v.size()));
+    Corners c;
+    for (int i = 0; i < 4; ++i) c[i] = cv::Point2d(v[2 * i], v[2 * i + 1]);
+    // Clockwise on screen (y down) makes every turn's cross product positive.
+    for (int i = 0; i < 4; ++i) {
+        const cv::Point2d a = c[(i + 1) % 4] - c[i], b = c[(i + 2) % 4] - c[(i + 1) % 4];
+        if (!(a.cross(b) > 0))
+            fail("bad corner list '" + text +
+                 "': the corners must form a convex quad, clockwise from top-left (top-left, top-right, "
+                 "bottom-right, bottom-left)");
+    }
+    return c;
+}
+
+cv::Size rectifiedSize(const Corners& c, cv::Size requested) {
+    if (requested.width > 0 && requested.height > 0) return requested;
+    const double w = std::max(cv::norm(c[1] - c[0]), cv::norm(c[2] - c[3]));
+    const double h = std::max(cv::norm(c[3] - c[0]), cv::norm(c[2] - c[1]));
+    if (requested.width > 0) return cv::Size(requested.width, std::max(1, (int)std::lround(requested.width * h / w)));
+    if (requested.height > 0)
+        return cv::Size(std::max(1, (int)std::lround(requested.height * w / h)), requested.height);
+    return cv::Size(std::max(1, (int)std::lround(w)), std::max(1, (int)std::lround(h)));
+}
+
+cv::Matx33d rectifyHomography(const Corners& c, cv::Size size) {
+    const double w = size.width - 0.5, h = size.height - 0.5;
+    const cv::Point2f from[4] = {c[0], c[1], c[2], c[3]};
+    const cv::Point2f to[4] = {{-0.5f, -0.5f}, {(float)w, -0.5f}, {(float)w, (float)h}, {-0.5f, (float)h}};
+    return cv::Matx33d(cv::getPerspectiveTransform(from, to, cv::DECOMP_LU));
+}
+
+cv::Matx33d groundPlaneHomography(cv::Size texture, cv::Size output, const GroundCamera& cam) {
+    if (!(cam.height > 0) || !std::isfinite(cam.height)) fail("the camera height must be positive");
+    if (!(cam.pitch > -90 && cam.pitch <= 90)) fail("the pitch must be in (-90, 90] degrees");
+    if (!(cam.fov > 0 && cam.fov < 180)) fail("the field of view must be in (0, 180) degrees");
+    if (!std::isfinite(cam.yaw)) fail("the yaw must be a finite number of degrees");
+    const double p = radians(cam.pitch), y = radians(cam.yaw);
+    const double f = output.width * 0.5 / std::tan(radians(cam.fov) * 0.5);
+    const cv::Matx33d K(f, 0, (output.width - 1) * 0.5, 0, f, (output.height - 1) * 0.5, 0, 0, 1);
+    // Rows: the camera's right, down and forward axes in ground coordinates
+    // (x east, y north, z up); forward is pitched down, then yawed to the right.
+    const cv::Matx33d R(std::cos(y), -std::sin(y), 0,                                    //
+                        -std::sin(p) * std::sin(y), -std::sin(p) * std::cos(y), -std::cos(p), //
+                        std::cos(p) * std::sin(y), std::cos(p) * std::cos(y), -std::sin(p));
+    // Texture pixel (u, v, 1) to the ground point minus the camera centre (0, 0, height).
+    const double s = 1.0 / texture.width;
+    const cv::Matx33d G(s, 0, 0, 0, -s, 0, 0, 0, -cam.height);
+    return K * R * G;
+}
+
+cv::Mat warp(const cv::mipwarp::Mipmap& pyramid, const cv::Matx33d& M, cv::Size size, const WarpOptions& o) {
+    // BORDER_TRANSPARENT keeps what dst held: start from zeros, not uninitialised memory.
+    cv::Mat dst = cv::Mat::zeros(size, pyramid.type());
+    if (o.filter.mipwarp < 0) {
+        cv::warpPerspective(pyramid.level(0), dst, M, size, cv::INTER_LINEAR, o.border, o.borderValue);
+    } else {
+        cv::mipwarp::WarpParams params;
+        params.filter = o.filter.mipwarp;
+        params.texels = o.texels;
+        cv::mipwarp::warpPerspective(pyramid, dst, M, size, cv::INTER_LINEAR, o.border, o.borderValue, params);
+    }
+    return dst;
+}
+
+int runTool(const char* tool, const std::function<int()>& body) {
+    try {
+        return body();
+    } catch (const cv::Exception& e) {
+        std::cerr << tool << ": error: " << oneLine(e.err) << "\n";
+    } catch (const std::exception& e) {
+        std::cerr << tool << ": error: " << oneLine(e.what()) << "\n";
+    }
+    return 1;
+}
+
+std::string formatMatrix(const cv::Matx33d& M) {
+    std::string s;
+    for (int r = 0; r < 3; ++r)
+        s += cv::format("  [%14.8g %14.8g %14.8g]\n", M(r, 0), M(r, 1), M(r, 2));
+    return s;
+}
+
+} // namespace mipwarp_tools

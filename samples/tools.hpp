@@ -1,0 +1,99 @@
+// What the sample tools share: the names of filters, borders and formats on
+// their command lines, the two homographies they build (rectification and the
+// ground-plane camera), and the warp they run. The tests call these too, so a
+// tool's output can be checked against the library called directly.
+#ifndef MIPWARP_SAMPLES_TOOLS_HPP
+#define MIPWARP_SAMPLES_TOOLS_HPP
+
+#include <opencv2/mipwarp.hpp>
+#include <opencv2/mipwarp_io.hpp>
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace mipwarp_tools {
+
+//! A filter a tool can run: mipwarp's three, or OpenCV's own warp as the aliased baseline.
+struct Filter {
+    std::string name; //!< as on the command line: gaussian, trilinear, ewa, linear
+    int mipwarp;      //!< a cv::mipwarp::FootprintFilter, or -1 for cv::warpPerspective with INTER_LINEAR
+};
+
+//! Every filter, in the order of the montage.
+const std::vector<Filter>& filters();
+//! The filter called `name`; throws listing the names otherwise.
+Filter parseFilter(const std::string& name);
+//! constant, replicate, reflect, reflect101, wrap, transparent as a cv::BorderTypes.
+int parseBorder(const std::string& name);
+//! same (TypeUnknown), uint8, uint16, half or float.
+OIIO::TypeDesc parseFormat(const std::string& name);
+//! "WxH" with W, H > 0, or with one of them 0 for "from the other and the aspect ratio".
+cv::Size parseSize(const std::string& text);
+//! A comma-separated list of numbers, `what` naming it in the error message.
+std::vector<double> parseNumbers(const std::string& text, const std::string& what);
+
+//! The four corners of a planar object, clockwise from top-left, in pixel coordinates.
+using Corners = std::array<cv::Point2d, 4>;
+//! "x0,y0,x1,y1,x2,y2,x3,y3"; throws unless it is 8 finite numbers forming a convex quad.
+Corners parseCorners(const std::string& text);
+
+/** @brief The output size the corners imply: the longer of each pair of
+opposite edges, so no side is shrunk. A 0 in `requested` is filled in from
+the other side and that aspect ratio; a full `requested` is returned as is.
+*/
+cv::Size rectifiedSize(const Corners& corners, cv::Size requested = cv::Size());
+
+/** @brief The homography taking the corners to the outer corners of a
+`size` image: (-0.5, -0.5), (w - 0.5, -0.5), (w - 0.5, h - 0.5), (-0.5, h - 0.5),
+since pixel centres are at integers and the object's edges are the image's.
+*/
+cv::Matx33d rectifyHomography(const Corners& corners, cv::Size size);
+
+//! A pinhole camera above an infinite ground plane (the paper's Figure 5 setting).
+struct GroundCamera {
+    double height = 0.25; //!< above the plane, in texture widths (one tile of the texture is 1 x aspect)
+    double pitch = 20.0;  //!< degrees below the horizon of the optical axis, in (0, 90]
+    double yaw = 30.0;    //!< degrees, turning right, about the vertical
+    double fov = 60.0;    //!< horizontal field of view in degrees, in (0, 180)
+};
+
+/** @brief The homography from texture pixels to output pixels for a texture
+tiled on the ground plane z = 0, seen by `camera` in an `output` image.
+
+The camera stands at the origin of the plane, texture pixel (u, v) lies at
+ground point (u, -v) / texture.width (texture rows run away from the camera
+when yaw is 0, so the texture reads upright), and the focal length is
+(output.width / 2) / tan(fov / 2) with the principal point at the image centre.
+Points above the horizon have w < 0 (behind the camera).
+*/
+cv::Matx33d groundPlaneHomography(cv::Size texture, cv::Size output, const GroundCamera& camera);
+
+//! The options every warp of a tool takes.
+struct WarpOptions {
+    Filter filter{"gaussian", cv::mipwarp::FILTER_GAUSSIAN};
+    int texels = 32;
+    int border = cv::BORDER_CONSTANT;
+    cv::Scalar borderValue;
+};
+
+/** @brief Warps with `M` (source to destination) into a new `size` image.
+`source` must be `pyramid.level(0)`; cv::warpPerspective reads it for the
+linear filter, mipwarp the pyramid otherwise. BORDER_TRANSPARENT leaves zeros.
+*/
+cv::Mat warp(const cv::mipwarp::Mipmap& pyramid, const cv::Matx33d& M, cv::Size size, const WarpOptions& options);
+
+//! Scalar from a list of 1 to 4 numbers (a single one fills every channel).
+cv::Scalar parseScalar(const std::string& text);
+
+//! Runs a tool's body: a cv::Exception or std::exception becomes
+//! "tool: error: message" on one line of stderr and exit code 1.
+int runTool(const char* tool, const std::function<int()>& body);
+
+//! The matrix, row by row, for the tools' report.
+std::string formatMatrix(const cv::Matx33d& M);
+
+} // namespace mipwarp_tools
+
+#endif // MIPWARP_SAMPLES_TOOLS_HPP

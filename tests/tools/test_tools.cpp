@@ -1,0 +1,192 @@
+// mipwarp_rectify and mipwarp_plane run as programs on small files of every
+// kind; their outputs must be what the library gives when called directly.
+#include "tool_testing.hpp"
+
+namespace mipwarp_tools {
+namespace {
+
+using cv::mipwarp::Mipmap;
+namespace io = cv::mipwarp::io;
+
+const char* const kCorners = "6.5,4,40,9,37.5,30,3,26";
+
+// What the rectify tool must write for `input` with kCorners and `options`.
+cv::Mat expectedRectified(const Mipmap& pyramid, const WarpOptions& options = WarpOptions()) {
+    const Corners corners = parseCorners(kCorners);
+    const cv::Size size = rectifiedSize(corners);
+    return warp(pyramid, rectifyHomography(corners, size), size, options);
+}
+
+class Rectify : public Scratch {};
+
+TEST_F(Rectify, KeepsTypeChannelsAndFormatOfEveryKindOfFile) {
+    struct Case {
+        const char* name;
+        int type;
+        OIIO::TypeDesc format;
+        double tolerance; // the file's own quantisation of the tool's output
+    };
+    const Case cases[] = {{"page.png", CV_8UC3, OIIO::TypeDesc::UINT8, 0},
+                          {"page16.tif", CV_16UC1, OIIO::TypeDesc::UINT16, 0},
+                          {"page.exr", CV_32FC3, OIIO::TypeDesc::HALF, 1e-3},
+                          // Alpha is premultiplied on reading and undone on writing: one 8-bit step.
+                          {"rgba.png", CV_8UC4, OIIO::TypeDesc::UINT8, 1}};
+    for (const Case& c : cases) {
+        io::writeImage(path(c.name), pattern({44, 34}, c.type), c.format);
+        const std::string out = path(std::string("out_") + c.name);
+        const Outcome r = run(MIPWARP_RECTIFY, path(c.name) + " " + out + " --corners " + kCorners, dir_);
+        ASSERT_EQ(r.code, 0) << r.err;
+        EXPECT_NE(r.out.find("homography"), std::string::npos);
+        OIIO::TypeDesc format;
+        const cv::Mat got = io::readImage(out, &format);
+        const cv::Mat want = expectedRectified(io::readMipmap(path(c.name)));
+        EXPECT_EQ(format, c.format) << c.name;
+        EXPECT_EQ(got.type(), c.type) << c.name;
+        EXPECT_EQ(got.size(), cv::Size(35, 22)) << c.name; // the longer edges: 34.7 and 22.3 pixels
+        EXPECT_LE(maxDifference(got, want), c.tolerance) << c.name;
+    }
+}
+
+TEST_F(Rectify, OptionsReachTheWarp) {
+    io::writeImage(path("in.png"), pattern({44, 34}, CV_8UC3));
+    std::ofstream(path("corners.json")) << "{\"corners\": [[6.5, 4], [40, 9], [37.5, 30], [3, 26]]}";
+    const Outcome r = run(MIPWARP_RECTIFY,
+                      path("in.png") + " " + path("out.tif") + " --corners " + path("corners.json") +
+                          " --size 30x0 --filter ewa --border replicate --depth float",
+                      dir_);
+    ASSERT_EQ(r.code, 0) << r.err;
+    OIIO::TypeDesc format;
+    const cv::Mat got = io::readImage(path("out.tif"), &format);
+    EXPECT_EQ(format, OIIO::TypeDesc::FLOAT);
+    const Corners corners = parseCorners(kCorners);
+    const cv::Size size = rectifiedSize(corners, {30, 0});
+    EXPECT_EQ(size, cv::Size(30, 19));
+    WarpOptions options;
+    options.filter = parseFilter("ewa");
+    options.border = cv::BORDER_REPLICATE;
+    cv::Mat want = warp(Mipmap(io::readImage(path("in.png"))), rectifyHomography(corners, size), size, options);
+    want.convertTo(want, CV_32F, 1 / 255.0); // uint8 written as float is scaled to [0, 1]
+    EXPECT_LE(maxDifference(got, want), 1e-6);
+}
+
+TEST_F(Rectify, ReadsATxWithItsOwnLevels) {
+    if (std::string(MIPWARP_MAKETX).find("NOTFOUND") != std::string::npos) GTEST_SKIP() << "no maketx";
+    io::writeImage(path("in.tif"), pattern({64, 32}, CV_8UC3));
+    ASSERT_EQ(run(MIPWARP_MAKETX, path("in.tif") + " -o " + path("in.tx"), dir_).code, 0);
+    const Outcome r = run(MIPWARP_RECTIFY, path("in.tx") + " " + path("out.png") + " --corners 2,1,60,3,55,30,1,25", dir_);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("7 MIP levels"), std::string::npos) << r.out;
+    const Corners corners = parseCorners("2,1,60,3,55,30,1,25");
+    const cv::Size size = rectifiedSize(corners);
+    const cv::Mat want = warp(io::readMipmap(path("in.tx")), rectifyHomography(corners, size), size, WarpOptions());
+    EXPECT_EQ(maxDifference(io::readImage(path("out.png")), want), 0.0);
+}
+
+TEST_F(Rectify, ErrorsAreOneLineWithAFailingCodeAndNoOutput) {
+    io::writeImage(path("in.png"), pattern({44, 34}, CV_8UC3));
+    std::ofstream(path("text.png")) << "not an image";
+    const std::string good = std::string(" --corners ") + kCorners;
+    const std::pair<std::string, std::string> cases[] = {
+        {path("missing.png") + " " + path("out.png") + good, "no such file"},
+        {path("in.png") + " " + path("out.png") + " --corners 1,2,3", "need 8 numbers"},
+        {path("in.png") + " " + path("out.png") + " --corners 3,26,37.5,30,40,9,6.5,4", "clockwise"},
+        {path("text.png") + " " + path("out.png") + good, "cannot read"},
+        {path("in.png") + " " + path("nowhere/out.png") + good, "does not exist"},
+        {path("in.png") + " " + path("out.png") + good + " --filter box", "unknown filter"},
+        {path("in.png") + " " + path("out.png") + good + " --frobnicate", "frobnicate"},
+    };
+    for (const auto& c : cases) {
+        const Outcome r = run(MIPWARP_RECTIFY, c.first, dir_);
+        EXPECT_EQ(r.code, 1) << c.first;
+        EXPECT_NE(r.err.find(c.second), std::string::npos) << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    }
+    EXPECT_EQ(listing(), (std::vector<std::string>{"in.png", "text.png"}));
+}
+
+TEST_F(Rectify, HelpDescribesEveryOption) {
+    const Outcome r = run(MIPWARP_RECTIFY, "--help", dir_);
+    EXPECT_EQ(r.code, 0);
+    for (const char* option : {"--corners", "--size", "--filter", "--texels", "--border", "--depth"})
+        EXPECT_NE(r.out.find(option), std::string::npos) << option;
+}
+
+TEST(RectifyHomography, MapsTheCornersToTheOutputsOuterCorners) {
+    const Corners c = parseCorners(kCorners);
+    const cv::Matx33d M = rectifyHomography(c, {34, 26});
+    const cv::Point2d want[4] = {{-0.5, -0.5}, {33.5, -0.5}, {33.5, 25.5}, {-0.5, 25.5}};
+    for (int i = 0; i < 4; ++i) {
+        const cv::Vec3d p = M * cv::Vec3d(c[i].x, c[i].y, 1);
+        EXPECT_NEAR(p[0] / p[2], want[i].x, 1e-9);
+        EXPECT_NEAR(p[1] / p[2], want[i].y, 1e-9);
+    }
+}
+
+// Ground points straight ahead at distance d map to the row cy + f tan(atan(h / d) - pitch),
+// so the horizon (d -> infinity) is at cy - f tan(pitch) and the point at h / tan(pitch)
+// is the image centre, whatever the yaw.
+TEST(GroundPlaneHomography, HorizonAndCentreFollowThePitch) {
+    const cv::Size texture(128, 128), out(320, 200);
+    GroundCamera cam;
+    cam.height = 0.5, cam.pitch = 25, cam.yaw = 40, cam.fov = 70;
+    const cv::Matx33d M = groundPlaneHomography(texture, out, cam);
+    const double f = 160 / std::tan(35 * CV_PI / 180), cx = 159.5, cy = 99.5, p = 25 * CV_PI / 180;
+    const double y = 40 * CV_PI / 180;
+    const auto project = [&](double distance) { // ground point ahead, in texture pixels
+        const cv::Vec3d q = M * cv::Vec3d(distance * std::sin(y) * 128, -distance * std::cos(y) * 128, 1);
+        return cv::Point2d(q[0] / q[2], q[1] / q[2]);
+    };
+    const cv::Point2d centre = project(0.5 / std::tan(p));
+    EXPECT_NEAR(centre.x, cx, 1e-9);
+    EXPECT_NEAR(centre.y, cy, 1e-9);
+    const cv::Point2d far = project(1e9);
+    EXPECT_NEAR(far.x, cx, 1e-6);
+    EXPECT_NEAR(far.y, cy - f * std::tan(p), 1e-6);
+}
+
+class Plane : public Scratch {};
+
+TEST_F(Plane, MontageHoldsEveryFilterAsTheLibraryRendersIt) {
+    io::writeImage(path("tex.png"), pattern({32, 32}, CV_8UC3));
+    const Outcome r = run(MIPWARP_PLANE,
+                      path("tex.png") + " " + path("one.png") + " --size 80x50 --height 0.3 --pitch 15 --yaw 10",
+                      dir_);
+    ASSERT_EQ(r.code, 0) << r.err;
+    GroundCamera cam;
+    cam.height = 0.3, cam.pitch = 15, cam.yaw = 10;
+    const Mipmap pyramid(io::readImage(path("tex.png")));
+    const cv::Matx33d M = groundPlaneHomography({32, 32}, {80, 50}, cam);
+    WarpOptions options;
+    options.border = cv::BORDER_WRAP;
+    EXPECT_EQ(maxDifference(io::readImage(path("one.png")), warp(pyramid, M, {80, 50}, options)), 0.0);
+
+    const Outcome all = run(MIPWARP_PLANE,
+                        path("tex.png") + " " + path("all.exr") + " --size 80x50 --height 0.3 --pitch 15 --yaw 10 "
+                                                                  "--filter all --depth half",
+                        dir_);
+    ASSERT_EQ(all.code, 0) << all.err;
+    OIIO::TypeDesc format;
+    const cv::Mat montage = io::readImage(path("all.exr"), &format);
+    EXPECT_EQ(format, OIIO::TypeDesc::HALF);
+    ASSERT_EQ(montage.size(), cv::Size(4 * 80, 50));
+    for (size_t i = 0; i < filters().size(); ++i) {
+        options.filter = filters()[i];
+        cv::Mat want;
+        warp(pyramid, M, {80, 50}, options).convertTo(want, CV_32F, 1 / 255.0);
+        // Below the label, the panel is the filter's own rendering.
+        const cv::Rect below(0, 25, 80, 25);
+        EXPECT_LE(maxDifference(montage.colRange(80 * (int)i, 80 * (int)(i + 1))(below), want(below)), 1e-3)
+            << filters()[i].name;
+    }
+}
+
+TEST_F(Plane, RejectsABadCamera) {
+    io::writeImage(path("tex.png"), pattern({8, 8}, CV_8UC1));
+    const Outcome r = run(MIPWARP_PLANE, path("tex.png") + " " + path("out.png") + " --fov 200", dir_);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("field of view"), std::string::npos) << r.err;
+    EXPECT_EQ(listing(), std::vector<std::string>{"tex.png"});
+}
+
+} // namespace
+} // namespace mipwarp_tools
