@@ -20,6 +20,6 @@ fi
 
 python_packages=(
   nanobind scikit-build-core numpy opencv-python-headless OpenImageIO
-  pytest matplotlib tqdm
+  pytest matplotlib tqdm dask distributed
 )
 python3 -m pip install -q --disable-pip-version-check "${python_packages[@]}"

@@ -1,0 +1,142 @@
+"""What the Python tools share, mirroring ``samples/tools.hpp``: the names on
+their command lines, the rectifying homography, the warp call and the way a
+tool fails (one line on stderr, exit code 1)."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from typing import Callable, Sequence
+
+import cv2
+import numpy as np
+
+import mipwarp
+
+from ._io import ToolError
+
+#: Every filter, in the order of the montage: mipwarp's three, then cv2's own warp as the aliased baseline.
+FILTERS = {"gaussian": mipwarp.FILTER_GAUSSIAN, "trilinear": mipwarp.FILTER_TRILINEAR,
+           "ewa": mipwarp.FILTER_EWA, "linear": None}
+BORDERS = {"constant": mipwarp.BORDER_CONSTANT, "replicate": mipwarp.BORDER_REPLICATE,
+           "reflect": mipwarp.BORDER_REFLECT, "reflect101": mipwarp.BORDER_REFLECT_101,
+           "wrap": mipwarp.BORDER_WRAP, "transparent": mipwarp.BORDER_TRANSPARENT}
+DEPTHS = {"same": None, "uint8": "uint8", "uint16": "uint16", "half": "half", "float": "float"}
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse with the tools' one-line errors and exit code 1."""
+
+    def error(self, message: str):
+        self.exit(1, f"{self.prog}: error: {message} (see --help)\n")
+
+
+def choice(table: dict, what: str) -> Callable[[str], str]:
+    """An argparse type accepting the keys of `table`, with the tools' message otherwise."""
+    def check(name: str) -> str:
+        if name not in table:
+            raise argparse.ArgumentTypeError(f"unknown {what} '{name}': use {', '.join(table)}")
+        return name
+    return check
+
+
+def numbers(text: str, what: str) -> list[float]:
+    """A comma-separated list of finite numbers."""
+    values = []
+    for item in text.split(","):
+        try:
+            v = float(item)
+        except ValueError:
+            raise ToolError(f"bad {what} '{text}': '{item}' is not a number") from None
+        if not math.isfinite(v):
+            raise ToolError(f"bad {what} '{text}': '{item}' is not a number")
+        values.append(v)
+    return values
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """"WxH" as (W, H); one side may be 0 for "from the other and the aspect ratio"."""
+    w, sep, h = text.partition("x")
+    try:
+        size = (int(w or 0), int(h))
+    except ValueError:
+        size = (-1, -1)
+    if not sep or min(size) < 0 or size == (0, 0) or max(size) > 65536:
+        raise ToolError(f"bad size '{text}': use WxH, e.g. 640x480 (one side may be 0 to keep the aspect ratio)")
+    return size
+
+
+def border_value(text: str) -> tuple[float, float, float, float]:
+    """One number for every channel, or one per channel."""
+    v = numbers(text, "border value")
+    if len(v) > 4:
+        raise ToolError(f"bad border value '{text}': at most 4 numbers")
+    return tuple(v * 4)[:4] if len(v) == 1 else tuple(v + [0.0] * (4 - len(v)))
+
+
+def parse_corners(text: str) -> np.ndarray:
+    """"x0,y0,...,x3,y3" clockwise from top-left as a 4x2 array; the quad must be convex."""
+    v = numbers(text, "corner list")
+    if len(v) != 8:
+        raise ToolError(f"bad corner list '{text}': need 8 numbers x0,y0,x1,y1,x2,y2,x3,y3, got {len(v)}")
+    c = np.array(v, dtype=np.float64).reshape(4, 2)
+    for i in range(4):  # clockwise on screen (y down): every turn's cross product is positive
+        a, b = c[(i + 1) % 4] - c[i], c[(i + 2) % 4] - c[(i + 1) % 4]
+        if not a[0] * b[1] - a[1] * b[0] > 0:
+            raise ToolError(f"bad corner list '{text}': the corners must form a convex quad, clockwise from "
+                            "top-left (top-left, top-right, bottom-right, bottom-left)")
+    return c
+
+
+def rectified_size(c: np.ndarray, requested: tuple[int, int] = (0, 0)) -> tuple[int, int]:
+    """The output size the corners imply: the longer of each pair of opposite edges;
+    a 0 in `requested` is filled in from the other side and that aspect ratio."""
+    if requested[0] > 0 and requested[1] > 0:
+        return requested
+    w = max(np.linalg.norm(c[1] - c[0]), np.linalg.norm(c[2] - c[3]))
+    h = max(np.linalg.norm(c[3] - c[0]), np.linalg.norm(c[2] - c[1]))
+    # round half away from zero, as C++'s lround
+    rnd = lambda x: max(1, int(math.floor(x + 0.5)))  # noqa: E731
+    if requested[0] > 0:
+        return requested[0], rnd(requested[0] * h / w)
+    if requested[1] > 0:
+        return rnd(requested[1] * w / h), requested[1]
+    return rnd(w), rnd(h)
+
+
+def rectify_homography(c: np.ndarray, size: tuple[int, int]) -> np.ndarray:
+    """The homography taking the corners to the outer corners of a `size` image,
+    (-0.5, -0.5) ... (w - 0.5, h - 0.5): pixel centres are at integers."""
+    w, h = size[0] - 0.5, size[1] - 0.5
+    to = np.array([[-0.5, -0.5], [w, -0.5], [w, h], [-0.5, h]], np.float32)
+    return cv2.getPerspectiveTransform(c.astype(np.float32), to, solveMethod=cv2.DECOMP_LU)
+
+
+def warp(pyramid: mipwarp.Mipmap, source: np.ndarray, M: np.ndarray, size: tuple[int, int], filter: str = "gaussian",
+         texels: int = 32, border: str = "constant", value: Sequence[float] = (0, 0, 0, 0)) -> np.ndarray:
+    """Warps with M (source to destination) into a new (h, w, c) array of `size` = (w, h).
+    `source` is pyramid.level(0): cv2 reads it for the linear filter, mipwarp the pyramid otherwise.
+    BORDER_TRANSPARENT leaves zeros."""
+    dst = np.zeros((size[1], size[0], source.shape[2]), source.dtype)
+    if FILTERS[filter] is None:
+        out = cv2.warpPerspective(source, M, size, dst=dst.reshape(dst.shape[:2]) if dst.shape[2] == 1 else dst,
+                                  flags=cv2.INTER_LINEAR, borderMode=BORDERS[border], borderValue=tuple(value))
+        return out.reshape(dst.shape)
+    return mipwarp.warpPerspective(pyramid, M, size, dst=dst, flags=mipwarp.INTER_LINEAR,
+                                   borderMode=BORDERS[border], borderValue=tuple(value),
+                                   filter=FILTERS[filter], texels=texels)
+
+
+def format_matrix(M: np.ndarray) -> str:
+    return "\n".join("  [" + " ".join(f"{v:14.8g}" for v in row) + "]" for row in M)
+
+
+def run_tool(prog: str, body: Callable[[], int]) -> int:
+    """Runs a tool's body: a ToolError, a ValueError from mipwarp or an OSError
+    becomes "prog: error: message" on one line of stderr and exit code 1."""
+    try:
+        return body()
+    except (ToolError, ValueError, OSError) as e:
+        print(f"{prog}: error: {' '.join(str(e).split())}", file=sys.stderr)
+        return 1

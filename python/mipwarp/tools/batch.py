@@ -1,0 +1,195 @@
+"""mipwarp-batch: one homography, or one per file from a JSON or CSV list,
+applied to many images in parallel, with a progress bar.
+
+Jobs that read the same source share one Mipmap: the pyramid is built (or read
+from a .tx) once per source and warped for each of its outputs. A failing job
+is reported and the others go on; the exit code is 1 if any failed. Without
+``--scheduler`` the jobs run in a local process pool; with it, on a Dask
+distributed cluster (the workers need mipwarp and OpenImageIO installed and the
+files on a shared path).
+
+A job list is a JSON array of objects, or a CSV file with a header row, with
+the fields ``input``, ``output`` (optional: OUTDIR/<input's name>),
+``homography`` (9 numbers row by row, source to destination pixels; in CSV as
+columns h00..h22 or one ``homography`` column of 9 space-separated numbers) and
+``size`` (optional "WxH"; default --size, else the input's size).
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import csv
+import json
+import os
+import sys
+from dataclasses import dataclass, field
+
+import numpy as np
+from tqdm import tqdm
+
+from . import _common as c
+from ._io import ToolError, read_mipmap, write_image
+
+
+@dataclass
+class Job:
+    output: str
+    homography: list[float]  # 9 numbers, row by row
+    size: tuple[int, int]    # (0, 0): the input's size
+
+
+@dataclass
+class Options:
+    filter: str = "gaussian"
+    texels: int = 32
+    border: str = "constant"
+    value: tuple = (0.0, 0.0, 0.0, 0.0)
+    depth: str | None = None
+
+
+@dataclass
+class Group:
+    """The jobs of one source: its pyramid is made once for all of them."""
+    input: str
+    jobs: list[Job] = field(default_factory=list)
+
+
+def run_group(group: Group, options: Options) -> list[tuple[str, str | None]]:
+    """Runs the jobs of one source; returns (output, error message or None) for each.
+    A top-level function, so that process pools and Dask can ship it."""
+    try:
+        pyramid, source, _, fmt = read_mipmap(group.input)
+    except (ToolError, ValueError, OSError) as e:
+        return [(job.output, f"{group.input}: {e}") for job in group.jobs]
+    results = []
+    for job in group.jobs:
+        try:
+            M = np.array(job.homography, dtype=np.float64).reshape(3, 3)
+            size = job.size if job.size != (0, 0) else (source.shape[1], source.shape[0])
+            result = c.warp(pyramid, source, M, size, options.filter, options.texels, options.border, options.value)
+            write_image(job.output, result, options.depth or fmt)
+            results.append((job.output, None))
+        except (ToolError, ValueError, OSError) as e:
+            results.append((job.output, " ".join(str(e).split())))
+    return results
+
+
+def _homography(record: dict, where: str) -> list[float]:
+    if all(f"h{r}{k}" in record for r in range(3) for k in range(3)):
+        text = ",".join(str(record[f"h{r}{k}"]) for r in range(3) for k in range(3))
+    elif "homography" in record:
+        h = record["homography"]
+        text = ",".join(str(v) for v in np.ravel(h)) if not isinstance(h, str) else ",".join(h.split())
+    else:
+        raise ToolError(f"{where}: no homography (give 'homography' or h00..h22)")
+    values = c.numbers(text, f"homography of {where}")
+    if len(values) != 9:
+        raise ToolError(f"{where}: the homography needs 9 numbers, got {len(values)}")
+    return values
+
+
+def read_list(path: str) -> list[dict]:
+    """The records of a JSON or CSV job list."""
+    try:
+        with open(path, newline="") as f:
+            if path.lower().endswith(".csv"):
+                return list(csv.DictReader(f))
+            records = json.load(f)
+    except OSError as e:
+        raise ToolError(f"cannot read the job list '{path}': {e.strerror}") from None
+    except ValueError as e:
+        raise ToolError(f"cannot read the job list '{path}': {e}") from None
+    if not isinstance(records, list) or not all(isinstance(r, dict) for r in records):
+        raise ToolError(f"the job list '{path}' must be a JSON array of objects")
+    return records
+
+
+def plan(args) -> list[Group]:
+    """The groups of jobs, one per source, in the order the sources first appear."""
+    default_size = c.parse_size(args.size) if args.size else (0, 0)
+    if args.list:
+        records = read_list(args.list)
+    else:
+        if args.homography is None:
+            raise ToolError("give --homography or --list (see --help)")
+        records = [{"input": name, "homography": args.homography.replace(",", " ")} for name in args.inputs]
+    groups: dict[str, Group] = {}
+    for i, record in enumerate(records):
+        where = f"job {i + 1}"
+        if not record.get("input"):
+            raise ToolError(f"{where}: no input")
+        source = str(record["input"])
+        if not record.get("output") and not args.outdir:
+            raise ToolError(f"{where}: no output, and no --outdir")
+        output = str(record.get("output") or os.path.join(args.outdir, os.path.basename(source)))
+        size = c.parse_size(str(record["size"])) if record.get("size") else default_size
+        groups.setdefault(source, Group(source)).jobs.append(Job(output, _homography(record, where), size))
+    return list(groups.values())
+
+
+def parser() -> c.Parser:
+    p = c.Parser(prog="mipwarp-batch", description=__doc__.split("\n\n")[0].replace("\n", " "),
+                 epilog="Job lists: " + " ".join(__doc__.split("\n\n")[2].split()))
+    p.add_argument("inputs", nargs="*", metavar="INPUT", help="images to warp with --homography")
+    p.add_argument("--homography", metavar="H", help="h00,h01,...,h22: one homography (source to destination) for all")
+    p.add_argument("--list", metavar="FILE", help="a JSON or CSV job list, one homography per job")
+    p.add_argument("--outdir", metavar="DIR", help="folder of the outputs the list does not name")
+    p.add_argument("--size", metavar="WxH", help="output size (default: each input's)")
+    p.add_argument("--filter", default="gaussian", type=c.choice(c.FILTERS, "filter"),
+                   help="gaussian, trilinear, ewa or linear; default gaussian")
+    p.add_argument("--texels", type=int, default=32, metavar="M", help="texel budget of the gaussian filter")
+    p.add_argument("--border", default="constant", type=c.choice(c.BORDERS, "border"), metavar="MODE",
+                   help="constant, replicate, reflect, reflect101, wrap or transparent")
+    p.add_argument("--border-value", default="0", metavar="V", help="one number, or one per channel")
+    p.add_argument("--depth", default="same", type=c.choice(c.DEPTHS, "bit depth"), metavar="FORMAT",
+                   help="output bit depth: same (as each input), uint8, uint16, half or float")
+    p.add_argument("--jobs", type=int, default=os.cpu_count(), metavar="N", help="local worker processes")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run on the Dask distributed cluster whose scheduler is at ADDRESS (tcp://host:8786)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    return p
+
+
+def _local(groups, options, jobs):
+    """(group, results) as each group finishes, from a local process pool."""
+    with concurrent.futures.ProcessPoolExecutor(max_workers=max(1, jobs)) as pool:
+        futures = {pool.submit(run_group, g, options): g for g in groups}
+        for future in concurrent.futures.as_completed(futures):
+            yield futures[future], future.result()
+
+
+def _dask(groups, options, address):
+    """(group, results) as each group finishes, from a Dask distributed cluster."""
+    from distributed import Client, as_completed
+
+    with Client(address) as client:
+        futures = {client.submit(run_group, g, options, pure=False): g for g in groups}
+        for future in as_completed(futures):
+            yield futures[future], future.result()
+
+
+def batch(argv: list[str] | None) -> int:
+    a = parser().parse_args(argv)
+    if a.outdir and not os.path.isdir(a.outdir):
+        raise ToolError(f"the output folder '{a.outdir}' does not exist")
+    options = Options(a.filter, a.texels, a.border, c.border_value(a.border_value), c.DEPTHS[a.depth])
+    groups = plan(a)
+    finished = _dask(groups, options, a.scheduler) if a.scheduler else _local(groups, options, a.jobs)
+    failures = []
+    with tqdm(total=sum(len(g.jobs) for g in groups), unit="image", disable=a.quiet, file=sys.stderr) as bar:
+        for _, results in finished:
+            failures += [(out, err) for out, err in results if err]
+            bar.update(len(results))
+    for out, err in failures:
+        print(f"mipwarp-batch: failed: {out}: {err}", file=sys.stderr)
+    done = sum(len(g.jobs) for g in groups) - len(failures)
+    print(f"{done} written, {len(failures)} failed, from {len(groups)} sources")
+    return 1 if failures else 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    return c.run_tool("mipwarp-batch", lambda: batch(argv))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,131 @@
+"""mipwarp-plane: a texture tiled on an infinite ground plane, seen from a
+camera above it - the horizon test of the paper's Figure 5, where every level
+of detail appears in one picture and aliasing shows near the horizon. The twin
+of the C++ ``mipwarp_plane``; :func:`groundPlaneHomography` is its camera."""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+import cv2
+import numpy as np
+
+from . import _common as c
+from ._io import ToolError, check_writable, read_mipmap, write_image
+
+
+def groundPlaneHomography(texture: tuple[int, int], output: tuple[int, int], height: float = 0.25,
+                          pitch: float = 20.0, yaw: float = 30.0, fov: float = 60.0) -> np.ndarray:
+    """The 3x3 homography from texture pixels to output pixels for a texture
+    tiled on the ground plane z = 0, seen by a pinhole camera.
+
+    texture, output: sizes as (width, height), like cv2's dsize.
+    height: of the camera above the plane, in texture widths (one tile is 1 x aspect).
+    pitch: degrees the optical axis looks below the horizon, in (-90, 90].
+    yaw: degrees the camera turns right about the vertical.
+    fov: horizontal field of view in degrees, in (0, 180).
+
+    The camera stands above the plane's origin; texture pixel (u, v) lies at
+    ground point (u, -v) / texture width, so with yaw 0 the texture's rows run
+    away from the camera and it reads upright. The focal length is
+    (output width / 2) / tan(fov / 2), the principal point the image centre.
+    Ground straight ahead at distance d lands on row cy + f tan(atan(height / d) - pitch):
+    the horizon is row cy - f tan(pitch). Points above it have w < 0 (behind
+    the camera). Pass the result to warpPerspective with BORDER_WRAP to tile.
+    """
+    if not (height > 0 and math.isfinite(height)):
+        raise ToolError("the camera height must be positive")
+    if not -90 < pitch <= 90:
+        raise ToolError("the pitch must be in (-90, 90] degrees")
+    if not 0 < fov < 180:
+        raise ToolError("the field of view must be in (0, 180) degrees")
+    if not math.isfinite(yaw):
+        raise ToolError("the yaw must be a finite number of degrees")
+    p, y = math.radians(pitch), math.radians(yaw)
+    f = output[0] * 0.5 / math.tan(math.radians(fov) * 0.5)
+    K = np.array([[f, 0, (output[0] - 1) * 0.5], [0, f, (output[1] - 1) * 0.5], [0, 0, 1]])
+    # Rows: the camera's right, down and forward axes in ground coordinates
+    # (x east, y north, z up); forward is pitched down, then yawed to the right.
+    R = np.array([[math.cos(y), -math.sin(y), 0],
+                  [-math.sin(p) * math.sin(y), -math.sin(p) * math.cos(y), -math.cos(p)],
+                  [math.cos(p) * math.sin(y), math.cos(p) * math.cos(y), -math.sin(p)]])
+    # Texture pixel (u, v, 1) to the ground point minus the camera centre (0, 0, height).
+    s = 1.0 / texture[0]
+    G = np.diag([s, -s, -height])
+    return K @ R @ G
+
+
+def label(panel: np.ndarray, text: str) -> None:
+    """The filter's name in the panel's top-left corner, light on a dark shadow;
+    alpha, if any, is opaque under the text (as the C++ tool draws it)."""
+    white = {np.dtype(np.uint8): 255.0, np.dtype(np.uint16): 65535.0}.get(panel.dtype, 1.0)
+    scale = max(0.5, panel.shape[0] / 400.0)
+    thickness = max(1, int(math.floor(scale * 2 + 0.5)))
+    at = (int(10 * scale), int(30 * scale))
+    view = panel[..., 0] if panel.shape[2] == 1 else panel
+    cv2.putText(view, text, at, cv2.FONT_HERSHEY_SIMPLEX, scale, (0, 0, 0, white), thickness + 3, cv2.LINE_AA)
+    cv2.putText(view, text, at, cv2.FONT_HERSHEY_SIMPLEX, scale, (white,) * 4, thickness, cv2.LINE_AA)
+
+
+def parser() -> c.Parser:
+    p = c.Parser(prog="mipwarp-plane",
+                 description="A texture tiled on an infinite ground plane, filtered by mipwarp.")
+    p.add_argument("texture", metavar="TEXTURE", help="any file OpenImageIO reads (a .tx uses its MIP levels)")
+    p.add_argument("output", metavar="OUTPUT", help="the result; its extension chooses the format")
+    p.add_argument("--size", default="640x400", metavar="WxH", help="output size of each view; default 640x400")
+    p.add_argument("--height", type=float, default=0.25, metavar="H",
+                   help="camera height above the plane, in texture widths; default 0.25")
+    p.add_argument("--pitch", type=float, default=20.0, metavar="DEG",
+                   help="degrees the camera looks below the horizon; default 20")
+    p.add_argument("--yaw", type=float, default=30.0, metavar="DEG", help="degrees the camera turns right; default 30")
+    p.add_argument("--fov", type=float, default=60.0, metavar="DEG",
+                   help="horizontal field of view in degrees; default 60")
+    p.add_argument("--filter", default="gaussian", type=c.choice({**c.FILTERS, "all": None}, "filter"),
+                   metavar="NAME", help="gaussian, trilinear, ewa, linear (cv2's warp, unfiltered), or all for a "
+                                        "labelled montage of every filter side by side; default gaussian")
+    p.add_argument("--texels", type=int, default=32, metavar="M",
+                   help="texel budget per pixel of the gaussian filter, in [1, 1024]; default 32")
+    p.add_argument("--depth", default="same", type=c.choice(c.DEPTHS, "bit depth"), metavar="FORMAT",
+                   help="output bit depth: same (as TEXTURE), uint8, uint16, half or float")
+    return p
+
+
+def plane(argv: list[str] | None) -> int:
+    a = parser().parse_args(argv)
+    size = c.parse_size(a.size)
+    if 0 in size:
+        raise ToolError("--size needs both sides, e.g. 640x400")
+    chosen = list(c.FILTERS) if a.filter == "all" else [a.filter]
+    check_writable(a.output)
+
+    pyramid, source, levels, fmt = read_mipmap(a.texture)
+    th, tw, ch = source.shape
+    M = groundPlaneHomography((tw, th), size, a.height, a.pitch, a.yaw, a.fov)
+    result = np.empty((size[1], size[0] * len(chosen), ch), source.dtype)
+    times = []
+    for i, name in enumerate(chosen):
+        start = time.perf_counter()
+        panel = result[:, i * size[0]:(i + 1) * size[0]]
+        panel[...] = c.warp(pyramid, source, M, size, name, a.texels, "wrap")
+        times.append(f"{name} {1e3 * (time.perf_counter() - start):.1f} ms")
+        if len(chosen) > 1:
+            label(panel, name)
+    out_fmt = c.DEPTHS[a.depth] or fmt
+    write_image(a.output, result, out_fmt)
+
+    print(f"texture {a.texture}: {tw}x{th}, {ch} channels, {fmt}, {levels} MIP levels in the file\n"
+          f"output  {a.output}: {result.shape[1]}x{result.shape[0]}, {out_fmt}\n"
+          f"camera  height {a.height:g}, pitch {a.pitch:g}, yaw {a.yaw:g}, fov {a.fov:g}\n"
+          f"homography (texture to output pixels):\n{c.format_matrix(M)}\n"
+          f"time    {', '.join(times)}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    return c.run_tool("mipwarp-plane", lambda: plane(argv))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

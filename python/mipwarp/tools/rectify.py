@@ -1,0 +1,84 @@
+"""mipwarp-rectify: a photo of a planar object (a page, a sign, a facade) and
+its four corners in, a fronto-parallel image of it out. The twin of the C++
+``mipwarp_rectify``: same arguments, same homography, same pixels."""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+
+
+from . import _common as c
+from ._io import ToolError, check_writable, read_mipmap, write_image
+
+
+def corners_from_json(path: str) -> str:
+    """The corner list of a file {"corners": [[x0, y0], [x1, y1], [x2, y2], [x3, y3]]}."""
+    try:
+        with open(path) as f:
+            points = json.load(f)["corners"]
+        return ",".join(repr(float(v)) for point in points for v in point)
+    except (OSError, ValueError, KeyError, TypeError):
+        raise ToolError(f"the corner file '{path}' needs {{\"corners\": [[x0, y0], [x1, y1], [x2, y2], [x3, y3]]}}") \
+            from None
+
+
+def parser() -> c.Parser:
+    p = c.Parser(prog="mipwarp-rectify",
+                 description="A fronto-parallel image of a planar object in a photo, filtered by mipwarp.")
+    p.add_argument("input", metavar="INPUT", help="the photo: any file OpenImageIO reads (a .tx uses its MIP levels)")
+    p.add_argument("output", metavar="OUTPUT", help="the result; its extension chooses the format")
+    p.add_argument("--corners", required=True, metavar="CORNERS",
+                   help="the object's corners clockwise from top-left, in pixel coordinates of INPUT: "
+                        "x0,y0,x1,y1,x2,y2,x3,y3, or a JSON file {\"corners\": [[x0, y0], ...]}")
+    p.add_argument("--size", metavar="WxH",
+                   help="output size (default: implied by the corners; one side 0 keeps their aspect ratio)")
+    p.add_argument("--filter", default="gaussian", type=c.choice(c.FILTERS, "filter"),
+                   help="gaussian, trilinear, ewa or linear (cv2's warp, unfiltered); default gaussian")
+    p.add_argument("--texels", type=int, default=32, metavar="M",
+                   help="texel budget per pixel of the gaussian filter, in [1, 1024]; default 32")
+    p.add_argument("--border", default="constant", type=c.choice(c.BORDERS, "border"), metavar="MODE",
+                   help="constant, replicate, reflect, reflect101, wrap or transparent; default constant")
+    p.add_argument("--border-value", default="0", metavar="V",
+                   help="value outside INPUT with constant border: one number, or one per channel")
+    p.add_argument("--depth", default="same", type=c.choice(c.DEPTHS, "bit depth"), metavar="FORMAT",
+                   help="output bit depth: same (as INPUT), uint8, uint16, half or float")
+    return p
+
+
+def rectify(argv: list[str] | None) -> int:
+    a = parser().parse_args(argv)
+    corners = c.parse_corners(corners_from_json(a.corners) if os.path.isfile(a.corners) else a.corners)
+    requested = c.parse_size(a.size) if a.size else (0, 0)
+    value = c.border_value(a.border_value)
+    check_writable(a.output)
+
+    start = time.perf_counter()
+    pyramid, source, levels, fmt = read_mipmap(a.input)
+    read = time.perf_counter()
+    size = c.rectified_size(corners, requested)
+    M = c.rectify_homography(corners, size)
+    result = c.warp(pyramid, source, M, size, a.filter, a.texels, a.border, value)
+    warped = time.perf_counter()
+    out_fmt = c.DEPTHS[a.depth] or fmt
+    write_image(a.output, result, out_fmt)
+    written = time.perf_counter()
+
+    h, w, ch = source.shape
+    print(f"input   {a.input}: {w}x{h}, {ch} channels, {fmt}, {levels} MIP levels in the file\n"
+          f"output  {a.output}: {size[0]}x{size[1]}, {out_fmt}\n"
+          f"filter  {a.filter} (texels {a.texels})\n"
+          f"homography (input to output pixels):\n{c.format_matrix(M)}\n"
+          f"time    read and pyramid {1e3 * (read - start):.1f} ms, warp {1e3 * (warped - read):.1f} ms, "
+          f"write {1e3 * (written - warped):.1f} ms")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    return c.run_tool("mipwarp-rectify", lambda: rectify(argv))
+
+
+if __name__ == "__main__":
+    sys.exit(main())
