@@ -136,7 +136,7 @@ cv::Matx33d rectifyHomography(const Corners& c, cv::Size size) {
 
 cv::Matx33d groundPlaneHomography(cv::Size texture, cv::Size output, const GroundCamera& cam) {
     if (!(cam.height > 0) || !std::isfinite(cam.height)) fail("the camera height must be positive");
-    if (!(cam.pitch > -90 && cam.pitch <= 90)) fail("the pitch must be in (-90, 90] degrees");
+    if (!(cam.pitch > 0 && cam.pitch <= 90)) fail("the pitch must be in (0, 90] degrees: the camera looks down");
     if (!(cam.fov > 0 && cam.fov < 180)) fail("the field of view must be in (0, 180) degrees");
     if (!std::isfinite(cam.yaw)) fail("the yaw must be a finite number of degrees");
     const double p = radians(cam.pitch), y = radians(cam.yaw);
@@ -147,9 +147,15 @@ cv::Matx33d groundPlaneHomography(cv::Size texture, cv::Size output, const Groun
     const cv::Matx33d R(std::cos(y), -std::sin(y), 0,                                    //
                         -std::sin(p) * std::sin(y), -std::sin(p) * std::cos(y), -std::cos(p), //
                         std::cos(p) * std::sin(y), std::cos(p) * std::cos(y), -std::sin(p));
-    // Texture pixel (u, v, 1) to the ground point minus the camera centre (0, 0, height).
-    const double s = 1.0 / texture.width;
-    const cv::Matx33d G(s, 0, 0, 0, -s, 0, 0, 0, -cam.height);
+    // Texture pixel (u, v, 1) to the ground point minus the camera centre. The
+    // texture's centre goes where the optical axis meets the ground, in front
+    // of the camera: the warp takes the source's centre to be in front when the
+    // horizon crosses the image.
+    const double s = 1.0 / texture.width, ahead = cam.height / std::tan(p);
+    const double centreU = (texture.width - 1) * 0.5, centreV = (texture.height - 1) * 0.5;
+    const cv::Matx33d G(s, 0, -centreU * s + ahead * std::sin(y), //
+                        0, -s, centreV * s + ahead * std::cos(y), //
+                        0, 0, -cam.height);
     return K * R * G;
 }
 

@@ -62,11 +62,12 @@ struct GroundCamera {
 /** @brief The homography from texture pixels to output pixels for a texture
 tiled on the ground plane z = 0, seen by `camera` in an `output` image.
 
-The camera stands at the origin of the plane, texture pixel (u, v) lies at
-ground point (u, -v) / texture.width (texture rows run away from the camera
-when yaw is 0, so the texture reads upright), and the focal length is
-(output.width / 2) / tan(fov / 2) with the principal point at the image centre.
-Points above the horizon have w < 0 (behind the camera).
+Texture pixels are squares 1 / texture.width wide on the ground, with rows
+running away from the camera when yaw is 0 (the texture reads upright), and
+the texture's centre lies where the optical axis meets the ground, so it is
+at the image centre. The focal length is (output.width / 2) / tan(fov / 2)
+with the principal point at the image centre; the horizon is the row
+cy - f tan(pitch). Points above it have w < 0 (behind the camera).
 */
 cv::Matx33d groundPlaneHomography(cv::Size texture, cv::Size output, const GroundCamera& camera);
 

@@ -121,17 +121,16 @@ def test_help_runs_as_a_program(module):
     assert r.returncode == 0 and "--filter" in r.stdout
 
 
-def test_ground_plane_horizon_and_centre_follow_the_pitch():
-    """Ground straight ahead at distance d lands on row cy + f tan(atan(h / d) - pitch)."""
-    M = plane.groundPlaneHomography((128, 128), (320, 200), height=0.5, pitch=25, yaw=40, fov=70)
+@pytest.mark.parametrize("d", [0.2, 0.5 / math.tan(math.radians(25)), 3.0, 1e9])
+def test_ground_plane_rows_follow_the_angle_below_the_horizon(d):
+    """Ground straight ahead at horizontal distance d lands on row cy + f tan(atan(h / d) - pitch),
+    in the middle column: the texture's centre on the image centre, the horizon on cy - f tan(pitch)."""
+    M = plane.groundPlaneHomography((128, 96), (320, 200), height=0.5, pitch=25, yaw=40, fov=70)
     f, cx, cy, p, y = 160 / math.tan(math.radians(35)), 159.5, 99.5, math.radians(25), math.radians(40)
-
-    def project(d):
-        q = M @ [d * math.sin(y) * 128, -d * math.cos(y) * 128, 1]
-        return q[:2] / q[2]
-
-    assert np.allclose(project(0.5 / math.tan(p)), [cx, cy], atol=1e-9)
-    assert np.allclose(project(1e9), [cx, cy - f * math.tan(p)], atol=1e-6)
+    ahead = 0.5 / math.tan(p)
+    q = M @ [63.5 + (d - ahead) * math.sin(y) * 128, 47.5 - (d - ahead) * math.cos(y) * 128, 1]
+    assert q[2] > 0  # in front of the camera
+    assert np.allclose(q[:2] / q[2], [cx, cy + f * math.tan(math.atan(0.5 / d) - p)], atol=1e-6)
 
 
 def test_plane_montage_holds_every_filter_as_the_library_renders_it(tmp_path):

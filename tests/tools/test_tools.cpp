@@ -122,26 +122,25 @@ TEST(RectifyHomography, MapsTheCornersToTheOutputsOuterCorners) {
     }
 }
 
-// Ground points straight ahead at distance d map to the row cy + f tan(atan(h / d) - pitch),
-// so the horizon (d -> infinity) is at cy - f tan(pitch) and the point at h / tan(pitch)
-// is the image centre, whatever the yaw.
-TEST(GroundPlaneHomography, HorizonAndCentreFollowThePitch) {
-    const cv::Size texture(128, 128), out(320, 200);
+// Ground straight ahead at horizontal distance d from the camera lands on row
+// cy + f tan(atan(h / d) - pitch), in the middle column: the texture's centre
+// (at d = h / tan(pitch)) on the image centre, the horizon (d -> infinity) on
+// row cy - f tan(pitch), whatever the yaw.
+TEST(GroundPlaneHomography, RowsFollowTheAngleBelowTheHorizon) {
+    const cv::Size texture(128, 96), out(320, 200);
     GroundCamera cam;
     cam.height = 0.5, cam.pitch = 25, cam.yaw = 40, cam.fov = 70;
     const cv::Matx33d M = groundPlaneHomography(texture, out, cam);
     const double f = 160 / std::tan(35 * CV_PI / 180), cx = 159.5, cy = 99.5, p = 25 * CV_PI / 180;
-    const double y = 40 * CV_PI / 180;
-    const auto project = [&](double distance) { // ground point ahead, in texture pixels
-        const cv::Vec3d q = M * cv::Vec3d(distance * std::sin(y) * 128, -distance * std::cos(y) * 128, 1);
-        return cv::Point2d(q[0] / q[2], q[1] / q[2]);
-    };
-    const cv::Point2d centre = project(0.5 / std::tan(p));
-    EXPECT_NEAR(centre.x, cx, 1e-9);
-    EXPECT_NEAR(centre.y, cy, 1e-9);
-    const cv::Point2d far = project(1e9);
-    EXPECT_NEAR(far.x, cx, 1e-6);
-    EXPECT_NEAR(far.y, cy - f * std::tan(p), 1e-6);
+    const double y = 40 * CV_PI / 180, ahead = 0.5 / std::tan(p);
+    for (const double d : {0.2, ahead, 3.0, 1e9}) {
+        // Texture pixels are 1/128 wide, v runs away from the camera, the centre is `ahead`.
+        const cv::Vec3d q = M * cv::Vec3d(63.5 + (d - ahead) * std::sin(y) * 128,
+                                          47.5 - (d - ahead) * std::cos(y) * 128, 1);
+        EXPECT_GT(q[2], 0) << d; // in front of the camera
+        EXPECT_NEAR(q[0] / q[2], cx, 1e-6) << d;
+        EXPECT_NEAR(q[1] / q[2], cy + f * std::tan(std::atan(0.5 / d) - p), 1e-6) << d;
+    }
 }
 
 class Plane : public Scratch {};

@@ -20,6 +20,7 @@ from __future__ import annotations
 import concurrent.futures
 import csv
 import json
+import multiprocessing
 import os
 import sys
 from dataclasses import dataclass, field
@@ -151,8 +152,11 @@ def parser() -> c.Parser:
 
 
 def _local(groups, options, jobs):
-    """(group, results) as each group finishes, from a local process pool."""
-    with concurrent.futures.ProcessPoolExecutor(max_workers=max(1, jobs)) as pool:
+    """(group, results) as each group finishes, from a local process pool.
+    Workers are spawned, not forked: a fork of a process whose OpenCV or
+    OpenImageIO threads hold a lock would deadlock."""
+    spawn = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=spawn) as pool:
         futures = {pool.submit(run_group, g, options): g for g in groups}
         for future in concurrent.futures.as_completed(futures):
             yield futures[future], future.result()

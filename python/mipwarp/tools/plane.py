@@ -23,22 +23,25 @@ def groundPlaneHomography(texture: tuple[int, int], output: tuple[int, int], hei
 
     texture, output: sizes as (width, height), like cv2's dsize.
     height: of the camera above the plane, in texture widths (one tile is 1 x aspect).
-    pitch: degrees the optical axis looks below the horizon, in (-90, 90].
+    pitch: degrees the optical axis looks below the horizon, in (0, 90].
     yaw: degrees the camera turns right about the vertical.
     fov: horizontal field of view in degrees, in (0, 180).
 
-    The camera stands above the plane's origin; texture pixel (u, v) lies at
-    ground point (u, -v) / texture width, so with yaw 0 the texture's rows run
-    away from the camera and it reads upright. The focal length is
+    Texture pixels are squares 1 / texture width wide on the ground, with rows
+    running away from the camera when yaw is 0 (the texture reads upright), and
+    the texture's centre lies where the optical axis meets the ground, so it is
+    at the image centre: the warp takes the source's centre to be in front of
+    the camera when the horizon crosses the image. The focal length is
     (output width / 2) / tan(fov / 2), the principal point the image centre.
-    Ground straight ahead at distance d lands on row cy + f tan(atan(height / d) - pitch):
-    the horizon is row cy - f tan(pitch). Points above it have w < 0 (behind
-    the camera). Pass the result to warpPerspective with BORDER_WRAP to tile.
+    Ground straight ahead at horizontal distance d from the camera lands on row
+    cy + f tan(atan(height / d) - pitch): the horizon is row cy - f tan(pitch).
+    Points above it have w < 0 (behind the camera). Pass the result to
+    warpPerspective with BORDER_WRAP to tile the plane.
     """
     if not (height > 0 and math.isfinite(height)):
         raise ToolError("the camera height must be positive")
-    if not -90 < pitch <= 90:
-        raise ToolError("the pitch must be in (-90, 90] degrees")
+    if not 0 < pitch <= 90:
+        raise ToolError("the pitch must be in (0, 90] degrees: the camera looks down")
     if not 0 < fov < 180:
         raise ToolError("the field of view must be in (0, 180) degrees")
     if not math.isfinite(yaw):
@@ -51,9 +54,12 @@ def groundPlaneHomography(texture: tuple[int, int], output: tuple[int, int], hei
     R = np.array([[math.cos(y), -math.sin(y), 0],
                   [-math.sin(p) * math.sin(y), -math.sin(p) * math.cos(y), -math.cos(p)],
                   [math.cos(p) * math.sin(y), math.cos(p) * math.cos(y), -math.sin(p)]])
-    # Texture pixel (u, v, 1) to the ground point minus the camera centre (0, 0, height).
-    s = 1.0 / texture[0]
-    G = np.diag([s, -s, -height])
+    # Texture pixel (u, v, 1) to the ground point minus the camera centre.
+    s, ahead = 1.0 / texture[0], height / math.tan(p)
+    centre_u, centre_v = (texture[0] - 1) * 0.5, (texture[1] - 1) * 0.5
+    G = np.array([[s, 0, -centre_u * s + ahead * math.sin(y)],
+                  [0, -s, centre_v * s + ahead * math.cos(y)],
+                  [0, 0, -height]])
     return K @ R @ G
 
 
