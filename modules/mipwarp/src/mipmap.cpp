@@ -132,8 +132,8 @@ Mipmap Mipmap::fromLevels(const std::vector<Mat>& levels) {
         const Mat& prev = out.back();
         const Mat& next = levels[i];
         if (prev.size() == Size(1, 1))
-            CV_Error(Error::StsBadSize, format("Mipmap::fromLevels: level %d is 1x1 but %d more levels follow it", (int)i - 1,
-                                               (int)(levels.size() - i)));
+            CV_Error(Error::StsBadSize, format("Mipmap::fromLevels: level %d is 1x1 but %d more levels follow it",
+                                               (int)i - 1, (int)(levels.size() - i)));
         if (next.type() != out[0].type())
             CV_Error(Error::StsUnmatchedFormats,
                      format("Mipmap::fromLevels: level %d has type %s but level 0 has type %s", (int)i,
@@ -141,14 +141,16 @@ Mipmap Mipmap::fromLevels(const std::vector<Mat>& levels) {
         const Size expected((prev.cols + 1) / 2, (prev.rows + 1) / 2);
         if (next.dims > 2 || next.size() != expected)
             CV_Error(Error::StsBadSize,
-                     format("Mipmap::fromLevels: level %d is %dx%d but must be %dx%d, half of level %d (%dx%d) rounded up",
+                     format("Mipmap::fromLevels: level %d is %dx%d but must be %dx%d, "
+                            "half of level %d (%dx%d) rounded up",
                             (int)i, next.cols, next.rows, expected.width, expected.height, (int)i - 1, prev.cols,
                             prev.rows));
         out.push_back(next);
     }
     const Size top = out.back().size();
     if (top != Size(1, 1))
-        CV_Error(Error::StsBadSize, format("Mipmap::fromLevels: the last level (%d) is %dx%d; the pyramid must end at 1x1",
+        CV_Error(Error::StsBadSize, format("Mipmap::fromLevels: the last level (%d) is %dx%d; "
+                                           "the pyramid must end at 1x1",
                                            (int)out.size() - 1, top.width, top.height));
     return pyramid;
 }
