@@ -3,8 +3,6 @@
 // level of detail appears in one picture and aliasing shows near the horizon.
 #include "tools.hpp"
 
-#include <OpenImageIO/argparse.h>
-
 #include <chrono>
 #include <iostream>
 
@@ -35,27 +33,16 @@ int plane(int argc, const char** argv) {
     std::vector<std::string> files;
     GroundCamera camera;
     OIIO::ArgParse ap;
-    ap.exit_on_error(false).add_help(false);
-    ap.intro("mipwarp_plane -- a texture tiled on an infinite ground plane, filtered by mipwarp")
-        .usage("mipwarp_plane TEXTURE OUTPUT [options]");
-    ap.arg("--help").help("print this help and exit").store_true();
-    ap.arg("filename").hidden().action([&](OIIO::cspan<const char*> a) { files.emplace_back(a[0]); });
-    ap.arg("--size WxH").help("output size of each view").defaultval("640x400");
-    ap.arg("--height H").help("camera height above the plane, in texture widths").defaultval(camera.height);
-    ap.arg("--pitch DEG").help("degrees the camera looks below the horizon").defaultval(camera.pitch);
-    ap.arg("--yaw DEG").help("degrees the camera turns right").defaultval(camera.yaw);
-    ap.arg("--fov DEG").help("horizontal field of view in degrees").defaultval(camera.fov);
+    startCommandLine(ap, "mipwarp_plane -- a texture tiled on an infinite ground plane, filtered by mipwarp",
+                     "mipwarp_plane TEXTURE OUTPUT [options]", files);
+    ap.arg("--size WxH").help("output size of each view (default 640x400)").defaultval("640x400");
+    ap.arg("--height H").help("camera height above the plane, in texture widths (default 0.25)").defaultval(camera.height);
+    ap.arg("--pitch DEG").help("degrees the camera looks below the horizon, in (0, 90] (default 20)").defaultval(camera.pitch);
+    ap.arg("--yaw DEG").help("degrees the camera turns right (default 30)").defaultval(camera.yaw);
+    ap.arg("--fov DEG").help("horizontal field of view in degrees (default 60)").defaultval(camera.fov);
     ap.arg("--filter NAME").help("gaussian, trilinear, ewa, linear (OpenCV's warp, unfiltered), or all for a "
                                  "labelled montage of every filter side by side").defaultval("gaussian");
-    ap.arg("--texels M").help("texel budget per pixel of the gaussian filter, in [1, 1024]").defaultval(32);
-    ap.arg("--depth FORMAT").help("output bit depth: same (as TEXTURE), uint8, uint16, half or float").defaultval("same");
-    if (ap.parse_args(argc, argv) < 0) CV_Error(cv::Error::StsBadArg, ap.geterror() + " (see --help)");
-    if (ap["help"].get<int>()) {
-        ap.print_help();
-        return 0;
-    }
-
-    if (files.size() != 2) CV_Error(cv::Error::StsBadArg, "need TEXTURE and OUTPUT (see --help)");
+    if (!parseCommandLine(ap, argc, argv, files, "TEXTURE")) return 0;
     const cv::Size size = parseSize(ap["size"].as_string());
     if (size.width == 0 || size.height == 0) CV_Error(cv::Error::StsBadArg, "--size needs both sides, e.g. 640x400");
     camera.height = number(ap, "height");

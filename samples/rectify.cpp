@@ -4,8 +4,6 @@
 
 #include <opencv2/core/persistence.hpp>
 
-#include <OpenImageIO/argparse.h>
-
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -36,27 +34,16 @@ std::string cornersFromJson(const std::string& path) {
 int rectify(int argc, const char** argv) {
     std::vector<std::string> files;
     OIIO::ArgParse ap;
-    ap.exit_on_error(false).add_help(false);
-    ap.intro("mipwarp_rectify -- a fronto-parallel image of a planar object in a photo, filtered by mipwarp")
-        .usage("mipwarp_rectify INPUT OUTPUT --corners x0,y0,x1,y1,x2,y2,x3,y3 [options]");
-    ap.arg("--help").help("print this help and exit").store_true();
-    ap.arg("filename").hidden().action([&](OIIO::cspan<const char*> a) { files.emplace_back(a[0]); });
+    startCommandLine(ap, "mipwarp_rectify -- a fronto-parallel image of a planar object in a photo, filtered by mipwarp",
+                     "mipwarp_rectify INPUT OUTPUT --corners x0,y0,x1,y1,x2,y2,x3,y3 [options]", files);
     ap.arg("--corners CORNERS")
         .help("the object's corners clockwise from top-left, in pixel coordinates of INPUT: "
               "x0,y0,x1,y1,x2,y2,x3,y3, or a JSON file {\"corners\": [[x0, y0], ...]}");
     ap.arg("--size WxH").help("output size (default: implied by the corners; one side 0 keeps their aspect ratio)");
     ap.arg("--filter NAME").help("gaussian, trilinear, ewa or linear (OpenCV's warp, unfiltered)").defaultval("gaussian");
-    ap.arg("--texels M").help("texel budget per pixel of the gaussian filter, in [1, 1024]").defaultval(32);
     ap.arg("--border MODE").help("constant, replicate, reflect, reflect101, wrap or transparent").defaultval("constant");
     ap.arg("--border-value V").help("value outside INPUT with constant border: one number, or one per channel").defaultval("0");
-    ap.arg("--depth FORMAT").help("output bit depth: same (as INPUT), uint8, uint16, half or float").defaultval("same");
-    if (ap.parse_args(argc, argv) < 0) CV_Error(cv::Error::StsBadArg, ap.geterror() + " (see --help)");
-    if (ap["help"].get<int>()) {
-        ap.print_help();
-        return 0;
-    }
-
-    if (files.size() != 2) CV_Error(cv::Error::StsBadArg, "need INPUT and OUTPUT (see --help)");
+    if (!parseCommandLine(ap, argc, argv, files, "INPUT")) return 0;
     const std::string cornerText = ap["corners"].as_string();
     if (cornerText.empty()) CV_Error(cv::Error::StsBadArg, "need --corners x0,y0,x1,y1,x2,y2,x3,y3 (see --help)");
     const Corners corners =

@@ -173,6 +173,31 @@ cv::Mat warp(const cv::mipwarp::Mipmap& pyramid, const cv::Matx33d& M, cv::Size 
     return dst;
 }
 
+void startCommandLine(OIIO::ArgParse& ap, const char* intro, const char* usage, std::vector<std::string>& files) {
+    // Errors are thrown, so that every tool reports them on one line.
+    ap.exit_on_error(false).add_help(false);
+    ap.intro(intro).usage(usage);
+    ap.arg("--help").help("print this help and exit").store_true();
+    ap.arg("filename").hidden().action([&files](OIIO::cspan<const char*> a) { files.emplace_back(a[0]); });
+}
+
+bool parseCommandLine(OIIO::ArgParse& ap, int argc, const char** argv, const std::vector<std::string>& files,
+                      const char* source) {
+    ap.arg("--texels M")
+        .help("texel budget per pixel of the gaussian filter, in [1, 1024]")
+        .defaultval(cv::mipwarp::WarpParams().texels);
+    ap.arg("--depth FORMAT")
+        .help(std::string("output bit depth: same (as ") + source + "), uint8, uint16, half or float")
+        .defaultval("same");
+    if (ap.parse_args(argc, argv) < 0) fail(ap.geterror() + " (see --help)");
+    if (ap["help"].get<int>()) {
+        ap.print_help();
+        return false;
+    }
+    if (files.size() != 2) fail(std::string("need ") + source + " and OUTPUT (see --help)");
+    return true;
+}
+
 int runTool(const char* tool, const std::function<int()>& body) {
     try {
         return body();

@@ -8,6 +8,8 @@
 #include <opencv2/mipwarp.hpp>
 #include <opencv2/mipwarp_io.hpp>
 
+#include <OpenImageIO/argparse.h>
+
 #include <array>
 #include <functional>
 #include <string>
@@ -87,6 +89,17 @@ cv::Mat warp(const cv::mipwarp::Mipmap& pyramid, const cv::Matx33d& M, cv::Size 
 
 //! Scalar from a list of 1 to 4 numbers (a single one fills every channel).
 cv::Scalar parseScalar(const std::string& text);
+
+//! The command line every tool starts with: intro, usage, --help and two
+//! positional file names collected into `files`. The tool adds its options next.
+void startCommandLine(OIIO::ArgParse& ap, const char* intro, const char* usage, std::vector<std::string>& files);
+/** @brief Adds the options every tool ends with (--texels, --depth), then parses.
+@param source the input's name in the usage (INPUT, TEXTURE), for the help and messages.
+@return false when --help was asked for (and printed).
+@throws cv::Exception on an unknown option, or unless exactly two files were given.
+*/
+bool parseCommandLine(OIIO::ArgParse& ap, int argc, const char** argv, const std::vector<std::string>& files,
+                      const char* source);
 
 //! Runs a tool's body: a cv::Exception or std::exception becomes
 //! "tool: error: message" on one line of stderr and exit code 1.
