@@ -6,7 +6,7 @@ set -euo pipefail
 debian_packages=(
   build-essential cmake ninja-build pkg-config
   libopencv-dev libopenimageio-dev openimageio-tools libglm-dev
-  libgtest-dev libbenchmark-dev imagemagick
+  libgtest-dev libbenchmark-dev imagemagick fonts-dejavu-core
 )
 missing=()
 for p in "${debian_packages[@]}"; do
