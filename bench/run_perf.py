@@ -1,0 +1,441 @@
+"""Regenerates docs/performance.md: mipwarp's speed beside OpenCV's warps.
+
+    python3 bench/run_perf.py [--build build] [--out docs/performance.md] [--reps 5] [--quick]
+
+Runs the C++ harness (build/bench/mipwarp_bench, built with the library), the
+Python one (bench/bench_python.py, if `import mipwarp` works), callgrind
+instruction counts (if valgrind is installed) and writes the tables with the
+command behind every number. Timings on a shared machine are noisy: the ratios
+are taken within one process from interleaved runs, and the instruction
+counts are the stable measure of the library's own code.
+"""
+import argparse
+import datetime
+import json
+import os
+import platform
+import re
+import shlex
+import shutil
+import subprocess
+import sys
+
+NAN = float("nan")
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+WORKLOADS = {
+    "a": "ground plane, 1 texel per pixel across the bottom, 2.1 x 8 at the top",
+    "b": "document in keystone perspective, about 2x across and 3.3-3.8x down",
+    "c": "uniform 2x shrink per axis (3840x2160 to 1920x1080)",
+    "d": "uniform 2x magnification",
+}
+GAUSS = ["mw_gauss16", "mw_gauss32", "mw_gauss64"]
+MATRIX_METHODS = ["cv_linear", "cv_cubic", "cv_lanczos4"] + GAUSS + ["mw_trilinear"]
+HEADLINE_METHODS = MATRIX_METHODS + ["mw_gauss32_pre", "mw_trilinear_pre", "mw_ewa"]
+LABELS = {
+    "cv_linear": "cv::warpPerspective INTER_LINEAR",
+    "cv_cubic": "cv::warpPerspective INTER_CUBIC",
+    "cv_lanczos4": "cv::warpPerspective INTER_LANCZOS4",
+    "mw_gauss16": "mipwarp FILTER_GAUSSIAN M=16",
+    "mw_gauss32": "mipwarp FILTER_GAUSSIAN M=32 (default)",
+    "mw_gauss64": "mipwarp FILTER_GAUSSIAN M=64",
+    "mw_trilinear": "mipwarp FILTER_TRILINEAR",
+    "mw_gauss32_pre": "mipwarp FILTER_GAUSSIAN M=32, Mipmap built beforehand",
+    "mw_trilinear_pre": "mipwarp FILTER_TRILINEAR, Mipmap built beforehand",
+    "mw_ewa": "mipwarp FILTER_EWA",
+}
+
+
+class Runner:
+    """Runs commands, keeps their JSON lines and the command lines for the report."""
+
+    def __init__(self, env=None):
+        self.commands = []
+        self.env = env
+
+    def json_lines(self, cmd, **kw):
+        shown = " ".join(shlex.quote(os.path.relpath(c, ROOT) if os.path.isabs(c) else c) for c in cmd)
+        self.commands.append(shown)
+        print("+", shown, file=sys.stderr, flush=True)
+        out = subprocess.run(cmd, check=True, capture_output=True, text=True, env=self.env, **kw).stdout
+        return [json.loads(line) for line in out.splitlines() if line.startswith("{")]
+
+
+def by(rows, **key):
+    return [r for r in rows if all(r.get(k) == v for k, v in key.items())]
+
+
+def one(rows, **key):
+    found = by(rows, **key)
+    return found[0] if found else None
+
+
+def ms(rows, **key):
+    r = one(rows, **key)
+    return r["median_ms"] if r else NAN
+
+
+def cpu(rows, **key):
+    r = one(rows, **key)
+    return r["cpu_ms"] if r else NAN
+
+
+def fmt(x, digits=1):
+    return "n/a" if x != x else f"{x:.{digits}f}"
+
+
+def verdict(ok):
+    return "met" if ok else "**missed**"
+
+
+def cpu_model():
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor()
+
+
+def callgrind_ir(exe, method, texture, pattern):
+    """Instructions executed inside `pattern` (a function glob) for one call."""
+    out = os.path.join("/tmp", f"mipwarp_callgrind_{method}.out")
+    cmd = ["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", f"--toggle-collect={pattern}",
+           exe, "--texture", str(texture), "--workloads", "a", "--types", "8UC3", "--threads", "1", "--reps", "1",
+           "--warmup", "0", "--methods", method]
+    log = subprocess.run(cmd, check=True, capture_output=True, text=True).stderr
+    shown = " ".join(shlex.quote(os.path.relpath(c, ROOT) if os.path.isabs(c) else c) for c in cmd)
+    total = next((int(line.split(":")[-1].strip()) for line in log.splitlines() if "Collected :" in line), None)
+    return total, shown, top_functions(out)
+
+
+def top_functions(path, count=10):
+    """The functions with the most instructions of their own, from callgrind_annotate: (Ir, share, name)."""
+    text = subprocess.run(["callgrind_annotate", "--inclusive=no", path], check=True, capture_output=True,
+                          text=True).stdout
+    rows = []
+    for line in text.splitlines():
+        m = re.match(r"\s*([\d,]+) \(\s*([\d.]+%)\)\s+(\S.*)$", line)
+        if m and "PROGRAM TOTALS" not in line:
+            rows.append((int(m.group(1).replace(",", "")), m.group(2), short(m.group(3).split(" [")[0])))
+    return rows[:count]
+
+
+def short(name):
+    """file: function, without namespaces, template arguments and parameters, for a table cell."""
+    file, _, func = name.partition(":")
+    func = func.replace("(anonymous namespace)::", "").replace("cv::mipwarp::", "")
+    depth, plain = 0, ""
+    for ch in func:  # drop <...>, then the parameter list
+        depth += ch == "<"
+        if depth == 0:
+            plain += ch
+        depth -= ch == ">"
+    call = plain.find("operator()")
+    plain = plain[:call + len("operator()")] if call >= 0 else plain.split("(")[0]
+    return f"{os.path.basename(file)}: {plain}"
+
+
+def quality_table(path):
+    """The first PSNR table of the quality harness's table.md: scenes, and per method its PSNRs and ms per call."""
+    if not os.path.exists(path):
+        return None
+    rows, scenes = {}, None
+    with open(path) as f:
+        for line in f:
+            cells = [c.strip().strip("*") for c in line.strip().strip("|").split("|")]
+            if line.startswith("| method"):
+                if scenes is not None:
+                    break  # only the first table (box reference)
+                scenes = cells[1:-1]
+            elif scenes is not None and line.startswith("| ") and not line.startswith("|---"):
+                try:
+                    rows[cells[0]] = ([float(c) for c in cells[1:-1]], float(cells[-1]))
+                except ValueError:
+                    continue
+    return (scenes, rows) if scenes else None
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "docs", "performance.md"))
+    ap.add_argument("--texture", type=int, default=4096)
+    ap.add_argument("--reps", type=int, default=5, help="repetitions of the headline cell")
+    ap.add_argument("--matrix-reps", type=int, default=3, help="repetitions of every other cell")
+    ap.add_argument("--quick", action="store_true", help="headline cell, pyramid and memory only")
+    ap.add_argument("--no-python", action="store_true")
+    ap.add_argument("--no-callgrind", action="store_true")
+    ap.add_argument("--quality-table", default=os.path.join(ROOT, "docs", "quality", "table.md"),
+                    help="the quality harness's output (python bench/quality/run.py), for the peers' times")
+    args = ap.parse_args()
+
+    exe = os.path.join(args.build, "bench", "mipwarp_bench")
+    run = Runner()
+    common = ["--texture", str(args.texture)]
+    info = run.json_lines([exe, "--info"])[0]
+
+    headline = run.json_lines([exe, *common, "--workloads", "a", "--types", "8UC3", "--threads", "1,2", "--reps",
+                               str(args.reps), "--methods", ",".join(HEADLINE_METHODS)])
+    matrix = []
+    if not args.quick:
+        matrix = run.json_lines([exe, *common, "--workloads", "a,b,c,d", "--types", "8UC1,8UC3,8UC4,32FC1",
+                                 "--threads", "1,2", "--reps", str(args.matrix_reps), "--methods",
+                                 ",".join(MATRIX_METHODS)])
+    pyramid = run.json_lines([exe, *common, "--pyramid", "--types", "8UC1,8UC3,8UC4,32FC1", "--threads", "1,2",
+                              "--reps", str(args.reps)])
+    memory = []
+    for method in ["mw_mipmap", "cv_buildPyramid", "cv_linear", "cv_lanczos4", "mw_gauss32", "mw_trilinear"]:
+        memory += run.json_lines([exe, *common, "--memory", method, "--workloads", "a", "--types", "8UC3",
+                                  "--threads", "1"])
+
+    python_rows, python_error = [], None
+    if not args.no_python:
+        try:
+            python_rows = run.json_lines([sys.executable, os.path.join(HERE, "bench_python.py"), "--bench-exe", exe,
+                                          *common, "--workloads", "a", "--types", "8UC3", "--threads", "1,2",
+                                          "--reps", str(args.reps)])
+        except subprocess.CalledProcessError as e:
+            python_error = (e.stderr or "").strip().splitlines()[-1:] or ["failed"]
+
+    profile = []
+    if not args.no_callgrind and shutil.which("valgrind"):
+        for method, pattern in [("cv_linear", "cv::warpPerspective*"), ("cv_cubic", "cv::warpPerspective*"),
+                                ("cv_lanczos4", "cv::warpPerspective*"),
+                                ("mw_gauss16_pre", "cv::mipwarp::renderWarp*"),
+                                ("mw_gauss32_pre", "cv::mipwarp::renderWarp*"),
+                                ("mw_trilinear_pre", "cv::mipwarp::renderWarp*")]:
+            profile.append((method, *callgrind_ir(exe, method, args.texture, pattern)))
+
+    quality = quality_table(args.quality_table)
+    write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, quality,
+                 run.commands)
+    print("wrote", os.path.relpath(args.out, ROOT), file=sys.stderr)
+
+
+def write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, quality,
+                 commands):
+    L = []
+    w = L.append
+    w("# Performance")
+    w("")
+    w("mipwarp's warps timed beside `cv::warpPerspective` and its pyramid beside `cv::buildPyramid`, from the")
+    w(f"same OpenCV build ({info['opencv']}, parallel framework {info['parallel_framework']}) in one process.")
+    w("Regenerate this page with")
+    w("")
+    w("    cmake -S . -B build -G Ninja && cmake --build build && python3 bench/run_perf.py")
+    w("")
+    w(f"Measured {datetime.datetime.utcnow():%Y-%m-%d %H:%M} UTC on {cpu_model()}, {os.cpu_count()} cores shared "
+      "with other jobs: absolute times are noisy, the ratios less so (the methods of one cell run interleaved, "
+      "one call of each per round, medians over the rounds), and the callgrind instruction counts at the end "
+      "are exact. `cv::setNumThreads(n)` sets the threads of both libraries (mipwarp runs on `cv::parallel_for_`); "
+      f"a parallel_for_ in the benchmark process ran on {info['threads_seen_at_1']} thread at n = 1 and "
+      f"{info['threads_seen_at_2']} at n = 2. A loop of pure arithmetic in parallel_for_ ran "
+      f"{info['spin_speedup_at_2']:.2f}x faster on two threads than on one during this run: that is what the "
+      "machine gave a second thread, and the bound on any wall-clock speed-up below.")
+    w("")
+    w(f"The texture is {args.texture}x{args.texture} uniform noise, the destination 1920x1080, covered completely "
+      "by the texture (the matrices are destination-to-source, used with `WARP_INVERSE_MAP` by both libraries, "
+      "`BORDER_REPLICATE`). The workloads, with the footprint side sqrt(|det J|) in texels that each spans:")
+    w("")
+    scale = {r["workload"]: (r["scale_lo"], r["scale_hi"]) for r in headline + matrix}
+    for k, text in WORKLOADS.items():
+        lo, hi = scale.get(k, (NAN, NAN))
+        w(f"- ({k}) {text}: {fmt(lo, 2)} to {fmt(hi, 2)}")
+    w("")
+    w("A 4096-texel texture cannot cover 1920 columns at more than a 2.13x shrink across, so the issue's "
+      "\"3-4x\" (b) is the shrink down the page and its \"4x\" (c) is 4x fewer pixels (2x per axis).")
+    w("")
+
+    # Headline and targets.
+    cell = dict(workload="a", type="8UC3")
+    t1 = lambda m, n=1: ms(headline, method=m, threads=n, **cell)  # noqa: E731
+    c1 = lambda m, n=1: cpu(headline, method=m, threads=n, **cell)  # noqa: E731
+    w("## Workload (a), 8UC3, the targets")
+    w("")
+    w("Wall time and the CPU time of all the process's threads, medians. On this shared machine a thread often "
+      "gets a fraction of a core, so the single-thread ratios (and the targets) use the CPU time, which is the "
+      "wall time of an idle machine; the wall ratios are in the matrix below. CPU(1) / CPU(2) is the share of "
+      "the work left when a second thread joins: 1.0 means no parallel overhead, so that two free cores give "
+      "twice the speed.")
+    w("")
+    w("| method | wall, ms | CPU, ms | / LINEAR | / CUBIC | / LANCZOS4 | 2 thr wall, ms | 2 thr CPU, ms | "
+      "wall speed-up | CPU(1) / CPU(2) |")
+    w("|---|---|---|---|---|---|---|---|---|---|")
+    for m in HEADLINE_METHODS:
+        a, c = t1(m), c1(m)
+        w(f"| {LABELS[m]} | {fmt(a)} | {fmt(c)} | {fmt(c / c1('cv_linear'), 2)} | {fmt(c / c1('cv_cubic'), 2)} | "
+          f"{fmt(c / c1('cv_lanczos4'), 2)} | {fmt(t1(m, 2))} | {fmt(c1(m, 2))} | {fmt(a / t1(m, 2), 2)} | "
+          f"{fmt(c / c1(m, 2), 2)} |")
+    w("")
+    pyr = {(r["type"], r["threads"], r["method"]): r["median_ms"] for r in pyramid if r["kind"] == "pyramid"}
+    pyr_cpu = {(r["type"], r["threads"], r["method"]): r["cpu_ms"] for r in pyramid if r["kind"] == "pyramid"}
+    sizes = {r["type"]: r for r in pyramid if r["kind"] == "pyramid_bytes"}
+    build_ratio = pyr_cpu.get(("8UC3", 1, "mw_mipmap"), NAN) / pyr_cpu.get(("8UC3", 1, "cv_buildPyramid"), NAN)
+    extra = sizes["8UC3"]["mipmap_extra_bytes"] / sizes["8UC3"]["source_bytes"] if "8UC3" in sizes else NAN
+    threaded = ["mw_gauss32", "mw_gauss16", "mw_trilinear"]
+    speedups = [t1(m) / t1(m, 2) for m in threaded]
+    shares = [c1(m) / c1(m, 2) for m in threaded]
+    w("| target (CPU time, one thread) | measured | |")
+    w("|---|---|---|")
+    g16c = c1("mw_gauss16") / c1("cv_cubic")
+    g32l = c1("mw_gauss32") / c1("cv_lanczos4")
+    tril = c1("mw_trilinear") / c1("cv_linear")
+    w(f"| GAUSSIAN M=16 no slower than INTER_CUBIC | {fmt(g16c, 2)}x | {verdict(g16c <= 1)} |")
+    w(f"| GAUSSIAN M=32 no slower than INTER_LANCZOS4 | {fmt(g32l, 2)}x | {verdict(g32l <= 1)} |")
+    w("| GAUSSIAN against INTER_LINEAR, M = 16 / 32 / 64 | " +
+      " / ".join(fmt(c1(m) / c1("cv_linear"), 1) + "x" for m in GAUSS) + " | reported |")
+    w(f"| TRILINEAR at most 2x INTER_LINEAR | {fmt(tril, 2)}x | {verdict(tril <= 2)} |")
+    w(f"| Mipmap at most half of cv::buildPyramid | {fmt(build_ratio, 2)}x | {verdict(build_ratio <= 0.5)} |")
+    w(f"| Mipmap memory at most 1/3 of the source above it | {fmt(extra, 4)} | {verdict(extra <= 1 / 3 + 1e-12)} |")
+    w(f"| 2 threads at least 1.8x faster than 1 (M=32, M=16, trilinear), wall | "
+      f"{' / '.join(fmt(s, 2) + 'x' for s in speedups)} | {verdict(min(speedups) >= 1.8)} |")
+    w(f"| the same, CPU(1) / CPU(2): the speed-up bound on two free cores is 2x this | "
+      f"{' / '.join(fmt(s, 2) for s in shares)} | {verdict(2 * min(shares) >= 1.8)} |")
+    py = one(python_rows, kind="python_warp", method="mw_gauss32", threads=1, **cell)
+    if py:
+        ratio = py["cpu_ms"] / c1("mw_gauss32")
+        w(f"| Python call within 5% of the C++ call (M=32, CPU time, separate processes) | {fmt(ratio, 3)}x | "
+          f"{verdict(abs(ratio - 1) <= 0.05)} |")
+    w("")
+
+    if matrix:
+        w("## Every workload, type and thread count")
+        w("")
+        w("Times in ms; the ratios are mipwarp over OpenCV in the same run.")
+        w("")
+        w("| wl | type | thr | LINEAR | CUBIC | LANCZOS4 | M=16 | M=32 | M=64 | TRILIN | M=16/CUBIC | "
+          "M=32/LANCZOS4 | M=16/LIN | M=32/LIN | M=64/LIN | TRILIN/LIN |")
+        w("|" + "---|" * 16)
+        for wl in WORKLOADS:
+            for ty in ["8UC1", "8UC3", "8UC4", "32FC1"]:
+                for n in (1, 2):
+                    t = {m: ms(matrix, method=m, workload=wl, type=ty, threads=n) for m in MATRIX_METHODS}
+                    lin = t["cv_linear"]
+                    w(f"| {wl} | {ty} | {n} | " + " | ".join(fmt(t[m]) for m in MATRIX_METHODS) + " | " +
+                      f"{fmt(t['mw_gauss16'] / t['cv_cubic'], 2)} | {fmt(t['mw_gauss32'] / t['cv_lanczos4'], 2)} | " +
+                      " | ".join(fmt(t[m] / lin, 1) for m in GAUSS + ["mw_trilinear"]) + " |")
+        w("")
+
+    w("## Pyramid build")
+    w("")
+    w("`cv::mipwarp::Mipmap` (2x2 box with exact area weights at odd edges, new levels allocated on every call) "
+      "against `cv::buildPyramid` (5x5 Gaussian, its level buffers reused across calls) to the same depth, "
+      "down to 1x1.")
+    w("")
+    w("| type | threads | Mipmap wall, ms | buildPyramid wall, ms | wall ratio | CPU ratio | "
+      "levels above the source / source bytes |")
+    w("|---|---|---|---|---|---|---|")
+    for ty in ["8UC1", "8UC3", "8UC4", "32FC1"]:
+        for n in (1, 2):
+            a, b = pyr.get((ty, n, "mw_mipmap"), NAN), pyr.get((ty, n, "cv_buildPyramid"), NAN)
+            ca, cb = pyr_cpu.get((ty, n, "mw_mipmap"), NAN), pyr_cpu.get((ty, n, "cv_buildPyramid"), NAN)
+            s = sizes.get(ty)
+            frac = s["mipmap_extra_bytes"] / s["source_bytes"] if s else NAN
+            w(f"| {ty} | {n} | {fmt(a)} | {fmt(b)} | {fmt(a / b, 2)} | {fmt(ca / cb, 2)} | {fmt(frac, 4)} |")
+    w("")
+
+    w("## Peak memory")
+    w("")
+    w("The resident memory that one call adds above the texture and the destination (the kernel's high-water "
+      "mark, one process per method; workload (a), 8UC3, one thread).")
+    w("")
+    w("| method | peak above, MB | / source |")
+    w("|---|---|---|")
+    for r in memory:
+        w(f"| {r['method']} | {fmt(r['peak_above_kb'] / 1024)} | "
+          f"{fmt(r['peak_above_kb'] * 1024 / r['source_bytes'], 3)} |")
+    w("")
+
+    w("## Python")
+    w("")
+    if python_rows:
+        pinfo = one(python_rows, kind="python_info")
+        over = one(python_rows, kind="python_call_overhead")
+        w(f"`mipwarp.warpPerspective` beside `cv2.warpPerspective` (pip's cv2 {pinfo['cv2']}, its own OpenCV "
+          "build, not the one mipwarp links), workload (a), 8UC3, in one Python process; the C++ column is the "
+          "C++ harness's run above. The destination array is filled in place and returned "
+          f"({'checked' if py and py['dst_returned_in_place'] else 'not the case'}: `np.shares_memory`), the "
+          "source is wrapped without a copy, and the fixed cost of a call (a 1x1 warp of a prebuilt Mipmap) is "
+          f"{fmt(over['median_us'])} us.")
+        w("")
+        w("| method | threads | Python wall, ms | Python CPU, ms | C++ wall, ms | C++ CPU, ms | CPU Python / C++ |")
+        w("|---|---|---|---|---|---|---|")
+        for r in by(python_rows, kind="python_warp"):
+            # pip's cv2 is another OpenCV build than the C++ harness's: no C++ column for it.
+            key = dict(method=r["method"], threads=r["threads"], **cell)
+            cw, cc = (ms(headline, **key), cpu(headline, **key)) if r["method"].startswith("mw") else (NAN, NAN)
+            w(f"| {r['method']} | {r['threads']} | {fmt(r['median_ms'])} | {fmt(r['cpu_ms'])} | {fmt(cw)} | "
+              f"{fmt(cc)} | {fmt(r['cpu_ms'] / cc, 3)} |")
+    else:
+        w(f"Not run ({' '.join(python_error) if python_error else 'disabled'}).")
+    w("")
+
+    w("## Against ImageMagick's EWA and OpenImageIO")
+    w("")
+    if quality:
+        scenes, rows = quality
+        w(f"From the quality harness's table ({os.path.relpath(args.quality_table, ROOT)}, written by "
+          "`python bench/quality/run.py`): the same output on its scenes, PSNR against its box reference, and "
+          "its time per call (mean over the scenes; ImageMagick's includes its process start and PNG I/O, "
+          "OpenImageIO's is one Python call per pixel, so neither is a pure kernel time).")
+        w("")
+        w("| method | ms per call | ImageMagick EWA time / this | PSNR - ImageMagick's, dB, per scene |")
+        w("|---|---|---|---|")
+        im = rows.get("ImageMagick EWA")
+        for label, (psnrs, t) in rows.items():
+            if not (label.startswith("mipwarp") or label in ("ImageMagick EWA", "OIIO aniso")) or not im:
+                continue
+            deltas = " ".join(f"{a - b:+.1f}" for a, b in zip(psnrs, im[0]))
+            w(f"| {label} | {fmt(t)} | {fmt(im[1] / t, 0)} | {deltas} |")
+        w("")
+        w(f"Scenes: {', '.join(scenes)}. The target is a method at least 100x faster than ImageMagick's EWA at "
+          "equal or better PSNR on the same output.")
+    else:
+        w(f"Not available: {os.path.relpath(args.quality_table, ROOT)} is missing (run "
+          "`python bench/quality/run.py --out docs/quality` first).")
+    w("")
+
+    if profile:
+        w("## Instruction counts (callgrind)")
+        w("")
+        w("Instructions executed inside the warp call (`--toggle-collect`), workload (a), 8UC3, one thread, the "
+          "Mipmap built beforehand for mipwarp; stable where the times are not.")
+        w("")
+        w("| method | instructions | per destination pixel | / INTER_LINEAR |")
+        w("|---|---|---|---|")
+        lin = next((ir for m, ir, _, _ in profile if m == "cv_linear"), None)
+        for m, ir, _, _ in profile:
+            w(f"| {m} | {ir:,} | {ir / (1920 * 1080):.0f} | {ir / lin:.1f} |" if ir and lin else f"| {m} | n/a | | |")
+        w("")
+        for m, ir, _, top in profile:
+            if not m.startswith("mw") or not ir:
+                continue
+            w(f"Where {m} spends its instructions (own instructions per function; inlined code counts where its "
+              "source line is, so a header's share is the code inlined from it):")
+            w("")
+            w("| instructions per pixel | share | function |")
+            w("|---|---|---|")
+            for n, share, name in top:
+                w(f"| {n / (1920 * 1080):.0f} | {share} | `{name}` |")
+            w("")
+
+    w("## Commands")
+    w("")
+    w("Every number above comes from one of these (run by bench/run_perf.py from the repository's root):")
+    w("")
+    for c in commands:
+        w(f"    {c}")
+    for _, _, c, _ in profile:
+        w(f"    {c}")
+    w("")
+    os.makedirs(os.path.dirname(args.out), exist_ok=True)
+    with open(args.out, "w") as f:
+        f.write("\n".join(L))
+
+
+if __name__ == "__main__":
+    main()
