@@ -18,26 +18,61 @@ mw::WarpParams gaussian(float alpha, int lod = mw::LOD_AREA, int texels = 32) {
 }
 } // namespace
 
-// A box (alpha = 0) over an exact 2^k x 2^k footprint averages exactly the
-// level-0 block, i.e. the pyramid's level k and cv::resize(INTER_AREA).
-TEST(GaussianFilter, BoxOverPowerOfTwoShrinkIsTheAreaMean) {
+// The paper's filter with a box (alpha = 0) over an exact 2^k x 2^k footprint
+// averages exactly the level-0 block, i.e. the pyramid's level k and
+// cv::resize(INTER_AREA).
+TEST(GaussianFilter, PaperBoxOverPowerOfTwoShrinkIsTheAreaMean) {
     const cv::Mat src = randomImage(cv::Size(128, 128), CV_32FC3);
     const mw::Mipmap pyr(src);
     for (int k = 1; k <= 5; ++k) {
         const int s = 1 << k;
-        for (int lod : {mw::LOD_AREA, mw::LOD_PAPER}) {
-            cv::Mat dst, area;
-            mw::warpPerspective(pyr, dst, shrinkBy(s), src.size() / s, cv::INTER_LINEAR, cv::BORDER_REFLECT,
-                                cv::Scalar(), gaussian(0.f, lod));
-            cv::resize(src, area, src.size() / s, 0, 0, cv::INTER_AREA);
-            EXPECT_LE(maxDiff(dst, area), 1e-5) << "shrink " << s << " lod " << lod;
-            EXPECT_LE(maxDiff(dst, pyr.level(k)), 1e-5) << "shrink " << s << " lod " << lod;
-        }
+        cv::Mat dst, area;
+        mw::warpPerspective(pyr, dst, shrinkBy(s), src.size() / s, cv::INTER_LINEAR, cv::BORDER_REFLECT,
+                            cv::Scalar(), gaussian(0.f, mw::LOD_PAPER));
+        cv::resize(src, area, src.size() / s, 0, 0, cv::INTER_AREA);
+        EXPECT_LE(maxDiff(dst, area), 1e-5) << "shrink " << s;
+        EXPECT_LE(maxDiff(dst, pyr.level(k)), 1e-5) << "shrink " << s;
+    }
+}
+
+// LOD_AREA over an exact 2^k shrink: the finest level l at which the square
+// footprint holds at most 32 texels (n = 2^(k-l) texels a side, n^2 <= 32)
+// and, on it, the mean of the bilinear reconstruction over the square. Per
+// axis the tents of the n texels inside contribute 7/8 (the two at the edges)
+// or 1, and the two neighbours outside 1/8: the weights
+// [1/8, 7/8, 1, ..., 1, 7/8, 1/8] / n, exact for an axis-aligned square.
+TEST(GaussianFilter, TentCoverOverPowerOfTwoShrinkIsTheBilinearMean) {
+    const cv::Mat src = randomImage(cv::Size(128, 128), CV_32FC1);
+    const mw::Mipmap pyr(src);
+    for (int k = 1; k <= 5; ++k) {
+        const int l = std::max(0, k - 2), n = 1 << (k - l);
+        std::vector<float> w(n + 2, 1.0f / n);
+        w.front() = w.back() = 0.125f / n;
+        w[1] = w[n] = 0.875f / n;
+        const cv::Mat& level = pyr.level(l);
+        cv::Mat expected(src.size() / (1 << k), CV_32FC1);
+        for (int y = 0; y < expected.rows; ++y)
+            for (int x = 0; x < expected.cols; ++x) {
+                double sum = 0;
+                for (int j = 0; j < n + 2; ++j)
+                    for (int i = 0; i < n + 2; ++i) {
+                        const int u = cv::borderInterpolate(x * n - 1 + i, level.cols, cv::BORDER_REFLECT);
+                        const int v = cv::borderInterpolate(y * n - 1 + j, level.rows, cv::BORDER_REFLECT);
+                        sum += w[i] * w[j] * level.at<float>(v, u);
+                    }
+                expected.at<float>(y, x) = (float)sum;
+            }
+        cv::Mat dst;
+        mw::warpPerspective(pyr, dst, shrinkBy(1 << k), expected.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT,
+                            cv::Scalar(), gaussian(0.f, mw::LOD_AREA));
+        EXPECT_LE(maxDiff(dst, expected), 1e-5) << "shrink " << (1 << k) << " level " << l;
     }
 }
 
 TEST(GaussianFilter, DefaultWeightsStayCloseToTheAreaMean) {
-    // A smooth image: the centre-weighted filter differs from the box only by its shape.
+    // A smooth image: the default filter differs from the box mean of the
+    // pixels only by the bilinear tent's reach of half a texel beyond the
+    // footprint, which on the outermost pixels reads the constant border.
     cv::Mat src(256, 256, CV_8UC1);
     for (int y = 0; y < src.rows; ++y)
         for (int x = 0; x < src.cols; ++x)
@@ -46,7 +81,8 @@ TEST(GaussianFilter, DefaultWeightsStayCloseToTheAreaMean) {
         cv::Mat dst, area;
         mw::warpPerspective(src, dst, shrinkBy(s), src.size() / s);
         cv::resize(src, area, src.size() / s, 0, 0, cv::INTER_AREA);
-        EXPECT_LE(maxDiff(dst, area), 3) << "shrink " << s;
+        const cv::Rect interior(1, 1, dst.cols - 2, dst.rows - 2);
+        EXPECT_LE(maxDiff(dst(interior), area(interior)), 1) << "shrink " << s;
     }
 }
 

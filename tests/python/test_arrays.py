@@ -142,9 +142,9 @@ def test_every_filter_option_is_a_keyword():
     H = np.array([[0.172, -0.157, 20.0], [0.0, 0.0458, 5.0], [0.0, -0.00286, 1.0]])
     outputs = [mipwarp.warpPerspective(src, H, (64, 64), **keywords) for keywords in (
         {}, {"filter": mipwarp.FILTER_TRILINEAR}, {"filter": mipwarp.FILTER_EWA}, {"texels": 4},
-        {"alpha": 0.0}, {"lod": mipwarp.LOD_PAPER})]
+        {"alpha": 2.0}, {"lod": mipwarp.LOD_PAPER})]
     for other in outputs[1:]:
         assert not np.array_equal(outputs[0], other)
-    defaults = mipwarp.warpPerspective(src, H, (64, 64), filter=mipwarp.FILTER_GAUSSIAN, texels=32, alpha=2.0,
+    defaults = mipwarp.warpPerspective(src, H, (64, 64), filter=mipwarp.FILTER_GAUSSIAN, texels=32, alpha=0.0,
                                        lod=mipwarp.LOD_AREA)
     np.testing.assert_array_equal(outputs[0], defaults)

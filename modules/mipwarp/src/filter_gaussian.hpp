@@ -1,6 +1,9 @@
 // FILTER_GAUSSIAN: the paper's filter. The quad is scanned at one level, texels
-// inside it are weighted by W = exp(-a d) (Eq. 3) and the sum is normalised
-// (Eq. 2); d comes from the edge functions of Eqs. 4-5.
+// are weighted by W = exp(-a d) (Eq. 3) and the sum is normalised (Eq. 2); d
+// comes from the edge functions of Eqs. 4-5. Under LOD_PAPER a texel counts
+// when its centre lies inside the quad (the paper exactly); under LOD_AREA it
+// also weighs by how much of the level's bilinear reconstruction around it the
+// quad covers (EdgeCoverage), which is what the pixel's box integral asks for.
 #ifndef MIPWARP_FILTER_GAUSSIAN_HPP
 #define MIPWARP_FILTER_GAUSSIAN_HPP
 
@@ -17,6 +20,7 @@ namespace mipwarp {
 //! A texel is inside when every r_i >= 0, and d = 1 - min_i r_i.
 struct EdgeRatios {
     float a[4], b[4], c[4]; //!< r_i(u, v) = a_i u + b_i v + c_i
+    static constexpr float reach = 0; //!< only texels inside the quad count
 
     //! False for a quad too thin to have a centre away from its edges.
     bool build(const Quad& q) {
@@ -41,10 +45,64 @@ struct EdgeRatios {
         }
     }
 
-    float minRatio(float u, float v) const {
+    //! Eq. 3 at texel (u, v), d = 1 - min_i r_i.
+    float weight(float u, float v, const WeightTable& profile) const {
         float r = a[0] * u + b[0] * v + c[0];
         for (int i = 1; i < 4; ++i) r = std::min(r, a[i] * u + b[i] * v + c[i]);
-        return r;
+        return profile(std::min(std::max(1.0f - r, 0.0f), 1.0f));
+    }
+};
+
+//! The quad's cover of each texel's bilinear tent (1 - |du|)(1 - |dv|), so that
+//! the weighted sum is the mean of the level's bilinear reconstruction over the
+//! quad: the box integral that defines a pixel, and in the limit of a point,
+//! bilinear interpolation itself. Across an edge the tent's integral is a
+//! quadratic ramp over +-1 texel (the tent's spread, matched in variance for an
+//! edge at any angle); opposite edges combine as a slab, c_0 + c_2 - 1, which
+//! stays right for a quad thinner than a texel. So a thin footprint reads the
+//! texels it passes between instead of none, and the level can follow the
+//! quad's area rather than its longest side.
+struct EdgeCoverage {
+    float a[4], b[4], c[4]; //!< signed distance to edge i, positive inside: a_i u + b_i v + c_i
+    float invCentre[4];     //!< 1 / (distance to edge i at the projected centre), for d
+    static constexpr float reach = 1; //!< a tent reaches one texel beyond the quad
+
+    //! False for a quad too thin to have a centre away from its edges.
+    bool build(const Quad& q) {
+        for (int i = 0; i < 4; ++i) {
+            const glm::vec2 p = q.p[i], e = q.p[(i + 1) & 3] - p;
+            const float len = glm::length(e), atCentre = cross(e, q.centre - p);
+            if (!(std::abs(atCentre) > 1e-6f * len * len)) return false;
+            const float s = (atCentre > 0 ? 1.0f : -1.0f) / len;
+            a[i] = -s * e.y;
+            b[i] = s * e.x;
+            c[i] = s * (e.y * p.x - e.x * p.y);
+            invCentre[i] = len / std::abs(atCentre);
+        }
+        return true;
+    }
+
+    //! Narrows [lo, hi] to the u where row v is within `reach` of all four edges.
+    void span(float v, float& lo, float& hi) const {
+        for (int i = 0; i < 4; ++i) {
+            const float t = b[i] * v + c[i] + reach;
+            if (a[i] > 0) lo = std::max(lo, -t / a[i]);
+            else if (a[i] < 0) hi = std::min(hi, -t / a[i]);
+            else if (t < 0) hi = lo - 1;
+        }
+    }
+
+    //! The tent's share inside the quad times Eq. 3 at texel (u, v).
+    float weight(float u, float v, const WeightTable& profile) const {
+        float cover[4], r = 1.0f;
+        for (int i = 0; i < 4; ++i) {
+            const float dist = a[i] * u + b[i] * v + c[i];
+            const float t = std::min(std::max(dist, -1.0f), 1.0f);
+            cover[i] = t < 0 ? 0.5f * (1 + t) * (1 + t) : 1.0f - 0.5f * (1 - t) * (1 - t);
+            r = std::min(r, dist * invCentre[i]);
+        }
+        const float d = std::min(std::max(1.0f - r, 0.0f), 1.0f);
+        return std::max(cover[0] + cover[2] - 1.0f, 0.0f) * std::max(cover[1] + cover[3] - 1.0f, 0.0f) * profile(d);
     }
 };
 
@@ -52,7 +110,9 @@ template <typename T, int CN>
 class GaussianFilter {
 public:
     using WT = WorkType<T>;
-    //! Below a texel per pixel the driver hands over to interpolation.
+    //! Below a texel per pixel the driver hands over to interpolation, so that
+    //! a warp that neither shrinks nor enlarges reproduces the source exactly
+    //! (the tent cover would blur it by the box integral of the bilinear tent).
     static constexpr bool kHandover = true;
 
     GaussianFilter(const Texture<T, CN>& tex, const FilterSetup& setup)
@@ -61,11 +121,23 @@ public:
           maxSide_(std::max((float)texels_, 2.0f * std::sqrt((float)texels_))) {}
 
     void apply(const Quad& footprint, WT* out) const {
-        const int k = std::min(std::max(level(footprint), 0), tex_.top());
+        const int lambda = paperLod_ ? lodPaper(footprint, texels_) : lodArea(footprint, texels_, maxSide_);
+        const int k = std::min(std::max(lambda, 0), tex_.top());
         const Quad q = quadAtLevel(footprint, k);
-        EdgeRatios edges;
-        if (!edges.build(q)) return tex_.bilinear(k, q.centre.x, q.centre.y, out);
+        if (paperLod_) {
+            EdgeRatios edges;
+            if (edges.build(q)) return scan(edges, q, k, out);
+        } else {
+            EdgeCoverage edges;
+            if (edges.build(q)) return scan(edges, q, k, out);
+        }
+        tex_.bilinear(k, q.centre.x, q.centre.y, out);
+    }
 
+private:
+    //! Eq. 2 over the texels of level k within edges.reach of the quad.
+    template <class Edges>
+    void scan(const Edges& edges, const Quad& q, int k, WT* out) const {
         // Bounded work even where the top level cannot shrink the quad enough
         // (a footprint larger than the whole texture): scan every stride-th texel.
         const Box box = boundingBox(q);
@@ -73,23 +145,19 @@ public:
         const int stride = std::max(1, (int)std::ceil(side / maxSide_));
 
         Accumulator<T, CN> acc;
-        const int j1 = (int)std::floor(box.hi.y);
-        for (int j = (int)std::ceil(box.lo.y); j <= j1; j += stride) {
-            float lo = box.lo.x, hi = box.hi.x;
+        const int j1 = (int)std::floor(box.hi.y + edges.reach);
+        for (int j = (int)std::ceil(box.lo.y - edges.reach); j <= j1; j += stride) {
+            float lo = box.lo.x - edges.reach, hi = box.hi.x + edges.reach;
             edges.span((float)j, lo, hi);
             const int i0 = (int)std::ceil(lo), i1 = (int)std::floor(hi);
             tex_.scanRow(k, j, i0, i1, stride, [&](int i, const T* texel) {
-                const float d = 1.0f - edges.minRatio((float)i, (float)j);
-                acc.add(texel, (WT)weights_(std::min(std::max(d, 0.0f), 1.0f)));
+                acc.add(texel, (WT)edges.weight((float)i, (float)j, weights_));
             });
         }
-        // No texel centre inside a thin quad: reconstruct at the projected centre.
+        // No texel centre inside a thin quad (LOD_PAPER): reconstruct at the projected centre.
         if (!(acc.total() > 0)) return tex_.bilinear(k, q.centre.x, q.centre.y, out);
         acc.result(tex_.borderValue(), out);
     }
-
-private:
-    int level(const Quad& q) const { return paperLod_ ? lodPaper(q, texels_) : lodArea(q, texels_, maxSide_); }
 
     const Texture<T, CN>& tex_;
     const WeightTable& weights_;

@@ -63,7 +63,8 @@ inline int lodPaper(const Quad& q, int texels) {
 //! The finest level at which the quad covers at most M texels (its area over
 //! 4^lambda) and its bounding box is at most `maxSide` texels long, so that a
 //! long thin footprint keeps its short side instead of being read at the level
-//! its long side asks for (Eq. 1). Not clamped.
+//! its long side asks for (Eq. 1); the tent cover (EdgeCoverage) reads such a
+//! footprint even where it is thinner than a texel. Not clamped.
 inline int lodArea(const Quad& q, int texels, float maxSide) {
     const Box b = boundingBox(q);
     const float side = std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y);

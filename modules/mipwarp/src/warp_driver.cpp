@@ -45,16 +45,19 @@ private:
         if (!Filter<T, CN>::kHandover) return filter_.apply(q, value);
         // The hand-over from interpolation to footprint filtering, which the
         // paper leaves open: a footprint of one texel or less is reconstructed
-        // by the interpolation flag, one of four texels or more is filtered, and
-        // in between the two blend linearly in the footprint's side sqrt(area),
-        // so that no seam shows where the magnification ends.
+        // by the interpolation flag (so a 1:1 warp is exact), one whose side
+        // sqrt(area) is kHandoverEnd texels or more is filtered, and in between
+        // the two blend linearly in the side, so that no seam shows where the
+        // magnification ends. A short blend measured best (docs/quality.md):
+        // the filter is the better estimate of the pixel as soon as it minifies.
+        constexpr float kHandoverEnd = 1.25f;
         const float side = std::sqrt(quadArea(q));
         if (!(side > 1.0f)) return tex_.interpolate(setup_.interpolation, q.centre.x, q.centre.y, value);
         filter_.apply(q, value);
-        if (side < 2.0f) {
+        if (side < kHandoverEnd) {
             WT interpolated[CN];
             tex_.interpolate(setup_.interpolation, q.centre.x, q.centre.y, interpolated);
-            const WT t = (WT)(side - 1.0f);
+            const WT t = (WT)((side - 1.0f) / (kHandoverEnd - 1.0f));
             for (int c = 0; c < CN; ++c) value[c] = interpolated[c] + t * (value[c] - interpolated[c]);
         }
     }

@@ -28,7 +28,11 @@ For a destination pixel with centre \f$(x, y)\f$ the footprint is the quad
 
 over the texels \f$l\f$ of the chosen level inside the quad (Eqs. 2-3 of the
 paper), where \f$d\f$ is 0 at the projected centre and 1 on the quad's boundary
-(Eqs. 4-5).
+(Eqs. 4-5). By default (LOD_AREA) each weight is also multiplied by the share of
+the texel's bilinear tent that the quad covers, so that the sum is the mean of
+the bilinear reconstruction over the footprint, and the level follows the
+quad's area; LOD_PAPER keeps the paper's level and inside test exactly.
+docs/quality.md measures both against supersampled references.
 */
 
 namespace cv {
@@ -46,8 +50,8 @@ enum FootprintFilter {
 
 //! How FILTER_GAUSSIAN chooses its pyramid level (WarpParams::lod).
 enum LevelOfDetail {
-    LOD_PAPER = 0, //!< Eq. 1 exactly: floor(log2(longest bounding-box side / sqrt(texels)))
-    LOD_AREA  = 1  //!< the level whose quad holds about `texels` texels (its area), with a bounded scan
+    LOD_PAPER = 0, //!< the paper exactly: Eq. 1, floor(log2(longest bounding-box side / sqrt(texels))), and the texels whose centres lie inside the quad
+    LOD_AREA  = 1  //!< the finest level whose quad covers at most `texels` texels (its area), with a bounded scan, each texel weighted by the quad's cover of its bilinear tent
 };
 
 /** @brief Options of the footprint filter, in the spirit of OpenImageIO's TextureOpt.
@@ -59,7 +63,7 @@ struct CV_EXPORTS_W_SIMPLE WarpParams {
     CV_WRAP WarpParams() {}
     CV_PROP_RW int   filter = FILTER_GAUSSIAN; ///< a FootprintFilter
     CV_PROP_RW int   texels = 32;              ///< the paper's M: texels read per pixel at the chosen level, in [1, 1024]
-    CV_PROP_RW float alpha  = 2.0f;            ///< the paper's a in W = exp(-a d), in [0, 32]; 0 gives a box filter
+    CV_PROP_RW float alpha  = 0.0f;            ///< the paper's a in W = exp(-a d), in [0, 32]; 0, the best against the pixel's box, leaves the footprint's own weights
     CV_PROP_RW int   lod    = LOD_AREA;        ///< a LevelOfDetail, used by FILTER_GAUSSIAN
 };
 
