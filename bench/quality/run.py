@@ -1,0 +1,252 @@
+"""Quality of mipwarp against supersampled references, OpenCV, ImageMagick and OpenImageIO.
+
+    python bench/quality/run.py --out docs/quality
+
+writes table.md (PSNR and SNR per scene and method, time per call, for the box
+and the smooth reference), montage.png (one crop of every method, as the
+paper's Figure 5) and psnr_vs_time.png. References and the outputs of the
+external tools (ImageMagick takes minutes on the plane scenes) are cached under
+--cache, keyed by the scene's content.
+"""
+import argparse
+import hashlib
+import json
+import os
+import sys
+
+import cv2
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import methods  # noqa: E402
+import reference  # noqa: E402
+import scenes  # noqa: E402
+from methods import mipwarp  # noqa: E402
+
+# The paper's filter: Eq. 1, texel centres inside the quad, a Gaussian falloff
+# (the paper gives no a; 2 puts e^-2 on the quad's edge, like EWA's exp(-2 r^2)).
+PAPER = dict(filter=mipwarp.FILTER_GAUSSIAN, lod=mipwarp.LOD_PAPER, alpha=2.0)
+# The grid the defaults are chosen from: FILTER_GAUSSIAN under each lod.
+SWEEP = [dict(lod=lod, alpha=alpha, texels=texels)
+         for lod in (mipwarp.LOD_PAPER, mipwarp.LOD_AREA)
+         for alpha in (0.0, 0.5, 1.0, 2.0, 4.0) for texels in (16, 32, 64)]
+
+# (label, function, cached): the external tools are slow and do not change, so
+# their outputs are cached; everything in-process is rerun.
+METHODS = [
+    ("cv2 INTER_NEAREST", methods.opencv(cv2.INTER_NEAREST), False),
+    ("cv2 INTER_LINEAR", methods.opencv(cv2.INTER_LINEAR), False),
+    ("cv2 INTER_CUBIC", methods.opencv(cv2.INTER_CUBIC), False),
+    ("cv2 INTER_LANCZOS4", methods.opencv(cv2.INTER_LANCZOS4), False),
+    ("mipwarp TRILINEAR", methods.ours(filter=mipwarp.FILTER_TRILINEAR), False),
+    ("mipwarp GAUSSIAN paper M=16", methods.ours(texels=16, **PAPER), False),
+    ("mipwarp GAUSSIAN paper M=32", methods.ours(texels=32, **PAPER), False),
+    ("mipwarp GAUSSIAN paper M=64", methods.ours(texels=64, **PAPER), False),
+    ("mipwarp GAUSSIAN M=16", methods.ours(texels=16), False),
+    ("mipwarp GAUSSIAN M=32 (default)", methods.ours(), False),
+    ("mipwarp GAUSSIAN M=64", methods.ours(texels=64), False),
+    ("mipwarp EWA", methods.ours(filter=mipwarp.FILTER_EWA), False),
+    ("ImageMagick EWA", methods.imagemagick, True),
+    ("OIIO aniso", methods.oiio, True),
+]
+DEFAULT = "mipwarp GAUSSIAN M=32 (default)"
+PEERS = ("ImageMagick EWA", "OIIO aniso")
+MONTAGE = ["reference (box)", "cv2 INTER_LINEAR", "cv2 INTER_LANCZOS4", "mipwarp TRILINEAR",
+           "mipwarp GAUSSIAN paper M=32", DEFAULT, "mipwarp EWA", "ImageMagick EWA", "OIIO aniso"]
+MONTAGE_SCENE = "text_plane"
+
+
+def scene_key(scene):
+    h = hashlib.sha1(scene.texture.tobytes())
+    h.update(np.ascontiguousarray(scene.M, np.float64).tobytes())
+    h.update(repr((scene.dsize, scene.border)).encode())
+    return h.hexdigest()[:16]
+
+
+def cached(cache, name, compute):
+    """compute() -> (image, seconds), stored as name.npy and name.json."""
+    path = os.path.join(cache, name)
+    if os.path.exists(path + ".npy"):
+        with open(path + ".json") as f:
+            return np.load(path + ".npy"), json.load(f)["seconds"]
+    image, seconds = compute()
+    np.save(path + ".npy", image)
+    with open(path + ".json", "w") as f:
+        json.dump({"seconds": seconds}, f)
+    return image, seconds
+
+
+def psnr(ref, img):
+    return 10 * np.log10(1.0 / np.mean((ref.astype(np.float64) - img) ** 2))
+
+
+def snr(ref, img):
+    """The paper's SNR: the reference's power over the error's."""
+    ref = ref.astype(np.float64)
+    return 10 * np.log10(np.sum(ref ** 2) / np.sum((ref - img) ** 2))
+
+
+def slug(label):
+    return "".join(c if c.isalnum() else "_" for c in label)
+
+
+def evaluate(scene_list, cache, samples):
+    """results[scene][method] = dict(image, seconds, psnr/snr per reference)."""
+    results = {}
+    for scene in scene_list:
+        key = scene_key(scene)
+        refs = {kind: cached(cache, f"ref_{kind}_S{samples}_{key}",
+                             lambda: (reference.render(scene, kind, samples), 0.0))[0]
+                for kind in ("box", "smooth")}
+        row = {f"reference ({kind})": {"image": ref, "seconds": float("nan")} for kind, ref in refs.items()}
+        for label, run, is_cached in METHODS:
+            compute = lambda: run(scene, cache)  # noqa: E731
+            image, seconds = cached(cache, f"{slug(label)}_{key}", compute) if is_cached else compute()
+            entry = {"image": image, "seconds": seconds}
+            for kind, ref in refs.items():
+                entry[f"psnr_{kind}"] = psnr(ref, image)
+                entry[f"snr_{kind}"] = snr(ref, image)
+            row[label] = entry
+            print(f"{scene.name:14s} {label:34s} box {entry['psnr_box']:6.2f} smooth {entry['psnr_smooth']:6.2f} "
+                  f"dB  {seconds * 1e3:9.1f} ms", flush=True)
+        results[scene.name] = row
+    return results
+
+
+def table(scene_list, results, metric):
+    names = [s.name for s in scene_list]
+    lines = ["| method | " + " | ".join(names) + " | ms per call (mean) |",
+             "|---" * (len(names) + 2) + "|"]
+    for label, _, _ in METHODS:
+        cells = []
+        for n in names:
+            value = results[n][label][metric]
+            best = max(results[n][m][metric] for m, _, _ in METHODS)
+            cells.append(f"**{value:.2f}**" if value == best else f"{value:.2f}")
+        ms = np.mean([results[n][label]["seconds"] for n in names]) * 1e3
+        lines.append(f"| {label} | " + " | ".join(cells) + f" | {ms:.1f} |")
+    return "\n".join(lines)
+
+
+def goal_lines(scene_list, results, kind):
+    """Where the default stands against the best peer on each scene."""
+    out = []
+    for s in scene_list:
+        r = results[s.name]
+        ours = r[DEFAULT][f"psnr_{kind}"]
+        if s.minifies:
+            peer = max(PEERS, key=lambda p: r[p][f"psnr_{kind}"])
+            out.append(f"- {s.name}: default {ours:.2f} dB, best peer ({peer}) {r[peer][f'psnr_{kind}']:.2f} dB, "
+                       f"margin {ours - r[peer][f'psnr_{kind}']:+.2f} dB")
+        else:
+            lin = r["cv2 INTER_LINEAR"][f"psnr_{kind}"]
+            out.append(f"- {s.name}: default {ours:.2f} dB, cv2 INTER_LINEAR {lin:.2f} dB, margin {ours - lin:+.2f} dB")
+    return "\n".join(out)
+
+
+def sweep(scene_list, results):
+    """Mean PSNR over the scenes of each FILTER_GAUSSIAN setting of the grid, both references."""
+    refs = {s.name: (results[s.name]["reference (box)"]["image"], results[s.name]["reference (smooth)"]["image"])
+            for s in scene_list}
+    planes = [i for i, s in enumerate(scene_list) if s.name.endswith("_plane")]
+    lines = ["| lod | alpha | texels | mean PSNR, box | box, plane scenes | mean PSNR, smooth | smooth, plane scenes "
+             "| ms per call (mean) |", "|---|---|---|---|---|---|---|---|"]
+    for params in SWEEP:
+        box, smooth, ms = [], [], []
+        for s in scene_list:
+            image, seconds = methods.ours(**params)(s, None)
+            box.append(psnr(refs[s.name][0], image))
+            smooth.append(psnr(refs[s.name][1], image))
+            ms.append(seconds * 1e3)
+        lod = "LOD_PAPER" if params["lod"] == mipwarp.LOD_PAPER else "LOD_AREA"
+        lines.append(f"| {lod} | {params['alpha']:g} | {params['texels']} | {np.mean(box):.2f} | "
+                     f"{np.mean([box[i] for i in planes]):.2f} | {np.mean(smooth):.2f} | "
+                     f"{np.mean([smooth[i] for i in planes]):.2f} | {np.mean(ms):.1f} |")
+        print(lines[-1], flush=True)
+    return "\n".join(lines)
+
+
+def write_table(path, scene_list, results, samples, sweep_table):
+    parts = ["# Quality table", "",
+             f"Generated by `python bench/quality/run.py`. References: {samples}x{samples} jittered stratified "
+             "samples per pixel of the bilinear level-0 texture. PSNR with peak 1 (images in [0, 1]); SNR is "
+             "10 log10(sum ref^2 / sum err^2). Times: best of 3 calls on this machine (2 cores), pyramid build "
+             "included; ImageMagick's includes its PNG I/O and OIIO's is one Python call per pixel.", ""]
+    for kind, what in (("box", "box reference (the pixel's unit square)"),
+                       ("smooth", "smooth reference (Gaussian exp(-2 r^2) over the disc of radius 1 px)")):
+        parts += [f"## PSNR (dB), {what}", "", table(scene_list, results, f"psnr_{kind}"), "",
+                  "Default against the best peer:", "", goal_lines(scene_list, results, kind), ""]
+    planes = [s for s in scene_list if s.name.endswith("_plane")]
+    parts += ["## SNR (dB) on the plane scenes, box reference (the paper's Table 1 measure)", "",
+              table(planes, results, "snr_box"), "",
+              "## FILTER_GAUSSIAN settings: mean PSNR over the scenes (the defaults are chosen here)", "",
+              sweep_table, ""]
+    with open(path, "w") as f:
+        f.write("\n".join(parts))
+
+
+def montage(path, scene, results):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    x, y, w, h = scene.crop
+    cols = 3
+    rows = (len(MONTAGE) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(cols * 3.2, rows * 2.6))
+    for ax, label in zip(axes.flat, MONTAGE + [None] * (rows * cols - len(MONTAGE))):
+        ax.axis("off")
+        if label is None:
+            continue
+        entry = results[scene.name][label]
+        crop = np.clip(entry["image"][y:y + h, x:x + w], 0, 1)
+        ax.imshow(cv2.resize(crop, (w * 2, h * 2), interpolation=cv2.INTER_NEAREST), cmap="gray", vmin=0, vmax=1)
+        sub = "" if label.startswith("reference") else f"\n{entry['psnr_box']:.2f} dB"
+        ax.set_title(label + sub, fontsize=8)
+    fig.suptitle(f"{scene.title}: destination crop x={x}..{x + w}, y={y}..{y + h} (2x nearest zoom)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+    # The montage is grey: store it as such, at a third of the size.
+    cv2.imwrite(path, cv2.cvtColor(cv2.imread(path), cv2.COLOR_BGR2GRAY), [cv2.IMWRITE_PNG_COMPRESSION, 9])
+
+
+def plot(path, scene_list, results):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    mini = [s.name for s in scene_list if s.minifies]
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    for ax, kind in zip(axes, ("box", "smooth")):
+        for label, _, _ in METHODS:
+            t = np.mean([results[n][label]["seconds"] for n in mini]) * 1e3
+            p = np.mean([results[n][label][f"psnr_{kind}"] for n in mini])
+            ax.scatter(t, p, s=18)
+            ax.annotate(label.replace("mipwarp ", ""), (t, p), fontsize=6, xytext=(3, 2), textcoords="offset points")
+        ax.set_xscale("log")
+        ax.set_xlabel("ms per call (mean over minification scenes)")
+        ax.set_ylabel(f"mean PSNR (dB), {kind} reference")
+        ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", default="docs/quality", help="directory for table.md, montage.png, psnr_vs_time.png")
+    parser.add_argument("--cache", default=".cache/quality", help="references and external tools' outputs")
+    parser.add_argument("--samples", type=int, default=32, help="S: S x S samples per reference pixel (>= 32)")
+    parser.add_argument("--scenes", nargs="*", help="only these scenes (default: all)")
+    args = parser.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    os.makedirs(args.cache, exist_ok=True)
+    scene_list = [s for s in scenes.make_scenes() if not args.scenes or s.name in args.scenes]
+    results = evaluate(scene_list, args.cache, args.samples)
+    write_table(os.path.join(args.out, "table.md"), scene_list, results, args.samples, sweep(scene_list, results))
+    shown = next((s for s in scene_list if s.name == MONTAGE_SCENE), scene_list[0])
+    montage(os.path.join(args.out, "montage.png"), shown, results)
+    plot(os.path.join(args.out, "psnr_vs_time.png"), scene_list, results)
+
+
+if __name__ == "__main__":
+    main()
