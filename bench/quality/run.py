@@ -159,9 +159,9 @@ def sweep(scene_list, results):
             smooth.append(psnr(refs[s.name][1], image))
             ms.append(seconds * 1e3)
         lod = "LOD_PAPER" if params["lod"] == mipwarp.LOD_PAPER else "LOD_AREA"
-        lines.append(f"| {lod} | {params['alpha']:g} | {params['texels']} | {np.mean(box):.2f} | "
-                     f"{np.mean([box[i] for i in planes]):.2f} | {np.mean(smooth):.2f} | "
-                     f"{np.mean([smooth[i] for i in planes]):.2f} | {np.mean(ms):.1f} |")
+        on_planes = [f"{np.mean([v[i] for i in planes]):.2f}" if planes else "-" for v in (box, smooth)]
+        lines.append(f"| {lod} | {params['alpha']:g} | {params['texels']} | {np.mean(box):.2f} | {on_planes[0]} | "
+                     f"{np.mean(smooth):.2f} | {on_planes[1]} | {np.mean(ms):.1f} |")
         print(lines[-1], flush=True)
     return "\n".join(lines)
 
@@ -177,9 +177,10 @@ def write_table(path, scene_list, results, samples, sweep_table):
         parts += [f"## PSNR (dB), {what}", "", table(scene_list, results, f"psnr_{kind}"), "",
                   "Default against the best peer:", "", goal_lines(scene_list, results, kind), ""]
     planes = [s for s in scene_list if s.name.endswith("_plane")]
-    parts += ["## SNR (dB) on the plane scenes, box reference (the paper's Table 1 measure)", "",
-              table(planes, results, "snr_box"), "",
-              "## FILTER_GAUSSIAN settings: mean PSNR over the scenes (the defaults are chosen here)", "",
+    if planes:
+        parts += ["## SNR (dB) on the plane scenes, box reference (the paper's Table 1 measure)", "",
+                  table(planes, results, "snr_box"), ""]
+    parts += ["## FILTER_GAUSSIAN settings: mean PSNR over the scenes (the defaults are chosen here)", "",
               sweep_table, ""]
     with open(path, "w") as f:
         f.write("\n".join(parts))
