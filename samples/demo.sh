@@ -2,20 +2,23 @@
 # The sample tools' main job: make a page photographed at an angle and a
 # checker-and-text texture (generated, nothing downloaded), rectify the page,
 # render the texture on a ground plane with every filter, and write it all to
-# out/. Uses the tools in $BUILD_DIR (default build/), building them if needed.
+# out/. Installs what it needs first (idempotently), then uses the tools in
+# $BUILD_DIR (default build/), building them if needed.
 #
 #   samples/demo.sh            # C++ tools
-#   samples/demo.sh --python   # the Python twins (pip install . first)
+#   samples/demo.sh --python   # the Python twins (installs the package first)
 set -euo pipefail
 
 root=$(cd "$(dirname "$0")/.." && pwd)
+bash "$root/.ci/install-deps.sh"
 build=${BUILD_DIR:-$root/build}
 out=${OUT_DIR:-$root/out}
 if [ "${1:-}" = "--python" ]; then
+  python3 -m pip install --root-user-action=ignore --disable-pip-version-check -q "$root"
   rectify=(mipwarp-rectify) plane=(mipwarp-plane)
 else
   if [ ! -x "$build/samples/mipwarp_rectify" ] || [ ! -x "$build/samples/mipwarp_plane" ]; then
-    cmake -S "$root" -B "$build" -G Ninja
+    cmake -S "$root" -B "$build" -G Ninja -DMIPWARP_BUILD_SAMPLES=ON
     cmake --build "$build" -j2 --target mipwarp_rectify mipwarp_plane
   fi
   rectify=("$build/samples/mipwarp_rectify") plane=("$build/samples/mipwarp_plane")
