@@ -1,14 +1,16 @@
-// libFuzzer target: random homographies, sizes, types, border modes, flags
-// and filter options through the C++ API. Built by .ci/fuzz.sh with
+// libFuzzer target: random homographies, remap maps, sizes, types, border
+// modes, flags and filter options through the C++ API (warpPerspective,
+// warpAffine, remap; on an array or a Mipmap). Built by .ci/fuzz.sh with
 // -fsanitize=fuzzer,address,undefined.
 //
 // Half of the inputs are built to be valid (a well-conditioned map, every
-// argument in range): they must not throw, must give the destination's size
-// and type, and with a finite float source and a convex reconstruction
-// (INTER_NEAREST, INTER_LINEAR) every output value must lie between the
-// smallest and largest of the source, the border value and what
-// BORDER_TRANSPARENT leaves. The other half are arbitrary (NaN and Inf in M,
-// unknown enums, negative sizes): they may throw a cv::Exception, nothing else.
+// argument in range; remap's maps may hold NaN and Inf): they must not throw,
+// must give the destination's size and type, and with a finite float source
+// and a convex reconstruction (INTER_NEAREST, INTER_LINEAR) every output value
+// must lie between the smallest and largest of the source, the border value
+// and what BORDER_TRANSPARENT leaves. The other half are arbitrary (NaN and
+// Inf in M, unknown enums, negative sizes, maps of a wrong type or size): they
+// may throw a cv::Exception, nothing else.
 #include <fuzzer/FuzzedDataProvider.h>
 #include <opencv2/mipwarp.hpp>
 
@@ -86,18 +88,51 @@ bool inRange(const cv::Mat& dst, double lo, double hi) {
     return cv::checkRange(dst, true, nullptr, lo - slack, hi + slack);
 }
 
+// remap's maps: the points H (x, y) of a dsize grid, some replaced by NaN, Inf
+// or far points (which remap must treat as pixels that map to infinity), in
+// one of the formats cv::remap takes; arbitrary inputs may also get a wrong
+// type or a map2 of the wrong size.
+void remapMaps(FuzzedDataProvider& in, const cv::Matx33d& H, cv::Size dsize, bool valid, cv::Mat& map1,
+               cv::Mat& map2) {
+    static const float kSpecial[] = {NAN, INFINITY, -INFINITY, 1e30f, -1e30f, 4.2e6f, -0.5f};
+    cv::Mat points(dsize, CV_32FC2);
+    cv::RNG rng(in.ConsumeIntegral<uint64_t>());
+    const int specialOneIn = in.ConsumeIntegralInRange(2, 1000);
+    for (int y = 0; y < dsize.height; ++y)
+        for (int x = 0; x < dsize.width; ++x) {
+            const cv::Vec3d h = H * cv::Vec3d(x, y, 1);
+            cv::Vec2f& p = points.at<cv::Vec2f>(y, x);
+            p = cv::Vec2f((float)(h[0] / h[2]), (float)(h[1] / h[2]));
+            if (rng.uniform(0, specialOneIn) == 0) p[rng.uniform(0, 2)] = kSpecial[rng.uniform(0, 7)];
+        }
+    switch (in.ConsumeIntegralInRange(0, valid ? 2 : 4)) {
+    case 0: map1 = points; break;
+    case 1: {
+        cv::Mat xy[2];
+        cv::split(points, xy);
+        map1 = xy[0], map2 = xy[1];
+        break;
+    }
+    case 2: cv::convertMaps(points, cv::noArray(), map1, map2, CV_16SC2); break;
+    case 3: points.convertTo(map1, CV_64F); break;
+    default: map1 = points, map2 = cv::Mat(dsize.height + 1, dsize.width, CV_32FC1, cv::Scalar(0)); break;
+    }
+}
+
 void runOne(FuzzedDataProvider& in) {
     const bool valid = in.ConsumeBool();
     const cv::Mat src = source(in, valid);
-    const bool affine = in.ConsumeBool();
-    const int rows = affine ? 2 : 3;
+    enum Kind { PERSPECTIVE, AFFINE, REMAP };
+    const Kind kind = (Kind)in.ConsumeIntegralInRange(0, 2);
+    const int rows = kind == AFFINE ? 2 : 3;
 
     cv::Mat M;
+    const cv::Matx33d H = structuredMatrix(in);
     if (valid) {
-        const cv::Matx33d H = structuredMatrix(in);
         if (!wellConditioned(H)) return;
         M = cv::Mat(H).rowRange(0, rows).clone();
-        if (affine && !wellConditioned(cv::Matx33d(H(0, 0), H(0, 1), H(0, 2), H(1, 0), H(1, 1), H(1, 2), 0, 0, 1)))
+        if (kind == AFFINE &&
+            !wellConditioned(cv::Matx33d(H(0, 0), H(0, 1), H(0, 2), H(1, 0), H(1, 1), H(1, 2), 0, 0, 1)))
             return;
     } else {
         M = anyMatrix(in, in.ConsumeBool() ? rows : in.ConsumeIntegralInRange(1, 4));
@@ -106,13 +141,14 @@ void runOne(FuzzedDataProvider& in) {
     static const int kInterpolations[] = {cv::INTER_NEAREST, cv::INTER_LINEAR, cv::INTER_CUBIC, cv::INTER_AREA,
                                           cv::INTER_LANCZOS4, cv::INTER_LINEAR_EXACT, cv::INTER_NEAREST_EXACT};
     int flags = valid ? in.PickValueInArray(kInterpolations) : in.ConsumeIntegralInRange(-1, 7);
-    if (in.ConsumeBool()) flags |= cv::WARP_INVERSE_MAP;
+    // remap takes an interpolation alone.
+    if (in.ConsumeBool() && (kind != REMAP || !valid)) flags |= cv::WARP_INVERSE_MAP;
     if (!valid && in.ConsumeBool()) flags |= 1 << in.ConsumeIntegralInRange(0, 30);
 
     static const int kBorders[] = {cv::BORDER_CONSTANT,    cv::BORDER_REPLICATE, cv::BORDER_REFLECT,
                                    cv::BORDER_REFLECT_101, cv::BORDER_WRAP,      cv::BORDER_TRANSPARENT};
     const int border = valid ? in.PickValueInArray(kBorders) : in.ConsumeIntegralInRange(-1, 17);
-    const double borderLevel = in.ConsumeFloatingPointInRange(0.0, 300.0);
+    const cv::Scalar borderValue = cv::Scalar::all(in.ConsumeFloatingPointInRange(0.0, 300.0));
 
     mw::WarpParams p;
     p.filter = valid ? in.ConsumeIntegralInRange(0, 2) : in.ConsumeIntegralInRange(-1, 3);
@@ -125,22 +161,26 @@ void runOne(FuzzedDataProvider& in) {
     // dsize (0, 0) means the source's size, so only small sources may ask for it.
     cv::Size dsize(in.ConsumeIntegralInRange(valid ? 1 : -2, 64), in.ConsumeIntegralInRange(valid ? 1 : -2, 64));
     if (in.ConsumeIntegralInRange(0, 15) == 0) dsize = in.ConsumeBool() ? cv::Size(1, 4096) : cv::Size(4096, 1);
-    if (in.ConsumeIntegralInRange(0, 7) == 0 && src.total() <= 4096) dsize = cv::Size();
+    if (kind == REMAP) dsize = cv::Size(std::max(dsize.width, 0), std::max(dsize.height, 0));
+    else if (in.ConsumeIntegralInRange(0, 7) == 0 && src.total() <= 4096) dsize = cv::Size();
     const cv::Size expectedSize = dsize == cv::Size() ? src.size() : dsize;
+    cv::Mat map1, map2;
+    if (kind == REMAP) remapMaps(in, H, dsize, valid, map1, map2);
 
     const double untouched = in.ConsumeFloatingPointInRange(0.0, 300.0); // what BORDER_TRANSPARENT leaves
     cv::Mat dst;
     if (valid && border == cv::BORDER_TRANSPARENT) dst = cv::Mat(expectedSize, src.type(), cv::Scalar::all(untouched));
     const bool usePyramid = in.ConsumeBool();
     try {
-        if (usePyramid) {
-            const mw::Mipmap pyramid(src);
-            if (affine) mw::warpAffine(pyramid, dst, M, dsize, flags, border, cv::Scalar::all(borderLevel), p);
-            else mw::warpPerspective(pyramid, dst, M, dsize, flags, border, cv::Scalar::all(borderLevel), p);
-        } else {
-            if (affine) mw::warpAffine(src, dst, M, dsize, flags, border, cv::Scalar::all(borderLevel), p);
-            else mw::warpPerspective(src, dst, M, dsize, flags, border, cv::Scalar::all(borderLevel), p);
-        }
+        const auto call = [&](const auto& from) {
+            switch (kind) {
+            case PERSPECTIVE: return mw::warpPerspective(from, dst, M, dsize, flags, border, borderValue, p);
+            case AFFINE: return mw::warpAffine(from, dst, M, dsize, flags, border, borderValue, p);
+            default: return mw::remap(from, dst, map1, map2, flags, border, borderValue, p);
+            }
+        };
+        if (usePyramid) call(mw::Mipmap(src));
+        else call(src);
     } catch (const cv::Exception& e) {
         if (valid) {
             std::fprintf(stderr, "%s\n", e.what());
@@ -157,8 +197,8 @@ void runOne(FuzzedDataProvider& in) {
     if (src.depth() >= CV_32F) {
         double lo, hi;
         cv::minMaxLoc(src.reshape(1), &lo, &hi);
-        lo = std::min({lo, borderLevel, untouched});
-        hi = std::max({hi, borderLevel, untouched});
+        lo = std::min({lo, borderValue[0], untouched});
+        hi = std::max({hi, borderValue[0], untouched});
         if (convex ? !inRange(dst, lo, hi) : !cv::checkRange(dst)) fail("output out of range or not finite");
     }
 }
