@@ -6,7 +6,7 @@ set -euo pipefail
 debian_packages=(
   build-essential cmake ninja-build pkg-config
   libopencv-dev libopenimageio-dev openimageio-tools libglm-dev
-  libgtest-dev libbenchmark-dev imagemagick
+  libgtest-dev libbenchmark-dev imagemagick fonts-dejavu-core
   clang libclang-rt-14-dev
 )
 missing=()
@@ -21,6 +21,6 @@ fi
 
 python_packages=(
   nanobind scikit-build-core numpy opencv-python-headless OpenImageIO
-  pytest matplotlib tqdm hypothesis
+  pytest matplotlib tqdm hypothesis dask distributed
 )
 python3 -m pip install -q --disable-pip-version-check "${python_packages[@]}"

@@ -4,15 +4,28 @@ namespace cv {
 namespace mipwarp {
 namespace {
 
-struct Projected {
-    glm::dvec2 p;
-    bool valid; //!< in front of the line at infinity
-};
+//! Points of a line of the destination, x0 + i for i < n, projected into the
+//! source: homogeneous h = h0 + x dx, then (h.x / h.z, h.y / h.z), valid where
+//! h.z > 0 (in front of the line at infinity). Plain loops over arrays, which
+//! the compiler vectorises; an invalid point keeps whatever the division gave,
+//! since it marks its footprint unbounded before its position is used.
+constexpr int kChunk = 64;
 
-inline Projected project(const glm::dvec3& h) {
-    if (!(h.z > 0)) return {glm::dvec2(0.0), false};
-    return {glm::dvec2(h.x / h.z, h.y / h.z), true};
-}
+struct ProjectedLine {
+    double u[kChunk + 1], v[kChunk + 1], w[kChunk + 1];
+
+    void project(const glm::dvec3& h0, const glm::dvec3& dx, int x0, int n) {
+        for (int i = 0; i < n; ++i) {
+            const double X = x0 + i;
+            const double hz = h0.z + X * dx.z;
+            u[i] = (h0.x + X * dx.x) / hz;
+            v[i] = (h0.y + X * dx.y) / hz;
+            w[i] = hz;
+        }
+    }
+    glm::dvec2 at(int i) const { return glm::dvec2(u[i], v[i]); }
+    bool valid(int i) const { return w[i] > 0; }
+};
 
 } // namespace
 
@@ -24,16 +37,24 @@ void HomographyFootprints::row(int y, int width, Quad* quads, uchar* status) con
     };
     const glm::dvec3 top0 = at(-0.5, y - 0.5), bottom0 = at(-0.5, y + 0.5), centre0 = at(0.0, y);
 
-    Projected topLeft = project(top0), bottomLeft = project(bottom0);
-    for (int x = 0; x < width; ++x) {
-        const Projected topRight = project(top0 + (x + 1.0) * dx);
-        const Projected bottomRight = project(bottom0 + (x + 1.0) * dx);
-        const Projected centre = project(centre0 + (double)x * dx);
-        const glm::dvec2 corners[4] = {topLeft.p, topRight.p, bottomRight.p, bottomLeft.p};
-        const bool cornersValid = topLeft.valid && topRight.valid && bottomRight.valid && bottomLeft.valid;
-        topLeft = topRight;
-        bottomLeft = bottomRight;
-        status[x] = centre.valid ? classifier_.classify(centre.p, corners, cornersValid, quads[x]) : classifier_.lost();
+    // Chunks of the row: pixel x has the corners x and x + 1 of the top and
+    // bottom lines (at x - 1/2 and x + 1/2), shared with its neighbours.
+    ProjectedLine top, bottom, centres;
+    for (int x0 = 0; x0 < width; x0 += kChunk) {
+        const int n = std::min(kChunk, width - x0);
+        top.project(top0, dx, x0, n + 1);
+        bottom.project(bottom0, dx, x0, n + 1);
+        centres.project(centre0, dx, x0, n);
+        for (int i = 0; i < n; ++i) {
+            const int x = x0 + i;
+            if (!centres.valid(i)) {
+                status[x] = classifier_.lost();
+                continue;
+            }
+            const glm::dvec2 corners[4] = {top.at(i), top.at(i + 1), bottom.at(i + 1), bottom.at(i)};
+            const bool cornersValid = top.valid(i) && top.valid(i + 1) && bottom.valid(i + 1) && bottom.valid(i);
+            status[x] = classifier_.classify(centres.at(i), corners, cornersValid, quads[x]);
+        }
     }
 }
 
