@@ -58,7 +58,8 @@ public:
     GaussianFilter(const Texture<T, CN>& tex, const FilterSetup& setup)
         : tex_(tex), weights_(setup.distanceWeights), texels_(setup.params.texels),
           paperLod_(setup.params.lod == LOD_PAPER),
-          maxSide_(std::max((float)texels_, 2.0f * std::sqrt((float)texels_))) {}
+          maxSide_(std::max((float)texels_, 2.0f * std::sqrt((float)texels_))),
+          budget_(4.0 * texels_ + 4.0 * maxSide_ + 1.0) {}
 
     void apply(const Quad& footprint, WT* out) const {
         const int k = std::min(std::max(level(footprint), 0), tex_.top());
@@ -66,29 +67,38 @@ public:
         EdgeRatios edges;
         if (!edges.build(q)) return tex_.bilinear(k, q.centre.x, q.centre.y, out);
 
-        // Bounded work even where the top level cannot shrink the quad enough
-        // (a footprint larger than the whole texture): scan every stride-th
-        // texel, so that at most maxSide_ rows of at most maxSide_ texels and
-        // about 4 texels_ in all are read. Below the top level both levels of
-        // detail already keep the side under maxSide_ and the area under
-        // 4 texels_, and the stride is 1.
+        // Bounded work whatever the quad. A footprint larger than the whole
+        // texture, which the top level cannot shrink enough, is scanned every
+        // stride-th row and column, so at most maxSide_ + 1 rows of at most
+        // maxSide_ + 1 texels; and a quad holding more than budget_ texels at
+        // that stride (larger still, or one that folds over itself as remap's
+        // can, whose edges then bound far more than its area) is thinned until
+        // it holds about budget_. Below the top level a convex quad is within
+        // both bounds at stride 1 (see budget_).
         const Box box = boundingBox(q);
         const float side = std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
-        const float byArea = std::sqrt(quadArea(q) / (4.0f * (float)texels_));
-        const int stride = std::max(1, (int)std::ceil(std::max(side / maxSide_, byArea)));
+        const int j0 = (int)std::ceil(box.lo.y), j1 = (int)std::floor(box.hi.y);
+        const auto forEachSpan = [&](int stride, auto&& visit) {
+            for (int j = j0; j <= j1; j += stride) {
+                float lo = box.lo.x, hi = box.hi.x;
+                edges.span((float)j, lo, hi);
+                if (!(lo <= hi)) continue; // also keeps the casts below inside the box
+                const int i0 = (int)std::ceil(lo), i1 = (int)std::floor(hi);
+                if (i0 <= i1) visit(j, i0, i1);
+            }
+        };
+        int stride = std::max(1, (int)std::ceil(side / maxSide_));
+        double inside = 0;
+        forEachSpan(stride, [&](int, int i0, int i1) { inside += (i1 - i0) / stride + 1; });
+        if (inside > budget_) stride *= (int)std::ceil(std::sqrt(inside / budget_));
 
         Accumulator<T, CN> acc;
-        const int j1 = (int)std::floor(box.hi.y);
-        for (int j = (int)std::ceil(box.lo.y); j <= j1; j += stride) {
-            float lo = box.lo.x, hi = box.hi.x;
-            edges.span((float)j, lo, hi);
-            if (!(lo <= hi)) continue; // also keeps the casts below inside the box
-            const int i0 = (int)std::ceil(lo), i1 = (int)std::floor(hi);
+        forEachSpan(stride, [&](int j, int i0, int i1) {
             tex_.scanRow(k, j, i0, i1, stride, [&](int i, const T* texel) {
                 const float d = 1.0f - edges.minRatio((float)i, (float)j);
                 acc.add(texel, (WT)weights_(std::min(std::max(d, 0.0f), 1.0f)));
             });
-        }
+        });
         // No texel centre inside a thin quad: reconstruct at the projected centre.
         if (!(acc.total() > 0)) return tex_.bilinear(k, q.centre.x, q.centre.y, out);
         acc.result(tex_.borderValue(), out);
@@ -102,6 +112,11 @@ private:
     int texels_;
     bool paperLod_;
     float maxSide_; //!< longest bounding-box side scanned texel by texel
+    //! Texels a quad may hold at stride 1. A convex region holds at most its
+    //! area + perimeter / 2 + 1 lattice points: LOD_AREA keeps a quad under
+    //! texels_ and a side of maxSide_ (so under texels_ + 2 maxSide_ + 1),
+    //! LOD_PAPER under a side of 2 sqrt(texels_) (4 texels_ + 4 sqrt(texels_) + 1).
+    double budget_;
 };
 
 } // namespace mipwarp
