@@ -15,6 +15,7 @@
 #include <opencv2/mipwarp.hpp>
 
 #include <cstdio>
+#include <iostream>
 #include <cstdlib>
 
 namespace mw = cv::mipwarp;
@@ -171,6 +172,11 @@ void runOne(FuzzedDataProvider& in) {
     cv::Mat dst;
     if (valid && border == cv::BORDER_TRANSPARENT) dst = cv::Mat(expectedSize, src.type(), cv::Scalar::all(untouched));
     const bool usePyramid = in.ConsumeBool();
+    if (std::getenv("FUZZ_WARP_PRINT")) // to read what a saved input asks for
+        std::cerr << (valid ? "valid" : "arbitrary") << " kind " << kind << " src " << src.size() << " type "
+                  << src.type() << " dsize " << dsize << " flags " << flags << " border " << border << " filter "
+                  << p.filter << " texels " << p.texels << " alpha " << p.alpha << " lod " << p.lod << " pyramid "
+                  << usePyramid << "\nM = " << M << "\n";
     try {
         const auto call = [&](const auto& from) {
             switch (kind) {
