@@ -294,6 +294,29 @@ TEST(ReliabilityGeometry, RemapWithDegenerateMaps) {
         }
 }
 
+// remap's maps through the horizon (the homography of the fuzzer's slow input,
+// whose saved form is tests/fuzz/seeds/slow-remap-quad): footprints thousands
+// of texels long from neighbouring entries on both sides of the line at
+// infinity, at the largest texel budget.
+TEST(ReliabilityGeometry, RemapThroughTheHorizon) {
+    const cv::Matx33d H(-0.193074587388431, 0.1890342263660946, 3349.108695983887, -5.242579699354995e-09,
+                        -0.0003354626278615466, 10000, -0.1999968560473018, 0.2000030778735398, 1);
+    cv::Mat map(64, 64, CV_32FC2);
+    for (int y = 0; y < map.rows; ++y)
+        for (int x = 0; x < map.cols; ++x) {
+            const cv::Vec3d h = H * cv::Vec3d(x, y, 1);
+            map.at<cv::Vec2f>(y, x) = cv::Vec2f((float)(h[0] / h[2]), (float)(h[1] / h[2]));
+        }
+    const cv::Mat src = randomImage(cv::Size(55, 37), CV_32FC2);
+    mw::WarpParams p;
+    p.texels = 1024;
+    for (int mode : kBorders) {
+        cv::Mat dst(map.size(), src.type(), cv::Scalar::all(0.5));
+        mw::remap(src, dst, map, cv::noArray(), cv::INTER_LINEAR, mode, cv::Scalar::all(0.5), p);
+        expectFiniteWithin(dst, {0, 1}, "border " + std::to_string(mode));
+    }
+}
+
 // A 64x64 destination whose every footprint covers the 64x64 texture about a
 // million times (64000 texels a side): the filters must read a bounded number
 // of texels per pixel (this test would run for minutes otherwise) and, under
