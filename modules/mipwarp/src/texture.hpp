@@ -217,7 +217,12 @@ private:
                 const uchar* row = m.ptr<uchar>(y0 + r) + x0 * CN;
                 for (int c = 0; c < TAPS; ++c) {
                     const float w = wx[c] * wy[r];
-                    const v_float32x4 texel = v_cvt_f32(v_reinterpret_as_s32(v_load_expand_q(row + c * CN)));
+                    // Through an aligned word: v_load_expand_q reads its 4 bytes
+                    // as an int, which a texel of 3 bytes may not be aligned for
+                    // (undefined behaviour that UBSan reports).
+                    alignas(int) uchar word[4];
+                    std::memcpy(word, row + c * CN, 4);
+                    const v_float32x4 texel = v_cvt_f32(v_reinterpret_as_s32(v_load_expand_q(word)));
                     sum = sum + v_setall_f32(w) * texel;
                     acc.weight += w;
                 }
