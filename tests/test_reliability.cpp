@@ -87,14 +87,14 @@ std::vector<BadInput> badInputs() {
     std::vector<BadInput> v = {
         {"EmptySource", "src", perspective(cv::Mat(), eye)},
         {"EmptySourceAffine", "src", [] { cv::Mat d; mw::warpAffine(cv::Mat(), d, cv::Matx23d(1, 0, 0, 0, 1, 0), cv::Size(4, 4)); }},
-        {"EmptyMipmap", "source", [] { mw::Mipmap m{cv::Mat()}; }},
+        {"EmptyMipmap", "Mipmap: src", [] { mw::Mipmap m{cv::Mat()}; }},
         {"Depth8S", "src", perspective(cv::Mat(4, 4, CV_8S, cv::Scalar(1)), eye)},
         {"Depth16S", "src", perspective(cv::Mat(4, 4, CV_16S, cv::Scalar(1)), eye)},
         {"Depth32S", "src", perspective(cv::Mat(4, 4, CV_32S, cv::Scalar(1)), eye)},
         {"Depth16F", "src", perspective(cv::Mat(4, 4, CV_16F, cv::Scalar(1)), eye)},
         {"FiveChannels", "src", perspective(cv::Mat(4, 20, CV_8U, cv::Scalar(1)).reshape(5), eye)},
-        {"MipmapDepth32S", "source", [] { mw::Mipmap m{cv::Mat(4, 4, CV_32S, cv::Scalar(1))}; }},
-        {"MipmapSixChannels", "source", [] { mw::Mipmap m{cv::Mat(4, 24, CV_32F, cv::Scalar(1)).reshape(6)}; }},
+        {"MipmapDepth32S", "Mipmap: src", [] { mw::Mipmap m{cv::Mat(4, 4, CV_32S, cv::Scalar(1))}; }},
+        {"MipmapSixChannels", "Mipmap: src", [] { mw::Mipmap m{cv::Mat(4, 24, CV_32F, cv::Scalar(1)).reshape(6)}; }},
         {"ThreeDimensionalSource", "src", [] {
              const int sizes[] = {2, 3, 4};
              cv::Mat d;

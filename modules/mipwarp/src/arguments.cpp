@@ -7,13 +7,14 @@
 namespace cv {
 namespace mipwarp {
 
-void checkSource(InputArray src) {
-    CV_Assert(!src.empty() && "src is empty");
+void checkSource(InputArray src, const char* name) {
+    if (src.empty()) CV_Error(Error::StsBadArg, format("%s is empty", name));
     const int depth = src.depth(), cn = src.channels();
-    CV_CheckDepth(depth, depth == CV_8U || depth == CV_16U || depth == CV_32F || depth == CV_64F,
-                  "src depth must be CV_8U, CV_16U, CV_32F or CV_64F");
-    CV_Check(cn, cn >= 1 && cn <= 4, "src must have 1 to 4 channels");
-    CV_Assert(src.dims() <= 2 && "src must be a 2-D image");
+    if (depth != CV_8U && depth != CV_16U && depth != CV_32F && depth != CV_64F)
+        CV_Error(Error::BadDepth,
+                 format("%s depth must be CV_8U, CV_16U, CV_32F or CV_64F, got %s", name, depthToString(depth)));
+    if (cn < 1 || cn > 4) CV_Error(Error::BadNumChannels, format("%s must have 1 to 4 channels, got %d", name, cn));
+    if (src.dims() > 2) CV_Error(Error::StsBadSize, format("%s must be a 2-D image, got %d dimensions", name, src.dims()));
 }
 
 // The reconstruction under magnification. INTER_AREA means INTER_LINEAR (the

@@ -8,8 +8,9 @@
 namespace cv {
 namespace mipwarp {
 
-//! Throws unless src is a non-empty CV_8U/16U/32F/64F image of 1 to 4 channels.
-void checkSource(InputArray src);
+//! Throws unless src is a non-empty 2-D CV_8U/16U/32F/64F image of 1 to 4
+//! channels; the messages call it `name`.
+void checkSource(InputArray src, const char* name = "src");
 //! The interpolation part of `flags`, as INTER_NEAREST, INTER_LINEAR,
 //! INTER_CUBIC or INTER_LANCZOS4; throws on an unknown one.
 int interpolationOf(int flags);

@@ -4,7 +4,7 @@
 // the image than the others, so children are weighted by the level-0 area they
 // cover. The top level (1x1) is then exactly the mean of the image, which is
 // what an ever larger footprint must converge to.
-#include "precomp.hpp"
+#include "arguments.hpp"
 
 namespace cv {
 namespace mipwarp {
@@ -93,19 +93,10 @@ void downsample(const Mat& src, Mat& dst, int span, Size full) {
     }
 }
 
-void checkLevelZero(InputArray src) {
-    CV_Assert(!src.empty() && "Mipmap: the source image is empty");
-    const int depth = src.depth(), cn = src.channels();
-    CV_CheckDepth(depth, depth == CV_8U || depth == CV_16U || depth == CV_32F || depth == CV_64F,
-                  "Mipmap: the source depth must be CV_8U, CV_16U, CV_32F or CV_64F");
-    CV_Check(cn, cn >= 1 && cn <= 4, "Mipmap: the source must have 1 to 4 channels");
-    CV_Assert(src.dims() <= 2 && "Mipmap: the source must be a 2-D image");
-}
-
 } // namespace
 
 Mipmap::Mipmap(InputArray src) {
-    checkLevelZero(src);
+    checkSource(src, "Mipmap: src");
     levels_.push_back(src.getMat());
     const Size full = levels_[0].size();
     for (int span = 1; levels_.back().cols > 1 || levels_.back().rows > 1; span *= 2) {
@@ -119,7 +110,7 @@ Mipmap::Mipmap(InputArray src) {
 // image mean from the top texel, so both the sizes and the 1x1 top are required.
 Mipmap Mipmap::fromLevels(const std::vector<Mat>& levels) {
     CV_Assert(!levels.empty() && "Mipmap::fromLevels: the list of levels is empty");
-    checkLevelZero(levels[0]);
+    checkSource(levels[0], "Mipmap::fromLevels: levels[0]");
     Mipmap pyramid;
     std::vector<Mat>& out = pyramid.levels_;
     out.push_back(levels[0]);
