@@ -11,7 +11,7 @@ add_executable(mipwarp_test
 target_link_libraries(mipwarp_test PRIVATE mipwarp GTest::gtest_main)
 target_compile_options(mipwarp_test PRIVATE -Wall -Wextra)
 include(GoogleTest)
-gtest_discover_tests(mipwarp_test DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(mipwarp_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 # find_package(mipwarp) from another project: install into a scratch prefix,
 # then configure, build and run tests/consumer against it.

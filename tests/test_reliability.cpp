@@ -87,14 +87,14 @@ std::vector<BadInput> badInputs() {
     std::vector<BadInput> v = {
         {"EmptySource", "src", perspective(cv::Mat(), eye)},
         {"EmptySourceAffine", "src", [] { cv::Mat d; mw::warpAffine(cv::Mat(), d, cv::Matx23d(1, 0, 0, 0, 1, 0), cv::Size(4, 4)); }},
-        {"EmptyMipmap", "source", [] { mw::Mipmap m{cv::Mat()}; }},
+        {"EmptyMipmap", "Mipmap: src", [] { mw::Mipmap m{cv::Mat()}; }},
         {"Depth8S", "src", perspective(cv::Mat(4, 4, CV_8S, cv::Scalar(1)), eye)},
         {"Depth16S", "src", perspective(cv::Mat(4, 4, CV_16S, cv::Scalar(1)), eye)},
         {"Depth32S", "src", perspective(cv::Mat(4, 4, CV_32S, cv::Scalar(1)), eye)},
         {"Depth16F", "src", perspective(cv::Mat(4, 4, CV_16F, cv::Scalar(1)), eye)},
         {"FiveChannels", "src", perspective(cv::Mat(4, 20, CV_8U, cv::Scalar(1)).reshape(5), eye)},
-        {"MipmapDepth32S", "source", [] { mw::Mipmap m{cv::Mat(4, 4, CV_32S, cv::Scalar(1))}; }},
-        {"MipmapSixChannels", "source", [] { mw::Mipmap m{cv::Mat(4, 24, CV_32F, cv::Scalar(1)).reshape(6)}; }},
+        {"MipmapDepth32S", "Mipmap: src", [] { mw::Mipmap m{cv::Mat(4, 4, CV_32S, cv::Scalar(1))}; }},
+        {"MipmapSixChannels", "Mipmap: src", [] { mw::Mipmap m{cv::Mat(4, 24, CV_32F, cv::Scalar(1)).reshape(6)}; }},
         {"ThreeDimensionalSource", "src", [] {
              const int sizes[] = {2, 3, 4};
              cv::Mat d;
@@ -292,6 +292,29 @@ TEST(ReliabilityGeometry, RemapWithDegenerateMaps) {
             expectFiniteWithin(dst, {0, border}, "remap filter " + std::to_string(filter) + " border " +
                                                      std::to_string(mode));
         }
+}
+
+// remap's maps through the horizon (the homography of the fuzzer's slow input,
+// whose saved form is tests/fuzz/seeds/slow-remap-quad): footprints thousands
+// of texels long from neighbouring entries on both sides of the line at
+// infinity, at the largest texel budget.
+TEST(ReliabilityGeometry, RemapThroughTheHorizon) {
+    const cv::Matx33d H(-0.193074587388431, 0.1890342263660946, 3349.108695983887, -5.242579699354995e-09,
+                        -0.0003354626278615466, 10000, -0.1999968560473018, 0.2000030778735398, 1);
+    cv::Mat map(64, 64, CV_32FC2);
+    for (int y = 0; y < map.rows; ++y)
+        for (int x = 0; x < map.cols; ++x) {
+            const cv::Vec3d h = H * cv::Vec3d(x, y, 1);
+            map.at<cv::Vec2f>(y, x) = cv::Vec2f((float)(h[0] / h[2]), (float)(h[1] / h[2]));
+        }
+    const cv::Mat src = randomImage(cv::Size(55, 37), CV_32FC2);
+    mw::WarpParams p;
+    p.texels = 1024;
+    for (int mode : kBorders) {
+        cv::Mat dst(map.size(), src.type(), cv::Scalar::all(0.5));
+        mw::remap(src, dst, map, cv::noArray(), cv::INTER_LINEAR, mode, cv::Scalar::all(0.5), p);
+        expectFiniteWithin(dst, {0, 1}, "border " + std::to_string(mode));
+    }
 }
 
 // A 64x64 destination whose every footprint covers the 64x64 texture about a

@@ -5,7 +5,6 @@
 // cover. The top level (1x1) is then exactly the mean of the image, which is
 // what an ever larger footprint must converge to.
 #include "arguments.hpp"
-#include "precomp.hpp"
 
 namespace cv {
 namespace mipwarp {
@@ -97,7 +96,7 @@ void downsample(const Mat& src, Mat& dst, int span, Size full) {
 } // namespace
 
 Mipmap::Mipmap(InputArray src) {
-    checkSource(src, "Mipmap source");
+    checkSource(src, "Mipmap: src");
     levels_.push_back(src.getMat());
     const Size full = levels_[0].size();
     for (int span = 1; levels_.back().cols > 1 || levels_.back().rows > 1; span *= 2) {
@@ -111,7 +110,7 @@ Mipmap::Mipmap(InputArray src) {
 // image mean from the top texel, so both the sizes and the 1x1 top are required.
 Mipmap Mipmap::fromLevels(const std::vector<Mat>& levels) {
     CV_Assert(!levels.empty() && "Mipmap::fromLevels: the list of levels is empty");
-    checkSource(levels[0], "Mipmap::fromLevels level 0");
+    checkSource(levels[0], "Mipmap::fromLevels: levels[0]");
     Mipmap pyramid;
     std::vector<Mat>& out = pyramid.levels_;
     out.push_back(levels[0]);
