@@ -119,7 +119,7 @@ public:
         : tex_(tex), weights_(setup.distanceWeights), texels_(setup.params.texels),
           paperLod_(setup.params.lod == LOD_PAPER),
           maxSide_(std::max((float)texels_, 2.0f * std::sqrt((float)texels_))),
-          budget_(4.0 * texels_ + 4.0 * maxSide_ + 1.0) {}
+          budget_(4.0 * texels_ + 8.0 * maxSide_ + 9.0) {}
 
     void apply(const Quad& footprint, WT* out) const {
         const int lambda = paperLod_ ? lodPaper(footprint, texels_) : lodArea(footprint, texels_, maxSide_);
@@ -181,11 +181,11 @@ private:
     bool paperLod_;
     float maxSide_; //!< longest bounding-box side scanned texel by texel
     //! Texels a quad may hold at stride 1. A convex region holds at most its
-    //! area + perimeter / 2 + 1 lattice points: LOD_AREA keeps a quad under
-    //! texels_ and a side of maxSide_, and its tents' reach of one texel grows
-    //! it to about texels_ + 4 maxSide_ (so about texels_ + 6 maxSide_
-    //! points, within budget_ for texels_ >= 8); LOD_PAPER keeps a side of
-    //! 2 sqrt(texels_) (4 texels_ + 4 sqrt(texels_) + 1).
+    //! area + perimeter / 2 + 1 lattice points. LOD_PAPER keeps a side of
+    //! 2 sqrt(texels_), so 4 texels_ + 4 sqrt(texels_) + 1 points; LOD_AREA
+    //! keeps the area under texels_ and a side under maxSide_, and the tents'
+    //! reach of one texel grows that to at most texels_ + 4 maxSide_ + 4 with a
+    //! perimeter of 4 maxSide_ + 8, so texels_ + 6 maxSide_ + 9 points.
     double budget_;
 };
 
