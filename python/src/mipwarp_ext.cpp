@@ -196,8 +196,10 @@ Map readMap(nb::handle obj, const char *name) {
         throw nb::type_error((what + " must be of dtype float32, int16 or uint16 (as cv2.remap takes), got " +
                               describe(obj)).c_str());
     const int cn = a.ndim() == 3 ? (int)a.shape(2) : 1;
-    if ((a.ndim() != 2 && a.ndim() != 3) || cn > 2 || a.shape(0) > INT_MAX || a.shape(1) > INT_MAX)
+    if ((a.ndim() != 2 && a.ndim() != 3) || cn < 1 || cn > 2 || a.shape(0) > INT_MAX || a.shape(1) > INT_MAX)
         throw nb::value_error((what + " must be shaped (h, w) or (h, w, 2), got " + text(obj.attr("shape"))).c_str());
+    if (a.shape(0) == 0 || a.shape(1) == 0)
+        throw nb::value_error((what + " is empty: its shape is " + text(obj.attr("shape"))).c_str());
     if (!rowsOfPixels(a, cn)) return readMap(numpy().attr("ascontiguousarray")(obj), name);
     cv::Mat mat = header(a, depth, cn);
     return {std::move(a), std::move(mat)};

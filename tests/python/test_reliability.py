@@ -100,19 +100,8 @@ BAD_INPUTS = [
 ]
 
 
-# The bindings' readMap copies a map whose layout a cv::Mat cannot describe
-# and reads the copy again; an empty map never passes, so it recurses until
-# the stack overflows (a segfault that would take pytest down with it).
-EMPTY_MAP_CRASH = pytest.mark.skip(reason="python/src/mipwarp_ext.cpp readMap recurses forever on an empty map")
-
-
-EMPTY_MAPS = {"remap map1 with no rows", "remap map1 with no columns", "remap map1 with no channels",
-              "remap empty map2"}
-
-
 @pytest.mark.parametrize("call, error, words", [
-    pytest.param(call, error, words, id=label, marks=[EMPTY_MAP_CRASH] if label in EMPTY_MAPS else [])
-    for label, call, error, words in BAD_INPUTS])
+    pytest.param(call, error, words, id=label) for label, call, error, words in BAD_INPUTS])
 def test_bad_input(call, error, words):
     with pytest.raises(error) as raised:
         call()
