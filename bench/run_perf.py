@@ -47,6 +47,13 @@ LABELS = {
 }
 
 
+def display(arg):
+    """An argument as a reader types it: python3 for this interpreter, paths relative to the repository."""
+    if arg == sys.executable:
+        return "python3"
+    return os.path.relpath(arg, ROOT) if os.path.isabs(arg) else arg
+
+
 class Runner:
     """Runs commands, keeps their JSON lines and the command lines for the report."""
 
@@ -55,7 +62,7 @@ class Runner:
         self.env = env
 
     def json_lines(self, cmd, **kw):
-        shown = " ".join(shlex.quote(os.path.relpath(c, ROOT) if os.path.isabs(c) else c) for c in cmd)
+        shown = " ".join(shlex.quote(display(c)) for c in cmd)
         self.commands.append(shown)
         print("+", shown, file=sys.stderr, flush=True)
         out = subprocess.run(cmd, check=True, capture_output=True, text=True, env=self.env, **kw).stdout
@@ -107,7 +114,7 @@ def callgrind_ir(exe, method, texture, pattern):
            exe, "--texture", str(texture), "--workloads", "a", "--types", "8UC3", "--threads", "1", "--reps", "1",
            "--warmup", "0", "--methods", method]
     log = subprocess.run(cmd, check=True, capture_output=True, text=True).stderr
-    shown = " ".join(shlex.quote(os.path.relpath(c, ROOT) if os.path.isabs(c) else c) for c in cmd)
+    shown = " ".join(shlex.quote(display(c)) for c in cmd)
     total = next((int(line.split(":")[-1].strip()) for line in log.splitlines() if "Collected :" in line), None)
     return total, shown, top_functions(out)
 
