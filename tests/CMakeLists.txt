@@ -4,6 +4,8 @@ add_executable(mipwarp_test
   test_exact.cpp
   test_borders.cpp
   test_filters.cpp
+  test_remap.cpp
+  test_reliability.cpp
   test_fast_paths.cpp
 )
 target_link_libraries(mipwarp_test PRIVATE mipwarp GTest::gtest_main)

@@ -159,9 +159,11 @@ private:
     }
     // OpenCV's 8-tap Lanczos window sinc(t) sinc(t / 4), normalised to sum 1.
     static void lanczos4Weights(float f, float* w) {
-        if (f < FLT_EPSILON) {
+        // On a texel centre sinc is 0/0 and its limit a delta. x - floor(x)
+        // rounds to 1 for a float just below an integer, so both ends count.
+        if (f < FLT_EPSILON || f > 1.f - FLT_EPSILON) {
             for (int i = 0; i < 8; ++i) w[i] = 0.f;
-            w[3] = 1.f;
+            w[f < 0.5f ? 3 : 4] = 1.f;
             return;
         }
         double sum = 0;
@@ -177,17 +179,25 @@ private:
     //! where it lies inside the level (the texels and their order are the same).
     template <int TAPS>
     void separable(int k, int x0, int y0, const float* wx, const float* wy, WT* out) const {
+        // Taps of weight zero are skipped: at a centre that falls on a texel
+        // they would turn a NaN or Inf neighbour into 0 * NaN = NaN.
         Accumulator<T, CN> acc;
         const Mat& m = levels_[k];
         if (x0 >= 0 && y0 >= 0 && x0 + TAPS <= m.cols && y0 + TAPS <= m.rows) {
             if (wideKernel<TAPS>(m, x0, y0, wx, wy, acc)) return acc.result(border_, out);
             for (int r = 0; r < TAPS; ++r) {
                 const T* row = m.template ptr<T>(y0 + r) + x0 * CN;
-                for (int c = 0; c < TAPS; ++c) acc.addInside(row + c * CN, (WT)(wx[c] * wy[r]));
+                for (int c = 0; c < TAPS; ++c) {
+                    const WT w = (WT)(wx[c] * wy[r]);
+                    if (w != 0) acc.addInside(row + c * CN, w);
+                }
             }
         } else {
             for (int r = 0; r < TAPS; ++r)
-                for (int c = 0; c < TAPS; ++c) acc.add(texel(k, x0 + c, y0 + r), (WT)(wx[c] * wy[r]));
+                for (int c = 0; c < TAPS; ++c) {
+                    const WT w = (WT)(wx[c] * wy[r]);
+                    if (w != 0) acc.add(texel(k, x0 + c, y0 + r), w);
+                }
         }
         acc.result(border_, out);
     }
