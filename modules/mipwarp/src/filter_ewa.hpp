@@ -54,7 +54,7 @@ private:
     };
 
     void atLevel(const Ellipse0& e, int k, WT* out) const {
-        const float s = std::ldexp(1.0f, -k);
+        const float s = levelScale(k);
         const float r1sq = e.major * e.major * s * s + 1.0f, r2sq = e.minor * e.minor * s * s + 1.0f;
         const float cc = e.cosA * e.cosA, ss = e.sinA * e.sinA, cs = e.cosA * e.sinA;
         // Conic Q(du, dv) = A du^2 + B du dv + C dv^2, equal to 1 on the ellipse.

@@ -7,6 +7,9 @@
 
 #include <glm/glm.hpp>
 
+#include <cstdint>
+#include <cstring>
+
 namespace cv {
 namespace mipwarp {
 
@@ -42,9 +45,22 @@ inline Box boundingBox(const Quad& q) {
     return b;
 }
 
+//! 2^-k, the size of a level-0 texel at level k (0 <= k < 127), built from its
+//! exponent bits: exactly std::ldexp(1.0f, -k), which is a libm call per use.
+inline float levelScale(int k) {
+    const uint32_t bits = (uint32_t)(127 - k) << 23;
+    float s;
+    std::memcpy(&s, &bits, sizeof s);
+    return s;
+}
+
+//! Level-0 coordinate to the coordinate of level k: texel j of level k covers
+//! level-0 pixels [j 2^k, (j+1) 2^k), so its centre is at (j + 1/2) 2^k - 1/2.
+inline float toLevel(float x0, int k) { return (x0 + 0.5f) * levelScale(k) - 0.5f; }
+
 //! The quad in the coordinates of level k (see toLevel).
 inline Quad quadAtLevel(const Quad& q, int k) {
-    const float s = std::ldexp(1.0f, -k);
+    const float s = levelScale(k);
     Quad r;
     r.centre = (q.centre + 0.5f) * s - 0.5f;
     for (int i = 0; i < 4; ++i) r.p[i] = (q.p[i] + 0.5f) * s - 0.5f;

@@ -9,8 +9,6 @@
 
 #include <opencv2/core/hal/intrin.hpp>
 
-#include <cstdint>
-#include <cstring>
 #include <vector>
 
 namespace cv {
@@ -46,18 +44,6 @@ struct Accumulator {
     }
 };
 
-//! 2^-k, the size of a level-0 texel at level k (0 <= k < 127), built from its
-//! exponent bits: exactly std::ldexp(1.0f, -k), which is a libm call per use.
-inline float levelScale(int k) {
-    const uint32_t bits = (uint32_t)(127 - k) << 23;
-    float s;
-    std::memcpy(&s, &bits, sizeof s);
-    return s;
-}
-
-//! Level-0 coordinate to the coordinate of level k: texel j of level k covers
-//! level-0 pixels [j 2^k, (j+1) 2^k), so its centre is at (j + 1/2) 2^k - 1/2.
-inline float toLevel(float x0, int k) { return (x0 + 0.5f) * levelScale(k) - 0.5f; }
 
 template <typename T, int CN>
 class Texture {
