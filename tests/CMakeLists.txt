@@ -9,6 +9,9 @@ add_executable(mipwarp_test
   test_fast_paths.cpp
 )
 target_link_libraries(mipwarp_test PRIVATE mipwarp GTest::gtest_main)
+# test_fast_paths.cpp compares internal vector kernels with their scalar references.
+target_include_directories(mipwarp_test PRIVATE ${PROJECT_SOURCE_DIR}/modules/mipwarp/src)
+target_link_libraries(mipwarp_test PRIVATE glm::glm)
 target_compile_options(mipwarp_test PRIVATE -Wall -Wextra)
 include(GoogleTest)
 gtest_discover_tests(mipwarp_test DISCOVERY_TIMEOUT 60)

@@ -102,3 +102,41 @@ TEST(FastPaths, ChannelsWarpAsSingleChannelImages) {
 }
 
 } // namespace
+
+// The vector row kernel of FILTER_GAUSSIAN's tent cover against the reference
+// kernel, texel by texel, on random quads: the same weights to the bit.
+#include "filter_gaussian.hpp"
+
+namespace {
+
+TEST(FastPaths, CoverageRowWeightsMatchTheReferenceKernel) {
+    cv::RNG rng(5);
+    const mw::WeightTable profiles[] = {mw::WeightTable::exponential(0.0f), mw::WeightTable::exponential(2.0f)};
+    int rows = 0;
+    for (int n = 0; n < 3000; ++n) {
+        // A parallelogram under a little perspective: J maps the pixel's square.
+        const glm::vec2 centre(rng.uniform(-40.f, 40.f), rng.uniform(-40.f, 40.f));
+        const glm::mat2 J(rng.uniform(-9.f, 9.f), rng.uniform(-9.f, 9.f), rng.uniform(-9.f, 9.f),
+                          rng.uniform(-9.f, 9.f));
+        mw::Quad q;
+        q.centre = centre;
+        const glm::vec2 corners[4] = {{-0.5f, -0.5f}, {0.5f, -0.5f}, {0.5f, 0.5f}, {-0.5f, 0.5f}};
+        for (int i = 0; i < 4; ++i)
+            q.p[i] = centre + J * corners[i] * (1.0f + rng.uniform(-0.2f, 0.2f));
+        mw::EdgeCoverage edges;
+        if (!edges.build(q)) continue;
+        for (const auto& profile : profiles)
+            for (int stride = 1; stride <= 3; ++stride) {
+                const int count = rng.uniform(1, 40), u0 = cvFloor(centre.x) - rng.uniform(0, 20);
+                const float v = (float)(cvFloor(centre.y) + rng.uniform(-6, 7));
+                float fast[44], reference[44];
+                edges.weightRow(v, u0, stride, count, profile, fast);
+                mw::weightRowOneByOne(edges, v, u0, stride, count, profile, reference);
+                for (int t = 0; t < count; ++t) ASSERT_EQ(fast[t], reference[t]) << "quad " << n << " texel " << t;
+                ++rows;
+            }
+    }
+    EXPECT_GT(rows, 10000);
+}
+
+} // namespace

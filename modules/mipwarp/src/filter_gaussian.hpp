@@ -14,6 +14,14 @@
 namespace cv {
 namespace mipwarp {
 
+//! Edges::weight() at the n texels u0, u0 + stride, ... of row v, into w:
+//! the row kernel of the reference loop.
+template <class Edges>
+void weightRowOneByOne(const Edges& edges, float v, int u0, int stride, int n, const WeightTable& profile,
+                       float* w) {
+    for (int t = 0; t < n; ++t) w[t] = edges.weight((float)(u0 + t * stride), v, profile);
+}
+
 //! The four edge functions of Eqs. 4-5, each divided by its value at the
 //! projected centre: r_i(u, v) = E_i(u, v) / E_i,max is an affine function,
 //! 1 at the centre and 0 on edge i, and the normalisation of du, dv cancels.
@@ -50,6 +58,10 @@ struct EdgeRatios {
         float r = a[0] * u + b[0] * v + c[0];
         for (int i = 1; i < 4; ++i) r = std::min(r, a[i] * u + b[i] * v + c[i]);
         return profile(std::min(std::max(1.0f - r, 0.0f), 1.0f));
+    }
+
+    void weightRow(float v, int u0, int stride, int n, const WeightTable& profile, float* w) const {
+        weightRowOneByOne(*this, v, u0, stride, n, profile, w);
     }
 };
 
@@ -92,7 +104,8 @@ struct EdgeCoverage {
         }
     }
 
-    //! The tent's share inside the quad times Eq. 3 at texel (u, v).
+    //! The tent's share inside the quad times Eq. 3 at texel (u, v): the
+    //! reference for weightRow().
     float weight(float u, float v, const WeightTable& profile) const {
         float cover[4], r = 1.0f;
         for (int i = 0; i < 4; ++i) {
@@ -103,6 +116,42 @@ struct EdgeCoverage {
         }
         const float d = std::min(std::max(1.0f - r, 0.0f), 1.0f);
         return std::max(cover[0] + cover[2] - 1.0f, 0.0f) * std::max(cover[1] + cover[3] - 1.0f, 0.0f) * profile(d);
+    }
+
+    //! weight() at the n texels u0, u0 + stride, ... of row v, into w (which
+    //! has room for n rounded up to a multiple of 4).
+    void weightRow(float v, int u0, int stride, int n, const WeightTable& profile, float* w) const {
+#if CV_SIMD128
+        // Four texels per vector, with weight()'s operations in its order, so
+        // the same weights to the bit (tests/test_fast_paths.cpp); both sides
+        // of the tent's ramp are computed and one selected, as a branch on
+        // the side of an edge is mispredicted at random.
+        const v_float32x4 one = v_setall_f32(1.0f), half = v_setall_f32(0.5f), zero = v_setzero_f32();
+        v_float32x4 av[4], bv[4], cv[4], iv[4];
+        for (int e = 0; e < 4; ++e) {
+            av[e] = v_setall_f32(a[e]);
+            bv[e] = v_setall_f32(b[e] * v);
+            cv[e] = v_setall_f32(c[e]);
+            iv[e] = v_setall_f32(invCentre[e]);
+        }
+        const v_int32x4 steps(0, stride, 2 * stride, 3 * stride);
+        for (int t = 0; t < n; t += 4) {
+            const v_float32x4 u = v_cvt_f32(v_setall_s32(u0 + t * stride) + steps);
+            v_float32x4 cover[4], r = one;
+            for (int e = 0; e < 4; ++e) {
+                const v_float32x4 dist = av[e] * u + bv[e] + cv[e];
+                const v_float32x4 s = v_min(v_max(dist, v_setall_f32(-1.0f)), one);
+                cover[e] = v_select(s < zero, half * (one + s) * (one + s), one - half * (one - s) * (one - s));
+                r = v_min(r, dist * iv[e]);
+            }
+            float d[4];
+            v_store(d, v_min(v_max(one - r, zero), one));
+            const v_float32x4 p(profile(d[0]), profile(d[1]), profile(d[2]), profile(d[3]));
+            v_store(w + t, v_max(cover[0] + cover[2] - one, zero) * v_max(cover[1] + cover[3] - one, zero) * p);
+        }
+#else
+        weightRowOneByOne(*this, v, u0, stride, n, profile, w);
+#endif
     }
 };
 
@@ -156,14 +205,21 @@ private:
             edges.span((float)j, lo, hi);
             if (!(lo <= hi)) continue; // also keeps the casts below inside the box
             const int i0 = (int)std::ceil(lo), i1 = (int)std::floor(hi);
-            tex_.scanRow(k, j, i0, i1, stride, [&](int i, const T* texel) {
-                acc.add(texel, (WT)edges.weight((float)i, (float)j, weights_));
-            });
+            // The row's weights first, a chunk at a time, then its texels.
+            for (int c0 = i0; c0 <= i1; c0 += kRowChunk * stride) {
+                const int c1 = std::min(i1, c0 + (kRowChunk - 1) * stride);
+                float w[kRowChunk];
+                edges.weightRow((float)j, c0, stride, (c1 - c0) / stride + 1, weights_, w);
+                int t = 0;
+                tex_.scanRow(k, j, c0, c1, stride, [&](int, const T* texel) { acc.add(texel, (WT)w[t++]); });
+            }
         }
         // No texel centre inside a thin quad (LOD_PAPER): reconstruct at the projected centre.
         if (!(acc.total() > 0)) return tex_.bilinear(k, q.centre.x, q.centre.y, out);
         acc.result(tex_.borderValue(), out);
     }
+
+    static constexpr int kRowChunk = 64; //!< weights computed ahead of the texels of a row, a multiple of 4
 
     const Texture<T, CN>& tex_;
     const WeightTable& weights_;
