@@ -146,26 +146,6 @@ def short(name):
     return f"{os.path.basename(file)}: {plain}"
 
 
-def quality_table(path):
-    """The first PSNR table of the quality harness's table.md: scenes, and per method its PSNRs and ms per call."""
-    if not os.path.exists(path):
-        return None
-    rows, scenes = {}, None
-    with open(path) as f:
-        for line in f:
-            cells = [c.strip().strip("*") for c in line.strip().strip("|").split("|")]
-            if line.startswith("| method"):
-                if scenes is not None:
-                    break  # only the first table (box reference)
-                scenes = cells[1:-1]
-            elif scenes is not None and line.startswith("| ") and not line.startswith("|---"):
-                try:
-                    rows[cells[0]] = ([float(c) for c in cells[1:-1]], float(cells[-1]))
-                except ValueError:
-                    continue
-    return (scenes, rows) if scenes else None
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
@@ -176,8 +156,8 @@ def main():
     ap.add_argument("--quick", action="store_true", help="headline cell, pyramid and memory only")
     ap.add_argument("--no-python", action="store_true")
     ap.add_argument("--no-callgrind", action="store_true")
-    ap.add_argument("--quality-table", default=os.path.join(ROOT, "docs", "quality", "table.md"),
-                    help="the quality harness's output (python bench/quality/run.py), for the peers' times")
+    ap.add_argument("--quality-cache", default=os.path.join(ROOT, ".cache", "quality"),
+                    help="the quality harness's cache (python bench/quality/run.py), with the peers' outputs")
     args = ap.parse_args()
 
     exe = os.path.join(args.build, "bench", "mipwarp_bench")
@@ -217,13 +197,19 @@ def main():
                                 ("mw_trilinear_pre", "cv::mipwarp::renderWarp*")]:
             profile.append((method, *callgrind_ir(exe, method, args.texture, pattern)))
 
-    quality = quality_table(args.quality_table)
-    write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, quality,
+    peers = []
+    if not args.no_python and os.path.isdir(args.quality_cache):
+        try:
+            peers = run.json_lines([sys.executable, os.path.join(HERE, "bench_reference.py"), "--cache",
+                                    args.quality_cache])
+        except subprocess.CalledProcessError as e:
+            print("bench_reference.py failed:", (e.stderr or "").strip()[-300:], file=sys.stderr)
+    write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, peers,
                  run.commands)
     print("wrote", os.path.relpath(args.out, ROOT), file=sys.stderr)
 
 
-def write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, quality,
+def write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, peers,
                  commands):
     L = []
     w = L.append
@@ -383,27 +369,30 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
 
     w("## Against ImageMagick's EWA and OpenImageIO")
     w("")
-    if quality:
-        scenes, rows = quality
-        w(f"From the quality harness's table ({os.path.relpath(args.quality_table, ROOT)}, written by "
-          "`python bench/quality/run.py`): the same output on its scenes, PSNR against its box reference, and "
-          "its time per call (mean over the scenes; ImageMagick's includes its process start and PNG I/O, "
-          "OpenImageIO's is one Python call per pixel, so neither is a pure kernel time).")
+    rows = by(peers, kind="reference")
+    if rows:
+        w("On the quality harness's scenes (bench/quality/, see docs/quality.md): the same outputs, PSNR in dB "
+          "against its box reference, times in ms. mipwarp's are the best of 3 calls with the pyramid built in "
+          "each, through Python, as the harness takes them; the peers' come from the harness's cache: "
+          "ImageMagick's (`convert -distort Perspective`, its EWA) includes its process start and PNG I/O, "
+          "OpenImageIO's `TextureSystem` is one Python call per pixel. The target: at least 100x faster than "
+          "ImageMagick's EWA at equal or better PSNR.")
         w("")
-        w("| method | ms per call | ImageMagick EWA time / this | PSNR - ImageMagick's, dB, per scene |")
-        w("|---|---|---|---|")
-        im = rows.get("ImageMagick EWA")
-        for label, (psnrs, t) in rows.items():
-            if not (label.startswith("mipwarp") or label in ("ImageMagick EWA", "OIIO aniso")) or not im:
-                continue
-            deltas = " ".join(f"{a - b:+.1f}" for a, b in zip(psnrs, im[0]))
-            w(f"| {label} | {fmt(t)} | {fmt(im[1] / t, 0)} | {deltas} |")
-        w("")
-        w(f"Scenes: {', '.join(scenes)}. The target is a method at least 100x faster than ImageMagick's EWA at "
-          "equal or better PSNR on the same output.")
+        labels = list(dict.fromkeys(r["method"] for r in rows))
+        w("| scene | " + " | ".join(f"{m}: ms / PSNR" for m in labels) + " | IM / default time | "
+          "default - IM PSNR | |")
+        w("|---|" + "---|" * (len(labels) + 3))
+        for scene in dict.fromkeys(r["scene"] for r in rows):
+            cells = {m: one(rows, scene=scene, method=m) for m in labels}
+            im, ours = cells.get("ImageMagick EWA"), cells.get("mipwarp GAUSSIAN M=32 (default)")
+            speed = im["ms"] / ours["ms"] if im and ours else NAN
+            gain = ours["psnr"] - im["psnr"] if im and ours else NAN
+            w(f"| {scene} | " + " | ".join(f"{fmt(c['ms'])} / {fmt(c['psnr'], 2)}" if c else "n/a"
+                                         for c in cells.values()) +
+              f" | {fmt(speed, 0)}x | {gain:+.2f} | {verdict(speed >= 100 and gain >= 0)} |")
     else:
-        w(f"Not available: {os.path.relpath(args.quality_table, ROOT)} is missing (run "
-          "`python bench/quality/run.py --out docs/quality` first).")
+        w(f"Not run: the quality harness's cache ({display(args.quality_cache)}) is missing; "
+          "`python bench/quality/run.py` fills it (ImageMagick takes about a minute a scene).")
     w("")
 
     if profile:
