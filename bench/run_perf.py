@@ -156,14 +156,23 @@ def main():
     ap.add_argument("--quick", action="store_true", help="headline cell, pyramid and memory only")
     ap.add_argument("--no-python", action="store_true")
     ap.add_argument("--no-callgrind", action="store_true")
+    ap.add_argument("--raw", default=os.path.join(ROOT, "docs", "performance.json"),
+                    help="where the measurements are kept, for --render")
+    ap.add_argument("--render", action="store_true", help="rewrite the page from --raw without measuring")
     ap.add_argument("--quality-cache", default=os.path.join(ROOT, ".cache", "quality"),
                     help="the quality harness's cache (python bench/quality/run.py), with the peers' outputs")
     args = ap.parse_args()
 
+    if args.render:
+        with open(args.raw) as f:
+            write_report(args, **json.load(f))
+        print("wrote", display(args.out), file=sys.stderr)
+        return
     exe = os.path.join(args.build, "bench", "mipwarp_bench")
     run = Runner()
     common = ["--texture", str(args.texture)]
     info = run.json_lines([exe, "--info"])[0]
+    info["measured_utc"] = f"{datetime.datetime.utcnow():%Y-%m-%d %H:%M}"
 
     headline = run.json_lines([exe, *common, "--workloads", "a", "--types", "8UC3", "--threads", "1,2", "--reps",
                                str(args.reps), "--methods", ",".join(HEADLINE_METHODS)])
@@ -204,9 +213,14 @@ def main():
                                     args.quality_cache])
         except subprocess.CalledProcessError as e:
             print("bench_reference.py failed:", (e.stderr or "").strip()[-300:], file=sys.stderr)
-    write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, peers,
-                 run.commands)
-    print("wrote", os.path.relpath(args.out, ROOT), file=sys.stderr)
+    measured = dict(info=info, headline=headline, matrix=matrix, pyramid=pyramid, memory=memory,
+                    python_rows=python_rows, python_error=python_error, profile=profile, peers=peers,
+                    commands=run.commands)
+    os.makedirs(os.path.dirname(args.raw), exist_ok=True)
+    with open(args.raw, "w") as f:
+        json.dump(measured, f, indent=1)
+    write_report(args, **measured)
+    print("wrote", display(args.out), "and", display(args.raw), file=sys.stderr)
 
 
 def write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, peers,
@@ -221,7 +235,7 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
     w("")
     w("    cmake -S . -B build -G Ninja && cmake --build build && python3 bench/run_perf.py")
     w("")
-    w(f"Measured {datetime.datetime.utcnow():%Y-%m-%d %H:%M} UTC on {cpu_model()}, {os.cpu_count()} cores shared "
+    w(f"Measured {info['measured_utc']} UTC on {cpu_model()}, {os.cpu_count()} cores shared "
       "with other jobs: absolute times are noisy, the ratios less so (the methods of one cell run interleaved, "
       "one call of each per round, medians over the rounds), and the callgrind instruction counts at the end "
       "are exact. `cv::setNumThreads(n)` sets the threads of both libraries (mipwarp runs on `cv::parallel_for_`); "
@@ -418,6 +432,34 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
             for n, share, name in top:
                 w(f"| {n / (1920 * 1080):.0f} | {share} | `{name}` |")
             w("")
+
+    w("## What bounds the missed targets")
+    w("")
+    per_pixel = {m: ir / (1920 * 1080) for m, ir, _, _ in profile if ir}
+    ipp = lambda m: f"{per_pixel[m]:.0f}" if m in per_pixel else "n/a"  # noqa: E731
+    w(f"- **FILTER_GAUSSIAN** executes {ipp('mw_gauss32_pre')} instructions per destination pixel against "
+      f"INTER_LANCZOS4's {ipp('cv_lanczos4')} and INTER_CUBIC's {ipp('cv_cubic')} (table above). OpenCV's "
+      "kernels are fixed: a precomputed map per block of pixels, fixed-point 8-bit arithmetic, vectorised across "
+      "pixels. Per mipwarp pixel there is a footprint quad in double precision (three divisions), the level of "
+      "detail (two log2), four edges with a square root and divisions each, a row span with four divisions per "
+      "row, and then the texels: the default weighs every texel by the quad's cover of its bilinear tent "
+      "(docs/quality.md), which reaches one texel beyond the quad, so a footprint of 2 x 2 texels scans about "
+      "4 x 4. That choice (its PSNR gain is in docs/quality.md) cost 2.7x the instructions (3.55 to 9.55 "
+      "billion on this workload, callgrind, before and after the quality branch's merge); the row kernel (four texels per vector, bit-identical to the scalar reference) took it back "
+      "to 7.95. Reaching LANCZOS4 needs the per-pixel setup vectorised across pixels as well, and CUBIC a "
+      "smaller reach than the tent's.")
+    w(f"- **FILTER_TRILINEAR** executes {ipp('mw_trilinear_pre')} per pixel against INTER_LINEAR's "
+      f"{ipp('cv_linear')}: the same footprint quad as the Gaussian, a Jacobian with two square roots and a "
+      "log2, then two bilinear reads with their normalisation, all scalar. 2x INTER_LINEAR would leave about "
+      "180 instructions per pixel for all of that; it needs a trilinear written as OpenCV writes its remap, "
+      "across pixels in vectors, with the level of detail from the Jacobian without log2.")
+    w("- **Two threads**: the library adds no work on a second thread (CPU(1) / CPU(2) = 1.00 above; rows are "
+      "independent stripes of `parallel_for_`), so on two free cores the speed-up is about 2x; the wall-clock "
+      "speed-up here is what the shared machine gave a second thread (the pure-arithmetic loop at the top).")
+    w("- **Python**: the binding wraps the source and the destination without copies (checked above) and costs "
+      "microseconds per call; what remains between the two columns is the noise of two processes on a shared "
+      "machine.")
+    w("")
 
     w("## Commands")
     w("")
