@@ -435,7 +435,8 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
 
     w("## What bounds the missed targets")
     w("")
-    per_pixel = {m: ir / (1920 * 1080) for m, ir, _, _ in profile if ir}
+    total = {m: ir for m, ir, _, _ in profile if ir}
+    per_pixel = {m: ir / (1920 * 1080) for m, ir in total.items()}
     ipp = lambda m: f"{per_pixel[m]:.0f}" if m in per_pixel else "n/a"  # noqa: E731
     w(f"- **FILTER_GAUSSIAN** executes {ipp('mw_gauss32_pre')} instructions per destination pixel against "
       f"INTER_LANCZOS4's {ipp('cv_lanczos4')} and INTER_CUBIC's {ipp('cv_cubic')} (table above). OpenCV's "
@@ -446,16 +447,27 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
       "(docs/quality.md), which reaches one texel beyond the quad, so a footprint of 2 x 2 texels scans about "
       "4 x 4. That choice (its PSNR gain is in docs/quality.md) cost 2.7x the instructions (3.55 to 9.55 "
       "billion on this workload, callgrind, before and after the quality branch's merge); the row kernel (four texels per vector, bit-identical to the scalar reference) took it back "
-      "to 7.95. Reaching LANCZOS4 needs the per-pixel setup vectorised across pixels as well, and CUBIC a "
+      f"to {total.get('mw_gauss32_pre', NAN) / 1e9:.2f}. Reaching LANCZOS4 needs the per-pixel setup vectorised across pixels as well, and CUBIC a "
       "smaller reach than the tent's.")
     w(f"- **FILTER_TRILINEAR** executes {ipp('mw_trilinear_pre')} per pixel against INTER_LINEAR's "
       f"{ipp('cv_linear')}: the same footprint quad as the Gaussian, a Jacobian with two square roots and a "
       "log2, then two bilinear reads with their normalisation, all scalar. 2x INTER_LINEAR would leave about "
       "180 instructions per pixel for all of that; it needs a trilinear written as OpenCV writes its remap, "
       "across pixels in vectors, with the level of detail from the Jacobian without log2.")
+    best = []
+    for m in ["mw_gauss32", "mw_trilinear"]:
+        cells = [(ms(matrix, method=m, workload=wl, type=ty, threads=1) /
+                  ms(matrix, method=m, workload=wl, type=ty, threads=2), wl, ty)
+                 for wl in WORKLOADS for ty in ["8UC1", "8UC3", "8UC4", "32FC1"]]
+        cells = [c for c in cells if c[0] == c[0]]
+        if cells:
+            b = max(cells)
+            best.append(f"{LABELS[m]} {b[0]:.2f}x on ({b[1]}) {b[2]}")
     w("- **Two threads**: the library adds no work on a second thread (CPU(1) / CPU(2) = 1.00 above; rows are "
       "independent stripes of `parallel_for_`), so on two free cores the speed-up is about 2x; the wall-clock "
-      "speed-up here is what the shared machine gave a second thread (the pure-arithmetic loop at the top).")
+      "speed-up of the headline cell is what the shared machine gave a second thread at that moment (the "
+      "pure-arithmetic loop at the top). Where the machine did give one during the matrix run, the best wall "
+      f"speed-ups were: {'; '.join(best) if best else 'n/a'}.")
     w("- **Python**: the binding wraps the source and the destination without copies (checked above) and costs "
       "microseconds per call; what remains between the two columns is the noise of two processes on a shared "
       "machine.")
