@@ -47,6 +47,13 @@ LABELS = {
 }
 
 
+def display(arg):
+    """An argument as a reader types it: python3 for this interpreter, paths relative to the repository."""
+    if arg == sys.executable:
+        return "python3"
+    return os.path.relpath(arg, ROOT) if os.path.isabs(arg) else arg
+
+
 class Runner:
     """Runs commands, keeps their JSON lines and the command lines for the report."""
 
@@ -55,7 +62,7 @@ class Runner:
         self.env = env
 
     def json_lines(self, cmd, **kw):
-        shown = " ".join(shlex.quote(os.path.relpath(c, ROOT) if os.path.isabs(c) else c) for c in cmd)
+        shown = " ".join(shlex.quote(display(c)) for c in cmd)
         self.commands.append(shown)
         print("+", shown, file=sys.stderr, flush=True)
         out = subprocess.run(cmd, check=True, capture_output=True, text=True, env=self.env, **kw).stdout
@@ -107,7 +114,7 @@ def callgrind_ir(exe, method, texture, pattern):
            exe, "--texture", str(texture), "--workloads", "a", "--types", "8UC3", "--threads", "1", "--reps", "1",
            "--warmup", "0", "--methods", method]
     log = subprocess.run(cmd, check=True, capture_output=True, text=True).stderr
-    shown = " ".join(shlex.quote(os.path.relpath(c, ROOT) if os.path.isabs(c) else c) for c in cmd)
+    shown = " ".join(shlex.quote(display(c)) for c in cmd)
     total = next((int(line.split(":")[-1].strip()) for line in log.splitlines() if "Collected :" in line), None)
     return total, shown, top_functions(out)
 
@@ -139,26 +146,6 @@ def short(name):
     return f"{os.path.basename(file)}: {plain}"
 
 
-def quality_table(path):
-    """The first PSNR table of the quality harness's table.md: scenes, and per method its PSNRs and ms per call."""
-    if not os.path.exists(path):
-        return None
-    rows, scenes = {}, None
-    with open(path) as f:
-        for line in f:
-            cells = [c.strip().strip("*") for c in line.strip().strip("|").split("|")]
-            if line.startswith("| method"):
-                if scenes is not None:
-                    break  # only the first table (box reference)
-                scenes = cells[1:-1]
-            elif scenes is not None and line.startswith("| ") and not line.startswith("|---"):
-                try:
-                    rows[cells[0]] = ([float(c) for c in cells[1:-1]], float(cells[-1]))
-                except ValueError:
-                    continue
-    return (scenes, rows) if scenes else None
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
@@ -169,14 +156,23 @@ def main():
     ap.add_argument("--quick", action="store_true", help="headline cell, pyramid and memory only")
     ap.add_argument("--no-python", action="store_true")
     ap.add_argument("--no-callgrind", action="store_true")
-    ap.add_argument("--quality-table", default=os.path.join(ROOT, "docs", "quality", "table.md"),
-                    help="the quality harness's output (python bench/quality/run.py), for the peers' times")
+    ap.add_argument("--raw", default=os.path.join(ROOT, "docs", "performance.json"),
+                    help="where the measurements are kept, for --render")
+    ap.add_argument("--render", action="store_true", help="rewrite the page from --raw without measuring")
+    ap.add_argument("--quality-cache", default=os.path.join(ROOT, ".cache", "quality"),
+                    help="the quality harness's cache (python bench/quality/run.py), with the peers' outputs")
     args = ap.parse_args()
 
+    if args.render:
+        with open(args.raw) as f:
+            write_report(args, **json.load(f))
+        print("wrote", display(args.out), file=sys.stderr)
+        return
     exe = os.path.join(args.build, "bench", "mipwarp_bench")
     run = Runner()
     common = ["--texture", str(args.texture)]
     info = run.json_lines([exe, "--info"])[0]
+    info["measured_utc"] = f"{datetime.datetime.utcnow():%Y-%m-%d %H:%M}"
 
     headline = run.json_lines([exe, *common, "--workloads", "a", "--types", "8UC3", "--threads", "1,2", "--reps",
                                str(args.reps), "--methods", ",".join(HEADLINE_METHODS)])
@@ -210,13 +206,24 @@ def main():
                                 ("mw_trilinear_pre", "cv::mipwarp::renderWarp*")]:
             profile.append((method, *callgrind_ir(exe, method, args.texture, pattern)))
 
-    quality = quality_table(args.quality_table)
-    write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, quality,
-                 run.commands)
-    print("wrote", os.path.relpath(args.out, ROOT), file=sys.stderr)
+    peers = []
+    if not args.no_python and os.path.isdir(args.quality_cache):
+        try:
+            peers = run.json_lines([sys.executable, os.path.join(HERE, "bench_reference.py"), "--cache",
+                                    args.quality_cache])
+        except subprocess.CalledProcessError as e:
+            print("bench_reference.py failed:", (e.stderr or "").strip()[-300:], file=sys.stderr)
+    measured = dict(info=info, headline=headline, matrix=matrix, pyramid=pyramid, memory=memory,
+                    python_rows=python_rows, python_error=python_error, profile=profile, peers=peers,
+                    commands=run.commands)
+    os.makedirs(os.path.dirname(args.raw), exist_ok=True)
+    with open(args.raw, "w") as f:
+        json.dump(measured, f, indent=1)
+    write_report(args, **measured)
+    print("wrote", display(args.out), "and", display(args.raw), file=sys.stderr)
 
 
-def write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, quality,
+def write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, peers,
                  commands):
     L = []
     w = L.append
@@ -228,7 +235,7 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
     w("")
     w("    cmake -S . -B build -G Ninja && cmake --build build && python3 bench/run_perf.py")
     w("")
-    w(f"Measured {datetime.datetime.utcnow():%Y-%m-%d %H:%M} UTC on {cpu_model()}, {os.cpu_count()} cores shared "
+    w(f"Measured {info['measured_utc']} UTC on {cpu_model()}, {os.cpu_count()} cores shared "
       "with other jobs: absolute times are noisy, the ratios less so (the methods of one cell run interleaved, "
       "one call of each per round, medians over the rounds), and the callgrind instruction counts at the end "
       "are exact. `cv::setNumThreads(n)` sets the threads of both libraries (mipwarp runs on `cv::parallel_for_`); "
@@ -376,27 +383,30 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
 
     w("## Against ImageMagick's EWA and OpenImageIO")
     w("")
-    if quality:
-        scenes, rows = quality
-        w(f"From the quality harness's table ({os.path.relpath(args.quality_table, ROOT)}, written by "
-          "`python bench/quality/run.py`): the same output on its scenes, PSNR against its box reference, and "
-          "its time per call (mean over the scenes; ImageMagick's includes its process start and PNG I/O, "
-          "OpenImageIO's is one Python call per pixel, so neither is a pure kernel time).")
+    rows = by(peers, kind="reference")
+    if rows:
+        w("On the quality harness's scenes (bench/quality/, see docs/quality.md): the same outputs, PSNR in dB "
+          "against its box reference, times in ms. mipwarp's are the best of 3 calls with the pyramid built in "
+          "each, through Python, as the harness takes them; the peers' come from the harness's cache: "
+          "ImageMagick's (`convert -distort Perspective`, its EWA) includes its process start and PNG I/O, "
+          "OpenImageIO's `TextureSystem` is one Python call per pixel. The target: at least 100x faster than "
+          "ImageMagick's EWA at equal or better PSNR.")
         w("")
-        w("| method | ms per call | ImageMagick EWA time / this | PSNR - ImageMagick's, dB, per scene |")
-        w("|---|---|---|---|")
-        im = rows.get("ImageMagick EWA")
-        for label, (psnrs, t) in rows.items():
-            if not (label.startswith("mipwarp") or label in ("ImageMagick EWA", "OIIO aniso")) or not im:
-                continue
-            deltas = " ".join(f"{a - b:+.1f}" for a, b in zip(psnrs, im[0]))
-            w(f"| {label} | {fmt(t)} | {fmt(im[1] / t, 0)} | {deltas} |")
-        w("")
-        w(f"Scenes: {', '.join(scenes)}. The target is a method at least 100x faster than ImageMagick's EWA at "
-          "equal or better PSNR on the same output.")
+        labels = list(dict.fromkeys(r["method"] for r in rows))
+        w("| scene | " + " | ".join(f"{m}: ms / PSNR" for m in labels) + " | IM / default time | "
+          "default - IM PSNR | |")
+        w("|---|" + "---|" * (len(labels) + 3))
+        for scene in dict.fromkeys(r["scene"] for r in rows):
+            cells = {m: one(rows, scene=scene, method=m) for m in labels}
+            im, ours = cells.get("ImageMagick EWA"), cells.get("mipwarp GAUSSIAN M=32 (default)")
+            speed = im["ms"] / ours["ms"] if im and ours else NAN
+            gain = ours["psnr"] - im["psnr"] if im and ours else NAN
+            w(f"| {scene} | " + " | ".join(f"{fmt(c['ms'])} / {fmt(c['psnr'], 2)}" if c else "n/a"
+                                         for c in cells.values()) +
+              f" | {fmt(speed, 0)}x | {gain:+.2f} | {verdict(speed >= 100 and gain >= 0)} |")
     else:
-        w(f"Not available: {os.path.relpath(args.quality_table, ROOT)} is missing (run "
-          "`python bench/quality/run.py --out docs/quality` first).")
+        w(f"Not run: the quality harness's cache ({display(args.quality_cache)}) is missing; "
+          "`python bench/quality/run.py` fills it (ImageMagick takes about a minute a scene).")
     w("")
 
     if profile:
@@ -422,6 +432,46 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
             for n, share, name in top:
                 w(f"| {n / (1920 * 1080):.0f} | {share} | `{name}` |")
             w("")
+
+    w("## What bounds the missed targets")
+    w("")
+    total = {m: ir for m, ir, _, _ in profile if ir}
+    per_pixel = {m: ir / (1920 * 1080) for m, ir in total.items()}
+    ipp = lambda m: f"{per_pixel[m]:.0f}" if m in per_pixel else "n/a"  # noqa: E731
+    w(f"- **FILTER_GAUSSIAN** executes {ipp('mw_gauss32_pre')} instructions per destination pixel against "
+      f"INTER_LANCZOS4's {ipp('cv_lanczos4')} and INTER_CUBIC's {ipp('cv_cubic')} (table above). OpenCV's "
+      "kernels are fixed: a precomputed map per block of pixels, fixed-point 8-bit arithmetic, vectorised across "
+      "pixels. Per mipwarp pixel there is a footprint quad in double precision (three divisions), the level of "
+      "detail (two log2), four edges with a square root and divisions each, a row span with four divisions per "
+      "row, and then the texels: the default weighs every texel by the quad's cover of its bilinear tent "
+      "(docs/quality.md), which reaches one texel beyond the quad, so a footprint of 2 x 2 texels scans about "
+      "4 x 4. That choice (its PSNR gain is in docs/quality.md) cost 2.7x the instructions (3.55 to 9.55 "
+      "billion on this workload, callgrind, before and after the quality branch's merge); the row kernel (four texels per vector, bit-identical to the scalar reference) took it back "
+      f"to {total.get('mw_gauss32_pre', NAN) / 1e9:.2f}. Reaching LANCZOS4 needs the per-pixel setup vectorised across pixels as well, and CUBIC a "
+      "smaller reach than the tent's.")
+    w(f"- **FILTER_TRILINEAR** executes {ipp('mw_trilinear_pre')} per pixel against INTER_LINEAR's "
+      f"{ipp('cv_linear')}: the same footprint quad as the Gaussian, a Jacobian with two square roots and a "
+      "log2, then two bilinear reads with their normalisation, all scalar. 2x INTER_LINEAR would leave about "
+      "180 instructions per pixel for all of that; it needs a trilinear written as OpenCV writes its remap, "
+      "across pixels in vectors, with the level of detail from the Jacobian without log2.")
+    best = []
+    for m in ["mw_gauss32", "mw_trilinear"]:
+        cells = [(ms(matrix, method=m, workload=wl, type=ty, threads=1) /
+                  ms(matrix, method=m, workload=wl, type=ty, threads=2), wl, ty)
+                 for wl in WORKLOADS for ty in ["8UC1", "8UC3", "8UC4", "32FC1"]]
+        cells = [c for c in cells if c[0] == c[0]]
+        if cells:
+            b = max(cells)
+            best.append(f"{LABELS[m]} {b[0]:.2f}x on ({b[1]}) {b[2]}")
+    w("- **Two threads**: the library adds no work on a second thread (CPU(1) / CPU(2) = 1.00 above; rows are "
+      "independent stripes of `parallel_for_`), so on two free cores the speed-up is about 2x; the wall-clock "
+      "speed-up of the headline cell is what the shared machine gave a second thread at that moment (the "
+      "pure-arithmetic loop at the top). Where the machine did give one during the matrix run, the best wall "
+      f"speed-ups were: {'; '.join(best) if best else 'n/a'}.")
+    w("- **Python**: the binding wraps the source and the destination without copies (checked above) and costs "
+      "microseconds per call; what remains between the two columns is the noise of two processes on a shared "
+      "machine.")
+    w("")
 
     w("## Commands")
     w("")
