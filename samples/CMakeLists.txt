@@ -16,3 +16,5 @@ endforeach()
 if(MIPWARP_BUILD_TESTS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/tools ${PROJECT_BINARY_DIR}/tests/tools)
 endif()
+
+add_subdirectory(fisheye)
