@@ -209,9 +209,15 @@ private:
             }
         };
         int stride = std::max(1, (int)std::ceil(side / maxSide_));
-        double inside = 0;
-        forEachSpan(stride, [&](int, int i0, int i1) { inside += (i1 - i0) / stride + 1; });
-        if (inside > budget_) stride *= (int)std::ceil(std::sqrt(inside / budget_));
+        // Counting needs a pass over the rows; a box that cannot hold more than
+        // budget_ texels at this stride (the common, small footprint) skips it.
+        const double boxTexels = (double)((j1 - j0) / stride + 1) *
+                                 (std::floor((box.hi.x - box.lo.x + 2 * edges.reach) / stride) + 1);
+        if (j1 >= j0 && boxTexels > budget_) {
+            double inside = 0;
+            forEachSpan(stride, [&](int, int i0, int i1) { inside += (i1 - i0) / stride + 1; });
+            if (inside > budget_) stride *= (int)std::ceil(std::sqrt(inside / budget_));
+        }
 
         Accumulator<T, CN> acc;
         forEachSpan(stride, [&](int j, int i0, int i1) {
