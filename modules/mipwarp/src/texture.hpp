@@ -58,9 +58,6 @@ public:
     }
 
     int top() const { return (int)levels_.size() - 1; }
-    int cols(int k) const { return levels_[k].cols; }
-    int rows(int k) const { return levels_[k].rows; }
-    int borderMode() const { return mode_; }
     const WT* borderValue() const { return border_; }
     //! The mean of the whole image: the top level's single texel.
     const WT* mean() const { return mean_; }
