@@ -79,18 +79,23 @@ struct EdgeCoverage {
     float invCentre[4];     //!< 1 / (distance to edge i at the projected centre), for d
     static constexpr float reach = 1; //!< a tent reaches one texel beyond the quad
 
-    //! False for a quad too thin to have a centre away from its edges.
+    //! False for a quad too thin to have a centre away from its edges. The
+    //! four edges are the four lanes of a vector: edge i runs from corner i
+    //! to corner i + 1.
     bool build(const Quad& q) {
-        for (int i = 0; i < 4; ++i) {
-            const glm::vec2 p = q.p[i], e = q.p[(i + 1) & 3] - p;
-            const float len = glm::length(e), atCentre = cross(e, q.centre - p);
-            if (!(std::abs(atCentre) > 1e-6f * len * len)) return false;
-            const float s = (atCentre > 0 ? 1.0f : -1.0f) / len;
-            a[i] = -s * e.y;
-            b[i] = s * e.x;
-            c[i] = s * (e.y * p.x - e.x * p.y);
-            invCentre[i] = len / std::abs(atCentre);
-        }
+        static_assert(sizeof(Quad::p) == 8 * sizeof(float), "corners are packed (x, y) pairs");
+        v_float32x4 px, py;
+        v_load_deinterleave(&q.p[0].x, px, py);
+        const v_float32x4 ex = v_extract<1>(px, px) - px, ey = v_extract<1>(py, py) - py;
+        const v_float32x4 len2 = ex * ex + ey * ey, len = v_sqrt(len2);
+        const v_float32x4 atCentre = ex * (v_setall_f32(q.centre.y) - py) - ey * (v_setall_f32(q.centre.x) - px);
+        const v_float32x4 absCentre = v_abs(atCentre);
+        if (!v_check_all(absCentre > v_setall_f32(1e-6f) * len2)) return false;
+        const v_float32x4 s = v_select(atCentre > v_setzero_f32(), v_setall_f32(1.0f), v_setall_f32(-1.0f)) / len;
+        v_store(a, v_setzero_f32() - s * ey);
+        v_store(b, s * ex);
+        v_store(c, s * (ey * px - ex * py));
+        v_store(invCentre, len / absCentre);
         return true;
     }
 
@@ -104,54 +109,72 @@ struct EdgeCoverage {
         }
     }
 
+    //! The tent's cover across the slab between opposite edges, from their
+    //! distances clamped to [-1, 1]: the tent's integral up to distance t
+    //! is 1/2 + t - t|t| / 2 (its quadratic ramp on either side), and the slab
+    //! holds the sum of the two edges' covers less one.
+    static float slab(float t, float tOpposite) {
+        return std::max((t + tOpposite) - 0.5f * (t * std::abs(t) + tOpposite * std::abs(tOpposite)), 0.0f);
+    }
+
     //! The tent's share inside the quad times Eq. 3 at texel (u, v): the
-    //! reference for weightRow().
+    //! reference for weight4().
     float weight(float u, float v, const WeightTable& profile) const {
-        float cover[4], r = 1.0f;
+        float t[4], r = 1.0f;
         for (int i = 0; i < 4; ++i) {
-            const float dist = a[i] * u + b[i] * v + c[i];
-            const float t = std::min(std::max(dist, -1.0f), 1.0f);
-            cover[i] = t < 0 ? 0.5f * (1 + t) * (1 + t) : 1.0f - 0.5f * (1 - t) * (1 - t);
+            const float dist = a[i] * u + (b[i] * v + c[i]);
+            t[i] = std::min(std::max(dist, -1.0f), 1.0f);
             r = std::min(r, dist * invCentre[i]);
         }
         const float d = std::min(std::max(1.0f - r, 0.0f), 1.0f);
-        return std::max(cover[0] + cover[2] - 1.0f, 0.0f) * std::max(cover[1] + cover[3] - 1.0f, 0.0f) * profile(d);
+        return slab(t[0], t[2]) * slab(t[1], t[3]) * profile(d);
+    }
+
+    //! What weight4() shares along row v: each edge's slope in u, its
+    //! distance at u = 0 and 1 / its distance at the centre, one per vector.
+    struct RowTerms {
+        v_float32x4 a[4], offset[4], invCentre[4];
+    };
+    RowTerms row(float v) const {
+        RowTerms r;
+        for (int e = 0; e < 4; ++e) {
+            r.a[e] = v_setall_f32(a[e]);
+            r.offset[e] = v_setall_f32(b[e] * v + c[e]);
+            r.invCentre[e] = v_setall_f32(invCentre[e]);
+        }
+        return r;
+    }
+
+    //! weight() at the four texels u of a row, with its operations in its
+    //! order, so the same weights to the bit (tests/test_fast_paths.cpp).
+    //! kFlat: the profile is constant 1 (alpha = 0, the default), which
+    //! needs no distance d and multiplies by exactly 1.
+    template <bool kFlat>
+    CV_ALWAYS_INLINE v_float32x4 weight4(const RowTerms& row, v_float32x4 u, const WeightTable& profile) const {
+        const v_float32x4 one = v_setall_f32(1.0f), half = v_setall_f32(0.5f), zero = v_setzero_f32();
+        v_float32x4 t[4], r = one;
+        for (int e = 0; e < 4; ++e) {
+            const v_float32x4 dist = row.a[e] * u + row.offset[e];
+            t[e] = v_min(v_max(dist, v_setall_f32(-1.0f)), one);
+            if (!kFlat) r = v_min(r, dist * row.invCentre[e]);
+        }
+        const auto slab = [&](v_float32x4 s, v_float32x4 sOpposite) {
+            return v_max((s + sOpposite) - half * (s * v_abs(s) + sOpposite * v_abs(sOpposite)), zero);
+        };
+        const v_float32x4 cover = slab(t[0], t[2]) * slab(t[1], t[3]);
+        if (kFlat) return cover;
+        float d[4];
+        v_store(d, v_min(v_max(one - r, zero), one));
+        return cover * v_float32x4(profile(d[0]), profile(d[1]), profile(d[2]), profile(d[3]));
     }
 
     //! weight() at the n texels u0, u0 + stride, ... of row v, into w (which
     //! has room for n rounded up to a multiple of 4).
     void weightRow(float v, int u0, int stride, int n, const WeightTable& profile, float* w) const {
-#if CV_SIMD128
-        // Four texels per vector, with weight()'s operations in its order, so
-        // the same weights to the bit (tests/test_fast_paths.cpp); both sides
-        // of the tent's ramp are computed and one selected, as a branch on
-        // the side of an edge is mispredicted at random.
-        const v_float32x4 one = v_setall_f32(1.0f), half = v_setall_f32(0.5f), zero = v_setzero_f32();
-        v_float32x4 av[4], bv[4], cv[4], iv[4];
-        for (int e = 0; e < 4; ++e) {
-            av[e] = v_setall_f32(a[e]);
-            bv[e] = v_setall_f32(b[e] * v);
-            cv[e] = v_setall_f32(c[e]);
-            iv[e] = v_setall_f32(invCentre[e]);
-        }
+        const RowTerms terms = row(v);
         const v_int32x4 steps(0, stride, 2 * stride, 3 * stride);
-        for (int t = 0; t < n; t += 4) {
-            const v_float32x4 u = v_cvt_f32(v_setall_s32(u0 + t * stride) + steps);
-            v_float32x4 cover[4], r = one;
-            for (int e = 0; e < 4; ++e) {
-                const v_float32x4 dist = av[e] * u + bv[e] + cv[e];
-                const v_float32x4 s = v_min(v_max(dist, v_setall_f32(-1.0f)), one);
-                cover[e] = v_select(s < zero, half * (one + s) * (one + s), one - half * (one - s) * (one - s));
-                r = v_min(r, dist * iv[e]);
-            }
-            float d[4];
-            v_store(d, v_min(v_max(one - r, zero), one));
-            const v_float32x4 p(profile(d[0]), profile(d[1]), profile(d[2]), profile(d[3]));
-            v_store(w + t, v_max(cover[0] + cover[2] - one, zero) * v_max(cover[1] + cover[3] - one, zero) * p);
-        }
-#else
-        weightRowOneByOne(*this, v, u0, stride, n, profile, w);
-#endif
+        for (int t = 0; t < n; t += 4)
+            v_store(w + t, weight4<false>(terms, v_cvt_f32(v_setall_s32(u0 + t * stride) + steps), profile));
     }
 };
 
@@ -170,24 +193,31 @@ public:
           maxSide_(std::max((float)texels_, 2.0f * std::sqrt((float)texels_))),
           budget_(4.0 * texels_ + 8.0 * maxSide_ + 9.0) {}
 
-    void apply(const Quad& footprint, WT* out) const {
-        const int lambda = paperLod_ ? lodPaper(footprint, texels_) : lodArea(footprint, texels_, maxSide_);
+    void apply(const Quad& footprint, WT* out) const { filter(footprint, true, out); }
+    //! apply() through the general row scan alone: the reference that the
+    //! block kernel is tested against.
+    void applyByRows(const Quad& footprint, WT* out) const { filter(footprint, false, out); }
+
+private:
+    void filter(const Quad& footprint, bool blocks, WT* out) const {
+        const Box box0 = boundingBox(footprint);
+        const int lambda = paperLod_ ? lodPaper(box0, texels_) : lodArea(quadArea(footprint), box0, texels_, maxSide_);
         const int k = std::min(std::max(lambda, 0), tex_.top());
-        const Quad q = quadAtLevel(footprint, k);
+        const Quad q = k > 0 ? quadAtLevel(footprint, k) : footprint;
+        const Box box = k > 0 ? boxAtLevel(box0, k) : box0;
         if (paperLod_) {
             EdgeRatios edges;
-            if (edges.build(q)) return scan(edges, q, k, out);
+            if (edges.build(q)) return scan(edges, q, box, k, blocks, out);
         } else {
             EdgeCoverage edges;
-            if (edges.build(q)) return scan(edges, q, k, out);
+            if (edges.build(q)) return scan(edges, q, box, k, blocks, out);
         }
         tex_.bilinear(k, q.centre.x, q.centre.y, out);
     }
 
-private:
     //! Eq. 2 over the texels of level k within edges.reach of the quad.
     template <class Edges>
-    void scan(const Edges& edges, const Quad& q, int k, WT* out) const {
+    void scan(const Edges& edges, const Quad& q, const Box& box, int k, bool blocks, WT* out) const {
         // Bounded work whatever the quad. A footprint larger than the whole
         // texture, which the top level cannot shrink enough, is scanned every
         // stride-th row and column, so at most maxSide_ + 1 rows of at most
@@ -196,9 +226,21 @@ private:
         // can, whose edges then bound far more than its area) is thinned until
         // it holds about budget_. Below the top level a convex quad is within
         // both bounds at stride 1 (see budget_).
-        const Box box = boundingBox(q);
         const float side = std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
         const int j0 = (int)std::ceil(box.lo.y - edges.reach), j1 = (int)std::floor(box.hi.y + edges.reach);
+        int stride = std::max(1, (int)std::ceil(side / maxSide_));
+        const double boxTexels = (double)((j1 - j0) / stride + 1) *
+                                 (std::floor((box.hi.x - box.lo.x + 2 * edges.reach) / stride) + 1);
+        Accumulator<T, CN> acc;
+        if constexpr (std::is_same<Edges, EdgeCoverage>::value) {
+            // The common footprint: small and inside the level, read in blocks.
+            const int i0 = (int)std::ceil(box.lo.x - edges.reach), i1 = (int)std::floor(box.hi.x + edges.reach);
+            if (blocks && stride == 1 && boxTexels <= budget_ && tex_.interior(k, i0, blockEnd(i0, i1), j0, j1)) {
+                if (weights_.flat()) scanBlocks<true>(edges, k, i0, i1, j0, j1, acc);
+                else scanBlocks<false>(edges, k, i0, i1, j0, j1, acc);
+                return finish(acc, q, k, out);
+            }
+        }
         const auto forEachSpan = [&](int stride, auto&& visit) {
             for (int j = j0; j <= j1; j += stride) {
                 float lo = box.lo.x - edges.reach, hi = box.hi.x + edges.reach;
@@ -208,18 +250,13 @@ private:
                 if (i0 <= i1) visit(j, i0, i1);
             }
         };
-        int stride = std::max(1, (int)std::ceil(side / maxSide_));
         // Counting needs a pass over the rows; a box that cannot hold more than
         // budget_ texels at this stride (the common, small footprint) skips it.
-        const double boxTexels = (double)((j1 - j0) / stride + 1) *
-                                 (std::floor((box.hi.x - box.lo.x + 2 * edges.reach) / stride) + 1);
         if (j1 >= j0 && boxTexels > budget_) {
             double inside = 0;
             forEachSpan(stride, [&](int, int i0, int i1) { inside += (i1 - i0) / stride + 1; });
             if (inside > budget_) stride *= (int)std::ceil(std::sqrt(inside / budget_));
         }
-
-        Accumulator<T, CN> acc;
         forEachSpan(stride, [&](int j, int i0, int i1) {
             // The row's weights first, a chunk at a time, then its texels.
             for (int c0 = i0; c0 <= i1; c0 += kRowChunk * stride) {
@@ -230,6 +267,35 @@ private:
                 tex_.scanRow(k, j, c0, c1, stride, [&](int, const T* texel) { acc.add(texel, (WT)w[t++]); });
             }
         });
+        finish(acc, q, k, out);
+    }
+
+    //! The texels [i0, i1] x [j0, j1] of level k four at a time, with no span
+    //! per row and no border: the caller checked that the block, i1 rounded
+    //! up to whole groups of four, lies inside the level (blockEnd). Weights
+    //! past i1 are set to 0, so the texels they belong to add nothing.
+    template <bool kFlat>
+    void scanBlocks(const EdgeCoverage& edges, int k, int i0, int i1, int j0, int j1, Accumulator<T, CN>& acc) const {
+        const Mat& level = tex_.level(k);
+        const v_float32x4 first = v_cvt_f32(v_setall_s32(i0) + v_int32x4(0, 1, 2, 3)), four = v_setall_f32(4.0f);
+        const v_float32x4 last = v_setall_f32((float)i1);
+        BlockSum<T, CN> sum;
+        for (int j = j0; j <= j1; ++j) {
+            const EdgeCoverage::RowTerms terms = edges.row((float)j);
+            const T* texels = level.ptr<T>(j) + i0 * CN;
+            v_float32x4 u = first;
+            for (int i = i0; i <= i1; i += 4, texels += 4 * CN, u = u + four) {
+                const v_float32x4 w = edges.weight4<kFlat>(terms, u, weights_);
+                sum.add(texels, v_select(u <= last, w, v_setzero_f32()));
+            }
+        }
+        sum.addTo(acc);
+    }
+
+    //! The last column that scanBlocks reads for columns [i0, i1].
+    static int blockEnd(int i0, int i1) { return i0 + 4 * ((i1 - i0) / 4) + 3; }
+
+    void finish(const Accumulator<T, CN>& acc, const Quad& q, int k, WT* out) const {
         // No texel centre inside a thin quad (LOD_PAPER): reconstruct at the projected centre.
         if (!(acc.total() > 0)) return tex_.bilinear(k, q.centre.x, q.centre.y, out);
         acc.result(tex_.borderValue(), out);

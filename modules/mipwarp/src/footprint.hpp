@@ -67,26 +67,48 @@ inline Quad quadAtLevel(const Quad& q, int k) {
     return r;
 }
 
-//! Eq. 1: lambda = floor(log2(max(Width D_U, Height D_V) / sqrt(M))), the
-//! level at which the longest side of the bounding box spans sqrt(M) to
-//! 2 sqrt(M) texels. Not clamped.
-inline int lodPaper(const Quad& q, int texels) {
-    const Box b = boundingBox(q);
-    const float side = std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y);
-    return (int)std::floor(std::log2(std::max(side, 1e-30f) / std::sqrt((float)texels)));
+//! The box of level-0 coordinates in the coordinates of level k: toLevel is
+//! increasing, so this is the bounding box of quadAtLevel() to the bit.
+inline Box boxAtLevel(const Box& b, int k) {
+    const float s = levelScale(k);
+    return Box{(b.lo + 0.5f) * s - 0.5f, (b.hi + 0.5f) * s - 0.5f};
 }
 
-//! The finest level at which the quad covers at most M texels (its area over
-//! 4^lambda) and its bounding box is at most `maxSide` texels long, so that a
-//! long thin footprint keeps its short side instead of being read at the level
-//! its long side asks for (Eq. 1); the tent cover (EdgeCoverage) reads such a
-//! footprint even where it is thinner than a texel. Not clamped.
-inline int lodArea(const Quad& q, int texels, float maxSide) {
-    const Box b = boundingBox(q);
+//! floor(log2(x)) and ceil(log2(x)) for a positive normal float, from its
+//! exponent bits (and, rounding up, whether any mantissa bit is set): exact,
+//! where std::log2 is a libm call per pixel that may round x just above a
+//! power of two down onto it.
+inline int floorLog2(float x) {
+    uint32_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    return (int)(bits >> 23) - 127;
+}
+inline int ceilLog2(float x) {
+    uint32_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    return (int)((bits + 0x7fffffu) >> 23) - 127;
+}
+
+//! Eq. 1: lambda = floor(log2(max(Width D_U, Height D_V) / sqrt(M))), the
+//! level at which the longest side of the bounding box `b` spans sqrt(M) to
+//! 2 sqrt(M) texels. Not clamped.
+inline int lodPaper(const Box& b, int texels) {
     const float side = std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y);
-    const float byArea = 0.5f * std::log2(std::max(quadArea(q), 1e-30f) / (float)texels);
-    const float bySide = std::log2(std::max(side, 1e-30f) / maxSide);
-    return (int)std::ceil(std::max(byArea, bySide));
+    return floorLog2(std::max(side / std::sqrt((float)texels), 1e-30f));
+}
+
+//! The finest level at which a quad of `area` texels with bounding box `b`
+//! covers at most M texels (its area over 4^lambda) and its box is at most
+//! `maxSide` texels long, so that a long thin footprint keeps its short side
+//! instead of being read at the level its long side asks for (Eq. 1); the
+//! tent cover (EdgeCoverage) reads such a footprint even where it is thinner
+//! than a texel. Not clamped.
+inline int lodArea(float area, const Box& b, int texels, float maxSide) {
+    const float side = std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y);
+    // ceil(log2(x) / 2) = ceil(ceil(log2(x)) / 2), and ceil(n / 2) = (n + 1) >> 1.
+    const int byArea = (ceilLog2(std::max(area / (float)texels, 1e-30f)) + 1) >> 1;
+    const int bySide = ceilLog2(std::max(side / maxSide, 1e-30f));
+    return std::max(byArea, bySide);
 }
 
 } // namespace mipwarp

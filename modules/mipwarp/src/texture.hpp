@@ -45,6 +45,128 @@ struct Accumulator {
 };
 
 
+//! Four 8-bit texels, or one 8-bit texel of 3 or 4 channels, as floats.
+//! Through an aligned word: v_load_expand_q reads its 4 bytes as an int, which
+//! a texel of 3 bytes may not be aligned for (undefined behaviour that UBSan
+//! reports). A texel of 3 channels reads a byte of the next one.
+inline v_float32x4 loadFourBytes(const uchar* p) {
+    alignas(int) uchar word[4];
+    std::memcpy(word, p, 4);
+    return v_cvt_f32(v_reinterpret_as_s32(v_load_expand_q(word)));
+}
+
+//! A weighted sum of texels inside the image (Texture::interior), in texel
+//! order and channel by channel, so that any channel count does the same
+//! arithmetic per channel.
+template <typename T, int CN, bool kWide = std::is_same<T, uchar>::value && (CN == 3 || CN == 4)>
+struct InteriorSum {
+    using WT = WorkType<T>;
+    WT sum[CN] = {};
+    WT weight = 0;
+
+    void add(const T* texel, WT w) {
+        for (int c = 0; c < CN; ++c) sum[c] += w * (WT)texel[c];
+        weight += w;
+    }
+    void addTo(Accumulator<T, CN>& acc) const {
+        for (int c = 0; c < CN; ++c) acc.sum[c] += sum[c];
+        acc.weight += weight;
+    }
+};
+
+//! 8-bit texels of 3 or 4 channels, all channels of a texel in one vector:
+//! lane c does the scalar sum's arithmetic for channel c in the same order
+//! (mul then add, no fused multiply-add), so the sum is the same to the bit.
+template <int CN>
+struct InteriorSum<uchar, CN, true> {
+    v_float32x4 sum = v_setzero_f32();
+    float weight = 0;
+
+    void add(const uchar* texel, float w) {
+        sum = sum + v_setall_f32(w) * loadFourBytes(texel);
+        weight += w;
+    }
+    void addTo(Accumulator<uchar, CN>& acc) const {
+        float lanes[4];
+        v_store(lanes, sum);
+        for (int c = 0; c < CN; ++c) acc.sum[c] += lanes[c];
+        acc.weight += weight;
+    }
+};
+
+//! The weighted sum of a block of texels inside the image, taken as groups of
+//! four neighbours along a row with one partial sum per place in the group:
+//! four independent chains of additions instead of one, added up in a fixed
+//! order at the end, the same arithmetic per channel for any channel count.
+//! The generic form skips texels of weight 0, since 0 * NaN is NaN.
+template <typename T, int CN>
+struct BlockSum {
+    using WT = WorkType<T>;
+    WT part[4][CN] = {};
+    v_float32x4 weight = v_setzero_f32();
+
+    //! The four texels at `texels` with weights w.
+    void add(const T* texels, v_float32x4 w) {
+        weight = weight + w;
+        float ws[4];
+        v_store(ws, w);
+        for (int t = 0; t < 4; ++t)
+            if (ws[t] != 0)
+                for (int c = 0; c < CN; ++c) part[t][c] += (WT)ws[t] * (WT)texels[t * CN + c];
+    }
+    void addTo(Accumulator<T, CN>& acc) const {
+        for (int c = 0; c < CN; ++c) acc.sum[c] += ((part[0][c] + part[1][c]) + part[2][c]) + part[3][c];
+        acc.weight += sumOfLanes(weight);
+    }
+    static float sumOfLanes(v_float32x4 v) {
+        float l[4];
+        v_store(l, v);
+        return ((l[0] + l[1]) + l[2]) + l[3];
+    }
+};
+
+//! One 8-bit channel: the group's four texels are one vector, lane t the
+//! partial sum of place t.
+template <>
+struct BlockSum<uchar, 1> {
+    v_float32x4 part = v_setzero_f32(), weight = v_setzero_f32();
+
+    void add(const uchar* texels, v_float32x4 w) {
+        weight = weight + w;
+        part = part + w * loadFourBytes(texels);
+    }
+    void addTo(Accumulator<uchar, 1>& acc) const {
+        acc.sum[0] += BlockSum<float, 1>::sumOfLanes(part);
+        acc.weight += BlockSum<float, 1>::sumOfLanes(weight);
+    }
+};
+
+//! 8-bit texels of 3 or 4 channels: a texel's channels in one vector, lane c
+//! doing the generic form's arithmetic for channel c.
+template <int CN>
+struct WideBlockSum {
+    v_float32x4 part[4] = {v_setzero_f32(), v_setzero_f32(), v_setzero_f32(), v_setzero_f32()};
+    v_float32x4 weight = v_setzero_f32();
+
+    void add(const uchar* texels, v_float32x4 w) {
+        weight = weight + w;
+        part[0] = part[0] + v_broadcast_element<0>(w) * loadFourBytes(texels);
+        part[1] = part[1] + v_broadcast_element<1>(w) * loadFourBytes(texels + CN);
+        part[2] = part[2] + v_broadcast_element<2>(w) * loadFourBytes(texels + 2 * CN);
+        part[3] = part[3] + v_broadcast_element<3>(w) * loadFourBytes(texels + 3 * CN);
+    }
+    void addTo(Accumulator<uchar, CN>& acc) const {
+        float lanes[4];
+        v_store(lanes, ((part[0] + part[1]) + part[2]) + part[3]);
+        for (int c = 0; c < CN; ++c) acc.sum[c] += lanes[c];
+        acc.weight += BlockSum<float, 1>::sumOfLanes(weight);
+    }
+};
+template <>
+struct BlockSum<uchar, 3> : WideBlockSum<3> {};
+template <>
+struct BlockSum<uchar, 4> : WideBlockSum<4> {};
+
 template <typename T, int CN>
 class Texture {
 public:
@@ -58,6 +180,15 @@ public:
     }
 
     int top() const { return (int)levels_.size() - 1; }
+    const Mat& level(int k) const { return levels_[k]; }
+
+    //! True when texels [i0, i1] x [j0, j1] of level k lie inside it with a
+    //! texel to the right of i1, which loadFourBytes reads a byte of: the
+    //! block can be read straight from the rows, without border extrapolation.
+    bool interior(int k, int i0, int i1, int j0, int j1) const {
+        const Mat& m = levels_[k];
+        return i0 >= 0 && j0 >= 0 && i1 + 1 < m.cols && j1 < m.rows;
+    }
     const WT* borderValue() const { return border_; }
     //! The mean of the whole image: the top level's single texel.
     const WT* mean() const { return mean_; }
@@ -166,15 +297,16 @@ private:
         // they would turn a NaN or Inf neighbour into 0 * NaN = NaN.
         Accumulator<T, CN> acc;
         const Mat& m = levels_[k];
-        if (x0 >= 0 && y0 >= 0 && x0 + TAPS <= m.cols && y0 + TAPS <= m.rows) {
-            if (wideKernel<TAPS>(m, x0, y0, wx, wy, acc)) return acc.result(border_, out);
+        if (interior(k, x0, x0 + TAPS - 1, y0, y0 + TAPS - 1)) {
+            InteriorSum<T, CN> sum;
             for (int r = 0; r < TAPS; ++r) {
                 const T* row = m.template ptr<T>(y0 + r) + x0 * CN;
                 for (int c = 0; c < TAPS; ++c) {
                     const WT w = (WT)(wx[c] * wy[r]);
-                    if (w != 0) acc.addInside(row + c * CN, w);
+                    if (w != 0) sum.add(row + c * CN, w);
                 }
             }
+            sum.addTo(acc);
         } else {
             for (int r = 0; r < TAPS; ++r)
                 for (int c = 0; c < TAPS; ++c) {
@@ -183,41 +315,6 @@ private:
                 }
         }
         acc.result(border_, out);
-    }
-
-    //! The interior kernel of 8-bit texels of 3 or 4 channels, all channels of
-    //! a texel in one vector: lane c does the scalar loop's arithmetic for
-    //! channel c in the same order (mul then add, no fused multiply-add), so
-    //! the sum is the same to the bit. A 3-channel texel is read as 4 bytes,
-    //! so the kernel needs a texel to its right; false where it has none.
-    template <int TAPS>
-    static bool wideKernel(const Mat& m, int x0, int y0, const float* wx, const float* wy, Accumulator<T, CN>& acc) {
-#if CV_SIMD128
-        if constexpr (std::is_same<T, uchar>::value && (CN == 3 || CN == 4)) {
-            if (CN == 3 && x0 + TAPS >= m.cols) return false;
-            v_float32x4 sum = v_setzero_f32();
-            for (int r = 0; r < TAPS; ++r) {
-                const uchar* row = m.ptr<uchar>(y0 + r) + x0 * CN;
-                for (int c = 0; c < TAPS; ++c) {
-                    const float w = wx[c] * wy[r];
-                    // Through an aligned word: v_load_expand_q reads its 4 bytes
-                    // as an int, which a texel of 3 bytes may not be aligned for
-                    // (undefined behaviour that UBSan reports).
-                    alignas(int) uchar word[4];
-                    std::memcpy(word, row + c * CN, 4);
-                    const v_float32x4 texel = v_cvt_f32(v_reinterpret_as_s32(v_load_expand_q(word)));
-                    sum = sum + v_setall_f32(w) * texel;
-                    acc.weight += w;
-                }
-            }
-            float lanes[4];
-            v_store(lanes, sum);
-            for (int c = 0; c < CN; ++c) acc.sum[c] = lanes[c];
-            return true;
-        }
-#endif
-        (void)m, (void)x0, (void)y0, (void)wx, (void)wy, (void)acc;
-        return false;
     }
 
     std::vector<Mat> levels_;

@@ -27,6 +27,9 @@ public:
         return t;
     }
 
+    //! True for a constant 1, exp(-0 d): weights need no distance.
+    bool flat() const { return w_[0] == 1.0f && w_[kSize] == 1.0f; }
+
     //! w(t) for t in [0, 1] (callers clamp).
     float operator()(float t) const { return w_[(int)(t * kSize + 0.5f)]; }
 
