@@ -83,9 +83,9 @@ struct EdgeCoverage {
     //! four edges are the four lanes of a vector: edge i runs from corner i
     //! to corner i + 1.
     bool build(const Quad& q) {
-        static_assert(sizeof(Quad::p) == 8 * sizeof(float), "corners are packed (x, y) pairs");
-        v_float32x4 px, py;
-        v_load_deinterleave(&q.p[0].x, px, py);
+        // Lane by lane rather than one load of the corners, which were just
+        // stored one by one: a wide load of narrow stores waits for them.
+        const v_float32x4 px(q.p[0].x, q.p[1].x, q.p[2].x, q.p[3].x), py(q.p[0].y, q.p[1].y, q.p[2].y, q.p[3].y);
         const v_float32x4 ex = v_extract<1>(px, px) - px, ey = v_extract<1>(py, py) - py;
         const v_float32x4 len2 = ex * ex + ey * ey, len = v_sqrt(len2);
         const v_float32x4 atCentre = ex * (v_setall_f32(q.centre.y) - py) - ey * (v_setall_f32(q.centre.x) - px);
@@ -130,27 +130,33 @@ struct EdgeCoverage {
         return slab(t[0], t[2]) * slab(t[1], t[3]) * profile(d);
     }
 
-    //! What weight4() shares along row v: each edge's slope in u, its
-    //! distance at u = 0 and 1 / its distance at the centre, one per vector.
-    struct RowTerms {
-        v_float32x4 a[4], offset[4], invCentre[4];
-    };
-    RowTerms row(float v) const {
-        RowTerms r;
-        for (int e = 0; e < 4; ++e) {
-            r.a[e] = v_setall_f32(a[e]);
-            r.offset[e] = v_setall_f32(b[e] * v + c[e]);
-            r.invCentre[e] = v_setall_f32(invCentre[e]);
+    //! What weight4() shares: each edge's slope in u and 1 / its distance at
+    //! the centre, one per vector, and after setRow(v) its distance at u = 0
+    //! on row v (the four at once, each then spread over a vector).
+    struct Terms {
+        v_float32x4 a[4], invCentre[4], offset[4], b, c;
+
+        explicit Terms(const EdgeCoverage& edges) : b(v_load(edges.b)), c(v_load(edges.c)) {
+            for (int e = 0; e < 4; ++e) {
+                a[e] = v_setall_f32(edges.a[e]);
+                invCentre[e] = v_setall_f32(edges.invCentre[e]);
+            }
         }
-        return r;
-    }
+        void setRow(float v) {
+            const v_float32x4 o = b * v_setall_f32(v) + c;
+            offset[0] = v_broadcast_element<0>(o);
+            offset[1] = v_broadcast_element<1>(o);
+            offset[2] = v_broadcast_element<2>(o);
+            offset[3] = v_broadcast_element<3>(o);
+        }
+    };
 
     //! weight() at the four texels u of a row, with its operations in its
     //! order, so the same weights to the bit (tests/test_fast_paths.cpp).
     //! kFlat: the profile is constant 1 (alpha = 0, the default), which
     //! needs no distance d and multiplies by exactly 1.
     template <bool kFlat>
-    CV_ALWAYS_INLINE v_float32x4 weight4(const RowTerms& row, v_float32x4 u, const WeightTable& profile) const {
+    CV_ALWAYS_INLINE v_float32x4 weight4(const Terms& row, v_float32x4 u, const WeightTable& profile) const {
         const v_float32x4 one = v_setall_f32(1.0f), half = v_setall_f32(0.5f), zero = v_setzero_f32();
         v_float32x4 t[4], r = one;
         for (int e = 0; e < 4; ++e) {
@@ -171,7 +177,8 @@ struct EdgeCoverage {
     //! weight() at the n texels u0, u0 + stride, ... of row v, into w (which
     //! has room for n rounded up to a multiple of 4).
     void weightRow(float v, int u0, int stride, int n, const WeightTable& profile, float* w) const {
-        const RowTerms terms = row(v);
+        Terms terms(*this);
+        terms.setRow(v);
         const v_int32x4 steps(0, stride, 2 * stride, 3 * stride);
         for (int t = 0; t < n; t += 4)
             v_store(w + t, weight4<false>(terms, v_cvt_f32(v_setall_s32(u0 + t * stride) + steps), profile));
@@ -228,9 +235,11 @@ private:
         // both bounds at stride 1 (see budget_).
         const float side = std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
         const int j0 = (int)std::ceil(box.lo.y - edges.reach), j1 = (int)std::floor(box.hi.y + edges.reach);
-        int stride = std::max(1, (int)std::ceil(side / maxSide_));
-        const double boxTexels = (double)((j1 - j0) / stride + 1) *
-                                 (std::floor((box.hi.x - box.lo.x + 2 * edges.reach) / stride) + 1);
+        // (Divisions only for the rare footprint wider than maxSide_.)
+        int stride = side > maxSide_ ? (int)std::ceil(side / maxSide_) : 1;
+        const float boxWidth = box.hi.x - box.lo.x + 2 * edges.reach;
+        const double boxTexels = stride == 1 ? (double)(j1 - j0 + 1) * (std::floor(boxWidth) + 1)
+                                             : (double)((j1 - j0) / stride + 1) * (std::floor(boxWidth / stride) + 1);
         Accumulator<T, CN> acc;
         if constexpr (std::is_same<Edges, EdgeCoverage>::value) {
             // The common footprint: small and inside the level, read in blocks.
@@ -280,8 +289,9 @@ private:
         const v_float32x4 first = v_cvt_f32(v_setall_s32(i0) + v_int32x4(0, 1, 2, 3)), four = v_setall_f32(4.0f);
         const v_float32x4 last = v_setall_f32((float)i1);
         BlockSum<T, CN> sum;
+        EdgeCoverage::Terms terms(edges);
         for (int j = j0; j <= j1; ++j) {
-            const EdgeCoverage::RowTerms terms = edges.row((float)j);
+            terms.setRow((float)j);
             const T* texels = level.ptr<T>(j) + i0 * CN;
             v_float32x4 u = first;
             for (int i = i0; i <= i1; i += 4, texels += 4 * CN, u = u + four) {
@@ -292,8 +302,10 @@ private:
         sum.addTo(acc);
     }
 
-    //! The last column that scanBlocks reads for columns [i0, i1].
-    static int blockEnd(int i0, int i1) { return i0 + 4 * ((i1 - i0) / 4) + 3; }
+    //! The last column that scanBlocks reads whole for columns [i0, i1]
+    //! (whole groups of four), and one more for the 3-channel BlockSum's 4
+    //! bytes past the last group: Texture::interior adds the next texel.
+    static int blockEnd(int i0, int i1) { return i0 + 4 * ((i1 - i0) / 4) + 4; }
 
     void finish(const Accumulator<T, CN>& acc, const Quad& q, int k, WT* out) const {
         // No texel centre inside a thin quad (LOD_PAPER): reconstruct at the projected centre.

@@ -163,9 +163,38 @@ struct WideBlockSum {
     }
 };
 template <>
-struct BlockSum<uchar, 3> : WideBlockSum<3> {};
-template <>
 struct BlockSum<uchar, 4> : WideBlockSum<4> {};
+
+#if CV_SSE2
+//! 8-bit texels of 3 channels: the group's 12 bytes as three vectors, lane l
+//! of vector v holding byte 4 v + l, that is place (4 v + l) / 3 and channel
+//! (4 v + l) % 3, times the weights spread to match; the places are summed
+//! apart as in the generic form. Reads 4 bytes past the group.
+template <>
+struct BlockSum<uchar, 3> {
+    v_float32x4 part[3] = {v_setzero_f32(), v_setzero_f32(), v_setzero_f32()};
+    v_float32x4 weight = v_setzero_f32();
+
+    void add(const uchar* texels, v_float32x4 w) {
+        weight = weight + w;
+        v_uint16x8 lo, hi;
+        v_expand(v_load(texels), lo, hi);
+        v_uint32x4 b0, b1, b2, b3;
+        v_expand(lo, b0, b1);
+        v_expand(hi, b2, b3);
+        const __m128 x = w.val;
+        part[0] = part[0] + v_cvt_f32(v_reinterpret_as_s32(b0)) * v_float32x4(_mm_shuffle_ps(x, x, _MM_SHUFFLE(1, 0, 0, 0)));
+        part[1] = part[1] + v_cvt_f32(v_reinterpret_as_s32(b1)) * v_float32x4(_mm_shuffle_ps(x, x, _MM_SHUFFLE(2, 2, 1, 1)));
+        part[2] = part[2] + v_cvt_f32(v_reinterpret_as_s32(b2)) * v_float32x4(_mm_shuffle_ps(x, x, _MM_SHUFFLE(3, 3, 3, 2)));
+    }
+    void addTo(Accumulator<uchar, 3>& acc) const {
+        float f[12];
+        for (int v = 0; v < 3; ++v) v_store(f + 4 * v, part[v]);
+        for (int c = 0; c < 3; ++c) acc.sum[c] += ((f[c] + f[3 + c]) + f[6 + c]) + f[9 + c];
+        acc.weight += BlockSum<float, 1>::sumOfLanes(weight);
+    }
+};
+#endif
 
 template <typename T, int CN>
 class Texture {

@@ -53,10 +53,11 @@ private:
         // magnification ends. A short blend measured best (docs/quality.md):
         // the filter is the better estimate of the pixel as soon as it minifies.
         constexpr float kHandoverEnd = 1.25f;
-        const float side = std::sqrt(quadArea(q));
-        if (!(side > 1.0f)) return tex_.interpolate(setup_.interpolation, q.centre.x, q.centre.y, value);
+        const float area = quadArea(q); // the side's square, so that only the blend needs its root
+        if (!(area > 1.0f)) return tex_.interpolate(setup_.interpolation, q.centre.x, q.centre.y, value);
         filter_.apply(q, value);
-        if (side < kHandoverEnd) {
+        if (area < kHandoverEnd * kHandoverEnd) {
+            const float side = std::sqrt(area);
             WT interpolated[CN];
             tex_.interpolate(setup_.interpolation, q.centre.x, q.centre.y, interpolated);
             const WT t = (WT)((side - 1.0f) / (kHandoverEnd - 1.0f));
