@@ -140,3 +140,51 @@ TEST(FastPaths, CoverageRowWeightsMatchTheReferenceKernel) {
 }
 
 } // namespace
+
+// FILTER_GAUSSIAN's block kernel, taken by footprints inside their level,
+// against the general row scan on the same footprints: the same texels and
+// weights, summed in another order, so equal to float rounding.
+namespace {
+
+template <typename T, int CN>
+void expectBlocksMatchRows(float alpha) {
+    cv::Mat src(97, 131, CV_MAKETYPE(cv::DataType<T>::depth, CN));
+    cv::randu(src, 0, 255);
+    const mw::Mipmap pyramid(src);
+    const mw::Texture<T, CN> tex(pyramid, cv::BORDER_REPLICATE, cv::Scalar());
+    mw::WarpParams params;
+    params.alpha = alpha;
+    const mw::FilterSetup setup(params, cv::INTER_LINEAR);
+    const mw::GaussianFilter<T, CN> filter(tex, setup);
+    cv::RNG rng(11);
+    for (int n = 0; n < 4000; ++n) {
+        // Footprints from a fraction of a texel to a few levels up, all over
+        // the texture, so that some straddle its edges and take the row scan.
+        const float scale = std::exp2(rng.uniform(-1.f, 5.f));
+        const glm::vec2 centre(rng.uniform(0.f, 130.f), rng.uniform(0.f, 96.f));
+        const glm::mat2 J(scale * rng.uniform(-1.f, 1.f), scale * rng.uniform(-1.f, 1.f),
+                          scale * rng.uniform(-1.f, 1.f), scale * rng.uniform(-1.f, 1.f));
+        mw::Quad q;
+        q.centre = centre;
+        const glm::vec2 corners[4] = {{-0.5f, -0.5f}, {0.5f, -0.5f}, {0.5f, 0.5f}, {-0.5f, 0.5f}};
+        for (int i = 0; i < 4; ++i) q.p[i] = centre + J * corners[i] * (1.0f + rng.uniform(-0.2f, 0.2f));
+        float blocks[CN], rows[CN];
+        filter.apply(q, blocks);
+        filter.applyByRows(q, rows);
+        for (int c = 0; c < CN; ++c)
+            ASSERT_NEAR(blocks[c], rows[c], 2e-4f * 255) << "footprint " << n << " channel " << c << " alpha " << alpha;
+    }
+}
+
+TEST(FastPaths, GaussianBlocksMatchTheRowScan) {
+    for (const float alpha : {0.0f, 2.0f}) {
+        expectBlocksMatchRows<uchar, 1>(alpha);
+        expectBlocksMatchRows<uchar, 2>(alpha);
+        expectBlocksMatchRows<uchar, 3>(alpha);
+        expectBlocksMatchRows<uchar, 4>(alpha);
+        expectBlocksMatchRows<ushort, 1>(alpha);
+        expectBlocksMatchRows<float, 3>(alpha);
+    }
+}
+
+} // namespace
