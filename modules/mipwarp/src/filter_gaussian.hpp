@@ -198,7 +198,7 @@ public:
         : tex_(tex), weights_(setup.distanceWeights), texels_(setup.params.texels),
           paperLod_(setup.params.lod == LOD_PAPER),
           maxSide_(std::max((float)texels_, 2.0f * std::sqrt((float)texels_))),
-          budget_(4.0 * texels_ + 8.0 * maxSide_ + 9.0) {}
+          budget_(4.0 * texels_ + 8.0 * maxSide_ + 9.0), flat_(weights_.flat()) {}
 
     void apply(const Quad& footprint, WT* out) const { filter(footprint, true, out); }
     //! apply() through the general row scan alone: the reference that the
@@ -234,18 +234,21 @@ private:
         // it holds about budget_. Below the top level a convex quad is within
         // both bounds at stride 1 (see budget_).
         const float side = std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
-        const int j0 = (int)std::ceil(box.lo.y - edges.reach), j1 = (int)std::floor(box.hi.y + edges.reach);
+        // The texels within reach of the box, columns [i0, i1] and rows [j0, j1]:
+        // ceil of the low ends and floor of the high ones, as -ceil(-x), in one vector.
+        int bounds[4];
+        v_store(bounds, v_ceil(v_float32x4(box.lo.x - edges.reach, box.lo.y - edges.reach, -(box.hi.x + edges.reach),
+                                           -(box.hi.y + edges.reach))));
+        const int i0 = bounds[0], j0 = bounds[1], i1 = -bounds[2], j1 = -bounds[3];
         // (Divisions only for the rare footprint wider than maxSide_.)
         int stride = side > maxSide_ ? (int)std::ceil(side / maxSide_) : 1;
-        const float boxWidth = box.hi.x - box.lo.x + 2 * edges.reach;
-        const double boxTexels = stride == 1 ? (double)(j1 - j0 + 1) * (std::floor(boxWidth) + 1)
-                                             : (double)((j1 - j0) / stride + 1) * (std::floor(boxWidth / stride) + 1);
+        const double boxTexels = stride == 1 ? (double)(j1 - j0 + 1) * (double)(i1 - i0 + 1)
+                                             : (double)((j1 - j0) / stride + 1) * ((i1 - i0) / stride + 1);
         Accumulator<T, CN> acc;
         if constexpr (std::is_same<Edges, EdgeCoverage>::value) {
             // The common footprint: small and inside the level, read in blocks.
-            const int i0 = (int)std::ceil(box.lo.x - edges.reach), i1 = (int)std::floor(box.hi.x + edges.reach);
             if (blocks && stride == 1 && boxTexels <= budget_ && tex_.interior(k, i0, blockEnd(i0, i1), j0, j1)) {
-                if (weights_.flat()) scanBlocks<true>(edges, k, i0, i1, j0, j1, acc);
+                if (flat_) scanBlocks<true>(edges, k, i0, i1, j0, j1, acc);
                 else scanBlocks<false>(edges, k, i0, i1, j0, j1, acc);
                 return finish(acc, q, k, out);
             }
@@ -255,21 +258,21 @@ private:
                 float lo = box.lo.x - edges.reach, hi = box.hi.x + edges.reach;
                 edges.span((float)j, lo, hi);
                 if (!(lo <= hi)) continue; // also keeps the casts below inside the box
-                const int i0 = (int)std::ceil(lo), i1 = (int)std::floor(hi);
-                if (i0 <= i1) visit(j, i0, i1);
+                const int from = (int)std::ceil(lo), to = (int)std::floor(hi);
+                if (from <= to) visit(j, from, to);
             }
         };
         // Counting needs a pass over the rows; a box that cannot hold more than
         // budget_ texels at this stride (the common, small footprint) skips it.
         if (j1 >= j0 && boxTexels > budget_) {
             double inside = 0;
-            forEachSpan(stride, [&](int, int i0, int i1) { inside += (i1 - i0) / stride + 1; });
+            forEachSpan(stride, [&](int, int from, int to) { inside += (to - from) / stride + 1; });
             if (inside > budget_) stride *= (int)std::ceil(std::sqrt(inside / budget_));
         }
-        forEachSpan(stride, [&](int j, int i0, int i1) {
+        forEachSpan(stride, [&](int j, int from, int to) {
             // The row's weights first, a chunk at a time, then its texels.
-            for (int c0 = i0; c0 <= i1; c0 += kRowChunk * stride) {
-                const int c1 = std::min(i1, c0 + (kRowChunk - 1) * stride);
+            for (int c0 = from; c0 <= to; c0 += kRowChunk * stride) {
+                const int c1 = std::min(to, c0 + (kRowChunk - 1) * stride);
                 float w[kRowChunk];
                 edges.weightRow((float)j, c0, stride, (c1 - c0) / stride + 1, weights_, w);
                 int t = 0;
@@ -327,6 +330,7 @@ private:
     //! reach of one texel grows that to at most texels_ + 4 maxSide_ + 4 with a
     //! perimeter of 4 maxSide_ + 8, so texels_ + 6 maxSide_ + 9 points.
     double budget_;
+    bool flat_; //!< alpha = 0: Eq. 3 weighs every texel 1
 };
 
 } // namespace mipwarp
