@@ -140,3 +140,62 @@ TEST(FastPaths, CoverageRowWeightsMatchTheReferenceKernel) {
 }
 
 } // namespace
+
+// HomographyFootprints stores the footprints of a row's interior run without
+// classifying them; classifying every pixel, as the other pixels are, must
+// give the same status and the same quad under every border mode.
+#include "homography_footprints.hpp"
+
+namespace {
+
+TEST(FastPaths, HomographyInteriorRunIsWhatTheClassifierSays) {
+    cv::RNG rng(11);
+    const cv::Size src(60, 40), dst(80, 60);
+    const auto close = [](glm::vec2 a, glm::vec2 b) {
+        return std::abs(a.x - b.x) <= 1e-5f * std::max(1.f, std::abs(a.x)) &&
+               std::abs(a.y - b.y) <= 1e-5f * std::max(1.f, std::abs(a.y));
+    };
+    long interior = 0, others = 0;
+    for (int n = 0; n < 200; ++n) {
+        // Shrinks and zooms, part of the destination off the source, and a
+        // line at infinity that may cross the destination.
+        const cv::Matx33d H(rng.uniform(0.3, 2.0), rng.uniform(-0.5, 0.5), rng.uniform(-30.0, 30.0),
+                            rng.uniform(-0.5, 0.5), rng.uniform(0.3, 2.0), rng.uniform(-30.0, 30.0),
+                            rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01), 1.0);
+        const auto project = [&](double X, double Y) {
+            const cv::Vec3d h = H * cv::Vec3d(X, Y, 1);
+            return std::make_pair(glm::dvec2(h[0] / h[2], h[1] / h[2]), h[2] > 0);
+        };
+        for (const int border : {cv::BORDER_CONSTANT, cv::BORDER_REPLICATE, cv::BORDER_REFLECT,
+                                 cv::BORDER_REFLECT_101, cv::BORDER_WRAP, cv::BORDER_TRANSPARENT}) {
+            const mw::HomographyFootprints footprints(H, src, border);
+            const mw::FootprintClassifier classifier(src, border);
+            std::vector<mw::Quad> quads(dst.width);
+            std::vector<uchar> status(dst.width);
+            for (int y = 0; y < dst.height; ++y) {
+                footprints.row(y, cv::Range(0, dst.width), quads.data(), status.data());
+                const cv::Range run = footprints.interior(y, cv::Range(0, dst.width));
+                interior += run.size();
+                others += dst.width - run.size();
+                for (int x = 0; x < dst.width; ++x) {
+                    const auto c = project(x, y);
+                    if (!c.second) continue; // behind the camera: never interior
+                    const std::pair<glm::dvec2, bool> p[4] = {project(x - 0.5, y - 0.5), project(x + 0.5, y - 0.5),
+                                                              project(x + 0.5, y + 0.5), project(x - 0.5, y + 0.5)};
+                    const glm::dvec2 corners[4] = {p[0].first, p[1].first, p[2].first, p[3].first};
+                    mw::Quad q;
+                    const uchar expected = classifier.classify(
+                        c.first, corners, p[0].second && p[1].second && p[2].second && p[3].second, q);
+                    ASSERT_EQ(status[x], expected) << "matrix " << n << " border " << border << " pixel " << x;
+                    if (expected != mw::FOOTPRINT_FILTER) continue;
+                    ASSERT_TRUE(close(quads[x].centre, q.centre)) << "matrix " << n << " pixel " << x << "," << y;
+                    for (int i = 0; i < 4; ++i) ASSERT_TRUE(close(quads[x].p[i], q.p[i])) << "corner " << i;
+                }
+            }
+        }
+    }
+    EXPECT_GT(interior, 100000);
+    EXPECT_GT(others, 100000);
+}
+
+} // namespace

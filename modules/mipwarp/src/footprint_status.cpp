@@ -55,5 +55,13 @@ uchar FootprintClassifier::classify(const glm::dvec2& centre, const glm::dvec2* 
     return mode_ == BORDER_CONSTANT && missesSource ? FOOTPRINT_BORDER : FOOTPRINT_FILTER;
 }
 
+bool FootprintClassifier::interiorBox(double margin, glm::dvec2& lo, glm::dvec2& hi) const {
+    // Inside the source the periodic shift is 0 (every period is at least the
+    // source's side), the centre is inside, and no corner is kFar away.
+    lo = lo_ + margin;
+    hi = hi_ - margin;
+    return lo.x < hi.x && lo.y < hi.y && hi_.x - lo_.x < kFar && hi_.y - lo_.y < kFar;
+}
+
 } // namespace mipwarp
 } // namespace cv

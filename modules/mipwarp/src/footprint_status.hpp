@@ -24,6 +24,12 @@ public:
     //! not be placed, which make the footprint unbounded.
     uchar classify(const glm::dvec2& c, const glm::dvec2* p, bool cornersValid, Quad& q) const;
 
+    //! The source shrunk by `margin` texels on every side, in which a footprint
+    //! (centre and corners) is FOOTPRINT_FILTER under every border mode and
+    //! moves by no period, so that classify() would store it as it is. False
+    //! where no such box exists (a source too small, or too large to bound).
+    bool interiorBox(double margin, glm::dvec2& lo, glm::dvec2& hi) const;
+
 private:
     int mode_;
     FootprintStatus unbounded_; //!< the status of a footprint without bounds

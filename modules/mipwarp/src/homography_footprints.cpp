@@ -29,19 +29,59 @@ struct ProjectedLine {
 
 } // namespace
 
-void HomographyFootprints::row(int y, int width, Quad* quads, uchar* status) const {
+Range HomographyFootprints::interior(int y, Range xs) const {
+    // The pixels whose corners, on the lines Y = y -+ 1/2 at X = x -+ 1/2, all
+    // lie in the interior box. Along a line the homogeneous point is
+    // h(X) = h(0) + X dx, and lo <= h.xy / h.z <= hi with h.z > 0 is a set of
+    // constraints a + b X >= 0: their intersection is one run of X. The solve
+    // uses a box kSlack texels smaller than the check that follows, which
+    // projects the run's four outer corners: since a homography maps a segment
+    // in front of the camera to a segment, those four points bound every
+    // footprint of the run, so the check alone decides, and the rounding of
+    // the solve (or a NaN of a huge matrix) can only shorten the run. kMargin
+    // keeps the corners that row() rounds otherwise inside the source.
+    constexpr double kMargin = 0.5, kSlack = 0.5;
+    const Range none(xs.start, xs.start);
+    glm::dvec2 lo, hi, solveLo, solveHi;
+    if (xs.empty() || !classifier_.interiorBox(kMargin, lo, hi) ||
+        !classifier_.interiorBox(kMargin + kSlack, solveLo, solveHi))
+        return none;
     const glm::dvec3 dx(H_(0, 0), H_(1, 0), H_(2, 0));
-    const auto at = [&](double X, double Y) {
-        return glm::dvec3(H_(0, 0) * X + H_(0, 1) * Y + H_(0, 2), H_(1, 0) * X + H_(1, 1) * Y + H_(1, 2),
-                          H_(2, 0) * X + H_(2, 1) * Y + H_(2, 2));
+    double first = xs.start, last = xs.end - 1; // pixel x needs x - 1/2 and x + 1/2 in the run of X
+    const auto require = [&](double a, double b) {
+        if (b > 0) first = std::max(first, std::ceil(-a / b + 0.5));
+        else if (b < 0) last = std::min(last, std::floor(-a / b - 0.5));
+        else if (!(a >= 0)) last = -HUGE_VAL;
     };
-    const glm::dvec3 top0 = at(-0.5, y - 0.5), bottom0 = at(-0.5, y + 0.5), centre0 = at(0.0, y);
+    for (const double Y : {y - 0.5, y + 0.5}) {
+        const glm::dvec3 h = project(0.0, Y);
+        require(h.z, dx.z);
+        require(h.x - solveLo.x * h.z, dx.x - solveLo.x * dx.z);
+        require(solveHi.x * h.z - h.x, solveHi.x * dx.z - dx.x);
+        require(h.y - solveLo.y * h.z, dx.y - solveLo.y * dx.z);
+        require(solveHi.y * h.z - h.y, solveHi.y * dx.z - dx.y);
+    }
+    if (!(first <= last)) return none;
+    const Range run((int)first, (int)last + 1);
+    for (const double X : {run.start - 0.5, run.end - 0.5})
+        for (const double Y : {y - 0.5, y + 0.5}) {
+            const glm::dvec3 h = project(X, Y);
+            const double u = h.x / h.z, v = h.y / h.z;
+            if (!(h.z > 0 && u >= lo.x && u <= hi.x && v >= lo.y && v <= hi.y)) return none;
+        }
+    return run;
+}
+
+void HomographyFootprints::row(int y, Range xs, Quad* quads, uchar* status) const {
+    const glm::dvec3 dx(H_(0, 0), H_(1, 0), H_(2, 0));
+    const glm::dvec3 top0 = project(-0.5, y - 0.5), bottom0 = project(-0.5, y + 0.5), centre0 = project(0.0, y);
+    const Range inside = interior(y, xs);
 
     // Chunks of the row: pixel x has the corners x and x + 1 of the top and
     // bottom lines (at x - 1/2 and x + 1/2), shared with its neighbours.
     ProjectedLine top, bottom, centres;
-    for (int x0 = 0; x0 < width; x0 += kChunk) {
-        const int n = std::min(kChunk, width - x0);
+    for (int x0 = xs.start; x0 < xs.end; x0 += kChunk) {
+        const int n = std::min(kChunk, xs.end - x0);
         top.project(top0, dx, x0, n + 1);
         bottom.project(bottom0, dx, x0, n + 1);
         centres.project(centre0, dx, x0, n);
@@ -52,6 +92,13 @@ void HomographyFootprints::row(int y, int width, Quad* quads, uchar* status) con
                 continue;
             }
             const glm::dvec2 corners[4] = {top.at(i), top.at(i + 1), bottom.at(i + 1), bottom.at(i)};
+            if (x >= inside.start && x < inside.end) {
+                // What classify() stores for a footprint in the interior box.
+                quads[x].centre = glm::vec2(centres.at(i));
+                for (int c = 0; c < 4; ++c) quads[x].p[c] = glm::vec2(corners[c]);
+                status[x] = FOOTPRINT_FILTER;
+                continue;
+            }
             const bool cornersValid = top.valid(i) && top.valid(i + 1) && bottom.valid(i + 1) && bottom.valid(i);
             status[x] = classifier_.classify(centres.at(i), corners, cornersValid, quads[x]);
         }

@@ -55,7 +55,7 @@ void trusted(const Entry& aFar, const Entry& a, const Entry& c, const Entry& b, 
 
 } // namespace
 
-void RemapFootprints::row(int y, int width, Quad* quads, uchar* status) const {
+void RemapFootprints::row(int y, Range xs, Quad* quads, uchar* status) const {
     // rows[2 + dy] is map row y + dy, or null outside the map.
     const float* rows[5];
     for (int i = 0; i < 5; ++i) {
@@ -63,7 +63,7 @@ void RemapFootprints::row(int y, int width, Quad* quads, uchar* status) const {
         rows[i] = r >= 0 && r < map_.rows ? map_.ptr<float>(r) : nullptr;
     }
     const auto at = [&](int dx, int dy, int x) { return entryAt(rows[2 + dy], x + dx, map_.cols); };
-    for (int x = 0; x < width; ++x) {
+    for (int x = xs.start; x < xs.end; ++x) {
         const Entry c = at(0, 0, x);
         if (!c.known) {
             status[x] = classifier_.lost();

@@ -14,7 +14,7 @@ public:
     //! `map` is CV_32FC2 and holds the source point of every destination pixel.
     RemapFootprints(const Mat& map, Size srcSize, int borderMode) : map_(map), classifier_(srcSize, borderMode) {}
 
-    void row(int y, int width, Quad* quads, uchar* status) const override;
+    void row(int y, Range xs, Quad* quads, uchar* status) const override;
 
 private:
     Mat map_;

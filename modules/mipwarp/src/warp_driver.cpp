@@ -26,7 +26,7 @@ public:
         std::vector<Quad> quads(dst_.cols);
         std::vector<uchar> status(dst_.cols);
         for (int y = rows.start; y < rows.end; ++y) {
-            footprints_.row(y, dst_.cols, quads.data(), status.data());
+            footprints_.row(y, Range(0, dst_.cols), quads.data(), status.data());
             T* out = dst_.ptr<T>(y);
             for (int x = 0; x < dst_.cols; ++x) {
                 if (status[x] == FOOTPRINT_SKIP) continue;

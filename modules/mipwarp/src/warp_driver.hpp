@@ -21,8 +21,14 @@ enum FootprintStatus : uchar {
 class FootprintSource {
 public:
     virtual ~FootprintSource() {}
-    //! Fills quads[x] and status[x] for x in [0, width) of destination row y.
-    virtual void row(int y, int width, Quad* quads, uchar* status) const = 0;
+    //! Fills quads[x] and status[x] for x in `xs` of destination row y.
+    virtual void row(int y, Range xs, Quad* quads, uchar* status) const = 0;
+    //! The run of `xs` on row y whose footprints lie inside the source: each
+    //! status there is FOOTPRINT_FILTER and no footprint moves by a period, so
+    //! a row kernel may take the run without quads. Empty where not known.
+    virtual Range interior(int /*y*/, Range xs) const { return Range(xs.start, xs.start); }
+    //! The destination-to-source homography behind the footprints, or nullptr.
+    virtual const Matx33d* homography() const { return nullptr; }
 };
 
 //! Creates `dst` of size `dsize` and the pyramid's type and fills it from
