@@ -199,3 +199,71 @@ TEST(FastPaths, HomographyInteriorRunIsWhatTheClassifierSays) {
 }
 
 } // namespace
+
+// FILTER_TRILINEAR's row kernel against the quad-based filter it stands in
+// for, pixel by pixel on the interior runs of random homographies. Not to the
+// bit: the kernel's lambda comes from the analytic Jacobian (the quad's corners
+// give its central differences) and a polynomial log2, and its eight weights,
+// blend included, are rounded to 1/16384 and summed in integers. Each moves a
+// pixel by far less than a grey level, so that only a rounding can flip.
+#include "filter_trilinear.hpp"
+
+namespace {
+
+template <int CN>
+void expectRowKernelMatchesQuadFilter(int interpolation, long& pixels, long& equal) {
+    cv::RNG rng(17 + CN + interpolation);
+    for (const cv::Size size : {cv::Size(97, 61), cv::Size(256, 256)}) {
+        cv::Mat src(size, CV_8UC(CN));
+        cv::randu(src, 0, 256);
+        const mw::Mipmap pyramid(src);
+        const mw::Texture<uchar, CN> tex(pyramid, cv::BORDER_REPLICATE, cv::Scalar());
+        mw::WarpParams params;
+        params.filter = mw::FILTER_TRILINEAR;
+        const mw::FilterSetup setup(params, interpolation);
+        const mw::TrilinearFilter<uchar, CN> filter(tex, setup);
+        const cv::Size dst(120, 90);
+        for (int n = 0; n < 30; ++n) {
+            // From 3x magnified to 8x shrunk, under perspective.
+            const double s = std::exp(rng.uniform(std::log(0.3), std::log(8.0)));
+            const double a = rng.uniform(-0.6, 0.6);
+            const cv::Matx33d H(s * std::cos(a), -s * std::sin(a), rng.uniform(0.0, size.width / 2.0),
+                                s * std::sin(a), s * std::cos(a), rng.uniform(0.0, size.height / 2.0),
+                                rng.uniform(-0.003, 0.003), rng.uniform(-0.003, 0.003), 1.0);
+            const mw::HomographyFootprints footprints(H, size, cv::BORDER_REPLICATE);
+            std::vector<mw::Quad> quads(dst.width);
+            std::vector<uchar> status(dst.width);
+            std::vector<uchar> fast(dst.width * CN);
+            for (int y = 0; y < dst.height; ++y) {
+                const cv::Range run = footprints.interior(y, cv::Range(0, dst.width));
+                if (run.empty()) continue;
+                filter.shadeRow(H, y, run, fast.data());
+                footprints.row(y, run, quads.data(), status.data());
+                for (int x = run.start; x < run.end; ++x) {
+                    float value[CN];
+                    filter.apply(quads[x], value);
+                    for (int c = 0; c < CN; ++c) {
+                        const int d = std::abs(fast[x * CN + c] - (int)cv::saturate_cast<uchar>(value[c]));
+                        ASSERT_LE(d, 1) << "cn " << CN << " matrix " << n << " pixel " << x << "," << y;
+                        equal += d == 0;
+                        ++pixels;
+                    }
+                }
+            }
+        }
+    }
+}
+
+TEST(FastPaths, TrilinearRowKernelMatchesTheQuadFilter) {
+    long pixels = 0, equal = 0;
+    for (const int interpolation : {cv::INTER_LINEAR, cv::INTER_CUBIC}) {
+        expectRowKernelMatchesQuadFilter<1>(interpolation, pixels, equal);
+        expectRowKernelMatchesQuadFilter<2>(interpolation, pixels, equal);
+        expectRowKernelMatchesQuadFilter<3>(interpolation, pixels, equal);
+        expectRowKernelMatchesQuadFilter<4>(interpolation, pixels, equal);
+    }
+    EXPECT_GT(pixels, 1000000);
+    EXPECT_GT((double)equal / pixels, 0.99) << equal << " of " << pixels;
+}
+
+} // namespace

@@ -91,6 +91,9 @@ public:
         }
     }
 
+    //! Level k of the pyramid, for the row kernels that read its rows themselves.
+    const Mat& level(int k) const { return levels_[k]; }
+
     //! Bilinear reconstruction at level-k coordinates (x, y).
     void bilinear(int k, float x, float y, WT* out) const {
         float wx[2], wy[2];

@@ -14,6 +14,13 @@ namespace cv {
 namespace mipwarp {
 namespace {
 
+//! Whether a filter shades a homography's interior runs with a row kernel of
+//! its own (a `kRowKernel` that is true, and shadeRow).
+template <class F, class = void>
+struct HasRowKernel : std::false_type {};
+template <class F>
+struct HasRowKernel<F, decltype((void)F::kRowKernel)> : std::integral_constant<bool, F::kRowKernel> {};
+
 template <typename T, int CN, template <typename, int> class Filter>
 class WarpRows : public ParallelLoopBody {
 public:
@@ -26,18 +33,31 @@ public:
         std::vector<Quad> quads(dst_.cols);
         std::vector<uchar> status(dst_.cols);
         for (int y = rows.start; y < rows.end; ++y) {
-            footprints_.row(y, Range(0, dst_.cols), quads.data(), status.data());
             T* out = dst_.ptr<T>(y);
-            for (int x = 0; x < dst_.cols; ++x) {
-                if (status[x] == FOOTPRINT_SKIP) continue;
-                WT value[CN];
-                shade(quads[x], status[x], value);
-                for (int c = 0; c < CN; ++c) out[x * CN + c] = saturate_cast<T>(value[c]);
+            Range run(0, 0); // what the row kernel takes
+            if constexpr (HasRowKernel<Filter<T, CN>>::value) {
+                if (const Matx33d* H = footprints_.homography()) {
+                    run = footprints_.interior(y, Range(0, dst_.cols));
+                    if (!run.empty()) filter_.shadeRow(*H, y, run, out);
+                }
             }
+            shadePixels(y, Range(0, run.start), quads.data(), status.data(), out);
+            shadePixels(y, Range(run.end, dst_.cols), quads.data(), status.data(), out);
         }
     }
 
 private:
+    void shadePixels(int y, Range xs, Quad* quads, uchar* status, T* out) const {
+        if (xs.empty()) return;
+        footprints_.row(y, xs, quads, status);
+        for (int x = xs.start; x < xs.end; ++x) {
+            if (status[x] == FOOTPRINT_SKIP) continue;
+            WT value[CN];
+            shade(quads[x], status[x], value);
+            for (int c = 0; c < CN; ++c) out[x * CN + c] = saturate_cast<T>(value[c]);
+        }
+    }
+
     void shade(const Quad& q, uchar status, WT* value) const {
         if (status != FOOTPRINT_FILTER) {
             const WT* fill = status == FOOTPRINT_BORDER ? tex_.borderValue() : tex_.mean();
