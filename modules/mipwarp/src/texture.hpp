@@ -209,6 +209,7 @@ public:
     }
 
     int top() const { return (int)levels_.size() - 1; }
+    //! Level k of the pyramid, for the kernels that read its rows themselves.
     const Mat& level(int k) const { return levels_[k]; }
 
     //! True when texels [i0, i1] x [j0, j1] of level k lie inside it with a
