@@ -36,7 +36,7 @@ struct Box {
     glm::vec2 lo, hi;
 };
 
-inline Box boundingBox(const Quad& q) {
+CV_ALWAYS_INLINE Box boundingBox(const Quad& q) {
     Box b{q.p[0], q.p[0]};
     for (int i = 1; i < 4; ++i) {
         b.lo = glm::min(b.lo, q.p[i]);
