@@ -154,4 +154,26 @@ TEST_P(BorderCase, NegatedHomographyShowsTheSameSide) {
     }
 }
 
+TEST_P(BorderCase, NotANumberBorderValueStaysAtTheBorder) {
+    // A float image's NaN border value ("no data") reaches only the pixels
+    // whose footprint reads the border; the others are the warp with any
+    // other border value, to the bit.
+    const cv::Mat src = randomImage(cv::Size(64, 64), CV_32FC1);
+    const mw::WarpParams p = withFilter(GetParam());
+    const cv::Size dsize(40, 40);
+    const cv::Matx33d M = groundPlane(dsize, 10, 10, 40);
+    cv::Mat withNaN, withZero;
+    mw::warpPerspective(src, withNaN, M, dsize, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(NAN), p);
+    mw::warpPerspective(src, withZero, M, dsize, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0), p);
+    int finite = 0;
+    for (int y = 0; y < dsize.height; ++y)
+        for (int x = 0; x < dsize.width; ++x) {
+            const float a = withNaN.at<float>(y, x), b = withZero.at<float>(y, x);
+            if (std::isnan(a)) continue;
+            EXPECT_EQ(a, b) << "pixel " << x << ", " << y;
+            ++finite;
+        }
+    EXPECT_GT(finite, dsize.area() / 5); // the ground below the horizon, away from the sides
+}
+
 INSTANTIATE_TEST_SUITE_P(Mipwarp, BorderCase, ::testing::ValuesIn(kFilters));

@@ -38,9 +38,12 @@ struct Accumulator {
     }
     WT total() const { return weight + borderWeight; }
     //! The normalised sum (Eq. 2); the caller checks total() > 0.
+    //! A border value that is not a number (a float image's NaN for "no data")
+    //! reaches only the pixels that read the border: 0 * NaN would be NaN.
     void result(const WT* borderValue, WT* out) const {
         const WT norm = WT(1) / total();
-        for (int c = 0; c < CN; ++c) out[c] = (sum[c] + borderWeight * borderValue[c]) * norm;
+        for (int c = 0; c < CN; ++c)
+            out[c] = (borderWeight > 0 ? sum[c] + borderWeight * borderValue[c] : sum[c]) * norm;
     }
 };
 
