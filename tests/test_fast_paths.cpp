@@ -183,6 +183,7 @@ TEST(FastPaths, GaussianBlocksMatchTheRowScan) {
         expectBlocksMatchRows<uchar, 3>(alpha);
         expectBlocksMatchRows<uchar, 4>(alpha);
         expectBlocksMatchRows<ushort, 1>(alpha);
+        expectBlocksMatchRows<float, 1>(alpha);
         expectBlocksMatchRows<float, 3>(alpha);
     }
 }

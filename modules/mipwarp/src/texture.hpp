@@ -97,6 +97,13 @@ struct InteriorSum<uchar, CN, true> {
     }
 };
 
+//! The lanes of v added up in lane order, the order every BlockSum keeps.
+inline float sumOfFourLanes(v_float32x4 v) {
+    float l[4];
+    v_store(l, v);
+    return ((l[0] + l[1]) + l[2]) + l[3];
+}
+
 //! The weighted sum of a block of texels inside the image, taken as groups of
 //! four neighbours along a row with one partial sum per place in the group:
 //! four independent chains of additions instead of one, added up in a fixed
@@ -119,12 +126,7 @@ struct BlockSum {
     }
     void addTo(Accumulator<T, CN>& acc) const {
         for (int c = 0; c < CN; ++c) acc.sum[c] += ((part[0][c] + part[1][c]) + part[2][c]) + part[3][c];
-        acc.weight += sumOfLanes(weight);
-    }
-    static float sumOfLanes(v_float32x4 v) {
-        float l[4];
-        v_store(l, v);
-        return ((l[0] + l[1]) + l[2]) + l[3];
+        acc.weight += sumOfFourLanes(weight);
     }
 };
 
@@ -139,8 +141,24 @@ struct BlockSum<uchar, 1> {
         part = part + w * loadFourBytes(texels);
     }
     void addTo(Accumulator<uchar, 1>& acc) const {
-        acc.sum[0] += BlockSum<float, 1>::sumOfLanes(part);
-        acc.weight += BlockSum<float, 1>::sumOfLanes(weight);
+        acc.sum[0] += sumOfFourLanes(part);
+        acc.weight += sumOfFourLanes(weight);
+    }
+};
+
+//! One float channel: lane t the partial sum of place t. A texel of weight 0
+//! adds exactly 0, as in the generic form, whatever its value.
+template <>
+struct BlockSum<float, 1> {
+    v_float32x4 part = v_setzero_f32(), weight = v_setzero_f32();
+
+    void add(const float* texels, v_float32x4 w) {
+        weight = weight + w;
+        part = part + v_select(w != v_setzero_f32(), w * v_load(texels), v_setzero_f32());
+    }
+    void addTo(Accumulator<float, 1>& acc) const {
+        acc.sum[0] += sumOfFourLanes(part);
+        acc.weight += sumOfFourLanes(weight);
     }
 };
 
@@ -162,7 +180,7 @@ struct WideBlockSum {
         float lanes[4];
         v_store(lanes, ((part[0] + part[1]) + part[2]) + part[3]);
         for (int c = 0; c < CN; ++c) acc.sum[c] += lanes[c];
-        acc.weight += BlockSum<float, 1>::sumOfLanes(weight);
+        acc.weight += sumOfFourLanes(weight);
     }
 };
 template <>
@@ -194,7 +212,7 @@ struct BlockSum<uchar, 3> {
         float f[12];
         for (int v = 0; v < 3; ++v) v_store(f + 4 * v, part[v]);
         for (int c = 0; c < 3; ++c) acc.sum[c] += ((f[c] + f[3 + c]) + f[6 + c]) + f[9 + c];
-        acc.weight += BlockSum<float, 1>::sumOfLanes(weight);
+        acc.weight += sumOfFourLanes(weight);
     }
 };
 #endif
