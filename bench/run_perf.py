@@ -1,11 +1,12 @@
-"""Regenerates docs/performance.md: mipwarp's speed beside OpenCV's warps.
+"""Regenerates docs/performance.md and the README's table: mipwarp's speed beside OpenCV's warps.
 
     python3 bench/run_perf.py [--build build] [--out docs/performance.md] [--reps 5] [--quick]
 
 Runs the C++ harness (build/bench/mipwarp_bench, built with the library), the
 Python one (bench/bench_python.py, if `import mipwarp` works), callgrind
 instruction counts (if valgrind is installed) and writes the tables with the
-command behind every number. Timings on a shared machine are noisy: the ratios
+command behind every number, and the headline table into README.md between
+its markers. Timings on a shared machine are noisy: the ratios
 are taken within one process from interleaved runs, and the instruction
 counts are the stable measure of the library's own code.
 """
@@ -159,6 +160,8 @@ def main():
     ap.add_argument("--raw", default=os.path.join(ROOT, "docs", "performance.json"),
                     help="where the measurements are kept, for --render")
     ap.add_argument("--render", action="store_true", help="rewrite the page from --raw without measuring")
+    ap.add_argument("--readme", default=os.path.join(ROOT, "README.md"),
+                    help="README whose headline table (between its markers) is rewritten; '' for none")
     ap.add_argument("--quality-cache", default=os.path.join(ROOT, ".cache", "quality"),
                     help="the quality harness's cache (python bench/quality/run.py), with the peers' outputs")
     args = ap.parse_args()
@@ -166,7 +169,7 @@ def main():
     if args.render:
         with open(args.raw) as f:
             write_report(args, **json.load(f))
-        print("wrote", display(args.out), file=sys.stderr)
+        print("wrote", display(args.out), "and the README's table", file=sys.stderr)
         return
     exe = os.path.join(args.build, "bench", "mipwarp_bench")
     run = Runner()
@@ -220,7 +223,44 @@ def main():
     with open(args.raw, "w") as f:
         json.dump(measured, f, indent=1)
     write_report(args, **measured)
-    print("wrote", display(args.out), "and", display(args.raw), file=sys.stderr)
+    print("wrote", display(args.out), display(args.raw), "and the README's table", file=sys.stderr)
+
+
+README_BEGIN = "<!-- performance table: written by bench/run_perf.py -->"
+README_END = "<!-- end of performance table -->"
+
+
+def readme_table(headline, profile):
+    """The README's headline table: workload (a), 8UC3, both thread counts, ratios of CPU time."""
+    cell = dict(workload="a", type="8UC3")
+    wall = lambda m, n=1: ms(headline, method=m, threads=n, **cell)  # noqa: E731
+    cpu1 = lambda m: cpu(headline, method=m, threads=1, **cell)  # noqa: E731
+    ir = {m: n for m, n, _, _ in profile if n}
+    per_pixel = lambda m: f"{ir[m] / (1920 * 1080):.0f}" if m in ir else ""  # noqa: E731
+    L = ["| method | 1 thread, ms | / INTER_LINEAR | / INTER_CUBIC | / INTER_LANCZOS4 | 2 threads, ms | speed-up | "
+         "instructions per pixel |", "|---|---|---|---|---|---|---|---|"]
+    for m in ["cv_linear", "cv_cubic", "cv_lanczos4"] + GAUSS + ["mw_trilinear", "mw_ewa"]:
+        label = LABELS[m].replace("cv::warpPerspective", "`cv::warpPerspective`").replace(
+            "FILTER_", "`FILTER_").replace(" M=", "` M=")
+        label = label if label.count("`") % 2 == 0 else label + "`"
+        counted = per_pixel(m) or per_pixel(m + "_pre")
+        L.append(f"| {label} | {fmt(wall(m))} | {fmt(cpu1(m) / cpu1('cv_linear'), 2)} | "
+                 f"{fmt(cpu1(m) / cpu1('cv_cubic'), 2)} | {fmt(cpu1(m) / cpu1('cv_lanczos4'), 2)} | "
+                 f"{fmt(wall(m, 2))} | {fmt(wall(m) / wall(m, 2), 2)}x | {counted} |")
+    return L
+
+
+def write_readme_table(path, lines):
+    """Replaces the README's table between its two markers."""
+    with open(path) as f:
+        text = f.read()
+    begin, end = text.find(README_BEGIN), text.find(README_END)
+    if begin < 0 or end < begin:
+        print(f"{display(path)} has no performance table markers; left alone", file=sys.stderr)
+        return
+    text = text[:begin + len(README_BEGIN)] + "\n" + "\n".join(lines) + "\n" + text[end:]
+    with open(path, "w") as f:
+        f.write(text)
 
 
 def write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, peers,
@@ -490,6 +530,8 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
     with open(args.out, "w") as f:
         f.write("\n".join(L))
+    if args.readme:
+        write_readme_table(args.readme, readme_table(headline, profile))
 
 
 if __name__ == "__main__":
