@@ -83,9 +83,9 @@ struct EdgeCoverage {
     //! four edges are the four lanes of a vector: edge i runs from corner i
     //! to corner i + 1.
     bool build(const Quad& q) {
-        // Lane by lane rather than one load of the corners, which were just
-        // stored one by one: a wide load of narrow stores waits for them.
-        const v_float32x4 px(q.p[0].x, q.p[1].x, q.p[2].x, q.p[3].x), py(q.p[0].y, q.p[1].y, q.p[2].y, q.p[3].y);
+        static_assert(sizeof(Quad::p) == 8 * sizeof(float), "corners are packed (x, y) pairs");
+        v_float32x4 px, py;
+        v_load_deinterleave(&q.p[0].x, px, py);
         const v_float32x4 ex = v_extract<1>(px, px) - px, ey = v_extract<1>(py, py) - py;
         const v_float32x4 len2 = ex * ex + ey * ey, len = v_sqrt(len2);
         const v_float32x4 atCentre = ex * (v_setall_f32(q.centre.y) - py) - ey * (v_setall_f32(q.centre.x) - px);
@@ -210,7 +210,11 @@ private:
         const Box box0 = boundingBox(footprint);
         const int lambda = paperLod_ ? lodPaper(box0, texels_) : lodArea(quadArea(footprint), box0, texels_, maxSide_);
         const int k = std::min(std::max(lambda, 0), tex_.top());
-        const Quad q = k > 0 ? quadAtLevel(footprint, k) : footprint;
+        // Level 0 reads the footprint where it lies: a copy's narrow stores
+        // would stall the wide loads that build() makes of it.
+        Quad atLevel;
+        if (k > 0) atLevel = quadAtLevel(footprint, k);
+        const Quad& q = k > 0 ? atLevel : footprint;
         const Box box = k > 0 ? boxAtLevel(box0, k) : box0;
         if (paperLod_) {
             EdgeRatios edges;
