@@ -6,7 +6,7 @@ The scenes, the references and the peers' outputs and times are the quality
 harness's (bench/quality/, which caches them under --cache when it runs:
 ImageMagick takes about a minute a scene). This times mipwarp on the same
 scenes and outputs (best of 3 calls with the pyramid built each call, as the
-harness times it) and prints, per scene, each method's time and PSNR against
+harness times it, on one thread) and prints, per scene, each method's time and PSNR against
 the harness's box reference, one JSON object per line, for run_perf.py.
 """
 import argparse
@@ -43,6 +43,8 @@ def main():
     ap.add_argument("--cache", default=".cache/quality", help="the quality harness's cache")
     ap.add_argument("--samples", type=int, default=32, help="the references' samples per axis, as the harness ran")
     args = ap.parse_args()
+    # One thread, as ImageMagick gets under MAGICK_THREAD_LIMIT=1 (see run_perf.py's page).
+    mipwarp.setNumThreads(1)
     for scene in scenes.make_scenes():
         key = run.scene_key(scene)
         ref, _ = load(args.cache, f"ref_box_S{args.samples}_{key}")

@@ -427,8 +427,10 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
     if rows:
         w("On the quality harness's scenes (bench/quality/, see docs/quality.md): the same outputs, PSNR in dB "
           "against its box reference, times in ms. mipwarp's are the best of 3 calls with the pyramid built in "
-          "each, through Python, as the harness takes them; the peers' come from the harness's cache: "
-          "ImageMagick's (`convert -distort Perspective`, its EWA) includes its process start and PNG I/O, "
+          "each, through Python, as the harness takes them, on one thread; the peers' come from the harness's "
+          "cache: ImageMagick's (`convert -distort Perspective`, its EWA; fill the cache with "
+          "`MAGICK_THREAD_LIMIT=1 python3 bench/quality/run.py` for one thread alike) includes its process start "
+          "and PNG I/O, "
           "OpenImageIO's `TextureSystem` is one Python call per pixel. The target: at least 100x faster than "
           "ImageMagick's EWA at equal or better PSNR.")
         w("")
