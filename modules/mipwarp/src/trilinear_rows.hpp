@@ -35,58 +35,63 @@ inline v_float32x4 log2Approx(const v_float32x4& x) {
 }
 
 //! The centres and levels of detail along row y under the destination-to-
-//! source matrix H, for pixels in front of the camera. With h = H (X, y, 1)
-//! and (u, v) = h.xy / h.z, the Jacobian's columns are
+//! source matrix H, four pixels at a time from pixel x on, for pixels in front
+//! of the camera. With h = H (X, y, 1) and (u, v) = h.xy / h.z, the Jacobian's
+//! columns are
 //!   d(u, v)/dX = (h00 h.z - h.x h20, h10 h.z - h.y h20) / h.z^2,
 //!   d(u, v)/dY = (h01 h.z - h.x h21, h11 h.z - h.y h21) / h.z^2,
 //! whose numerators are constant and linear in X along the row; lambda =
 //! log2(rho) = log2(rho^2) / 2 with rho the longer column (the quad filter's
-//! central differences of the corners approximate the same). In double where
-//! the projection needs it: H is scaled by a power of two (which changes no
-//! rounding) to entries near 1, so that h.z^-4 stays in range.
+//! central differences of the corners approximate the same). The centres in
+//! double, with h stepped along the row (exact to far below a texel's 1/16384);
+//! lambda in float, which a blend rounded to 1/16384 cannot tell from double.
+//! H is scaled by a power of two (which changes no rounding) to entries near
+//! 1, so that the numerators and h.z^-2 stay well inside float's range.
 class RowGeometry {
 public:
-    RowGeometry(const Matx33d& toSource, int y) {
+    RowGeometry(const Matx33d& toSource, int y, int x) {
         int e;
         std::frexp(cv::norm(toSource, NORM_INF), &e);
         const Matx33d H = toSource * std::ldexp(1.0, -e);
-        h00_ = H(0, 0), h10_ = H(1, 0), h20_ = H(2, 0);
-        cx_ = H(0, 1) * y + H(0, 2), cy_ = H(1, 1) * y + H(1, 2), cz_ = H(2, 1) * y + H(2, 2);
-        const double ax = H(0, 0) * cz_ - cx_ * H(2, 0), ay = H(1, 0) * cz_ - cy_ * H(2, 0);
-        dx2_ = ax * ax + ay * ay;
-        // |b0 + X b1|^2 as a polynomial in X.
-        const double b0x = H(0, 1) * cz_ - cx_ * H(2, 1), b0y = H(1, 1) * cz_ - cy_ * H(2, 1);
-        const double b1x = H(0, 1) * H(2, 0) - H(0, 0) * H(2, 1), b1y = H(1, 1) * H(2, 0) - H(1, 0) * H(2, 1);
-        dy2_[0] = b0x * b0x + b0y * b0y;
-        dy2_[1] = 2 * (b0x * b1x + b0y * b1y);
-        dy2_[2] = b1x * b1x + b1y * b1y;
+        const double cx = H(0, 1) * y + H(0, 2), cy = H(1, 1) * y + H(1, 2), cz = H(2, 1) * y + H(2, 2);
+        const v_float64x2 X = v_setall_f64(x) + v_float64x2(0.0, 1.0);
+        hx_ = v_setall_f64(cx) + X * v_setall_f64(H(0, 0));
+        hy_ = v_setall_f64(cy) + X * v_setall_f64(H(1, 0));
+        hz_ = v_setall_f64(cz) + X * v_setall_f64(H(2, 0));
+        dx_ = v_setall_f64(2 * H(0, 0)), dy_ = v_setall_f64(2 * H(1, 0)), dz_ = v_setall_f64(2 * H(2, 0));
+        const double ax = H(0, 0) * cz - cx * H(2, 0), ay = H(1, 0) * cz - cy * H(2, 0);
+        dx2_ = v_setall_f32((float)(ax * ax + ay * ay));
+        // The numerator of d(u, v)/dY is b0 + X b1.
+        b0x_ = v_setall_f32((float)(H(0, 1) * cz - cx * H(2, 1)));
+        b0y_ = v_setall_f32((float)(H(1, 1) * cz - cy * H(2, 1)));
+        b1x_ = v_setall_f32((float)(H(0, 1) * H(2, 0) - H(0, 0) * H(2, 1)));
+        b1y_ = v_setall_f32((float)(H(1, 1) * H(2, 0) - H(1, 0) * H(2, 1)));
+        X_ = v_setall_f32((float)x) + v_float32x4(0.f, 1.f, 2.f, 3.f);
     }
 
-    //! Pixels x .. x + 3.
-    void at(int x, v_float32x4& u, v_float32x4& v, v_float32x4& lambda) const {
-        v_float32x4 u0, v0, u1, v1;
-        v_float64x2 r0, r1;
-        pair(v_setall_f64(x) + v_float64x2(0.0, 1.0), u0, v0, r0);
-        pair(v_setall_f64(x) + v_float64x2(2.0, 3.0), u1, v1, r1);
-        u = v_combine_low(u0, u1);
-        v = v_combine_low(v0, v1);
+    //! The next four pixels.
+    void next(v_float32x4& u, v_float32x4& v, v_float32x4& lambda) {
+        const v_float64x2 hx1 = hx_ + dx_, hy1 = hy_ + dy_, hz1 = hz_ + dz_;
+        const v_float64x2 r0 = v_setall_f64(1.0) / hz_, r1 = v_setall_f64(1.0) / hz1;
+        u = v_cvt_f32(hx_ * r0, hx1 * r1);
+        v = v_cvt_f32(hy_ * r0, hy1 * r1);
+        hx_ = hx1 + dx_, hy_ = hy1 + dy_, hz_ = hz1 + dz_;
+        const v_float32x4 bx = b0x_ + X_ * b1x_, by = b0y_ + X_ * b1y_;
+        X_ += v_setall_f32(4.f);
+        const v_float32x4 rz = v_cvt_f32(r0, r1), rz2 = rz * rz;
+        // Divided by h.z^2 twice, so that the intermediate, rho^2 h.z^2, stays
+        // in range wherever rho^2 does.
+        const v_float32x4 rho2 = v_max(dx2_, bx * bx + by * by) * rz2 * rz2;
         // The floor keeps log2 on normal numbers; any lambda <= 0 magnifies.
-        lambda = v_setall_f32(0.5f) * log2Approx(v_max(v_cvt_f32(r0, r1), v_setall_f32(1e-30f)));
+        lambda = v_setall_f32(0.5f) * log2Approx(v_max(rho2, v_setall_f32(1e-30f)));
     }
 
 private:
-    void pair(const v_float64x2& X, v_float32x4& u, v_float32x4& v, v_float64x2& rho2) const {
-        const v_float64x2 r = v_setall_f64(1.0) / (v_setall_f64(cz_) + X * v_setall_f64(h20_));
-        u = v_cvt_f32((v_setall_f64(cx_) + X * v_setall_f64(h00_)) * r);
-        v = v_cvt_f32((v_setall_f64(cy_) + X * v_setall_f64(h10_)) * r);
-        const v_float64x2 dy2 = (v_setall_f64(dy2_[2]) * X + v_setall_f64(dy2_[1])) * X + v_setall_f64(dy2_[0]);
-        const v_float64x2 r2 = r * r;
-        rho2 = v_max(v_setall_f64(dx2_), dy2) * r2 * r2;
-    }
-
-    double h00_, h10_, h20_, cx_, cy_, cz_; //!< h = (cx, cy, cz) + X (h00, h10, h20)
-    double dx2_;                            //!< |numerator of d(u, v)/dX|^2
-    double dy2_[3];                         //!< |numerator of d(u, v)/dY|^2, a quadratic in X
+    v_float64x2 hx_, hy_, hz_;          //!< h of the next two pixels
+    v_float64x2 dx_, dy_, dz_;          //!< h's change over two pixels
+    v_float32x4 dx2_;                   //!< |numerator of d(u, v)/dX|^2
+    v_float32x4 b0x_, b0y_, b1x_, b1y_; //!< numerator of d(u, v)/dY: b0 + X b1
+    v_float32x4 X_;                     //!< the four pixels' columns
 };
 
 //! TrilinearFilter::sample over runs of a row, for 8-bit texels.
@@ -100,12 +105,12 @@ public:
         for (int k = 0; k <= tex.top() + 1; ++k) {
             const Mat& m = tex.level(std::min(k, tex.top()));
             data_.push_back(m.data);
-            steps_.push_back((int)std::min<size_t>(m.step[0], INT_MAX));
+            steps_.push_back((ptrdiff_t)m.step[0]);
         }
-        // Texel offsets are int, and beyond 2^24 texels a float no longer holds
-        // every texel index exactly: an extent of 0 sends every pixel to the reference.
+        // Beyond 2^24 texels a float no longer holds every texel index exactly:
+        // an extent of 0 sends every pixel to the reference.
         const Mat& base = tex.level(0);
-        const bool exact = std::max(base.cols, base.rows) <= (1 << 24) && (double)base.step[0] * base.rows < INT_MAX;
+        const bool exact = std::max(base.cols, base.rows) <= (1 << 24);
         width_ = exact ? (float)base.cols : 0.f;
         height_ = exact ? (float)base.rows : 0.f;
     }
@@ -118,13 +123,16 @@ public:
     template <class Reference>
     void shade(const Matx33d& H, int y, Range xs, uchar* out, Reference&& reference) const {
         static_assert(std::is_same<T, uchar>::value, "the row kernel reads 8-bit texels");
-        const RowGeometry geometry(H, y);
+        RowGeometry geometry(H, y, xs.start);
+        // Locals, which the stores through `out` cannot alias.
+        const uchar* const* data = data_.data();
+        const ptrdiff_t* steps = steps_.data();
         Chunk chunk;
         for (int x0 = xs.start; x0 < xs.end; x0 += kChunk) {
             const int n = std::min(kChunk, xs.end - x0);
             for (int i = 0; i < n; i += 4) {
                 v_float32x4 u, v, lambda;
-                geometry.at(x0 + i, u, v, lambda);
+                geometry.next(u, v, lambda);
                 prepare(u, v, lambda, chunk, i);
             }
             for (int i = 0; i < n; ++i) {
@@ -134,7 +142,8 @@ public:
                     reference(chunk.u[i], chunk.v[i], chunk.lambda[i], pixel);
                     continue;
                 }
-                store(taps(k, chunk.fine, i) + taps(k + 1, chunk.coarse, i), pixel, x0 + i + 1 < xs.end);
+                const v_int32x4 fine = taps(data[k], steps[k], chunk.fine, i);
+                store(fine + taps(data[k + 1], steps[k + 1], chunk.coarse, i), pixel, x0 + i + 1 < xs.end);
             }
         }
     }
@@ -145,10 +154,12 @@ private:
     //! integers in units of 2^-kBits: their sum is 1 to within 4 units.
     static constexpr int kBits = 14;
 
-    //! One level's bilinear taps: the byte offset of the top-left texel and
-    //! the weights as int16 pairs, (w00, w01) and (w10, w11) for its two rows.
+    //! One level's bilinear taps: the row and the byte column of the top-left
+    //! texel, and the weights as int16 pairs, (w00, w01) and (w10, w11) for
+    //! its two rows. The row times the level's step is taken per pixel, where
+    //! the level is a scalar (SSE2 has neither a gather nor a 32-bit multiply).
     struct Taps {
-        alignas(16) int offset[kChunk], top[kChunk], bottom[kChunk];
+        alignas(16) int row[kChunk], column[kChunk], top[kChunk], bottom[kChunk];
     };
 
     //! What the kernel needs of each pixel of a chunk.
@@ -166,19 +177,20 @@ private:
         v_store(c.u + i, U);
         v_store(c.v + i, V);
         v_store(c.lambda + i, lambda);
-        const int top = tex_.top();
-        const v_float32x4 half = v_setall_f32(0.5f), one = v_setall_f32(1.f);
-        // min(top, lambda) keeps a NaN lambda, which std::min(lambda, top) keeps too.
-        const v_float32x4 lod = v_min(v_setall_f32((float)top), lambda);
-        const v_float32x4 minified = lod > v_setzero_f32();
-        const v_int32x4 k = v_min(v_trunc(lod), v_setall_s32(top - 1));
-        const v_float32x4 blend = v_select(minified, lod - v_cvt_f32(k), v_setzero_f32());
-        // toLevel() at k and k + 1, with levelScale(k) from its exponent bits;
-        // a magnified pixel reads level 0 at its centre itself.
-        const v_float32x4 scale = v_select(minified, v_reinterpret_as_f32(v_shl<23>(v_setall_s32(127) - k)), one);
-        const v_float32x4 xf = v_select(minified, (U + half) * scale - half, U);
-        const v_float32x4 yf = v_select(minified, (V + half) * scale - half, V);
-        const v_float32x4 xc = (U + half) * (scale * half) - half, yc = (V + half) * (scale * half) - half;
+        const v_float32x4 half = v_setall_f32(0.5f);
+        // lambda clamped to [0, top], a NaN to 0 (max returns its second
+        // operand then); k <= top - 1, so that lod = top blends fully into
+        // the top. A magnified pixel, lod 0, reads level 0 at (U, V).
+        const v_float32x4 lod = v_min(v_max(lambda, v_setzero_f32()), v_setall_f32((float)tex_.top()));
+        const v_float32x4 kf = v_min(v_cvt_f32(v_trunc(lod)), v_setall_f32((float)std::max(tex_.top() - 1, 0)));
+        const v_int32x4 k = v_trunc(kf);
+        const v_float32x4 blend = lod - kf;
+        // toLevel() at k and k + 1, with levelScale(k) from its exponent bits.
+        const v_float32x4 scale = v_reinterpret_as_f32(v_shl<23>(v_setall_s32(127) - k));
+        const v_float32x4 Uh = U + half, Vh = V + half;
+        const v_float32x4 xf = Uh * scale - half, yf = Vh * scale - half;
+        const v_float32x4 coarse = scale * half;
+        const v_float32x4 xc = Uh * coarse - half, yc = Vh * coarse - half;
         // The taps of both levels inside their rows, also for an 8-byte read
         // (two texels of up to 4 channels): ix + 2 < cols_k = ceil(width 2^-k)
         // and iy + 1 < rows_k. Tested on the fine level, with margins that
@@ -187,54 +199,54 @@ private:
         const v_float32x4 inside = (xf >= half) & (xf < v_setall_f32(width_) * scale - v_setall_f32(3.5f)) &
                                    (yf >= half) & (yf < v_setall_f32(height_) * scale - v_setall_f32(1.5f));
         const v_float32x4 linear = v_reinterpret_as_f32(v_setall_s32(linear_ ? -1 : 0));
-        const v_int32x4 read = v_reinterpret_as_s32(inside & (minified | linear));
-        const v_int32x4 level = v_select(v_reinterpret_as_s32(minified), k, v_setzero_s32());
-        v_store(c.level + i, v_select(read, level, v_setall_s32(-1)));
+        const v_int32x4 read = v_reinterpret_as_s32(inside & ((lambda > v_setzero_f32()) | linear));
+        v_store(c.level + i, k | ~read);
         const v_float32x4 unit = v_setall_f32((float)(1 << kBits));
-        weights(xf, yf, level, (one - blend) * unit, c.fine, i);
-        weights(xc, yc, level + v_setall_s32(1), blend * unit, c.coarse, i);
+        weights(xf, yf, unit - blend * unit, c.fine, i);
+        weights(xc, yc, blend * unit, c.coarse, i);
     }
 
-    //! Texture::bilinear's weights times `share`, rounded, and the offset of
-    //! the taps on `level`. Where the taps are inside, x and y are positive and
-    //! the truncation is the floor.
-    void weights(const v_float32x4& x, const v_float32x4& y, const v_int32x4& level, const v_float32x4& share,
-                 Taps& t, int i) const {
+    //! Texture::bilinear's weights times `share`, rounded, and the position
+    //! of the taps. Where the taps are inside, x and y are positive and the
+    //! truncation is the floor.
+    static void weights(const v_float32x4& x, const v_float32x4& y, const v_float32x4& share, Taps& t, int i) {
         const v_int32x4 ix = v_trunc(x), iy = v_trunc(y);
         const v_float32x4 fx = x - v_cvt_f32(ix), fy = y - v_cvt_f32(iy), gx = v_setall_f32(1.f) - fx;
         const v_float32x4 top = share - fy * share, bottom = fy * share;
-        const v_int32x4 columns = CN == 1 ? ix : CN == 2 ? ix + ix : CN == 3 ? ix + ix + ix : v_shl<2>(ix);
-        v_store(t.offset + i, iy * v_lut(steps_.data(), level) + columns);
+        v_store(t.row + i, iy);
+        v_store(t.column + i, CN == 1 ? ix : CN == 2 ? ix + ix : CN == 3 ? ix + ix + ix : v_shl<2>(ix));
         v_store(t.top + i, v_round(gx * top) | v_shl<16>(v_round(fx * top)));
         v_store(t.bottom + i, v_round(gx * bottom) | v_shl<16>(v_round(fx * bottom)));
     }
 
-    //! The two texels (ix, iy) and (ix + 1, iy) at p as int16 pairs, channel by
-    //! channel: (t0 c0, t1 c0, t0 c1, t1 c1, ...). Up to two channels the
-    //! pair's bytes are read alone; three and four read 8 bytes, which stay in
-    //! the row where ix + 2 < cols_k.
-    static v_int16x8 pairs(const uchar* p) {
-        v_uint8x16 both;
+    //! The two texels (ix, iy) and (ix + 1, iy) at p, in the low 8 bytes, and
+    //! the two below them, in the high 8. Up to two channels the pairs' bytes
+    //! are read alone; three and four read 8 bytes, which stay in the row
+    //! where ix + 2 < cols_k.
+    static v_uint8x16 square(const uchar* p, ptrdiff_t step) {
         if constexpr (CN <= 2) {
-            unsigned word = 0;
-            std::memcpy(&word, p, 2 * CN);
-            both = v_reinterpret_as_u8(v_uint32x4(word, 0, 0, 0));
+            unsigned top = 0, bottom = 0;
+            std::memcpy(&top, p, 2 * CN);
+            std::memcpy(&bottom, p + step, 2 * CN);
+            return v_reinterpret_as_u8(v_uint32x4(top, 0, bottom, 0));
         } else {
-            both = v_load_low(p);
+            return v_load_halves(p, p + step);
         }
-        const v_uint8x16 second = v_reinterpret_as_u8(v_shr<8 * CN>(v_reinterpret_as_u64(both)));
-        v_uint8x16 zipped, unused;
-        v_zip(both, second, zipped, unused);
-        return v_reinterpret_as_s16(v_expand_low(zipped));
     }
 
-    //! The weighted sum of pixel i's taps on level k, channel c in lane c:
-    //! integers, so that every channel count adds them alike.
-    v_int32x4 taps(int k, const Taps& t, int i) const {
-        const uchar* p = data_[k] + t.offset[i];
-        const v_int16x8 top = v_reinterpret_as_s16(v_setall_s32(t.top[i]));
-        const v_int16x8 bottom = v_reinterpret_as_s16(v_setall_s32(t.bottom[i]));
-        return v_dotprod(pairs(p), top) + v_dotprod(pairs(p + steps_[k]), bottom);
+    //! The weighted sum of pixel i's taps on the level at `data`, channel c
+    //! in lane c: integers, so that every channel count adds them alike. Each
+    //! row's second texel shifted under its first and zipped with it gives
+    //! the pairs (t0 c0, t1 c0, t0 c1, t1 c1, ...) that v_dotprod weighs.
+    static v_int32x4 taps(const uchar* data, ptrdiff_t step, const Taps& t, int i) {
+        const v_uint8x16 both = square(data + (ptrdiff_t)t.row[i] * step + t.column[i], step);
+        const v_uint8x16 second = v_reinterpret_as_u8(v_shr<8 * CN>(v_reinterpret_as_u64(both)));
+        v_uint8x16 top, bottom;
+        v_zip(both, second, top, bottom);
+        const v_int16x8 wTop = v_reinterpret_as_s16(v_setall_s32(t.top[i]));
+        const v_int16x8 wBottom = v_reinterpret_as_s16(v_setall_s32(t.bottom[i]));
+        return v_dotprod(v_reinterpret_as_s16(v_expand_low(top)), wTop) +
+               v_dotprod(v_reinterpret_as_s16(v_expand_low(bottom)), wBottom);
     }
 
     //! The sum rounded to texels and saturated, into the pixel. A 3-channel
@@ -250,7 +262,7 @@ private:
     const Texture<T, CN>& tex_;
     bool linear_; //!< magnification is INTER_LINEAR, which the kernel reads itself
     std::vector<const uchar*> data_; //!< each level's first row
-    std::vector<int> steps_;         //!< and its bytes per row
+    std::vector<ptrdiff_t> steps_;   //!< and its bytes per row
     float width_, height_;           //!< level 0's extent
 };
 
