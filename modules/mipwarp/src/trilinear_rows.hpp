@@ -119,7 +119,9 @@ public:
     //! into `out`, the destination row. A pixel whose taps the kernel does not
     //! read straight from the levels' rows (near their edges, or magnified
     //! under another interpolation than INTER_LINEAR) goes to reference(u, v,
-    //! lambda, pixel): TrilinearFilter::sample, saturated into the pixel.
+    //! lambda, pixel): TrilinearFilter::sample, saturated into the pixel. So
+    //! does the run's last pixel, so that the kernel may store a 3-channel
+    //! pixel as a word, whose fourth byte the next pixel overwrites.
     template <class Reference>
     void shade(const Matx33d& H, int y, Range xs, uchar* out, Reference&& reference) const {
         static_assert(std::is_same<T, uchar>::value, "the row kernel reads 8-bit texels");
@@ -135,6 +137,7 @@ public:
                 geometry.next(u, v, lambda);
                 prepare(u, v, lambda, chunk, i);
             }
+            if (x0 + n == xs.end) chunk.level[n - 1] = -1;
             for (int i = 0; i < n; ++i) {
                 uchar* pixel = out + (x0 + i) * CN;
                 const int k = chunk.level[i];
@@ -143,7 +146,7 @@ public:
                     continue;
                 }
                 const v_int32x4 fine = taps(data[k], steps[k], chunk.fine, i);
-                store(fine + taps(data[k + 1], steps[k + 1], chunk.coarse, i), pixel, x0 + i + 1 < xs.end);
+                store(fine + taps(data[k + 1], steps[k + 1], chunk.coarse, i), pixel);
             }
         }
     }
@@ -249,14 +252,12 @@ private:
                v_dotprod(v_reinterpret_as_s16(v_expand_low(bottom)), wBottom);
     }
 
-    //! The sum rounded to texels and saturated, into the pixel. A 3-channel
-    //! pixel followed by another of the run is stored as a word, whose fourth
-    //! byte the next pixel overwrites.
-    static void store(const v_int32x4& sum, uchar* pixel, bool followed) {
+    //! The sum rounded to texels and saturated, into the pixel (and, for
+    //! three channels, the byte after it).
+    static void store(const v_int32x4& sum, uchar* pixel) {
         const v_int32x4 rounded = v_shr<kBits>(sum + v_setall_s32(1 << (kBits - 1)));
         const unsigned word = v_reinterpret_as_u32(v_pack_u(v_pack(rounded, rounded), v_setzero_s16())).get0();
-        if (CN == 4 || (CN == 3 && followed)) std::memcpy(pixel, &word, 4);
-        else std::memcpy(pixel, &word, CN);
+        std::memcpy(pixel, &word, CN == 3 ? 4 : CN);
     }
 
     const Texture<T, CN>& tex_;
