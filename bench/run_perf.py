@@ -144,7 +144,8 @@ def short(name):
         depth -= ch == ">"
     call = plain.find("operator()")
     plain = plain[:call + len("operator()")] if call >= 0 else plain.split("(")[0]
-    return f"{os.path.basename(file)}: {plain}"
+    # Without debug information callgrind knows no file ("???").
+    return plain if file == "???" else f"{os.path.basename(file)}: {plain}"
 
 
 def main():
@@ -496,11 +497,18 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
       "at level 0 but for the top rows (they hold at most 17 texels), so M = 16 reads almost what M = 32 reads: its groups alone take about 550 "
       f"instructions per pixel against INTER_CUBIC's {ipp('cv_cubic')} in all, out of reach for a filter that "
       "reads the whole footprint.")
-    w(f"- **FILTER_TRILINEAR** executes {ipp('mw_trilinear_pre')} per pixel against INTER_LINEAR's "
-      f"{ipp('cv_linear')}: the same footprint quad as the Gaussian, a Jacobian with two square roots and a "
-      "log2, then two bilinear reads with their normalisation, all scalar. 2x INTER_LINEAR would leave about "
-      "180 instructions per pixel for all of that; it needs a trilinear written as OpenCV writes its remap, "
-      "across pixels in vectors, with the level of detail from the Jacobian without log2.")
+    pyr_ms = pyr_cpu.get(("8UC3", 1, "mw_mipmap"), NAN)
+    w(f"- **FILTER_TRILINEAR** one call costs {fmt(c1('mw_trilinear') / c1('cv_linear'), 2)}x INTER_LINEAR, "
+      f"the warp alone {fmt(c1('mw_trilinear_pre') / c1('cv_linear'), 2)}x (a Mipmap built beforehand): the "
+      f"row kernel (src/trilinear_rows.hpp, four pixels at a time) executes {ipp('mw_trilinear_pre')} "
+      f"instructions per pixel against INTER_LINEAR's {ipp('cv_linear')}, at about 2.3 per cycle, bound by the "
+      "vector units (a 1024x1024 texture takes the same time): the level and its two bilinear taps per level "
+      "from the analytic Jacobian, and eight fixed-point weights summed with integer dot products. What the one "
+      f"call adds is the pyramid ({fmt(pyr_ms)} ms, table below), most of it level 1 of the 4096x4096 8UC3 "
+      "texture through cv::resize's INTER_AREA at about 6 ms, where reading the source once takes about 4 ms; "
+      "a hand-written SSE2 2x2 average was no faster (6.3 ms). So the one-shot call is bound by building the "
+      "pyramid that makes the filter possible; with a Mipmap kept across calls (a texture mapped every frame) "
+      "the target holds.")
     best = []
     for m in ["mw_gauss32", "mw_trilinear"]:
         cells = [(ms(matrix, method=m, workload=wl, type=ty, threads=1) /
