@@ -155,12 +155,14 @@ struct EdgeCoverage {
     //! order, so the same weights to the bit (tests/test_fast_paths.cpp).
     //! kFlat: the profile is constant 1 (alpha = 0, the default), which
     //! needs no distance d and multiplies by exactly 1.
+    //! au[e] is edge e's a_e u at the four texels, which every row of a block
+    //! shares.
     template <bool kFlat>
-    CV_ALWAYS_INLINE v_float32x4 weight4(const Terms& row, v_float32x4 u, const WeightTable& profile) const {
+    CV_ALWAYS_INLINE v_float32x4 weight4(const Terms& row, const v_float32x4* au, const WeightTable& profile) const {
         const v_float32x4 one = v_setall_f32(1.0f), half = v_setall_f32(0.5f), zero = v_setzero_f32();
         v_float32x4 t[4], r = one;
         for (int e = 0; e < 4; ++e) {
-            const v_float32x4 dist = row.a[e] * u + row.offset[e];
+            const v_float32x4 dist = au[e] + row.offset[e];
             t[e] = v_min(v_max(dist, v_setall_f32(-1.0f)), one);
             if (!kFlat) r = v_min(r, dist * row.invCentre[e]);
         }
@@ -180,8 +182,11 @@ struct EdgeCoverage {
         Terms terms(*this);
         terms.setRow(v);
         const v_int32x4 steps(0, stride, 2 * stride, 3 * stride);
-        for (int t = 0; t < n; t += 4)
-            v_store(w + t, weight4<false>(terms, v_cvt_f32(v_setall_s32(u0 + t * stride) + steps), profile));
+        for (int t = 0; t < n; t += 4) {
+            const v_float32x4 u = v_cvt_f32(v_setall_s32(u0 + t * stride) + steps);
+            const v_float32x4 au[4] = {terms.a[0] * u, terms.a[1] * u, terms.a[2] * u, terms.a[3] * u};
+            v_store(w + t, weight4<false>(terms, au, profile));
+        }
     }
 };
 
@@ -251,7 +256,8 @@ private:
         Accumulator<T, CN> acc;
         if constexpr (std::is_same<Edges, EdgeCoverage>::value) {
             // The common footprint: small and inside the level, read in blocks.
-            if (blocks && stride == 1 && boxTexels <= budget_ && tex_.interior(k, i0, blockEnd(i0, i1), j0, j1)) {
+            if (blocks && stride == 1 && boxTexels <= budget_ && i1 - i0 < 4 * kMaxGroups &&
+                tex_.interior(k, i0, blockEnd(i0, i1), j0, j1)) {
                 if (flat_) scanBlocks<true>(edges, k, i0, i1, j0, j1, acc);
                 else scanBlocks<false>(edges, k, i0, i1, j0, j1, acc);
                 return finish(acc, q, k, out);
@@ -288,26 +294,35 @@ private:
 
     //! The texels [i0, i1] x [j0, j1] of level k four at a time, with no span
     //! per row and no border: the caller checked that the block, i1 rounded
-    //! up to whole groups of four, lies inside the level (blockEnd). Weights
-    //! past i1 are set to 0, so the texels they belong to add nothing.
+    //! up to whole groups of four (at most kMaxGroups), lies inside the level
+    //! (blockEnd). Weights past i1 are set to 0, so the texels they belong to
+    //! add nothing. The products a_e u and the mask past i1 are the same on
+    //! every row, so they are computed once per group: the kernel is bound by
+    //! the vector units' throughput.
     template <bool kFlat>
     void scanBlocks(const EdgeCoverage& edges, int k, int i0, int i1, int j0, int j1, Accumulator<T, CN>& acc) const {
         const Mat& level = tex_.level(k);
-        const v_float32x4 first = v_cvt_f32(v_setall_s32(i0) + v_int32x4(0, 1, 2, 3)), four = v_setall_f32(4.0f);
-        const v_float32x4 last = v_setall_f32((float)i1);
-        BlockSum<T, CN> sum;
         EdgeCoverage::Terms terms(edges);
+        const int groups = (i1 - i0) / 4 + 1;
+        v_float32x4 au[kMaxGroups][4], inside[kMaxGroups];
+        v_float32x4 u = v_cvt_f32(v_setall_s32(i0) + v_int32x4(0, 1, 2, 3));
+        for (int g = 0; g < groups; ++g, u = u + v_setall_f32(4.0f)) {
+            for (int e = 0; e < 4; ++e) au[g][e] = terms.a[e] * u;
+            inside[g] = u <= v_setall_f32((float)i1);
+        }
+        BlockSum<T, CN> sum;
         for (int j = j0; j <= j1; ++j) {
             terms.setRow((float)j);
             const T* texels = level.ptr<T>(j) + i0 * CN;
-            v_float32x4 u = first;
-            for (int i = i0; i <= i1; i += 4, texels += 4 * CN, u = u + four) {
-                const v_float32x4 w = edges.weight4<kFlat>(terms, u, weights_);
-                sum.add(texels, v_select(u <= last, w, v_setzero_f32()));
-            }
+            for (int g = 0; g < groups; ++g)
+                sum.add(texels + 4 * g * CN, edges.weight4<kFlat>(terms, au[g], weights_) & inside[g]);
         }
         sum.addTo(acc);
     }
+
+    //! The widest block scanBlocks takes, in groups of four texels; wider
+    //! boxes (footprints thin and long at their level) take the row scan.
+    static constexpr int kMaxGroups = 4;
 
     //! The last column that scanBlocks reads whole for columns [i0, i1]
     //! (whole groups of four), and one more for the 3-channel BlockSum's 4
