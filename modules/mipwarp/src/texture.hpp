@@ -9,6 +9,7 @@
 
 #include <opencv2/core/hal/intrin.hpp>
 
+#include <cstring>
 #include <vector>
 
 namespace cv {
@@ -130,37 +131,30 @@ struct BlockSum {
     }
 };
 
-//! One 8-bit channel: the group's four texels are one vector, lane t the
-//! partial sum of place t.
-template <>
-struct BlockSum<uchar, 1> {
+//! One channel of 8-bit or float texels: the group's four texels are one
+//! vector, lane t the partial sum of place t. A float texel of weight 0 adds
+//! exactly 0, as in the generic form, whatever its value (an 8-bit one is
+//! never NaN, so it needs no select).
+template <typename T>
+struct OneChannelBlockSum {
     v_float32x4 part = v_setzero_f32(), weight = v_setzero_f32();
 
-    void add(const uchar* texels, v_float32x4 w) {
+    void add(const T* texels, v_float32x4 w) {
         weight = weight + w;
-        part = part + w * loadFourBytes(texels);
+        if constexpr (std::is_same<T, float>::value)
+            part = part + v_select(w != v_setzero_f32(), w * v_load(texels), v_setzero_f32());
+        else
+            part = part + w * loadFourBytes(texels);
     }
-    void addTo(Accumulator<uchar, 1>& acc) const {
+    void addTo(Accumulator<T, 1>& acc) const {
         acc.sum[0] += sumOfFourLanes(part);
         acc.weight += sumOfFourLanes(weight);
     }
 };
-
-//! One float channel: lane t the partial sum of place t. A texel of weight 0
-//! adds exactly 0, as in the generic form, whatever its value.
 template <>
-struct BlockSum<float, 1> {
-    v_float32x4 part = v_setzero_f32(), weight = v_setzero_f32();
-
-    void add(const float* texels, v_float32x4 w) {
-        weight = weight + w;
-        part = part + v_select(w != v_setzero_f32(), w * v_load(texels), v_setzero_f32());
-    }
-    void addTo(Accumulator<float, 1>& acc) const {
-        acc.sum[0] += sumOfFourLanes(part);
-        acc.weight += sumOfFourLanes(weight);
-    }
-};
+struct BlockSum<uchar, 1> : OneChannelBlockSum<uchar> {};
+template <>
+struct BlockSum<float, 1> : OneChannelBlockSum<float> {};
 
 //! 8-bit texels of 3 or 4 channels: a texel's channels in one vector, lane c
 //! doing the generic form's arithmetic for channel c.
