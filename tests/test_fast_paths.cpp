@@ -171,8 +171,11 @@ void expectBlocksMatchRows(float alpha) {
         float blocks[CN], rows[CN];
         filter.apply(q, blocks);
         filter.applyByRows(q, rows);
+        // Reordering a float sum of n terms moves it by at most about n eps:
+        // n is under the texel budget, 4M + 8 maxSide + 9 = 393 at M = 32, so
+        // 393 * 6e-8 = 2.4e-5 of full scale (measured: 5e-7).
         for (int c = 0; c < CN; ++c)
-            ASSERT_NEAR(blocks[c], rows[c], 2e-4f * 255) << "footprint " << n << " channel " << c << " alpha " << alpha;
+            ASSERT_NEAR(blocks[c], rows[c], 3e-5f * 255) << "footprint " << n << " channel " << c << " alpha " << alpha;
     }
 }
 
