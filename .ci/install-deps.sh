@@ -19,8 +19,10 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
+# hypothesis is pinned: its version decides the derandomized examples, and so
+# the Python suite's verdict (docs/reliability.md).
 python_packages=(
   nanobind scikit-build-core numpy opencv-python-headless OpenImageIO
-  pytest matplotlib tqdm hypothesis dask distributed
+  pytest matplotlib tqdm hypothesis==6.173.3 dask distributed
 )
 python3 -m pip install -q --disable-pip-version-check "${python_packages[@]}"

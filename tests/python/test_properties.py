@@ -9,11 +9,15 @@ dtypes, filters, border modes and options, the invariants every warp keeps.
   pixels set to the same constant);
 - the identity reproduces the source exactly;
 - a pyramid built once gives the bits of a warp from the array, every time.
+
+The examples come from the profiles in conftest.py (derandomized by default).
+Every case hypothesis has found is pinned below with @example, so it runs in
+every profile, whatever is drawn.
 """
 
 import cv2
 import numpy as np
-from hypothesis import HealthCheck, given, settings
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 import mipwarp
@@ -25,7 +29,6 @@ BORDERS = [cv2.BORDER_CONSTANT, cv2.BORDER_REPLICATE, cv2.BORDER_REFLECT, cv2.BO
 INTERPOLATIONS = [cv2.INTER_NEAREST, cv2.INTER_LINEAR, cv2.INTER_CUBIC, cv2.INTER_LANCZOS4, cv2.INTER_AREA]
 CONVEX = {cv2.INTER_NEAREST, cv2.INTER_LINEAR, cv2.INTER_AREA}
 
-PROPERTY = settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
 @st.composite
@@ -67,6 +70,25 @@ def warps(draw):
     }
 
 
+def case(shape, dtype, M, dsize, flags, borderMode, **options):
+    """A draw of warps(), written out: the form of the cases pinned with @example."""
+    return {"shape": shape, "dtype": dtype, "seed": 0, "M": np.asarray(M, np.float64), "dsize": dsize, "flags": flags,
+            "borderMode": borderMode,
+            "options": {"filter": mipwarp.FILTER_GAUSSIAN, "texels": 32, "alpha": 0.0, "lod": mipwarp.LOD_AREA,
+                        **options}}
+
+
+# Found by the property tests on the commit that added them: a point a hair
+# below a texel centre gave NaN with INTER_LANCZOS4 (fixed in 610ffba).
+LANCZOS_BELOW_A_TEXEL_CENTRE = case((3, 3), np.float32, [[1, 0, 0], [0, 1, -1e-9], [0, 0, 1]], (3, 3),
+                                    cv2.INTER_LANCZOS4 | cv2.WARP_INVERSE_MAP, cv2.BORDER_REPLICATE)
+# Found on a fresh clone of 6b5c8c8: a 1x1 uint16 image of 49151 magnified 20x
+# with INTER_NEAREST became 49152 (issue 12).
+NEAREST_MAGNIFIED_UINT16 = case((1, 1), np.uint16, np.diag([20.08553692, 33.11545196, 1.0]), (1, 1),
+                                cv2.INTER_NEAREST | cv2.WARP_INVERSE_MAP, cv2.BORDER_REPLICATE, texels=57,
+                                lod=mipwarp.LOD_PAPER)
+
+
 def scale(dtype):
     return float(np.iinfo(dtype).max) if np.issubdtype(dtype, np.integer) else 1.0
 
@@ -79,8 +101,8 @@ def warp(src, w, fill, border_value):
                                    **w["options"])
 
 
-@PROPERTY
 @given(warps(), st.floats(0, 1), st.floats(0, 1))
+@example(LANCZOS_BELOW_A_TEXEL_CENTRE, 0.25, 0.25)
 def test_shape_dtype_finite_and_in_range(w, border_fraction, fill_fraction):
     src = random_image(w["shape"], w["dtype"], seed=w["seed"])
     border, fill = border_fraction * scale(w["dtype"]), fill_fraction * scale(w["dtype"])
@@ -97,8 +119,10 @@ def test_shape_dtype_finite_and_in_range(w, border_fraction, fill_fraction):
             assert lo - slack <= out.min() and out.max() <= hi + slack
 
 
-@PROPERTY
 @given(warps(), st.floats(0, 1))
+@example(LANCZOS_BELOW_A_TEXEL_CENTRE, 0.25)
+@example(NEAREST_MAGNIFIED_UINT16, 0.75).xfail(
+    raises=AssertionError, reason="issue 12: a constant uint16 image magnified with INTER_NEAREST is not constant")
 def test_constant_image_stays_constant(w, level):
     value = level * scale(w["dtype"])
     if np.issubdtype(w["dtype"], np.integer):
@@ -110,7 +134,6 @@ def test_constant_image_stays_constant(w, level):
     np.testing.assert_allclose(out.astype(np.float64), value, rtol=0, atol=tolerance)
 
 
-@PROPERTY
 @given(warps())
 def test_identity_reproduces_the_source(w):
     src = random_image(w["shape"], w["dtype"], seed=w["seed"])
@@ -118,7 +141,6 @@ def test_identity_reproduces_the_source(w):
     np.testing.assert_array_equal(out, src)
 
 
-@settings(max_examples=60, deadline=None)
 @given(warps())
 def test_pyramid_and_array_give_the_same_bits_every_time(w):
     src = random_image(w["shape"], w["dtype"], seed=w["seed"])
