@@ -1,6 +1,9 @@
-"""The GIL is released during a warp: Python threads run warps at once (on
-one shared Mipmap too) and get the results of a single thread."""
+"""The GIL is released during a warp (shown by an ordering of events, not by
+timing: bench/bench_gil.py measures how much Python runs meanwhile); Python
+threads run warps at once (on one shared Mipmap too) and get the results of a
+single thread."""
 
+import sys
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -34,34 +37,37 @@ def test_threads_on_a_shared_mipmap_and_on_arrays():
         np.testing.assert_array_equal(b, e)
 
 
-def test_gil_is_released():
-    # A Python thread counting while another warps: with the GIL held by the
-    # warp it would stall for the warp's whole duration.
-    src = random_image((1000, 1400, 3), np.uint8)
-    ticks, done = 0, threading.Event()
+def test_gil_is_released_during_a_warp():
+    # With a switch interval longer than the test, a thread gives the GIL up
+    # only where it releases it itself: the main thread then runs Python code
+    # while the worker is between "warping" and "returned" only if the warp
+    # released the GIL. The worker warps until the main thread has seen that,
+    # at most ATTEMPTS times, so a slow machine only takes longer.
+    src = random_image((200, 300, 3), np.uint8)
+    attempts, phase, seen = 100, ["started"], threading.Event()
 
-    def count():
-        nonlocal ticks
-        while not done.is_set():
-            ticks += 1
+    def worker():
+        for _ in range(attempts):
+            if seen.is_set():
+                break
+            phase[0] = "warping"
+            mipwarp.warpPerspective(src, np.diag([0.7, 0.7, 1.0]), (210, 140), filter=mipwarp.FILTER_EWA)
+            phase[0] = "returned"
+        phase[0] = "done"
 
-    counter = threading.Thread(target=count)
-    before = mipwarp.getNumThreads()
-    mipwarp.setNumThreads(1)  # one core for the warp, one for the counter
-    counter.start()
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(100.0)
     try:
-        start, t0 = time.perf_counter(), ticks
-        time.sleep(0.1)
-        rate = (ticks - t0) / (time.perf_counter() - start)  # the counter running alone
-        start, t0 = time.perf_counter(), ticks
-        mipwarp.warpPerspective(src, np.diag([0.7, 0.7, 1.0]), (980, 700), filter=mipwarp.FILTER_EWA)
-        elapsed, counted = time.perf_counter() - start, ticks - t0
+        thread = threading.Thread(target=worker)
+        thread.start()
+        while phase[0] != "done" and not seen.is_set():
+            if phase[0] == "warping":
+                seen.set()
+            time.sleep(0)  # gives the GIL up, and takes it back only when the worker lets go of it
+        thread.join()
     finally:
-        done.set()
-        counter.join()
-        mipwarp.setNumThreads(before)
-    assert elapsed > 0.05, "the warp is too short to tell"
-    assert counted > 0.1 * rate * elapsed
+        sys.setswitchinterval(interval)
+    assert seen.is_set(), f"no Python code ran during any of {attempts} warps: the warp holds the GIL"
 
 
 def test_thread_count_is_mipwarps_own_and_does_not_change_results():
