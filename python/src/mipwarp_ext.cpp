@@ -15,6 +15,7 @@
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -104,10 +105,10 @@ Array readArray(nb::handle obj, const char *name, int &depth, int &cn) {
     return a;
 }
 
-Image readImage(nb::handle obj) {
+Image readImage(nb::handle obj, const char *name = "src") {
     int depth, cn;
-    auto a = readArray<nb::ndarray<nb::ro, nb::device::cpu>>(obj, "src", depth, cn);
-    if (!rowsOfPixels(a, cn)) return readImage(numpy().attr("ascontiguousarray")(obj));
+    auto a = readArray<nb::ndarray<nb::ro, nb::device::cpu>>(obj, name, depth, cn);
+    if (!rowsOfPixels(a, cn)) return readImage(numpy().attr("ascontiguousarray")(obj), name);
     cv::Mat mat = header(a, depth, cn);
     const bool hasChannelAxis = a.ndim() == 3;
     return {std::move(a), std::move(mat), hasChannelAxis};
@@ -133,9 +134,11 @@ nb::object ownedArray(cv::Mat mat, bool hasChannelAxis) {
 
 // ---------------------------------------------------------------- the pyramid
 
-//! mipwarp.Mipmap: the C++ pyramid and the array its level 0 shares.
+//! mipwarp.Mipmap: the C++ pyramid and the arrays its levels share (level 0
+//! alone, unless the levels were given).
 struct Pyramid {
     Image source;
+    std::vector<Image> given; //!< every level of fromLevels, level 0 included
     mw::Mipmap mipmap;
 
     explicit Pyramid(Image image) : source(std::move(image)), mipmap(build(source.mat)) {}
@@ -144,6 +147,25 @@ struct Pyramid {
         nb::gil_scoped_release release;
         return mw::Mipmap(src);
     }
+
+    //! Mipmap.fromLevels: the arrays as they are, checked by the C++ core.
+    static Pyramid fromLevels(nb::handle levels) {
+        // An array is a sequence of its rows, which would be taken for levels.
+        if (!PySequence_Check(levels.ptr()) || PyUnicode_Check(levels.ptr()) || nb::hasattr(levels, "dtype"))
+            throw nb::type_error(("mipwarp: levels must be a sequence of arrays, level 0 first (Mipmap(src) builds "
+                                  "the pyramid of one image), got " + describe(levels)).c_str());
+        std::vector<Image> images;
+        std::vector<cv::Mat> mats;
+        for (size_t i = 0, n = nb::len(levels); i < n; ++i) {
+            images.push_back(readImage(levels[i], ("levels[" + std::to_string(i) + "]").c_str()));
+            mats.push_back(images.back().mat);
+        }
+        return Pyramid(std::move(images), mw::Mipmap::fromLevels(mats));
+    }
+
+private:
+    Pyramid(std::vector<Image> levels, mw::Mipmap pyramid)
+        : source(levels.front()), given(std::move(levels)), mipmap(std::move(pyramid)) {}
 };
 
 // ---------------------------------------------------------------- other arguments
@@ -501,6 +523,17 @@ A Mipmap is immutable and may be shared by any number of threads.)")
             nb::sig("def __init__(self, src: numpy.ndarray) -> None"),
             "Builds the pyramid of src, a (h, w) or (h, w, c) array (c = 1..4) of dtype uint8, uint16, float32 or "
             "float64. The work runs with the GIL released.")
+        .def_static("fromLevels", &Pyramid::fromLevels, "levels"_a,
+                    nb::sig("def fromLevels(levels: collections.abc.Sequence[numpy.ndarray]) -> Mipmap"),
+                    R"(Wraps a pyramid made elsewhere, such as the MIP levels of a .tx file made by maketx.
+
+levels: level 0 first, each an array as Mipmap(src) takes; every next level
+    is ((w + 1) // 2, (h + 1) // 2) of the one before, of the same dtype and
+    channels, and the last one is 1x1 (maketx rounds odd sizes down: such a
+    pyramid is rejected). The arrays are shared, not copied (do not modify them
+    while the Mipmap is in use), and their texels are used as they are.
+Raises TypeError for an argument that is not a sequence of arrays of a
+supported dtype, ValueError for levels whose sizes or types do not fit.)")
         .def_prop_ro(
             "levels", [](const Pyramid &p) { return p.mipmap.levels(); },
             "The number of levels, the source included.")

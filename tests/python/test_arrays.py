@@ -136,6 +136,24 @@ def test_mipmap_keeps_its_source_alive():
     assert level0.shape == (32, 64, 3) and int(level0.sum()) > 0
 
 
+def test_mipmap_from_levels_takes_them_as_they_are():
+    # Levels 1 and up made elsewhere (here: noise, unrelated to level 0), and
+    # strided, so that the binding copies them: an exact 4x shrink with the
+    # trilinear filter reads level 2 texel for texel (tests/test_filters.cpp).
+    src = random_image((64, 64, 3), np.float32)
+    levels = [src] + [random_image((2 * (64 >> k), 64 >> k, 3), np.float32, seed=k)[::2] for k in range(1, 7)]
+    pyramid = mipwarp.Mipmap.fromLevels(levels)
+    assert pyramid.levels == 7
+    for k in range(7):
+        np.testing.assert_array_equal(pyramid.level(k), levels[k])
+    shrink4 = np.array([[0.25, 0, -0.375], [0, 0.25, -0.375], [0, 0, 1]])
+    del levels  # the pyramid keeps its levels alive
+    out = mipwarp.warpPerspective(pyramid, shrink4, (16, 16), filter=mipwarp.FILTER_TRILINEAR,
+                                  borderMode=mipwarp.BORDER_REFLECT)
+    np.testing.assert_array_equal(out, pyramid.level(2))
+    assert np.abs(out - mipwarp.Mipmap(src).level(2)).max() > 0.5
+
+
 def test_every_filter_option_is_a_keyword():
     src = random_image((256, 256), np.float32)
     # A receding plane, minified more along y than along x.

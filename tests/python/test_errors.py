@@ -103,3 +103,23 @@ def test_bad_mipmap_arguments():
     with pytest.raises(TypeError):
         pyramid.level("0")
 
+
+
+@pytest.mark.parametrize("levels, error, words", [
+    ("levels", TypeError, "levels must be a sequence of arrays"),
+    (SRC, TypeError, "Mipmap(src) builds the pyramid of one image), got an array of dtype uint8"),
+    ([], ValueError, "the list of levels is empty"),
+    ([SRC, [[1]]], TypeError, "levels[1] must be a numpy array"),
+    ([SRC, np.zeros((10, 15, 3), np.int8)], TypeError, "levels[1] must be a numpy array of dtype"),
+    ([SRC, np.zeros((10, 15, 3), np.uint16)], ValueError, "level 1 has type CV_16UC3 but level 0 has type CV_8UC3"),
+    ([SRC, np.zeros((10, 15, 4), np.uint8)], ValueError, "level 1 has type CV_8UC4"),
+    # maketx rounds 15x10 down to 7x5
+    ([SRC, np.zeros((10, 15, 3), np.uint8), np.zeros((5, 7, 3), np.uint8)], ValueError,
+     "level 2 is 7x5 but must be 8x5, half of level 1 (15x10) rounded up"),
+    ([SRC, np.zeros((10, 15, 3), np.uint8)], ValueError, "the last level (1) is 15x10; the pyramid must end at 1x1"),
+    ([np.zeros((1, 1), np.uint8)] * 2, ValueError, "level 0 is 1x1 but 1 more levels follow it"),
+])
+def test_bad_mipmap_levels(levels, error, words):
+    with pytest.raises(error) as raised:
+        mipwarp.Mipmap.fromLevels(levels)
+    assert words in str(raised.value)

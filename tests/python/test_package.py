@@ -9,7 +9,19 @@ import pytest
 
 import mipwarp
 
-API = ["warpPerspective", "warpAffine", "Mipmap", "setNumThreads", "getNumThreads"]
+API = ["warpPerspective", "warpAffine", "remap", "Mipmap", "setNumThreads", "getNumThreads"]
+MIPMAP_API = ["__init__", "fromLevels", "level", "levels"]
+# Every warp: its positional arguments, cv2's names in cv2's order.
+POSITIONAL = {"warpPerspective": ["src", "M", "dsize", "dst", "flags", "borderMode", "borderValue"],
+              "warpAffine": ["src", "M", "dsize", "dst", "flags", "borderMode", "borderValue"],
+              "remap": ["src", "map1", "map2", "interpolation", "dst", "borderMode", "borderValue"]}
+
+
+def test_the_api_lists_are_whole():
+    # A name added to the module or to Mipmap and left out of these lists fails here.
+    compiled = mipwarp._mipwarp  # whose names `import mipwarp` exports
+    assert {n for n in dir(compiled) if not n.startswith("_") and not isinstance(getattr(compiled, n), int)} == set(API)
+    assert {n for n in vars(mipwarp.Mipmap) if not n.startswith("_")} | {"__init__"} == set(MIPMAP_API)
 
 
 def test_stub_and_marker_are_installed():
@@ -18,18 +30,21 @@ def test_stub_and_marker_are_installed():
     stub = ast.parse((root / "_mipwarp.pyi").read_text())
     defined = {node.name: node for node in stub.body if isinstance(node, (ast.FunctionDef, ast.ClassDef))}
     assert set(API) <= set(defined)
-    keyword_only = [a.arg for a in defined["warpPerspective"].args.kwonlyargs]
-    assert {"filter", "texels", "alpha", "lod"} <= set(keyword_only)
-    positional = [a.arg for a in defined["warpPerspective"].args.args]
-    assert positional == ["src", "M", "dsize", "dst", "flags", "borderMode", "borderValue"]
+    methods = {node.name for node in defined["Mipmap"].body if isinstance(node, ast.FunctionDef)}
+    assert set(MIPMAP_API) <= methods
+    for name, positional in POSITIONAL.items():
+        assert [a.arg for a in defined[name].args.args] == positional, name
+        keyword_only = [a.arg for a in defined[name].args.kwonlyargs]
+        assert {"filter", "texels", "alpha", "lod"} <= set(keyword_only), name
 
 
 def test_every_function_has_a_docstring():
     for name in API:
         assert len(getattr(mipwarp, name).__doc__ or "") > 40, name
-    for member in ("__init__", "level", "levels"):
-        assert getattr(mipwarp.Mipmap, member).__doc__, member
-    assert "texels" in mipwarp.warpPerspective.__doc__
+    for member in MIPMAP_API:
+        assert len(getattr(mipwarp.Mipmap, member).__doc__ or "") > 20, member
+    for name in POSITIONAL:
+        assert "texels" in getattr(mipwarp, name).__doc__, name
 
 
 @pytest.mark.parametrize("order", ["import cv2, mipwarp", "import mipwarp, cv2"])

@@ -26,10 +26,11 @@ def pattern(h, w, c, dtype):
 
 
 def expected_rectified(path, corners=CORNERS, **options):
-    pyramid, source, _, _ = _io.read_mipmap(path)
+    """The tool's result for a plain image, from the library: the pyramid built from the file's pixels."""
+    source, _ = _io.read_image(path)
     c = _common.parse_corners(corners)
     size = _common.rectified_size(c)
-    return _common.warp(pyramid, source, _common.rectify_homography(c, size), size, **options)
+    return _common.warp(mipwarp.Mipmap(source), source, _common.rectify_homography(c, size), size, **options)
 
 
 @pytest.mark.parametrize("name, channels, dtype, fmt, tolerance", [
@@ -67,17 +68,52 @@ def test_rectify_options_reach_the_warp(tmp_path):
     assert np.abs(got - want / 255.0).max() <= 1e-6  # uint8 written as float is scaled to [0, 1]
 
 
-@pytest.mark.skipif(not shutil.which("maketx"), reason="no maketx")
-def test_rectify_reads_a_tx(tmp_path, capsys):
-    tif, tx, out = (str(tmp_path / n) for n in ("in.tif", "in.tx", "out.png"))
-    _io.write_image(tif, pattern(32, 64, 3, np.uint8))
-    subprocess.run(["maketx", tif, "-o", tx], check=True, capture_output=True)
-    assert rectify.main([tx, out, "--corners", "2,1,60,3,55,30,1,25"]) == 0
+@pytest.fixture
+def custom_tx(tmp_path):
+    """A .tx made by maketx whose levels 1 to 6 are given (--mipimage), each a
+    constant far from the mean of the level below, so that a warp that reads
+    them differs from one on a pyramid rebuilt from level 0. Returns its path
+    and its levels."""
+    if not shutil.which("maketx"):
+        pytest.skip("no maketx")
+    levels = [pattern(32, 64, 3, np.uint8)] + [np.full((32 >> k or 1, 64 >> k, 3), 30 * k, np.uint8)
+                                               for k in range(1, 7)]
+    names = [str(tmp_path / f"level{k}.tif") for k in range(7)]
+    for name, level in zip(names, levels):
+        _io.write_image(name, level)
+    tx = str(tmp_path / "custom.tx")
+    subprocess.run(["maketx", names[0], "-o", tx] + [a for n in names[1:] for a in ("--mipimage", n)],
+                   check=True, capture_output=True)
+    return tx, levels
+
+
+def test_rectify_reads_the_levels_of_a_tx(tmp_path, capsys, custom_tx):
+    tx, levels = custom_tx
+    read, _ = _io.read_levels(tx)
+    assert len(read) == 7 and all(np.array_equal(a, b) for a, b in zip(read, levels))
+    out = str(tmp_path / "out.png")
+    corners, size = "2,1,60,3,55,30,1,25", (7, 4)  # an 8x shrink: 64 texels a pixel, read on level 1 or 2
+    assert rectify.main([tx, out, "--corners", corners, "--size", "7x4"]) == 0
     assert "7 MIP levels" in capsys.readouterr().out
-    levels, _ = _io.read_levels(tx)
-    assert [lv.shape[:2] for lv in levels] == [(32 >> k or 1, 64 >> k) for k in range(7)]
     got, _ = _io.read_image(out)
-    assert np.array_equal(got, expected_rectified(tx, "2,1,60,3,55,30,1,25"))
+    M = _common.rectify_homography(_common.parse_corners(corners), size)
+    assert np.array_equal(got, _common.warp(mipwarp.Mipmap.fromLevels(levels), levels[0], M, size))
+    rebuilt = _common.warp(mipwarp.Mipmap(levels[0]), levels[0], M, size)
+    assert np.abs(got.astype(int) - rebuilt).max() > 50  # the given levels are 30..90, the rebuilt ones about 128
+
+
+def test_plane_reads_the_levels_of_a_tx(tmp_path, capsys, custom_tx):
+    tx, levels = custom_tx
+    out = str(tmp_path / "out.png")
+    camera = ["--size", "80x50", "--height", "0.3", "--pitch", "15", "--yaw", "10"]
+    assert plane.main([tx, out] + camera) == 0
+    assert "7 MIP levels" in capsys.readouterr().out
+    got, _ = _io.read_image(out)
+    M = plane.groundPlaneHomography((64, 32), (80, 50), height=0.3, pitch=15, yaw=10)
+    want = _common.warp(mipwarp.Mipmap.fromLevels(levels), levels[0], M, (80, 50), border="wrap")
+    assert np.array_equal(got, want)
+    rebuilt = _common.warp(mipwarp.Mipmap(levels[0]), levels[0], M, (80, 50), border="wrap")
+    assert np.abs(got.astype(int) - rebuilt).max() > 50
 
 
 @pytest.mark.skipif(not shutil.which("maketx"), reason="no maketx")

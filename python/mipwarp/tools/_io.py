@@ -95,16 +95,16 @@ def check_levels(path: str, levels: list[np.ndarray]) -> None:
 
 
 def read_mipmap(path: str) -> tuple[mipwarp.Mipmap, np.ndarray, int, str]:
-    """The file as a pyramid: its own MIP levels (a .tx made by maketx) where the
-    mipwarp module can take them (``Mipmap.fromLevels``), else built from level 0.
+    """The file as a pyramid: its own MIP levels (a .tx made by maketx), or
+    built from level 0 where it holds one level.
 
     Returns the Mipmap, level 0, the number of levels the file holds, and its format name.
     """
     levels, fmt = read_levels(path)
+    if len(levels) == 1:
+        return mipwarp.Mipmap(levels[0]), levels[0], 1, fmt
     check_levels(path, levels)
-    if len(levels) > 1 and hasattr(mipwarp.Mipmap, "fromLevels"):
-        return mipwarp.Mipmap.fromLevels(levels), levels[0], len(levels), fmt
-    return mipwarp.Mipmap(levels[0]), levels[0], len(levels), fmt
+    return mipwarp.Mipmap.fromLevels(levels), levels[0], len(levels), fmt
 
 
 def check_writable(path: str) -> None:
