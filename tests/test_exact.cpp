@@ -45,13 +45,14 @@ TEST_P(EveryType, IntegerTranslationIsExact) {
 }
 
 TEST_P(EveryType, ShrinkMatchesAcrossDepthsAndChannels) {
-    // The same scene in every type agrees with its float rendering to rounding.
+    // The same scene in every type agrees to rounding with its rendering in
+    // another float depth: CV_64F for the others, CV_32F for CV_64F.
     const int depth = std::get<0>(GetParam()), cn = std::get<1>(GetParam());
     const cv::Mat src8 = randomImage(cv::Size(40, 40), CV_MAKETYPE(CV_8U, cn));
     cv::Mat src, srcF;
     const double scale = depth == CV_16U ? 257.0 : depth == CV_8U ? 1.0 : 1.0 / 255;
     src8.convertTo(src, depth, scale);
-    src8.convertTo(srcF, CV_64F, scale);
+    src8.convertTo(srcF, depth == CV_64F ? CV_32F : CV_64F, scale);
     const cv::Matx33d M = shrinkBy(2.7) * cv::Matx33d(1, 0.2, 0, -0.1, 1, 3, 0.001, 0, 1);
     cv::Mat dst, ref;
     mw::warpPerspective(src, dst, M, cv::Size(14, 14), cv::INTER_LINEAR, cv::BORDER_REFLECT, cv::Scalar(),

@@ -126,21 +126,64 @@ TEST(Magnification, MatchesCvWarpPerspectiveForEachInterpolation) {
             cv::warpPerspective(src, theirs, zoom, cv::Size(56, 46), interp, cv::BORDER_REFLECT);
             cv::Mat diff;
             cv::absdiff(ours(interior), theirs(interior), diff);
-            // Nearest: ties at rounding may pick the neighbour on a handful of pixels.
-            const double tol = interp == cv::INTER_NEAREST ? 255 : interp == cv::INTER_LINEAR ? 6 : 12;
+            if (interp == cv::INTER_NEAREST) {
+                // The same texel but for ties at rounding, at most 1% of the pixels (measured: none).
+                cv::Mat differs;
+                cv::transform(diff, differs, cv::Matx13f(1, 1, 1));
+                EXPECT_LE(cv::countNonZero(differs), interior.area() / 100) << "filter " << filter;
+                continue;
+            }
+            // cv::warpPerspective rounds coordinates to 1/32 pixel (measured: at most 5 and 6).
+            const double tol = interp == cv::INTER_LINEAR ? 6 : 12;
             EXPECT_LE(cv::norm(diff, cv::NORM_INF), tol) << "filter " << filter << " interp " << interp;
             EXPECT_LE(cv::mean(diff)[0], 1.5) << "filter " << filter << " interp " << interp;
         }
 }
 
-// Eq. 1 at M = 16: a footprint whose bounding box is 16 texels on its long
-// side reads level floor(log2(16 / 4)) = 2; a box filter there averages
-// exactly the 4x4 level-2 texels of a 4x4-aligned 16x16 footprint.
+// Eq. 1 picks level floor(log2(side / sqrt(M))) for a footprint whose bounding
+// box is `side` texels on its long side: for a 10x10 footprint, 3, 2, 1 and 0 at
+// M = 1, 4, 16 and 64. With a box (alpha = 0) the pixel is the mean of that
+// level's texels whose centres lie inside the footprint; the footprints are
+// offset from the levels' grids so that each level gives a visibly different
+// mean (by 0.04 at least, checked to 0.01), and so that no texel centre lies
+// on an edge (checked).
 TEST(GaussianFilter, PaperLevelOfDetailFollowsEquationOne) {
     const cv::Mat src = randomImage(cv::Size(128, 128), CV_32FC1);
     const mw::Mipmap pyr(src);
-    cv::Mat dst, area;
-    mw::warpPerspective(pyr, dst, shrinkBy(16), cv::Size(8, 8), cv::INTER_LINEAR, cv::BORDER_REFLECT, cv::Scalar(),
-                        gaussian(0.f, mw::LOD_PAPER, 16));
-    EXPECT_LE(maxDiff(dst, pyr.level(4)), 1e-5);
+    const double s = 10, t = 3.3; // destination pixel x covers source [s x + t - s/2, s x + t + s/2]
+    const cv::Matx33d toSource(s, 0, t, 0, s, t, 0, 0, 1);
+    const cv::Rect interior(1, 1, 11, 11); // the pixels whose footprint lies inside the source
+    // The box mean on level k of every interior pixel.
+    const auto boxMeans = [&](int k) {
+        const cv::Mat& level = pyr.level(k);
+        const double scale = 1.0 / (1 << k);
+        cv::Mat means(interior.size(), CV_32FC1);
+        for (int y = 0; y < means.rows; ++y)
+            for (int x = 0; x < means.cols; ++x) {
+                const auto range = [&](int d) { // the footprint's edges in level-k coordinates (footprint.hpp toLevel)
+                    return cv::Vec2d((s * (d - 0.5) + t + 0.5) * scale - 0.5, (s * (d + 0.5) + t + 0.5) * scale - 0.5);
+                };
+                const cv::Vec2d u = range(interior.x + x), v = range(interior.y + y);
+                double sum = 0;
+                int n = 0;
+                for (int j = (int)std::ceil(v[0]); j <= v[1]; ++j)
+                    for (int i = (int)std::ceil(u[0]); i <= u[1]; ++i) {
+                        sum += level.at<float>(j, i);
+                        ++n;
+                    }
+                for (double edge : {u[0], u[1], v[0], v[1]})
+                    EXPECT_GT(std::abs(edge - std::round(edge)), 1e-3) << "a texel centre on an edge, level " << k;
+                means.at<float>(y, x) = (float)(sum / n);
+            }
+        return means;
+    };
+    for (const auto& [texels, level] : {std::pair<int, int>{1, 3}, {4, 2}, {16, 1}, {64, 0}}) {
+        cv::Mat dst;
+        mw::warpPerspective(pyr, dst, toSource, cv::Size(12, 12), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+                            cv::BORDER_REFLECT, cv::Scalar(), gaussian(0.f, mw::LOD_PAPER, texels));
+        const cv::Mat expected = boxMeans(level);
+        EXPECT_LE(maxDiff(dst(interior), expected), 1e-5) << "M " << texels << " level " << level;
+        for (int other : {level - 1, level + 1})
+            if (other >= 0) EXPECT_GT(maxDiff(boxMeans(other), expected), 0.01) << "levels " << level << ", " << other;
+    }
 }

@@ -161,8 +161,10 @@ std::vector<BadInput> badInputs() {
         {"RemapMapType64F", "maps", remapWith(kSrc, cv::Mat(4, 4, CV_64FC2, cv::Scalar(1, 1)))},
         {"RemapMap1AloneOneChannel", "maps", remapWith(kSrc, cv::Mat(4, 4, CV_32FC1, cv::Scalar(1)))},
         {"RemapMapPair32FC2With32FC1", "maps", remapWith(kSrc, cv::Mat(4, 4, CV_32FC2, cv::Scalar(1, 1)), cv::Mat(4, 4, CV_32FC1, cv::Scalar(1)))},
+        {"RemapMapPair16SC2With32FC1", "unsupported maps CV_16SC2 and CV_32FC1", remapWith(kSrc, cv::Mat(4, 4, CV_16SC2, cv::Scalar(1, 1)), cv::Mat(4, 4, CV_32FC1, cv::Scalar(1)))},
         {"RemapInterpolationWarpFlag", "interpolation", remapWith(kSrc, cv::Mat(4, 4, CV_32FC2, cv::Scalar(1, 1)), cv::Mat(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP)},
         {"RemapInterpolationMax", "interpolation", remapWith(kSrc, cv::Mat(4, 4, CV_32FC2, cv::Scalar(1, 1)), cv::Mat(), cv::INTER_MAX)},
+        {"RemapInterpolationUnknownBit", "interpolation must be an INTER_* value", remapWith(kSrc, cv::Mat(4, 4, CV_32FC2, cv::Scalar(1, 1)), cv::Mat(), 9)},
         {"RemapBorder", "borderMode", remapWith(kSrc, cv::Mat(4, 4, CV_32FC2, cv::Scalar(1, 1)), cv::Mat(), cv::INTER_LINEAR, 9)},
         {"RemapTexels", "texels", [] {
              cv::Mat d;

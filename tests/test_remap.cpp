@@ -158,26 +158,6 @@ TEST(Remap, TransparentBorderLeavesPixelsOutsideTheSourceUntouched) {
     EXPECT_GE(lo, 0.0);
 }
 
-TEST(Remap, BadMapsThrow) {
-    const cv::Mat src(20, 20, CV_8UC1, cv::Scalar(7));
-    const cv::Mat mapx(10, 10, CV_32FC1, cv::Scalar(1)), mapy(10, 10, CV_32FC1, cv::Scalar(1));
-    cv::Mat dst;
-    const auto call = [&](cv::InputArray m1, cv::InputArray m2, int interpolation) {
-        cv::mipwarp::remap(src, dst, m1, m2, interpolation);
-    };
-    EXPECT_THROW(call(cv::Mat(), cv::noArray(), cv::INTER_LINEAR), cv::Exception);             // empty
-    EXPECT_THROW(call(mapx, cv::noArray(), cv::INTER_LINEAR), cv::Exception);                  // no y map
-    EXPECT_THROW(call(mapx, cv::Mat(9, 10, CV_32FC1), cv::INTER_LINEAR), cv::Exception);       // sizes differ
-    EXPECT_THROW(call(cv::Mat(10, 10, CV_64FC2), cv::noArray(), cv::INTER_LINEAR), cv::Exception);
-    EXPECT_THROW(call(cv::Mat(10, 10, CV_16SC2), mapx, cv::INTER_LINEAR), cv::Exception);      // wrong index map
-    EXPECT_THROW(call(mapx, mapy, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP), cv::Exception);    // not a remap flag
-    EXPECT_THROW(call(mapx, mapy, 9), cv::Exception);                                         // unknown interpolation
-    EXPECT_THROW(cv::mipwarp::remap(src, dst, mapx, mapy, cv::INTER_LINEAR, 42), cv::Exception); // unknown border
-    cv::Mat map(10, 10, CV_32FC2, cv::Scalar(1, 1));
-    EXPECT_THROW(cv::mipwarp::remap(cv::Mat(10, 10, CV_32FC2), map, map, cv::noArray(), cv::INTER_LINEAR),
-                 cv::Exception); // dst is the map
-}
-
 // A 3x shrink of a periodic texture, its x coordinate wrapped into the source
 // so that the map has seams every few pixels: the one-sided differences at the
 // seams are exact for this affine map, so under BORDER_WRAP it renders as the
