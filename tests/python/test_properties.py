@@ -87,6 +87,15 @@ LANCZOS_BELOW_A_TEXEL_CENTRE = case((3, 3), np.float32, [[1, 0, 0], [0, 1, -1e-9
 NEAREST_MAGNIFIED_UINT16 = case((1, 1), np.uint16, np.diag([20.08553692, 33.11545196, 1.0]), (1, 1),
                                 cv2.INTER_NEAREST | cv2.WARP_INVERSE_MAP, cv2.BORDER_REPLICATE, texels=57,
                                 lod=mipwarp.LOD_PAPER)
+# Found by the default profile with mipwarp imported from the source tree: a
+# constant uint8 image magnified 2.7x along x with INTER_CUBIC, the border value
+# the same constant, became 150 where it is 128 (issue 12).
+CUBIC_MAGNIFIED_AT_A_CONSTANT_BORDER = case((1, 2), np.uint8, np.diag([np.e, 1.0, 1.0]), (2, 1), cv2.INTER_CUBIC,
+                                            cv2.BORDER_CONSTANT, texels=1)
+# Found by the explore profile: the same with a rotation by 1 radian.
+CUBIC_ROTATED_AT_A_CONSTANT_BORDER = case((2, 2), np.uint8, [[np.cos(1), -np.sin(1), 0], [np.sin(1), np.cos(1), 0],
+                                                              [0, 0, 1]], (1, 2), cv2.INTER_CUBIC,
+                                          cv2.BORDER_CONSTANT, texels=1)
 
 
 def scale(dtype):
@@ -123,6 +132,10 @@ def test_shape_dtype_finite_and_in_range(w, border_fraction, fill_fraction):
 @example(LANCZOS_BELOW_A_TEXEL_CENTRE, 0.25)
 @example(NEAREST_MAGNIFIED_UINT16, 0.75).xfail(
     raises=AssertionError, reason="issue 12: a constant uint16 image magnified with INTER_NEAREST is not constant")
+@example(CUBIC_MAGNIFIED_AT_A_CONSTANT_BORDER, 0.5).xfail(
+    raises=AssertionError, reason="issue 12: INTER_CUBIC's weights at a constant border do not sum to one")
+@example(CUBIC_ROTATED_AT_A_CONSTANT_BORDER, 0.5).xfail(
+    raises=AssertionError, reason="issue 12: INTER_CUBIC's weights at a constant border do not sum to one")
 def test_constant_image_stays_constant(w, level):
     value = level * scale(w["dtype"])
     if np.issubdtype(w["dtype"], np.integer):
