@@ -13,6 +13,11 @@ the fields ``input``, ``output`` (optional: OUTDIR/<input's name>),
 ``homography`` (9 numbers row by row, source to destination pixels; in CSV as
 columns h00..h22 or one ``homography`` column of 9 space-separated numbers) and
 ``size`` (optional "WxH"; default --size, else the input's size).
+
+Nothing is lost: before any work, two jobs that would write one file (as
+``a/x.png`` and ``b/x.png`` into one --outdir do) are refused, naming both
+inputs; an output that is an input is refused, always; an output that exists
+is refused without --overwrite.
 """
 
 from __future__ import annotations
@@ -105,14 +110,38 @@ def read_list(path: str) -> list[dict]:
     return records
 
 
+def check_outputs(groups: list[Group], overwrite: bool) -> None:
+    """Raises unless every job writes a file of its own that is no input, and
+    that does not exist yet unless `overwrite`."""
+    inputs = {os.path.realpath(g.input) for g in groups}
+    writers: dict[str, str] = {}
+    for g in groups:
+        for job in g.jobs:
+            target = os.path.realpath(job.output)
+            if target in writers:
+                raise ToolError(f"'{writers[target]}' and '{g.input}' would both be written to '{job.output}': "
+                                "give the jobs outputs of their own (a --list with 'output')")
+            writers[target] = g.input
+            if target in inputs:
+                raise ToolError(f"the output '{job.output}' is an input: mipwarp-batch never overwrites its inputs")
+    existing = [job.output for g in groups for job in g.jobs if os.path.lexists(job.output)]
+    if existing and not overwrite:
+        more = f" (and {len(existing) - 1} more)" if len(existing) > 1 else ""
+        raise ToolError(f"the output '{existing[0]}'{more} exists: give --overwrite to replace it")
+
+
 def plan(args) -> list[Group]:
     """The groups of jobs, one per source, in the order the sources first appear."""
     default_size = c.parse_size(args.size) if args.size else (0, 0)
     if args.list:
         records = read_list(args.list)
+        if not records:
+            raise ToolError(f"the job list '{args.list}' holds no jobs")
     else:
         if args.homography is None:
             raise ToolError("give --homography or --list (see --help)")
+        if not args.inputs:
+            raise ToolError("no input images: give them before --homography, or a --list (see --help)")
         records = [{"input": name, "homography": args.homography.replace(",", " ")} for name in args.inputs]
     groups: dict[str, Group] = {}
     for i, record in enumerate(records):
@@ -125,6 +154,7 @@ def plan(args) -> list[Group]:
         output = str(record.get("output") or os.path.join(args.outdir, os.path.basename(source)))
         size = c.parse_size(str(record["size"])) if record.get("size") else default_size
         groups.setdefault(source, Group(source)).jobs.append(Job(output, _homography(record, where), size))
+    check_outputs(list(groups.values()), args.overwrite)
     return list(groups.values())
 
 
@@ -147,6 +177,7 @@ def parser() -> c.Parser:
     p.add_argument("--jobs", type=int, default=os.cpu_count(), metavar="N", help="local worker processes")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run on the Dask distributed cluster whose scheduler is at ADDRESS (tcp://host:8786)")
+    p.add_argument("--overwrite", action="store_true", help="replace outputs that exist (never an input)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     return p
 
@@ -162,25 +193,65 @@ def _local(groups, options, jobs):
             yield futures[future], future.result()
 
 
-def _dask(groups, options, address):
+#: Seconds to wait for the Dask scheduler to answer, and for a first worker.
+CONNECT_TIMEOUT = 10
+
+
+def _connect(address: str, quiet: bool):
+    """A Client of the Dask scheduler at `address` whose workers can run the
+    jobs, or a ToolError within about CONNECT_TIMEOUT seconds."""
+    from distributed import Client
+
+    if not quiet:
+        print(f"mipwarp-batch: connecting to the Dask scheduler at {address} ...", file=sys.stderr, flush=True)
+    try:
+        client = Client(address, timeout=CONNECT_TIMEOUT)
+    except (OSError, TimeoutError) as e:
+        raise ToolError(f"cannot connect to the Dask scheduler at {address}: {e}") from None
+    try:
+        try:
+            client.wait_for_workers(1, timeout=CONNECT_TIMEOUT)
+        except TimeoutError:
+            raise ToolError(f"the Dask scheduler at {address} has no workers (waited {CONNECT_TIMEOUT} s)") from None
+
+        def missing():  # runs on each worker: a nested function travels by value, not by its module's name
+            try:
+                import mipwarp.tools.batch  # noqa: F401
+            except ImportError as e:  # the package that is missing, not the module that needed it
+                return e.name.partition(".")[0] if e.name else str(e)
+            return None
+
+        lacking = {worker: name for worker, name in client.run(missing).items() if name}
+        if lacking:
+            workers = sorted(lacking)
+            where = (f"the Dask worker {workers[0]}" if len(workers) == 1 else
+                     f"{len(workers)} Dask workers ({', '.join(workers)})")
+            raise ToolError(f"{where} of the scheduler at {address} cannot import "
+                            f"{', '.join(sorted(set(lacking.values())))}: install mipwarp (with OpenImageIO) there")
+    except BaseException:
+        client.close()
+        raise
+    return client
+
+
+def _dask(groups, options, client):
     """(group, results) as each group finishes, from a Dask distributed cluster."""
-    from distributed import Client, as_completed
+    from distributed import as_completed
 
-    with Client(address) as client:
-        futures = {client.submit(run_group, g, options, pure=False): g for g in groups}
-        for future in as_completed(futures):
-            yield futures[future], future.result()
+    futures = {client.submit(run_group, g, options, pure=False): g for g in groups}
+    for future in as_completed(futures):
+        try:
+            results = future.result()
+        except Exception as e:  # a worker that joined after the check, or one that died
+            raise ToolError(f"a Dask worker failed on '{futures[future].input}': {type(e).__name__}: "
+                            f"{' '.join(str(e).split())}") from None
+        yield futures[future], results
 
 
-def batch(argv: list[str] | None) -> int:
-    a = parser().parse_args(argv)
-    if a.outdir and not os.path.isdir(a.outdir):
-        raise ToolError(f"the output folder '{a.outdir}' does not exist")
-    options = Options(a.filter, a.texels, a.border, c.border_value(a.border_value), c.DEPTHS[a.depth])
-    groups = plan(a)
-    finished = _dask(groups, options, a.scheduler) if a.scheduler else _local(groups, options, a.jobs)
+def _report(groups, finished, quiet: bool) -> int:
+    """Counts the results as they come, reports the failures; the exit code."""
     failures = []
-    with tqdm(total=sum(len(g.jobs) for g in groups), unit="image", disable=a.quiet, file=sys.stderr) as bar:
+    with tqdm(total=sum(len(g.jobs) for g in groups), unit="image", disable=quiet, file=sys.stderr) as bar:
         for _, results in finished:
             failures += [(out, err) for out, err in results if err]
             bar.update(len(results))
@@ -189,6 +260,18 @@ def batch(argv: list[str] | None) -> int:
     done = sum(len(g.jobs) for g in groups) - len(failures)
     print(f"{done} written, {len(failures)} failed, from {len(groups)} sources")
     return 1 if failures else 0
+
+
+def batch(argv: list[str] | None) -> int:
+    a = parser().parse_args(argv)
+    if a.outdir and not os.path.isdir(a.outdir):
+        raise ToolError(f"the output folder '{a.outdir}' does not exist")
+    options = Options(a.filter, a.texels, a.border, c.border_value(a.border_value), c.DEPTHS[a.depth])
+    groups = plan(a)
+    if not a.scheduler:
+        return _report(groups, _local(groups, options, a.jobs), a.quiet)
+    with _connect(a.scheduler, a.quiet) as client:
+        return _report(groups, _dask(groups, options, client), a.quiet)
 
 
 def main(argv: list[str] | None = None) -> int:
