@@ -38,13 +38,20 @@ def test_stub_and_marker_are_installed():
         assert {"filter", "texels", "alpha", "lod"} <= set(keyword_only), name
 
 
+def described(obj):
+    """The docstring without the signature nanobind puts first (which alone would pass for one)."""
+    doc = obj.__doc__ or ""
+    name = getattr(obj, "__name__", "")
+    return doc.partition("\n\n")[2] if name and doc.startswith(name + "(") else doc
+
+
 def test_every_function_has_a_docstring():
     for name in API:
-        assert len(getattr(mipwarp, name).__doc__ or "") > 40, name
+        assert len(described(getattr(mipwarp, name))) > 40, name
     for member in MIPMAP_API:
-        assert len(getattr(mipwarp.Mipmap, member).__doc__ or "") > 20, member
+        assert len(described(getattr(mipwarp.Mipmap, member))) > 20, member
     for name in POSITIONAL:
-        assert "texels" in getattr(mipwarp, name).__doc__, name
+        assert "texels read per output pixel" in described(getattr(mipwarp, name)), name
 
 
 @pytest.mark.parametrize("order", ["import cv2, mipwarp", "import mipwarp, cv2"])
