@@ -100,7 +100,7 @@ def test_bad_mipmap_arguments():
         pyramid.level(pyramid.levels)
     with pytest.raises(ValueError, match="index must not be negative"):
         pyramid.level(-1)
-    with pytest.raises(TypeError):
+    with pytest.raises(TypeError, match="incompatible function arguments"):
         pyramid.level("0")
 
 

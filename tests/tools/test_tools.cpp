@@ -39,7 +39,7 @@ TEST_F(Rectify, KeepsTypeChannelsAndFormatOfEveryKindOfFile) {
         EXPECT_NE(r.out.find("homography"), std::string::npos);
         OIIO::TypeDesc format;
         const cv::Mat got = io::readImage(out, &format);
-        const cv::Mat want = expectedRectified(io::readMipmap(path(c.name)));
+        const cv::Mat want = expectedRectified(Mipmap(io::readImage(path(c.name))));
         EXPECT_EQ(format, c.format) << c.name;
         EXPECT_EQ(got.type(), c.type) << c.name;
         EXPECT_EQ(got.size(), cv::Size(35, 22)) << c.name; // the longer edges: 34.7 and 22.3 pixels
@@ -69,17 +69,30 @@ TEST_F(Rectify, OptionsReachTheWarp) {
     EXPECT_LE(maxDifference(got, want), 1e-6);
 }
 
+// A .tx whose levels 1 to 6 are given to maketx (--mipimage), each a constant
+// far from the mean of the level below, so that a warp that reads them differs
+// from one on a pyramid rebuilt from level 0.
 TEST_F(Rectify, ReadsATxWithItsOwnLevels) {
     if (std::string(MIPWARP_MAKETX).find("NOTFOUND") != std::string::npos) GTEST_SKIP() << "no maketx";
-    io::writeImage(path("in.tif"), pattern({64, 32}, CV_8UC3));
-    ASSERT_EQ(run(MIPWARP_MAKETX, path("in.tif") + " -o " + path("in.tx"), dir_).code, 0);
-    const Outcome r = run(MIPWARP_RECTIFY, path("in.tx") + " " + path("out.png") + " --corners 2,1,60,3,55,30,1,25", dir_);
+    std::vector<cv::Mat> levels{pattern({64, 32}, CV_8UC3)};
+    io::writeImage(path("level0.tif"), levels[0]);
+    std::string args = path("level0.tif") + " -o " + path("in.tx");
+    for (int k = 1; k <= 6; ++k) {
+        levels.push_back(cv::Mat(std::max(32 >> k, 1), 64 >> k, CV_8UC3, cv::Scalar::all(30 * k)));
+        io::writeImage(path("level" + std::to_string(k) + ".tif"), levels.back());
+        args += " --mipimage " + path("level" + std::to_string(k) + ".tif");
+    }
+    ASSERT_EQ(run(MIPWARP_MAKETX, args, dir_).code, 0);
+    const Outcome r = run(MIPWARP_RECTIFY,
+                          path("in.tx") + " " + path("out.png") + " --corners 2,1,60,3,55,30,1,25 --size 7x4", dir_);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("7 MIP levels"), std::string::npos) << r.out;
-    const Corners corners = parseCorners("2,1,60,3,55,30,1,25");
-    const cv::Size size = rectifiedSize(corners);
-    const cv::Mat want = warp(io::readMipmap(path("in.tx")), rectifyHomography(corners, size), size, WarpOptions());
-    EXPECT_EQ(maxDifference(io::readImage(path("out.png")), want), 0.0);
+    const cv::Size size(7, 4); // an 8x shrink: 64 texels a pixel, read on level 1 or 2
+    const cv::Matx33d M = rectifyHomography(parseCorners("2,1,60,3,55,30,1,25"), size);
+    const cv::Mat got = io::readImage(path("out.png"));
+    EXPECT_EQ(maxDifference(got, warp(Mipmap::fromLevels(levels), M, size, WarpOptions())), 0.0);
+    // The given levels are 30..90, the rebuilt ones about 128.
+    EXPECT_GT(maxDifference(got, warp(Mipmap(levels[0]), M, size, WarpOptions())), 50.0);
 }
 
 TEST_F(Rectify, ErrorsAreOneLineWithAFailingCodeAndNoOutput) {
