@@ -123,7 +123,7 @@ TEST(FastPaths, CoverageRowWeightsMatchTheReferenceKernel) {
         const glm::vec2 corners[4] = {{-0.5f, -0.5f}, {0.5f, -0.5f}, {0.5f, 0.5f}, {-0.5f, 0.5f}};
         for (int i = 0; i < 4; ++i)
             q.p[i] = centre + J * corners[i] * (1.0f + rng.uniform(-0.2f, 0.2f));
-        mw::EdgeCoverage edges;
+        mw::EdgeCoverage<float> edges;
         if (!edges.build(q)) continue;
         for (const auto& profile : profiles)
             for (int stride = 1; stride <= 3; ++stride) {

@@ -89,12 +89,9 @@ std::vector<BadInput> badInputs() {
         {"EmptySourceAffine", "src", [] { cv::Mat d; mw::warpAffine(cv::Mat(), d, cv::Matx23d(1, 0, 0, 0, 1, 0), cv::Size(4, 4)); }},
         {"EmptyMipmap", "Mipmap: src", [] { mw::Mipmap m{cv::Mat()}; }},
         {"Depth8S", "src", perspective(cv::Mat(4, 4, CV_8S, cv::Scalar(1)), eye)},
-        {"Depth16S", "src", perspective(cv::Mat(4, 4, CV_16S, cv::Scalar(1)), eye)},
         {"Depth32S", "src", perspective(cv::Mat(4, 4, CV_32S, cv::Scalar(1)), eye)},
         {"Depth16F", "src", perspective(cv::Mat(4, 4, CV_16F, cv::Scalar(1)), eye)},
-        {"FiveChannels", "src", perspective(cv::Mat(4, 20, CV_8U, cv::Scalar(1)).reshape(5), eye)},
         {"MipmapDepth32S", "Mipmap: src", [] { mw::Mipmap m{cv::Mat(4, 4, CV_32S, cv::Scalar(1))}; }},
-        {"MipmapSixChannels", "Mipmap: src", [] { mw::Mipmap m{cv::Mat(4, 24, CV_32F, cv::Scalar(1)).reshape(6)}; }},
         {"ThreeDimensionalSource", "src", [] {
              const int sizes[] = {2, 3, 4};
              cv::Mat d;
@@ -126,14 +123,6 @@ std::vector<BadInput> badInputs() {
         {"MPlusInf", "M", perspective(kSrc, eyeWith(1, 1, kInf))},
         {"MMinusInf32F", "M", perspective(kSrc, eyeWith(2, 0, -kInf, CV_32F))},
         {"MAffineNaN", "M", affine(cv::Mat(cv::Matx23d(1, 0, kNaN, 0, 1, 0)))},
-        {"MAllZero", "M", perspective(kSrc, cv::Mat::zeros(3, 3, CV_64F))},
-        {"MAllZero32F", "M", perspective(kSrc, cv::Mat::zeros(3, 3, CV_32F))},
-        {"MSingularRank2", "M", perspective(kSrc, cv::Mat(cv::Matx33d(1, 2, 3, 2, 4, 6, 0, 0, 1)))},
-        {"MSingularRank1", "M", perspective(kSrc, cv::Mat(cv::Matx33d(1, 1, 1, 2, 2, 2, 3, 3, 3)))},
-        {"MNearlySingular", "M", perspective(kSrc, cv::Mat(cv::Matx33d(1, 0, 0, 0, 1e-15, 0, 0, 0, 1)))},
-        {"MSingularInverseMap", "M", perspective(kSrc, cv::Mat::zeros(3, 3, CV_64F), cv::Size(8, 8), cv::WARP_INVERSE_MAP)},
-        {"MAffineSingular", "M", affine(cv::Mat(cv::Matx23d(1, 2, 0, 2, 4, 0)))},
-        {"MAffineZero", "M", affine(cv::Mat::zeros(2, 3, CV_64F))},
         {"TexelsZero", "texels", withParams([](mw::WarpParams& p) { p.texels = 0; })},
         {"TexelsNegative", "texels", withParams([](mw::WarpParams& p) { p.texels = -5; })},
         {"TexelsAbove1024", "texels", withParams([](mw::WarpParams& p) { p.texels = 1025; })},
@@ -148,9 +137,7 @@ std::vector<BadInput> badInputs() {
         {"LodNegative", "lod", withParams([](mw::WarpParams& p) { p.lod = -1; })},
         {"BorderNegative", "borderMode", perspective(kSrc, eye, cv::Size(8, 8), cv::INTER_LINEAR, -1)},
         {"BorderSix", "borderMode", perspective(kSrc, eye, cv::Size(8, 8), cv::INTER_LINEAR, 6)},
-        {"BorderIsolated", "borderMode", perspective(kSrc, eye, cv::Size(8, 8), cv::INTER_LINEAR, cv::BORDER_ISOLATED)},
-        {"BorderReflect101Isolated", "borderMode",
-         perspective(kSrc, eye, cv::Size(8, 8), cv::INTER_LINEAR, cv::BORDER_REFLECT_101 | cv::BORDER_ISOLATED)},
+        {"BorderSevenIsolated", "borderMode", perspective(kSrc, eye, cv::Size(8, 8), cv::INTER_LINEAR, 7 | cv::BORDER_ISOLATED)},
         {"FlagsInterMax", "flags", perspective(kSrc, eye, cv::Size(8, 8), cv::INTER_MAX)},
         {"FlagsUnknownBit", "flags", perspective(kSrc, eye, cv::Size(8, 8), cv::INTER_LINEAR | 32)},
         {"FlagsNegative", "flags", perspective(kSrc, eye, cv::Size(8, 8), -1)},
@@ -175,7 +162,7 @@ std::vector<BadInput> badInputs() {
              cv::Mat map(4, 4, CV_32FC2, cv::Scalar(1, 1));
              mw::remap(kSrc, map, map, cv::noArray(), cv::INTER_LINEAR);
          }},
-        {"MipmapOverloadBadM", "M", [] { cv::Mat d; mw::warpPerspective(mw::Mipmap(kSrc), d, cv::Mat::zeros(3, 3, CV_64F), cv::Size(4, 4)); }},
+        {"MipmapOverloadBadM", "M", [] { cv::Mat d; mw::warpPerspective(mw::Mipmap(kSrc), d, eyeWith(1, 2, kNaN), cv::Size(4, 4)); }},
         {"MipmapOverloadBadDsize", "dsize", [] { cv::Mat d; mw::warpAffine(mw::Mipmap(kSrc), d, cv::Matx23d(1, 0, 0, 0, 1, 0), cv::Size(-3, 4)); }},
         {"MipmapOverloadBadTexels", "texels", [] {
              cv::Mat d;

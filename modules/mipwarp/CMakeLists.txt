@@ -5,6 +5,8 @@ add_library(mipwarp
   src/mipmap.cpp
   src/warp.cpp
   src/warp_driver.cpp
+  src/nearest.cpp
+  src/nearest_points.cpp
   src/footprint_status.cpp
   src/homography_footprints.cpp
   src/remap.cpp
@@ -16,6 +18,9 @@ target_include_directories(mipwarp PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(mipwarp PUBLIC opencv_core opencv_imgproc PRIVATE $<BUILD_INTERFACE:glm::glm>) # header-only: nothing to export
 target_compile_options(mipwarp PRIVATE -Wall -Wextra)
+# cv2's INTER_NEAREST points are plain float arithmetic: a contracted
+# multiply-add (-march with FMA) would move its ties.
+set_source_files_properties(src/nearest_points.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -28,6 +28,7 @@ namespace {
 const std::pair<nb::dlpack::dtype, int> kDepths[] = {
     {nb::dtype<uint8_t>(), CV_8U},
     {nb::dtype<uint16_t>(), CV_16U},
+    {nb::dtype<int16_t>(), CV_16S},
     {nb::dtype<float>(), CV_32F},
     {nb::dtype<double>(), CV_64F},
 };
@@ -89,15 +90,16 @@ Array readArray(nb::handle obj, const char *name, int &depth, int &cn) {
         throw nb::value_error(("mipwarp: " + std::string(name) + " must be a writable array").c_str());
     if (!a.is_valid() || (depth = depthOf(a.dtype())) < 0)
         throw nb::type_error(("mipwarp: " + std::string(name) +
-                              " must be a numpy array of dtype uint8, uint16, float32 or float64, got " +
+                              " must be a numpy array of dtype uint8, uint16, int16, float32 or float64, got " +
                               describe(obj)).c_str());
     if (a.ndim() != 2 && a.ndim() != 3)
         throw nb::value_error(("mipwarp: " + std::string(name) + " must be shaped (h, w) or (h, w, c), got " +
                                std::to_string(a.ndim()) + " dimensions").c_str());
-    cn = a.ndim() == 3 ? (int)a.shape(2) : 1;
-    if (cn < 1 || cn > 4)
-        throw nb::value_error(("mipwarp: " + std::string(name) + " must have 1 to 4 channels, got " +
-                               std::to_string(cn)).c_str());
+    const size_t channels = a.ndim() == 3 ? a.shape(2) : 1;
+    if (channels < 1 || channels > CV_CN_MAX)
+        throw nb::value_error(("mipwarp: " + std::string(name) + " must have 1 to " + std::to_string(CV_CN_MAX) +
+                               " channels, got " + std::to_string(channels)).c_str());
+    cn = (int)channels;
     if (a.shape(0) == 0 || a.shape(1) == 0 || a.shape(0) > INT_MAX || a.shape(1) > INT_MAX)
         throw nb::value_error(("mipwarp: " + std::string(name) + " must have between 1 and INT_MAX rows and columns, got " +
                                std::to_string(a.shape(0)) + "x" + std::to_string(a.shape(1))).c_str());
@@ -379,8 +381,8 @@ centres at integers, dsize as (width, height), WARP_INVERSE_MAP, border modes),
 but every output pixel is filtered over its footprint in the source, read on a
 MIPmap pyramid, so minification does not alias.
 
-src: a (h, w) or (h, w, c) array (c = 1..4) of dtype uint8, uint16, float32 or
-    float64, any strides, or a Mipmap built once to warp it many times.
+src: a (h, w) or (h, w, c) array (c = 1..512) of dtype uint8, uint16, int16,
+    float32 or float64, any strides, or a Mipmap built once to warp it many times.
 M: the transformation matrix, any array of real numbers or nested list.
 dsize: (width, height) of the output; (0, 0) means the size of src.
 dst: an array to fill, of the output's shape and the dtype of src (returned);
@@ -436,8 +438,8 @@ mapped through the maps (its corners interpolated from neighbouring entries;
 seams, invalid entries and the maps' edges fall back to one-sided
 differences), so where the maps shrink the image it does not alias.
 
-src: a (h, w) or (h, w, c) array (c = 1..4) of dtype uint8, uint16, float32 or
-    float64, any strides, or a Mipmap built once to warp it many times.
+src: a (h, w) or (h, w, c) array (c = 1..512) of dtype uint8, uint16, int16,
+    float32 or float64, any strides, or a Mipmap built once to warp it many times.
 map1: the x coordinates, (h, w) float32; or the points, (h, w, 2) float32; or
     the fixed-point points of cv2.convertMaps, (h, w, 2) int16.
 map2: the y coordinates, (h, w) float32, with a float32 x map; None with
@@ -499,8 +501,8 @@ A Mipmap is immutable and may be shared by any number of threads.)")
         .def(
             "__init__", [](Pyramid *self, nb::handle src) { new (self) Pyramid(readImage(src)); }, "src"_a,
             nb::sig("def __init__(self, src: numpy.ndarray) -> None"),
-            "Builds the pyramid of src, a (h, w) or (h, w, c) array (c = 1..4) of dtype uint8, uint16, float32 or "
-            "float64. The work runs with the GIL released.")
+            "Builds the pyramid of src, a (h, w) or (h, w, c) array (c = 1..512) of dtype uint8, uint16, int16, "
+            "float32 or float64. The work runs with the GIL released.")
         .def_prop_ro(
             "levels", [](const Pyramid &p) { return p.mipmap.levels(); },
             "The number of levels, the source included.")

@@ -10,10 +10,11 @@ namespace mipwarp {
 void checkSource(InputArray src, const char* name) {
     if (src.empty()) CV_Error(Error::StsBadArg, format("%s is empty", name));
     const int depth = src.depth(), cn = src.channels();
-    if (depth != CV_8U && depth != CV_16U && depth != CV_32F && depth != CV_64F)
-        CV_Error(Error::BadDepth,
-                 format("%s depth must be CV_8U, CV_16U, CV_32F or CV_64F, got %s", name, depthToString(depth)));
-    if (cn < 1 || cn > 4) CV_Error(Error::BadNumChannels, format("%s must have 1 to 4 channels, got %d", name, cn));
+    if (depth != CV_8U && depth != CV_16U && depth != CV_16S && depth != CV_32F && depth != CV_64F)
+        CV_Error(Error::BadDepth, format("%s depth must be CV_8U, CV_16U, CV_16S, CV_32F or CV_64F, got %s", name,
+                                         depthToString(depth)));
+    if (cn < 1 || cn > CV_CN_MAX)
+        CV_Error(Error::BadNumChannels, format("%s must have 1 to %d channels, got %d", name, CV_CN_MAX, cn));
     if (src.dims() > 2) CV_Error(Error::StsBadSize, format("%s must be a 2-D image, got %d dimensions", name, src.dims()));
 }
 
@@ -41,12 +42,14 @@ void checkParams(const WarpParams& p) {
     CV_Check(p.lod, p.lod == LOD_PAPER || p.lod == LOD_AREA, "params.lod must be LOD_PAPER or LOD_AREA");
 }
 
-void checkBorder(int borderMode) {
+int borderModeOf(int borderMode) {
+    const int mode = borderMode & ~BORDER_ISOLATED;
     CV_Check(borderMode,
-             borderMode == BORDER_CONSTANT || borderMode == BORDER_REPLICATE || borderMode == BORDER_REFLECT ||
-                 borderMode == BORDER_REFLECT_101 || borderMode == BORDER_WRAP || borderMode == BORDER_TRANSPARENT,
+             mode == BORDER_CONSTANT || mode == BORDER_REPLICATE || mode == BORDER_REFLECT ||
+                 mode == BORDER_REFLECT_101 || mode == BORDER_WRAP || mode == BORDER_TRANSPARENT,
              "borderMode must be BORDER_CONSTANT, BORDER_REPLICATE, BORDER_REFLECT, BORDER_REFLECT_101, "
-             "BORDER_WRAP or BORDER_TRANSPARENT");
+             "BORDER_WRAP or BORDER_TRANSPARENT, optionally | BORDER_ISOLATED");
+    return mode;
 }
 
 void createDestination(OutputArray dst, Size dsize, int type) {

@@ -1,5 +1,5 @@
 // Argument checks shared by the entry points (warpPerspective, warpAffine and
-// any other that fills a destination from a Mipmap).
+// remap), and the destination they fill.
 #ifndef MIPWARP_ARGUMENTS_HPP
 #define MIPWARP_ARGUMENTS_HPP
 
@@ -8,19 +8,30 @@
 namespace cv {
 namespace mipwarp {
 
-//! Throws unless src is a non-empty 2-D CV_8U/16U/32F/64F image of 1 to 4
-//! channels; the messages call it `name`.
+//! Throws unless src is a non-empty 2-D CV_8U/16U/16S/32F/64F image of 1 to
+//! CV_CN_MAX channels; the messages call it `name`.
 void checkSource(InputArray src, const char* name = "src");
 //! The interpolation part of `flags`, as INTER_NEAREST, INTER_LINEAR,
 //! INTER_CUBIC or INTER_LANCZOS4; throws on an unknown one.
 int interpolationOf(int flags);
 //! Throws unless every member of params is in range.
 void checkParams(const WarpParams& params);
-//! Throws unless borderMode is one that mipwarp supports.
-void checkBorder(int borderMode);
+//! The border mode without BORDER_ISOLATED (a warp never reads outside the
+//! source, ROI or not); throws unless the rest is one that mipwarp supports.
+int borderModeOf(int borderMode);
 //! dst.create(dsize, type), throwing a message that names dsize where the
 //! destination's bytes overflow size_t or cannot be allocated.
 void createDestination(OutputArray dst, Size dsize, int type);
+//! Calls render(target) with dst as the target, or, where dst shares memory
+//! with src (dst may be src itself), with a scratch image that is copied into
+//! dst after; under BORDER_TRANSPARENT the scratch starts as dst's copy.
+template <class Render>
+void renderApartFrom(const Mat& src, Mat& dst, int borderMode, Render&& render) {
+    if (!(dst.datastart < src.dataend && src.datastart < dst.dataend)) return render(dst);
+    Mat aside = borderMode == BORDER_TRANSPARENT ? dst.clone() : Mat(dst.size(), dst.type());
+    render(aside);
+    aside.copyTo(dst);
+}
 
 } // namespace mipwarp
 } // namespace cv

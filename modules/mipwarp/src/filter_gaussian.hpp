@@ -16,26 +16,26 @@ namespace mipwarp {
 
 //! Edges::weight() at the n texels u0, u0 + stride, ... of row v, into w:
 //! the row kernel of the reference loop.
-template <class Edges>
-void weightRowOneByOne(const Edges& edges, float v, int u0, int stride, int n, const WeightTable& profile,
-                       float* w) {
-    for (int t = 0; t < n; ++t) w[t] = edges.weight((float)(u0 + t * stride), v, profile);
+template <class Edges, typename R>
+void weightRowOneByOne(const Edges& edges, R v, int u0, int stride, int n, const WeightTable& profile, R* w) {
+    for (int t = 0; t < n; ++t) w[t] = edges.weight((R)(u0 + t * stride), v, profile);
 }
 
 //! The four edge functions of Eqs. 4-5, each divided by its value at the
 //! projected centre: r_i(u, v) = E_i(u, v) / E_i,max is an affine function,
 //! 1 at the centre and 0 on edge i, and the normalisation of du, dv cancels.
 //! A texel is inside when every r_i >= 0, and d = 1 - min_i r_i.
+template <typename R>
 struct EdgeRatios {
-    float a[4], b[4], c[4]; //!< r_i(u, v) = a_i u + b_i v + c_i
-    static constexpr float reach = 0; //!< only texels inside the quad count
+    R a[4], b[4], c[4]; //!< r_i(u, v) = a_i u + b_i v + c_i
+    static constexpr R reach = 0; //!< only texels inside the quad count
 
     //! False for a quad too thin to have a centre away from its edges.
-    bool build(const Quad& q) {
+    bool build(const Quad_<R>& q) {
         for (int i = 0; i < 4; ++i) {
-            const glm::vec2 p = q.p[i], e = q.p[(i + 1) & 3] - p;
-            const float atCentre = cross(e, q.centre - p);
-            if (!(std::abs(atCentre) > 1e-6f * (std::abs(e.x) + std::abs(e.y)))) return false;
+            const Vec2<R> p = q.p[i], e = q.p[(i + 1) & 3] - p;
+            const R atCentre = cross(e, q.centre - p);
+            if (!(std::abs(atCentre) > R(1e-6) * (std::abs(e.x) + std::abs(e.y)))) return false;
             a[i] = -e.y / atCentre;
             b[i] = e.x / atCentre;
             c[i] = (e.y * p.x - e.x * p.y) / atCentre;
@@ -44,9 +44,9 @@ struct EdgeRatios {
     }
 
     //! Narrows [lo, hi] to the u where row v lies inside all four edges.
-    void span(float v, float& lo, float& hi) const {
+    void span(R v, R& lo, R& hi) const {
         for (int i = 0; i < 4; ++i) {
-            const float t = b[i] * v + c[i];
+            const R t = b[i] * v + c[i];
             if (a[i] > 0) lo = std::max(lo, -t / a[i]);
             else if (a[i] < 0) hi = std::min(hi, -t / a[i]);
             else if (t < 0) hi = lo - 1;
@@ -54,13 +54,13 @@ struct EdgeRatios {
     }
 
     //! Eq. 3 at texel (u, v), d = 1 - min_i r_i.
-    float weight(float u, float v, const WeightTable& profile) const {
-        float r = a[0] * u + b[0] * v + c[0];
+    R weight(R u, R v, const WeightTable& profile) const {
+        R r = a[0] * u + b[0] * v + c[0];
         for (int i = 1; i < 4; ++i) r = std::min(r, a[i] * u + b[i] * v + c[i]);
-        return profile(std::min(std::max(1.0f - r, 0.0f), 1.0f));
+        return profile((float)std::min(std::max(R(1) - r, R(0)), R(1)));
     }
 
-    void weightRow(float v, int u0, int stride, int n, const WeightTable& profile, float* w) const {
+    void weightRow(R v, int u0, int stride, int n, const WeightTable& profile, R* w) const {
         weightRowOneByOne(*this, v, u0, stride, n, profile, w);
     }
 };
@@ -74,15 +74,36 @@ struct EdgeRatios {
 //! stays right for a quad thinner than a texel. So a thin footprint reads the
 //! texels it passes between instead of none, and the level can follow the
 //! quad's area rather than its longest side.
+template <typename R>
 struct EdgeCoverage {
-    float a[4], b[4], c[4]; //!< signed distance to edge i, positive inside: a_i u + b_i v + c_i
-    float invCentre[4];     //!< 1 / (distance to edge i at the projected centre), for d
-    static constexpr float reach = 1; //!< a tent reaches one texel beyond the quad
+    R a[4], b[4], c[4]; //!< signed distance to edge i, positive inside: a_i u + b_i v + c_i
+    R invCentre[4];     //!< 1 / (distance to edge i at the projected centre), for d
+    static constexpr R reach = 1; //!< a tent reaches one texel beyond the quad
 
-    //! False for a quad too thin to have a centre away from its edges. The
-    //! four edges are the four lanes of a vector: edge i runs from corner i
-    //! to corner i + 1.
-    bool build(const Quad& q) {
+    //! False for a quad too thin to have a centre away from its edges. Edge i
+    //! runs from corner i to corner i + 1; in float the four edges are the
+    //! four lanes of a vector.
+    bool build(const Quad_<R>& q) {
+        if constexpr (!std::is_same<R, float>::value) {
+            for (int i = 0; i < 4; ++i) {
+                const Vec2<R> p = q.p[i], e = q.p[(i + 1) & 3] - p;
+                const R len2 = e.x * e.x + e.y * e.y, len = std::sqrt(len2);
+                const R atCentre = e.x * (q.centre.y - p.y) - e.y * (q.centre.x - p.x);
+                if (!(std::abs(atCentre) > R(1e-6) * len2)) return false;
+                const R s = (atCentre > 0 ? R(1) : R(-1)) / len;
+                a[i] = R(0) - s * e.y;
+                b[i] = s * e.x;
+                c[i] = s * (e.y * p.x - e.x * p.y);
+                invCentre[i] = len / std::abs(atCentre);
+            }
+            return true;
+        } else {
+            return buildFourLanes(q);
+        }
+    }
+
+    //! build() in float, the four edges at once.
+    bool buildFourLanes(const Quad& q) {
         static_assert(sizeof(Quad::p) == 8 * sizeof(float), "corners are packed (x, y) pairs");
         v_float32x4 px, py;
         v_load_deinterleave(&q.p[0].x, px, py);
@@ -100,9 +121,9 @@ struct EdgeCoverage {
     }
 
     //! Narrows [lo, hi] to the u where row v is within `reach` of all four edges.
-    void span(float v, float& lo, float& hi) const {
+    void span(R v, R& lo, R& hi) const {
         for (int i = 0; i < 4; ++i) {
-            const float t = b[i] * v + c[i] + reach;
+            const R t = b[i] * v + c[i] + reach;
             if (a[i] > 0) lo = std::max(lo, -t / a[i]);
             else if (a[i] < 0) hi = std::min(hi, -t / a[i]);
             else if (t < 0) hi = lo - 1;
@@ -113,26 +134,26 @@ struct EdgeCoverage {
     //! distances clamped to [-1, 1]: the tent's integral up to distance t
     //! is 1/2 + t - t|t| / 2 (its quadratic ramp on either side), and the slab
     //! holds the sum of the two edges' covers less one.
-    static float slab(float t, float tOpposite) {
-        return std::max((t + tOpposite) - 0.5f * (t * std::abs(t) + tOpposite * std::abs(tOpposite)), 0.0f);
+    static R slab(R t, R tOpposite) {
+        return std::max((t + tOpposite) - R(0.5) * (t * std::abs(t) + tOpposite * std::abs(tOpposite)), R(0));
     }
 
     //! The tent's share inside the quad times Eq. 3 at texel (u, v): the
     //! reference for weight4().
-    float weight(float u, float v, const WeightTable& profile) const {
-        float t[4], r = 1.0f;
+    R weight(R u, R v, const WeightTable& profile) const {
+        R t[4], r = 1;
         for (int i = 0; i < 4; ++i) {
-            const float dist = a[i] * u + (b[i] * v + c[i]);
-            t[i] = std::min(std::max(dist, -1.0f), 1.0f);
+            const R dist = a[i] * u + (b[i] * v + c[i]);
+            t[i] = std::min(std::max(dist, R(-1)), R(1));
             r = std::min(r, dist * invCentre[i]);
         }
-        const float d = std::min(std::max(1.0f - r, 0.0f), 1.0f);
-        return slab(t[0], t[2]) * slab(t[1], t[3]) * profile(d);
+        const R d = std::min(std::max(R(1) - r, R(0)), R(1));
+        return slab(t[0], t[2]) * slab(t[1], t[3]) * profile((float)d);
     }
 
-    //! What weight4() shares: each edge's slope in u and 1 / its distance at
-    //! the centre, one per vector, and after setRow(v) its distance at u = 0
-    //! on row v (the four at once, each then spread over a vector).
+    //! What weight4() shares (float only): each edge's slope in u and 1 / its
+    //! distance at the centre, one per vector, and after setRow(v) its distance
+    //! at u = 0 on row v (the four at once, each then spread over a vector).
     struct Terms {
         v_float32x4 a[4], invCentre[4], offset[4], b, c;
 
@@ -177,23 +198,43 @@ struct EdgeCoverage {
     }
 
     //! weight() at the n texels u0, u0 + stride, ... of row v, into w (which
-    //! has room for n rounded up to a multiple of 4).
-    void weightRow(float v, int u0, int stride, int n, const WeightTable& profile, float* w) const {
-        Terms terms(*this);
-        terms.setRow(v);
-        const v_int32x4 steps(0, stride, 2 * stride, 3 * stride);
-        for (int t = 0; t < n; t += 4) {
-            const v_float32x4 u = v_cvt_f32(v_setall_s32(u0 + t * stride) + steps);
-            const v_float32x4 au[4] = {terms.a[0] * u, terms.a[1] * u, terms.a[2] * u, terms.a[3] * u};
-            v_store(w + t, weight4<false>(terms, au, profile));
+    //! has room for n rounded up to a multiple of 4); in float four at a time.
+    void weightRow(R v, int u0, int stride, int n, const WeightTable& profile, R* w) const {
+        if constexpr (!std::is_same<R, float>::value) {
+            weightRowOneByOne(*this, v, u0, stride, n, profile, w);
+        } else {
+            Terms terms(*this);
+            terms.setRow(v);
+            const v_int32x4 steps(0, stride, 2 * stride, 3 * stride);
+            for (int t = 0; t < n; t += 4) {
+                const v_float32x4 u = v_cvt_f32(v_setall_s32(u0 + t * stride) + steps);
+                const v_float32x4 au[4] = {terms.a[0] * u, terms.a[1] * u, terms.a[2] * u, terms.a[3] * u};
+                v_store(w + t, weight4<false>(terms, au, profile));
+            }
         }
     }
 };
+
+//! The texels within `reach` of box b, columns [i0, i1] and rows [j0, j1]:
+//! the ceiling of the low ends and the floor of the high ones, as -ceil(-x);
+//! in float in one vector.
+template <typename R>
+inline void texelBounds(const Box_<R>& b, R reach, int& i0, int& i1, int& j0, int& j1) {
+    if constexpr (!std::is_same<R, float>::value) {
+        i0 = (int)std::ceil(b.lo.x - reach), j0 = (int)std::ceil(b.lo.y - reach);
+        i1 = (int)std::floor(b.hi.x + reach), j1 = (int)std::floor(b.hi.y + reach);
+    } else {
+        int bounds[4];
+        v_store(bounds, v_ceil(v_float32x4(b.lo.x - reach, b.lo.y - reach, -(b.hi.x + reach), -(b.hi.y + reach))));
+        i0 = bounds[0], j0 = bounds[1], i1 = -bounds[2], j1 = -bounds[3];
+    }
+}
 
 template <typename T, int CN>
 class GaussianFilter {
 public:
     using WT = WorkType<T>;
+    using R = WT; //!< the geometry's precision
     //! Below a texel per pixel the driver hands over to interpolation, so that
     //! a warp that neither shrinks nor enlarges reproduces the source exactly
     //! (the tent cover would blur it by the box integral of the bilinear tent).
@@ -205,27 +246,27 @@ public:
           maxSide_(std::max((float)texels_, 2.0f * std::sqrt((float)texels_))),
           budget_(4.0 * texels_ + 8.0 * maxSide_ + 9.0), flat_(weights_.flat()) {}
 
-    void apply(const Quad& footprint, WT* out) const { filter(footprint, true, out); }
+    void apply(const Quad_<R>& footprint, WT* out) const { filter(footprint, true, out); }
     //! apply() through the general row scan alone: the reference that the
     //! block kernel is tested against.
-    void applyByRows(const Quad& footprint, WT* out) const { filter(footprint, false, out); }
+    void applyByRows(const Quad_<R>& footprint, WT* out) const { filter(footprint, false, out); }
 
 private:
-    void filter(const Quad& footprint, bool blocks, WT* out) const {
-        const Box box0 = boundingBox(footprint);
+    void filter(const Quad_<R>& footprint, bool blocks, WT* out) const {
+        const Box_<R> box0 = boundingBox(footprint);
         const int lambda = paperLod_ ? lodPaper(box0, texels_) : lodArea(quadArea(footprint), box0, texels_, maxSide_);
         const int k = std::min(std::max(lambda, 0), tex_.top());
         // Level 0 reads the footprint where it lies: a copy's narrow stores
         // would stall the wide loads that build() makes of it.
-        Quad atLevel;
+        Quad_<R> atLevel;
         if (k > 0) atLevel = quadAtLevel(footprint, k);
-        const Quad& q = k > 0 ? atLevel : footprint;
-        const Box box = k > 0 ? boxAtLevel(box0, k) : box0;
+        const Quad_<R>& q = k > 0 ? atLevel : footprint;
+        const Box_<R> box = k > 0 ? boxAtLevel(box0, k) : box0;
         if (paperLod_) {
-            EdgeRatios edges;
+            EdgeRatios<R> edges;
             if (edges.build(q)) return scan(edges, q, box, k, blocks, out);
         } else {
-            EdgeCoverage edges;
+            EdgeCoverage<R> edges;
             if (edges.build(q)) return scan(edges, q, box, k, blocks, out);
         }
         tex_.bilinear(k, q.centre.x, q.centre.y, out);
@@ -233,7 +274,7 @@ private:
 
     //! Eq. 2 over the texels of level k within edges.reach of the quad.
     template <class Edges>
-    void scan(const Edges& edges, const Quad& q, const Box& box, int k, bool blocks, WT* out) const {
+    void scan(const Edges& edges, const Quad_<R>& q, const Box_<R>& box, int k, bool blocks, WT* out) const {
         // Bounded work whatever the quad. A footprint larger than the whole
         // texture, which the top level cannot shrink enough, is scanned every
         // stride-th row and column, so at most maxSide_ + 1 rows of at most
@@ -242,19 +283,15 @@ private:
         // can, whose edges then bound far more than its area) is thinned until
         // it holds about budget_. Below the top level a convex quad is within
         // both bounds at stride 1 (see budget_).
-        const float side = std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
-        // The texels within reach of the box, columns [i0, i1] and rows [j0, j1]:
-        // ceil of the low ends and floor of the high ones, as -ceil(-x), in one vector.
-        int bounds[4];
-        v_store(bounds, v_ceil(v_float32x4(box.lo.x - edges.reach, box.lo.y - edges.reach, -(box.hi.x + edges.reach),
-                                           -(box.hi.y + edges.reach))));
-        const int i0 = bounds[0], j0 = bounds[1], i1 = -bounds[2], j1 = -bounds[3];
+        const float side = (float)std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
+        int i0, i1, j0, j1;
+        texelBounds(box, edges.reach, i0, i1, j0, j1);
         // (Divisions only for the rare footprint wider than maxSide_.)
         int stride = side > maxSide_ ? (int)std::ceil(side / maxSide_) : 1;
         const double boxTexels = stride == 1 ? (double)(j1 - j0 + 1) * (double)(i1 - i0 + 1)
                                              : (double)((j1 - j0) / stride + 1) * ((i1 - i0) / stride + 1);
-        Accumulator<T, CN> acc;
-        if constexpr (std::is_same<Edges, EdgeCoverage>::value) {
+        Accumulator<T, CN> acc = tex_.accumulatorAt(k, cvRound(q.centre.x), cvRound(q.centre.y));
+        if constexpr (std::is_same<Edges, EdgeCoverage<float>>::value) {
             // The common footprint: small and inside the level, read in blocks.
             if (blocks && stride == 1 && boxTexels <= budget_ && i1 - i0 < 4 * kMaxGroups &&
                 tex_.interior(k, i0, blockEnd(i0, i1), j0, j1)) {
@@ -265,8 +302,8 @@ private:
         }
         const auto forEachSpan = [&](int stride, auto&& visit) {
             for (int j = j0; j <= j1; j += stride) {
-                float lo = box.lo.x - edges.reach, hi = box.hi.x + edges.reach;
-                edges.span((float)j, lo, hi);
+                R lo = box.lo.x - edges.reach, hi = box.hi.x + edges.reach;
+                edges.span((R)j, lo, hi);
                 if (!(lo <= hi)) continue; // also keeps the casts below inside the box
                 const int from = (int)std::ceil(lo), to = (int)std::floor(hi);
                 if (from <= to) visit(j, from, to);
@@ -283,8 +320,8 @@ private:
             // The row's weights first, a chunk at a time, then its texels.
             for (int c0 = from; c0 <= to; c0 += kRowChunk * stride) {
                 const int c1 = std::min(to, c0 + (kRowChunk - 1) * stride);
-                float w[kRowChunk];
-                edges.weightRow((float)j, c0, stride, (c1 - c0) / stride + 1, weights_, w);
+                R w[kRowChunk];
+                edges.weightRow((R)j, c0, stride, (c1 - c0) / stride + 1, weights_, w);
                 int t = 0;
                 tex_.scanRow(k, j, c0, c1, stride, [&](int, const T* texel) { acc.add(texel, (WT)w[t++]); });
             }
@@ -298,11 +335,12 @@ private:
     //! (blockEnd). Weights past i1 are set to 0, so the texels they belong to
     //! add nothing. The products a_e u and the mask past i1 are the same on
     //! every row, so they are computed once per group: the kernel is bound by
-    //! the vector units' throughput.
+    //! the vector units' throughput. Float geometry only.
     template <bool kFlat>
-    void scanBlocks(const EdgeCoverage& edges, int k, int i0, int i1, int j0, int j1, Accumulator<T, CN>& acc) const {
+    void scanBlocks(const EdgeCoverage<float>& edges, int k, int i0, int i1, int j0, int j1,
+                    Accumulator<T, CN>& acc) const {
         const Mat& level = tex_.level(k);
-        EdgeCoverage::Terms terms(edges);
+        EdgeCoverage<float>::Terms terms(edges);
         const int groups = (i1 - i0) / 4 + 1;
         v_float32x4 au[kMaxGroups][4], inside[kMaxGroups];
         v_float32x4 u = v_cvt_f32(v_setall_s32(i0) + v_int32x4(0, 1, 2, 3));
@@ -310,7 +348,7 @@ private:
             for (int e = 0; e < 4; ++e) au[g][e] = terms.a[e] * u;
             inside[g] = u <= v_setall_f32((float)i1);
         }
-        BlockSum<T, CN> sum;
+        BlockSum<T, CN> sum(acc);
         for (int j = j0; j <= j1; ++j) {
             terms.setRow((float)j);
             const T* texels = level.ptr<T>(j) + i0 * CN;
@@ -329,7 +367,7 @@ private:
     //! bytes past the last group: Texture::interior adds the next texel.
     static int blockEnd(int i0, int i1) { return i0 + 4 * ((i1 - i0) / 4) + 4; }
 
-    void finish(const Accumulator<T, CN>& acc, const Quad& q, int k, WT* out) const {
+    void finish(const Accumulator<T, CN>& acc, const Quad_<R>& q, int k, WT* out) const {
         // No texel centre inside a thin quad (LOD_PAPER): reconstruct at the projected centre.
         if (!(acc.total() > 0)) return tex_.bilinear(k, q.centre.x, q.centre.y, out);
         acc.result(tex_.borderValue(), out);

@@ -9,7 +9,7 @@ namespace mipwarp {
 
 struct FilterSetup {
     WarpParams params;
-    int interpolation;        //!< INTER_NEAREST, INTER_LINEAR, INTER_CUBIC or INTER_LANCZOS4
+    int interpolation;        //!< INTER_LINEAR, INTER_CUBIC or INTER_LANCZOS4
     WeightTable distanceWeights; //!< Eq. 3 for FILTER_GAUSSIAN
     WeightTable ewaWeights;      //!< for FILTER_EWA
 

@@ -18,6 +18,7 @@ template <typename T, int CN>
 class TrilinearFilter {
 public:
     using WT = WorkType<T>;
+    using R = WT; //!< the geometry's precision
     //! lambda <= 0 is magnification, which the filter itself hands to interpolation.
     static constexpr bool kHandover = false;
     //! 8-bit images have a row kernel for the interior of a homography (shadeRow).
@@ -26,19 +27,19 @@ public:
     TrilinearFilter(const Texture<T, CN>& tex, const FilterSetup& setup)
         : tex_(tex), interpolation_(setup.interpolation), rows_(tex, setup.interpolation) {}
 
-    void apply(const Quad& q, WT* out) const {
-        const glm::mat2 J = quadJacobian(q);
-        const float rho = std::max(glm::length(J[0]), glm::length(J[1]));
-        sample(q.centre.x, q.centre.y, std::log2(std::max(rho, 1e-30f)), out);
+    void apply(const Quad_<R>& q, WT* out) const {
+        const auto J = quadJacobian(q);
+        const R rho = std::max(glm::length(J[0]), glm::length(J[1]));
+        sample(q.centre.x, q.centre.y, std::log2(std::max(rho, R(1e-30))), out);
     }
 
     //! The filter at level-0 point (x, y) for level of detail `lambda`, which
     //! is clamped to the pyramid's top here.
-    void sample(float x, float y, float lambda, WT* out) const {
-        lambda = std::min(lambda, (float)tex_.top());
+    void sample(R x, R y, R lambda, WT* out) const {
+        lambda = std::min(lambda, (R)tex_.top());
         if (!(lambda > 0)) return tex_.interpolate(interpolation_, x, y, out);
         const int k = std::min((int)lambda, tex_.top() - 1);
-        const float f = lambda - (float)k;
+        const R f = lambda - (R)k;
         WT fine[CN], coarse[CN];
         tex_.bilinear(k, toLevel(x, k), toLevel(y, k), fine);
         tex_.bilinear(k + 1, toLevel(x, k + 1), toLevel(y, k + 1), coarse);

@@ -13,31 +13,49 @@
 namespace cv {
 namespace mipwarp {
 
+//! A 2-D point in R, the geometry's precision: float for every depth but
+//! CV_64F, whose footprints, weights and blends are double.
+template <typename R>
+using Vec2 = glm::vec<2, R, glm::defaultp>;
+
 //! A destination pixel's unit square mapped into level-0 texel coordinates:
 //! the projected centre and the corners P0..P3, clockwise on the screen from
 //! the top-left (x - 1/2, y - 1/2). Under a homography the quad is convex.
-struct Quad {
-    glm::vec2 centre;
-    glm::vec2 p[4];
+template <typename R>
+struct Quad_ {
+    Vec2<R> centre;
+    Vec2<R> p[4];
 };
+using Quad = Quad_<float>;
 
-inline float cross(glm::vec2 a, glm::vec2 b) { return a.x * b.y - a.y * b.x; }
+template <typename R>
+inline R cross(Vec2<R> a, Vec2<R> b) {
+    return a.x * b.y - a.y * b.x;
+}
 
 //! Area in level-0 texels (half the cross product of the diagonals).
-inline float quadArea(const Quad& q) { return 0.5f * std::abs(cross(q.p[2] - q.p[0], q.p[3] - q.p[1])); }
+template <typename R>
+inline R quadArea(const Quad_<R>& q) {
+    return R(0.5) * std::abs(cross(q.p[2] - q.p[0], q.p[3] - q.p[1]));
+}
 
 //! Central differences of the quad's corners: the Jacobian of the
 //! destination-to-source map at the pixel, columns d(u,v)/dx and d(u,v)/dy.
-inline glm::mat2 quadJacobian(const Quad& q) {
-    return glm::mat2(0.5f * (q.p[1] - q.p[0] + q.p[2] - q.p[3]), 0.5f * (q.p[3] - q.p[0] + q.p[2] - q.p[1]));
+template <typename R>
+inline glm::mat<2, 2, R, glm::defaultp> quadJacobian(const Quad_<R>& q) {
+    return glm::mat<2, 2, R, glm::defaultp>(R(0.5) * (q.p[1] - q.p[0] + q.p[2] - q.p[3]),
+                                             R(0.5) * (q.p[3] - q.p[0] + q.p[2] - q.p[1]));
 }
 
-struct Box {
-    glm::vec2 lo, hi;
+template <typename R>
+struct Box_ {
+    Vec2<R> lo, hi;
 };
+using Box = Box_<float>;
 
-CV_ALWAYS_INLINE Box boundingBox(const Quad& q) {
-    Box b{q.p[0], q.p[0]};
+template <typename R>
+CV_ALWAYS_INLINE Box_<R> boundingBox(const Quad_<R>& q) {
+    Box_<R> b{q.p[0], q.p[0]};
     for (int i = 1; i < 4; ++i) {
         b.lo = glm::min(b.lo, q.p[i]);
         b.hi = glm::max(b.hi, q.p[i]);
@@ -56,22 +74,27 @@ inline float levelScale(int k) {
 
 //! Level-0 coordinate to the coordinate of level k: texel j of level k covers
 //! level-0 pixels [j 2^k, (j+1) 2^k), so its centre is at (j + 1/2) 2^k - 1/2.
-inline float toLevel(float x0, int k) { return (x0 + 0.5f) * levelScale(k) - 0.5f; }
+template <typename R>
+inline R toLevel(R x0, int k) {
+    return (x0 + R(0.5)) * (R)levelScale(k) - R(0.5);
+}
 
 //! The quad in the coordinates of level k (see toLevel).
-inline Quad quadAtLevel(const Quad& q, int k) {
-    const float s = levelScale(k);
-    Quad r;
-    r.centre = (q.centre + 0.5f) * s - 0.5f;
-    for (int i = 0; i < 4; ++i) r.p[i] = (q.p[i] + 0.5f) * s - 0.5f;
+template <typename R>
+inline Quad_<R> quadAtLevel(const Quad_<R>& q, int k) {
+    const R s = levelScale(k);
+    Quad_<R> r;
+    r.centre = (q.centre + R(0.5)) * s - R(0.5);
+    for (int i = 0; i < 4; ++i) r.p[i] = (q.p[i] + R(0.5)) * s - R(0.5);
     return r;
 }
 
 //! The box of level-0 coordinates in the coordinates of level k: toLevel is
 //! increasing, so this is the bounding box of quadAtLevel() to the bit.
-inline Box boxAtLevel(const Box& b, int k) {
-    const float s = levelScale(k);
-    return Box{(b.lo + 0.5f) * s - 0.5f, (b.hi + 0.5f) * s - 0.5f};
+template <typename R>
+inline Box_<R> boxAtLevel(const Box_<R>& b, int k) {
+    const R s = levelScale(k);
+    return Box_<R>{(b.lo + R(0.5)) * s - R(0.5), (b.hi + R(0.5)) * s - R(0.5)};
 }
 
 //! floor(log2(x)) and ceil(log2(x)) for a positive normal float, from its
@@ -92,8 +115,9 @@ inline int ceilLog2(float x) {
 //! Eq. 1: lambda = floor(log2(max(Width D_U, Height D_V) / sqrt(M))), the
 //! level at which the longest side of the bounding box `b` spans sqrt(M) to
 //! 2 sqrt(M) texels. Not clamped.
-inline int lodPaper(const Box& b, int texels) {
-    const float side = std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y);
+template <typename R>
+inline int lodPaper(const Box_<R>& b, int texels) {
+    const float side = (float)std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y);
     return floorLog2(std::max(side / std::sqrt((float)texels), 1e-30f));
 }
 
@@ -103,10 +127,11 @@ inline int lodPaper(const Box& b, int texels) {
 //! instead of being read at the level its long side asks for (Eq. 1); the
 //! tent cover (EdgeCoverage) reads such a footprint even where it is thinner
 //! than a texel. Not clamped.
-inline int lodArea(float area, const Box& b, int texels, float maxSide) {
-    const float side = std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y);
+template <typename R>
+inline int lodArea(R area, const Box_<R>& b, int texels, float maxSide) {
+    const float side = (float)std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y);
     // ceil(log2(x) / 2) = ceil(ceil(log2(x)) / 2), and ceil(n / 2) = (n + 1) >> 1.
-    const int byArea = (ceilLog2(std::max(area / (float)texels, 1e-30f)) + 1) >> 1;
+    const int byArea = (ceilLog2(std::max((float)area / (float)texels, 1e-30f)) + 1) >> 1;
     const int bySide = ceilLog2(std::max(side / maxSide, 1e-30f));
     return std::max(byArea, bySide);
 }

@@ -33,27 +33,31 @@ FootprintClassifier::FootprintClassifier(Size srcSize, int borderMode)
       period_(borderPeriod(srcSize.width, borderMode), borderPeriod(srcSize.height, borderMode)), lo_(-0.5),
       hi_(srcSize.width - 0.5, srcSize.height - 0.5) {}
 
+template <typename R>
 uchar FootprintClassifier::classify(const glm::dvec2& centre, const glm::dvec2* corners, bool cornersValid,
-                                    Quad& q) const {
+                                    Quad_<R>& q) const {
     const bool inside = centre.x >= lo_.x && centre.x < hi_.x && centre.y >= lo_.y && centre.y < hi_.y;
     if (mode_ == BORDER_TRANSPARENT && !inside) return FOOTPRINT_SKIP;
     const glm::dvec2 shift(periodicShift(centre.x, period_.x), periodicShift(centre.y, period_.y));
     const glm::dvec2 c = centre - shift;
     bool bounded = cornersValid && std::abs(c.x) < kFar && std::abs(c.y) < kFar;
     glm::dvec2 boxLo = c, boxHi = c;
-    q.centre = glm::vec2(c);
+    q.centre = Vec2<R>(c);
     for (int i = 0; i < 4; ++i) {
         const glm::dvec2 p = corners[i] - shift;
         bounded = bounded && std::abs(p.x - c.x) < kFar && std::abs(p.y - c.y) < kFar;
         boxLo = glm::min(boxLo, p);
         boxHi = glm::max(boxHi, p);
-        q.p[i] = glm::vec2(p);
+        q.p[i] = Vec2<R>(p);
     }
     if (!bounded) return unbounded_;
     const bool missesSource = boxHi.x < lo_.x - kKernelReach || boxHi.y < lo_.y - kKernelReach ||
                               boxLo.x > hi_.x + kKernelReach || boxLo.y > hi_.y + kKernelReach;
     return mode_ == BORDER_CONSTANT && missesSource ? FOOTPRINT_BORDER : FOOTPRINT_FILTER;
 }
+
+template uchar FootprintClassifier::classify(const glm::dvec2&, const glm::dvec2*, bool, Quad_<float>&) const;
+template uchar FootprintClassifier::classify(const glm::dvec2&, const glm::dvec2*, bool, Quad_<double>&) const;
 
 bool FootprintClassifier::interiorBox(double margin, glm::dvec2& lo, glm::dvec2& hi) const {
     // Inside the source the periodic shift is 0 (every period is at least the

@@ -22,7 +22,8 @@ public:
     //! in `q`, moved by whole periods under BORDER_WRAP and BORDER_REFLECT*,
     //! and returns its status. `cornersValid` false marks corners that could
     //! not be placed, which make the footprint unbounded.
-    uchar classify(const glm::dvec2& c, const glm::dvec2* p, bool cornersValid, Quad& q) const;
+    template <typename R>
+    uchar classify(const glm::dvec2& c, const glm::dvec2* p, bool cornersValid, Quad_<R>& q) const;
 
     //! The source shrunk by `margin` texels on every side, in which a footprint
     //! (centre and corners) is FOOTPRINT_FILTER under every border mode and

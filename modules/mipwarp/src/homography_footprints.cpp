@@ -72,7 +72,8 @@ Range HomographyFootprints::interior(int y, Range xs) const {
     return run;
 }
 
-void HomographyFootprints::row(int y, Range xs, Quad* quads, uchar* status) const {
+template <typename R>
+void HomographyFootprints::rows(int y, Range xs, Quad_<R>* quads, uchar* status) const {
     const glm::dvec3 dx(H_(0, 0), H_(1, 0), H_(2, 0));
     const glm::dvec3 top0 = project(-0.5, y - 0.5), bottom0 = project(-0.5, y + 0.5), centre0 = project(0.0, y);
     const Range inside = interior(y, xs);
@@ -94,8 +95,8 @@ void HomographyFootprints::row(int y, Range xs, Quad* quads, uchar* status) cons
             const glm::dvec2 corners[4] = {top.at(i), top.at(i + 1), bottom.at(i + 1), bottom.at(i)};
             if (x >= inside.start && x < inside.end) {
                 // What classify() stores for a footprint in the interior box.
-                quads[x].centre = glm::vec2(centres.at(i));
-                for (int c = 0; c < 4; ++c) quads[x].p[c] = glm::vec2(corners[c]);
+                quads[x].centre = Vec2<R>(centres.at(i));
+                for (int c = 0; c < 4; ++c) quads[x].p[c] = Vec2<R>(corners[c]);
                 status[x] = FOOTPRINT_FILTER;
                 continue;
             }
@@ -104,6 +105,9 @@ void HomographyFootprints::row(int y, Range xs, Quad* quads, uchar* status) cons
         }
     }
 }
+
+template void HomographyFootprints::rows(int, Range, Quad_<float>*, uchar*) const;
+template void HomographyFootprints::rows(int, Range, Quad_<double>*, uchar*) const;
 
 } // namespace mipwarp
 } // namespace cv

@@ -14,11 +14,15 @@ public:
     HomographyFootprints(const Matx33d& toSource, Size srcSize, int borderMode)
         : H_(toSource), classifier_(srcSize, borderMode) {}
 
-    void row(int y, Range xs, Quad* quads, uchar* status) const override;
+    void row(int y, Range xs, Quad_<float>* quads, uchar* status) const override { rows(y, xs, quads, status); }
+    void row(int y, Range xs, Quad_<double>* quads, uchar* status) const override { rows(y, xs, quads, status); }
     Range interior(int y, Range xs) const override;
     const Matx33d* homography() const override { return &H_; }
 
 private:
+    template <typename R>
+    void rows(int y, Range xs, Quad_<R>* quads, uchar* status) const;
+
     //! H (X, Y, 1), the homogeneous source point of destination point (X, Y).
     glm::dvec3 project(double X, double Y) const {
         return glm::dvec3(H_(0, 0) * X + H_(0, 1) * Y + H_(0, 2), H_(1, 0) * X + H_(1, 1) * Y + H_(1, 2),

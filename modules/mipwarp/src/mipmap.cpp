@@ -5,6 +5,7 @@
 // cover. The top level (1x1) is then exactly the mean of the image, which is
 // what an ever larger footprint must converge to.
 #include "arguments.hpp"
+#include "channels.hpp"
 
 namespace cv {
 namespace mipwarp {
@@ -21,7 +22,9 @@ inline int evenParents(int n, int span, int full) {
     return (n % 2 == 0 && coverage(n - 1, span, full) < span) ? n / 2 - 1 : n / 2;
 }
 
-// A texel at an odd edge: children weighted by the level-0 area they cover.
+// A texel at an odd edge: children weighted by the level-0 area they cover,
+// as the first child plus the weighted mean of the others' differences from
+// it, so that equal children give exactly their value in any precision.
 template <typename T>
 void weightedTexel(const Mat& src, Mat& dst, int x, int y, int span, Size full) {
     const int cn = src.channels();
@@ -34,18 +37,19 @@ void weightedTexel(const Mat& src, Mat& dst, int x, int y, int span, Size full) 
     const T* s1 = src.ptr<T>(y1);
     T* out = dst.ptr<T>(y) + x * cn;
     for (int c = 0; c < cn; ++c) {
-        const double sum = wy0 * (wx0 * s0[x0 * cn + c] + wx1 * s0[x1 * cn + c]) +
-                           wy1 * (wx0 * s1[x0 * cn + c] + wx1 * s1[x1 * cn + c]);
-        out[c] = saturate_cast<T>(sum * norm);
+        const double first = s0[x0 * cn + c];
+        const double sum = wy0 * wx1 * (s0[x1 * cn + c] - first) +
+                           wy1 * (wx0 * (s1[x0 * cn + c] - first) + wx1 * (s1[x1 * cn + c] - first));
+        out[c] = saturate_cast<T>(first + sum * norm);
     }
 }
 
 // The plain mean of four equal children, rounded half up for integer types as
-// cv::resize rounds it.
+// cv::resize rounds it; summed in pairs, so that equal children give their value.
 template <typename T>
 inline T mean4(T a, T b, T c, T d) {
     if constexpr (std::is_integral<T>::value) return (T)((a + b + c + d + 2) >> 2);
-    else return (a + b + c + d) * T(0.25);
+    else return ((a + b) + (c + d)) * T(0.25);
 }
 
 // The equal-children block for two channels, which cv::resize's exact 2x path
@@ -70,6 +74,24 @@ void finishLevel(const Mat& src, Mat& dst, int evenCols, int evenRows, int span,
         for (int x = y < evenRows ? evenCols : 0; x < dst.cols; ++x) weightedTexel<T>(src, dst, x, y, span, full);
 }
 
+void downsample(const Mat& src, Mat& dst, int span, Size full);
+
+// More than 4 channels: groups of 4, the last one padded with zero channels,
+// each downsampled as a 4-channel image, whose every channel cv::resize
+// computes as it computes a 1-channel image (tests/test_mipmap.cpp). So each
+// channel's levels are those of the channel alone.
+void downsampleInGroups(const Mat& src, Mat& dst, int span, Size full) {
+    const int cn = src.channels();
+    dst.create((src.rows + 1) / 2, (src.cols + 1) / 2, src.type());
+    for (int c0 = 0; c0 < cn; c0 += 4) {
+        const int n = std::min(4, cn - c0);
+        Mat group = Mat::zeros(src.size(), CV_MAKETYPE(src.depth(), 4)), reduced;
+        copyChannels(src, c0, group, 0, n);
+        downsample(group, reduced, span, full);
+        copyChannels(reduced, 0, dst, c0, n);
+    }
+}
+
 // One level from the one below: `span` is the level-0 extent of a child texel.
 // Where a parent's four children cover equal areas its texel is their plain
 // mean, which is what cv::resize computes with INTER_AREA at an exact 2x
@@ -77,6 +99,7 @@ void finishLevel(const Mat& src, Mat& dst, int evenCols, int evenRows, int span,
 // the odd last column and row weigh their children by area.
 // Two-channel images take a plain loop (see equalBlockTwoChannels).
 void downsample(const Mat& src, Mat& dst, int span, Size full) {
+    if (src.channels() > 4) return downsampleInGroups(src, dst, span, full);
     dst.create((src.rows + 1) / 2, (src.cols + 1) / 2, src.type());
     const int evenCols = evenParents(src.cols, span, full.width);
     const int evenRows = evenParents(src.rows, span, full.height);
@@ -88,6 +111,7 @@ void downsample(const Mat& src, Mat& dst, int span, Size full) {
     switch (src.depth()) {
     case CV_8U: return finishLevel<uchar>(src, dst, cols, evenRows, span, full);
     case CV_16U: return finishLevel<ushort>(src, dst, cols, evenRows, span, full);
+    case CV_16S: return finishLevel<short>(src, dst, cols, evenRows, span, full);
     case CV_32F: return finishLevel<float>(src, dst, cols, evenRows, span, full);
     default: return finishLevel<double>(src, dst, cols, evenRows, span, full);
     }

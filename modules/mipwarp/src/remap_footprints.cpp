@@ -55,61 +55,67 @@ void trusted(const Entry& aFar, const Entry& a, const Entry& c, const Entry& b, 
 
 } // namespace
 
-void RemapFootprints::row(int y, Range xs, Quad* quads, uchar* status) const {
+template <typename R>
+void RemapFootprints::rows(int y, Range xs, Quad_<R>* quads, uchar* status) const {
+    for (int x = xs.start; x < xs.end; ++x) {
+        glm::dvec2 centre, corners[4];
+        status[x] = footprint(y, x, centre, corners) ? classifier_.classify(centre, corners, true, quads[x])
+                                                     : classifier_.lost();
+    }
+}
+
+bool RemapFootprints::footprint(int y, int x, glm::dvec2& centre, glm::dvec2* corners) const {
     // rows[2 + dy] is map row y + dy, or null outside the map.
     const float* rows[5];
     for (int i = 0; i < 5; ++i) {
         const int r = y - 2 + i;
         rows[i] = r >= 0 && r < map_.rows ? map_.ptr<float>(r) : nullptr;
     }
-    const auto at = [&](int dx, int dy, int x) { return entryAt(rows[2 + dy], x + dx, map_.cols); };
-    for (int x = xs.start; x < xs.end; ++x) {
-        const Entry c = at(0, 0, x);
-        if (!c.known) {
-            status[x] = classifier_.lost();
-            continue;
+    const auto at = [&](int dx, int dy) { return entryAt(rows[2 + dy], x + dx, map_.cols); };
+    const Entry c = at(0, 0);
+    if (!c.known) return false;
+    // n[1 + dy][1 + dx] is the entry at (x + dx, y + dy), made to continue
+    // the map through c.
+    Entry e[3][3];
+    glm::dvec2 n[3][3];
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            e[i][j] = at(j - 1, i - 1);
+            n[i][j] = e[i][j].p;
         }
-        // n[1 + dy][1 + dx] is the entry at (x + dx, y + dy), made to continue
-        // the map through c.
-        Entry e[3][3];
-        glm::dvec2 n[3][3];
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) {
-                e[i][j] = at(j - 1, i - 1, x);
-                n[i][j] = e[i][j].p;
-            }
-        // An untrusted side neighbour becomes the reflection of the opposite
-        // one through c (a one-sided difference), or c where both are untrusted.
-        const auto bridge = [&](int dx, int dy) {
-            glm::dvec2 &a = n[1 - dy][1 - dx], &b = n[1 + dy][1 + dx];
-            bool aGood, bGood;
-            trusted(at(-2 * dx, -2 * dy, x), e[1 - dy][1 - dx], c, e[1 + dy][1 + dx], at(2 * dx, 2 * dy, x), aGood,
-                    bGood);
-            if (!aGood) a = bGood ? 2.0 * c.p - b : c.p;
-            if (!bGood) b = aGood ? 2.0 * c.p - a : c.p;
-        };
-        bridge(1, 0);
-        bridge(0, 1);
-        // A diagonal neighbour is trusted when it lies near the parallelogram
-        // of its two side neighbours (within a second-order term for a smooth
-        // map) and replaced by it otherwise, which also covers the map's
-        // corners, where both diagonal neighbours are missing.
-        for (int i : {0, 2})
-            for (int j : {0, 2}) {
-                const glm::dvec2 side = n[i][1] + n[1][j] - c.p;
-                const double reach = kSlack + glm::length(n[i][1] - c.p) + glm::length(n[1][j] - c.p);
-                if (!(e[i][j].known && glm::length(n[i][j] - side) <= reach)) n[i][j] = side;
-            }
-        const glm::dvec2 m = c.p;
-        const glm::dvec2 corners[4] = {
-            0.25 * (n[0][0] + n[0][1] + n[1][0] + m), // (x - 1/2, y - 1/2)
-            0.25 * (n[0][1] + n[0][2] + m + n[1][2]), // (x + 1/2, y - 1/2)
-            0.25 * (m + n[1][2] + n[2][1] + n[2][2]), // (x + 1/2, y + 1/2)
-            0.25 * (n[1][0] + m + n[2][0] + n[2][1]), // (x - 1/2, y + 1/2)
-        };
-        status[x] = classifier_.classify(m, corners, true, quads[x]);
-    }
+    // An untrusted side neighbour becomes the reflection of the opposite
+    // one through c (a one-sided difference), or c where both are untrusted.
+    const auto bridge = [&](int dx, int dy) {
+        glm::dvec2 &a = n[1 - dy][1 - dx], &b = n[1 + dy][1 + dx];
+        bool aGood, bGood;
+        trusted(at(-2 * dx, -2 * dy), e[1 - dy][1 - dx], c, e[1 + dy][1 + dx], at(2 * dx, 2 * dy), aGood,
+                bGood);
+        if (!aGood) a = bGood ? 2.0 * c.p - b : c.p;
+        if (!bGood) b = aGood ? 2.0 * c.p - a : c.p;
+    };
+    bridge(1, 0);
+    bridge(0, 1);
+    // A diagonal neighbour is trusted when it lies near the parallelogram
+    // of its two side neighbours (within a second-order term for a smooth
+    // map) and replaced by it otherwise, which also covers the map's
+    // corners, where both diagonal neighbours are missing.
+    for (int i : {0, 2})
+        for (int j : {0, 2}) {
+            const glm::dvec2 side = n[i][1] + n[1][j] - c.p;
+            const double reach = kSlack + glm::length(n[i][1] - c.p) + glm::length(n[1][j] - c.p);
+            if (!(e[i][j].known && glm::length(n[i][j] - side) <= reach)) n[i][j] = side;
+        }
+    const glm::dvec2 m = c.p;
+    centre = m;
+    corners[0] = 0.25 * (n[0][0] + n[0][1] + n[1][0] + m); // (x - 1/2, y - 1/2)
+    corners[1] = 0.25 * (n[0][1] + n[0][2] + m + n[1][2]); // (x + 1/2, y - 1/2)
+    corners[2] = 0.25 * (m + n[1][2] + n[2][1] + n[2][2]); // (x + 1/2, y + 1/2)
+    corners[3] = 0.25 * (n[1][0] + m + n[2][0] + n[2][1]); // (x - 1/2, y + 1/2)
+    return true;
 }
+
+template void RemapFootprints::rows(int, Range, Quad_<float>*, uchar*) const;
+template void RemapFootprints::rows(int, Range, Quad_<double>*, uchar*) const;
 
 } // namespace mipwarp
 } // namespace cv

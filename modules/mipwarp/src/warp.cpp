@@ -1,8 +1,10 @@
 // The entry points, in the shape of cv::warpPerspective: validate every
-// argument here (the kernels trust their inputs), resolve dsize, invert M
-// unless WARP_INVERSE_MAP, then hand over to the driver.
+// argument here (the kernels trust their inputs), resolve dsize, invert M as
+// cv2 does unless WARP_INVERSE_MAP, then hand over to the nearest-neighbour
+// copy (INTER_NEAREST) or to the footprint filter's driver.
 #include "arguments.hpp"
 #include "homography_footprints.hpp"
+#include "nearest.hpp"
 #include "warp_driver.hpp"
 
 namespace cv {
@@ -10,9 +12,12 @@ namespace mipwarp {
 namespace {
 
 struct WarpCall {
-    Matx33d toSource; //!< destination to source, w > 0 in front of the camera
+    Matx33d toSource;      //!< destination to source, as cv2 warps with it
+    Matx33d toDestination; //!< source to destination
+    bool affine;           //!< from warpAffine: toSource's last row is (0, 0, 1)
     Size dsize;
     int interpolation;
+    int borderMode; //!< without BORDER_ISOLATED
 };
 
 // M as a 3x3 double matrix; `rows` is 3 for a homography and 2 for an affine map.
@@ -52,64 +57,84 @@ double frontSign(const Matx33d& toSource, const Matx33d& toDestination, Size src
     return 1.0;
 }
 
+// M inverted as cv::warpPerspective (cv::invert with DECOMP_LU) and
+// cv::warpAffine (its 2x2 inverse) invert it, to the bit. An exactly singular
+// M gives the zero matrix there: under a homography every pixel then lies at
+// infinity, under an affine map at the source's origin, as in cv2.
+Matx33d invertAsOpenCV(const Matx33d& m, bool affine) {
+    if (!affine) {
+        Matx33d inverse;
+        invert(m, inverse, DECOMP_LU);
+        return inverse;
+    }
+    double D = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
+    D = D != 0 ? 1. / D : 0;
+    const double a11 = m(1, 1) * D, a22 = m(0, 0) * D, a12 = m(0, 1) * -D, a21 = m(1, 0) * -D;
+    const double b1 = -a11 * m(0, 2) - a12 * m(1, 2), b2 = -a21 * m(0, 2) - a22 * m(1, 2);
+    return Matx33d(a11, a12, b1, a21, a22, b2, 0, 0, 1);
+}
+
 WarpCall prepare(Size srcSize, InputArray M, int matrixRows, Size dsize, int flags, int borderMode,
                  const WarpParams& params) {
     CV_Check(flags, (flags & ~(INTER_MAX | WARP_FILL_OUTLIERS | WARP_INVERSE_MAP)) == 0,
              "flags may only combine an INTER_* value, WARP_FILL_OUTLIERS and WARP_INVERSE_MAP");
-    checkBorder(borderMode);
     checkParams(params);
     // Not dsize.area(), which overflows int above 2^31 pixels.
     if (dsize.width < 0 || dsize.height < 0 || ((dsize.width == 0) != (dsize.height == 0)))
         CV_Error(Error::StsBadSize, format("dsize must be positive, or (0, 0) for the size of src; got %dx%d",
                                            dsize.width, dsize.height));
     WarpCall call;
+    call.borderMode = borderModeOf(borderMode);
     call.dsize = dsize == Size() ? srcSize : dsize;
     call.interpolation = interpolationOf(flags);
-
+    call.affine = matrixRows == 2;
     const Matx33d m = readMatrix(M, matrixRows);
-    Matx33d unused, inverse;
-    const double conditioning = invert(m, unused, DECOMP_SVD); // smallest / largest singular value
-    if (!(conditioning > 1e-13)) CV_Error(Error::StsBadArg, "M is singular (or nearly so): it has no inverse");
-    invert(m, inverse, DECOMP_LU); // exact for translations and scales by powers of two
+    const Matx33d inverse = invertAsOpenCV(m, call.affine);
     call.toSource = (flags & WARP_INVERSE_MAP) ? m : inverse;
-    const Matx33d toDestination = (flags & WARP_INVERSE_MAP) ? inverse : m;
-
-    call.toSource *= frontSign(call.toSource, toDestination, srcSize, call.dsize, borderMode);
+    call.toDestination = (flags & WARP_INVERSE_MAP) ? inverse : m;
     return call;
 }
 
-void warp(const Mipmap& src, OutputArray dst, const WarpCall& call, int borderMode, const Scalar& borderValue,
+// INTER_NEAREST copies the pixels cv2 picks; the other flags filter the
+// footprints on the pyramid (built here from an image, only for them).
+template <class Source>
+void warp(const Source& src, OutputArray dst, const WarpCall& call, const Scalar& borderValue,
           const WarpParams& params) {
-    const HomographyFootprints footprints(call.toSource, src.size(), borderMode);
-    renderWarp(src, footprints, dst, call.dsize, call.interpolation, borderMode, borderValue, params);
+    if (call.interpolation == INTER_NEAREST) {
+        const Mat& image = levelZero(src);
+        const auto points = call.affine ? affinePoints(call.toSource, image.type())
+                                        : perspectivePoints(call.toSource, image.type(), call.dsize);
+        return renderNearest(image, *points, dst, call.dsize, call.borderMode, borderValue);
+    }
+    const Size srcSize = levelZero(src).size();
+    const Matx33d toSource =
+        call.toSource * frontSign(call.toSource, call.toDestination, srcSize, call.dsize, call.borderMode);
+    const HomographyFootprints footprints(toSource, srcSize, call.borderMode);
+    renderWarp(pyramidOf(src), footprints, dst, call.dsize, call.interpolation, call.borderMode, borderValue, params);
 }
 
 } // namespace
 
 void warpPerspective(const Mipmap& src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
                      const Scalar& borderValue, const WarpParams& params) {
-    const WarpCall call = prepare(src.size(), M, 3, dsize, flags, borderMode, params);
-    warp(src, dst, call, borderMode, borderValue, params);
+    warp(src, dst, prepare(src.size(), M, 3, dsize, flags, borderMode, params), borderValue, params);
 }
 
 void warpPerspective(InputArray src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
                      const Scalar& borderValue, const WarpParams& params) {
     checkSource(src);
-    const WarpCall call = prepare(src.size(), M, 3, dsize, flags, borderMode, params);
-    warp(Mipmap(src), dst, call, borderMode, borderValue, params);
+    warp(src.getMat(), dst, prepare(src.size(), M, 3, dsize, flags, borderMode, params), borderValue, params);
 }
 
 void warpAffine(const Mipmap& src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
                 const Scalar& borderValue, const WarpParams& params) {
-    const WarpCall call = prepare(src.size(), M, 2, dsize, flags, borderMode, params);
-    warp(src, dst, call, borderMode, borderValue, params);
+    warp(src, dst, prepare(src.size(), M, 2, dsize, flags, borderMode, params), borderValue, params);
 }
 
 void warpAffine(InputArray src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
                 const Scalar& borderValue, const WarpParams& params) {
     checkSource(src);
-    const WarpCall call = prepare(src.size(), M, 2, dsize, flags, borderMode, params);
-    warp(Mipmap(src), dst, call, borderMode, borderValue, params);
+    warp(src.getMat(), dst, prepare(src.size(), M, 2, dsize, flags, borderMode, params), borderValue, params);
 }
 
 } // namespace mipwarp

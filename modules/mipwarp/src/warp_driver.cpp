@@ -3,6 +3,7 @@
 #include "warp_driver.hpp"
 
 #include "arguments.hpp"
+#include "channels.hpp"
 
 #include "filter_ewa.hpp"
 #include "filter_gaussian.hpp"
@@ -25,12 +26,13 @@ template <typename T, int CN, template <typename, int> class Filter>
 class WarpRows : public ParallelLoopBody {
 public:
     using WT = WorkType<T>;
+    using R = WT; //!< the geometry's precision
 
     WarpRows(const Texture<T, CN>& tex, const FilterSetup& setup, const FootprintSource& footprints, Mat& dst)
         : tex_(tex), filter_(tex, setup), setup_(setup), footprints_(footprints), dst_(dst) {}
 
     void operator()(const Range& rows) const override {
-        std::vector<Quad> quads(dst_.cols);
+        std::vector<Quad_<R>> quads(dst_.cols);
         std::vector<uchar> status(dst_.cols);
         for (int y = rows.start; y < rows.end; ++y) {
             T* out = dst_.ptr<T>(y);
@@ -47,7 +49,7 @@ public:
     }
 
 private:
-    void shadePixels(int y, Range xs, Quad* quads, uchar* status, T* out) const {
+    void shadePixels(int y, Range xs, Quad_<R>* quads, uchar* status, T* out) const {
         if (xs.empty()) return;
         footprints_.row(y, xs, quads, status);
         for (int x = xs.start; x < xs.end; ++x) {
@@ -58,7 +60,7 @@ private:
         }
     }
 
-    void shade(const Quad& q, uchar status, WT* value) const {
+    void shade(const Quad_<R>& q, uchar status, WT* value) const {
         if (status != FOOTPRINT_FILTER) {
             const WT* fill = status == FOOTPRINT_BORDER ? tex_.borderValue() : tex_.mean();
             for (int c = 0; c < CN; ++c) value[c] = fill[c];
@@ -72,12 +74,12 @@ private:
         // the two blend linearly in the side, so that no seam shows where the
         // magnification ends. A short blend measured best (docs/quality.md):
         // the filter is the better estimate of the pixel as soon as it minifies.
-        constexpr float kHandoverEnd = 1.25f;
-        const float area = quadArea(q); // the side's square, so that only the blend needs its root
+        constexpr R kHandoverEnd = R(1.25);
+        const R area = quadArea(q); // the side's square, so that only the blend needs its root
         if (!(area > 1.0f)) return tex_.interpolate(setup_.interpolation, q.centre.x, q.centre.y, value);
         filter_.apply(q, value);
         if (area < kHandoverEnd * kHandoverEnd) {
-            const float side = std::sqrt(area);
+            const R side = std::sqrt(area);
             WT interpolated[CN];
             tex_.interpolate(setup_.interpolation, q.centre.x, q.centre.y, interpolated);
             const WT t = (WT)((side - 1.0f) / (kHandoverEnd - 1.0f));
@@ -127,12 +129,34 @@ void runWarp(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst,
     switch (dst.depth()) {
     case CV_8U: return runDepth<uchar>(pyramid, footprints, dst, borderMode, borderValue, setup);
     case CV_16U: return runDepth<ushort>(pyramid, footprints, dst, borderMode, borderValue, setup);
+    case CV_16S: return runDepth<short>(pyramid, footprints, dst, borderMode, borderValue, setup);
     case CV_32F: return runDepth<float>(pyramid, footprints, dst, borderMode, borderValue, setup);
     default: return runDepth<double>(pyramid, footprints, dst, borderMode, borderValue, setup);
     }
 }
 
-bool overlaps(const Mat& a, const Mat& b) { return a.datastart < b.dataend && b.datastart < a.dataend; }
+//! Channels c0 .. c0 + n - 1 of m, as an image of their own.
+Mat channelsOf(const Mat& m, int c0, int n) {
+    Mat part(m.size(), CV_MAKETYPE(m.depth(), n));
+    copyChannels(m, c0, part, 0, n);
+    return part;
+}
+
+// More than 4 channels: groups of 4 (the last one fewer), each warped as an
+// image of its own, which is each channel warped alone since channels never
+// mix; channel c takes borderValue[c % 4] as in cv2, so every group takes
+// borderValue itself.
+void runGroups(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst, int borderMode,
+               const Scalar& borderValue, const FilterSetup& setup) {
+    for (int c0 = 0; c0 < dst.channels(); c0 += 4) {
+        const int n = std::min(4, dst.channels() - c0);
+        std::vector<Mat> levels;
+        for (int k = 0; k < pyramid.levels(); ++k) levels.push_back(channelsOf(pyramid.level(k), c0, n));
+        Mat part = borderMode == BORDER_TRANSPARENT ? channelsOf(dst, c0, n) : Mat(dst.size(), levels[0].type());
+        runWarp(Mipmap::fromLevels(levels), footprints, part, borderMode, borderValue, setup);
+        copyChannels(part, 0, dst, c0, n);
+    }
+}
 
 } // namespace
 
@@ -141,13 +165,10 @@ void renderWarp(const Mipmap& pyramid, const FootprintSource& footprints, Output
     const FilterSetup setup(params, interpolation);
     createDestination(_dst, dsize, pyramid.type());
     Mat dst = _dst.getMat();
-    if (overlaps(dst, pyramid.level(0))) {
-        Mat aside = borderMode == BORDER_TRANSPARENT ? dst.clone() : Mat(dst.size(), dst.type());
-        runWarp(pyramid, footprints, aside, borderMode, borderValue, setup);
-        aside.copyTo(dst);
-        return;
-    }
-    runWarp(pyramid, footprints, dst, borderMode, borderValue, setup);
+    renderApartFrom(pyramid.level(0), dst, borderMode, [&](Mat& target) {
+        if (target.channels() > 4) return runGroups(pyramid, footprints, target, borderMode, borderValue, setup);
+        runWarp(pyramid, footprints, target, borderMode, borderValue, setup);
+    });
 }
 
 } // namespace mipwarp

@@ -21,8 +21,10 @@ enum FootprintStatus : uchar {
 class FootprintSource {
 public:
     virtual ~FootprintSource() {}
-    //! Fills quads[x] and status[x] for x in `xs` of destination row y.
-    virtual void row(int y, Range xs, Quad* quads, uchar* status) const = 0;
+    //! Fills quads[x] and status[x] for x in `xs` of destination row y, in
+    //! float or (for CV_64F sources) double.
+    virtual void row(int y, Range xs, Quad_<float>* quads, uchar* status) const = 0;
+    virtual void row(int y, Range xs, Quad_<double>* quads, uchar* status) const = 0;
     //! The run of `xs` on row y whose footprints lie inside the source: each
     //! status there is FOOTPRINT_FILTER and no footprint moves by a period, so
     //! a row kernel may take the run without quads. Empty where not known.
@@ -30,6 +32,13 @@ public:
     //! The destination-to-source homography behind the footprints, or nullptr.
     virtual const Matx33d* homography() const { return nullptr; }
 };
+
+//! The source of a call, a pyramid or an image: its image, and its pyramid
+//! (built only where a filter needs one).
+inline const Mat& levelZero(const Mipmap& src) { return src.level(0); }
+inline const Mat& levelZero(const Mat& src) { return src; }
+inline const Mipmap& pyramidOf(const Mipmap& src) { return src; }
+inline Mipmap pyramidOf(const Mat& src) { return Mipmap(src); }
 
 //! Creates `dst` of size `dsize` and the pyramid's type and fills it from
 //! `pyramid` through `footprints`. A `dst` that shares memory with the source

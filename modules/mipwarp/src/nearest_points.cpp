@@ -1,0 +1,205 @@
+// The source points of cv2's INTER_NEAREST, operation for operation. cv2 5.1
+// has two implementations: float32 kernels (warp_kernels.simd.hpp) for 8U,
+// 16U and 32F images of 1, 3 or 4 channels, and for every other type the
+// double-precision ones of OpenCV 4 (imgwarp.cpp), whose warpAffine works in
+// fixed point and whose points saturate to 16 bits. Both round half to even.
+// Built with -ffp-contract=off: a fused multiply-add where cv2 has none would
+// move ties (docs/cv2_parity.md).
+#include "nearest.hpp"
+
+#include <climits>
+#include <cmath>
+#include <vector>
+
+namespace cv {
+namespace mipwarp {
+namespace {
+
+//! Whether cv2 warps a `type` image with its float32 kernels.
+bool floatKernels(int type) {
+    const int depth = CV_MAT_DEPTH(type), cn = CV_MAT_CN(type);
+    return (depth == CV_8U || depth == CV_16U || depth == CV_32F) && (cn == 1 || cn == 3 || cn == 4);
+}
+
+//! The pixels the float32 kernels take per vector block (two vectors of
+//! float lanes): 16 in cv2's widest build of them, AVX2, and 8 on 128-bit
+//! vectors. The pixels past the last whole block take their scalar code.
+int floatBlock() { return checkHardwareSupport(CV_CPU_AVX2) ? 16 : 8; }
+
+//! cvRound as x86 computes it: to nearest, ties to even; INT_MIN for NaN and
+//! for what int cannot hold.
+inline int roundToInt(double v) {
+    const double r = std::nearbyint(v);
+    return r >= -2147483648.0 && r < 2147483648.0 ? (int)r : INT_MIN;
+}
+
+//! The float kernels' rounding: the point clamped to the floats that int
+//! holds, NaN to the top (as cv2 5.1 does), then rounded.
+inline int roundClamped(float v) {
+    constexpr float kLow = -2147483648.0f, kHigh = 2147483520.0f; // the largest float below 2^31
+    return (int)std::nearbyint(v >= kLow ? std::min(v, kHigh) : std::isnan(v) ? kHigh : kLow);
+}
+
+//! The 16-bit point of the double-precision kernels.
+inline int toShort(int v) { return saturate_cast<short>(v); }
+
+//! warpPerspective and warpAffine in float32: the matrix rounded to float, a
+//! vector block's points through fused multiply-adds and a true division,
+//! the scalar tail's in plain float arithmetic, left to right.
+class FloatKernelPoints : public NearestPoints {
+public:
+    FloatKernelPoints(const Matx33d& toSource, bool perspective) : perspective_(perspective), block_(floatBlock()) {
+        for (int i = 0; i < 9; ++i) m_[i] = (float)toSource.val[i];
+    }
+
+    void row(int y, int width, int* ix, int* iy) const override {
+        const float* M = m_;
+        const int vectorEnd = width - width % block_;
+        const float mx = y * M[1] + M[2], my = y * M[4] + M[5], mw = y * M[7] + M[8];
+        for (int x = 0; x < width; ++x) {
+            float sx, sy;
+            if (x < vectorEnd) {
+                const float fx = (float)x;
+                sx = std::fma(M[0], fx, mx);
+                sy = std::fma(M[3], fx, my);
+                if (perspective_) {
+                    const float w = std::fma(M[6], fx, mw);
+                    sx /= w;
+                    sy /= w;
+                }
+            } else if (perspective_) {
+                const float w = x * M[6] + y * M[7] + M[8];
+                sx = (x * M[0] + y * M[1] + M[2]) / w;
+                sy = (x * M[3] + y * M[4] + M[5]) / w;
+            } else {
+                sx = x * M[0] + y * M[1] + M[2];
+                sy = x * M[3] + y * M[4] + M[5];
+            }
+            ix[x] = roundClamped(sx);
+            iy[x] = roundClamped(sy);
+        }
+    }
+
+private:
+    float m_[9];
+    bool perspective_;
+    int block_;
+};
+
+//! warpPerspective in double: blocks of up to 32 x 32 pixels, each block's
+//! row starting from h(x0, y) and adding M[0] (x - x0); 1 / w, with 0 for
+//! w = 0; the point clamped to int, then saturated to 16 bits.
+class DoublePerspectivePoints : public NearestPoints {
+public:
+    DoublePerspectivePoints(const Matx33d& toSource, Size dsize) : m_(toSource) {
+        constexpr int kBlock = 32;
+        const int rows = std::min(kBlock / 2, dsize.height);
+        blockWidth_ = std::min(kBlock * kBlock / rows, dsize.width);
+    }
+
+    void row(int y, int width, int* ix, int* iy) const override {
+        const double* M = m_.val;
+        for (int x0 = 0; x0 < width; x0 += blockWidth_) {
+            const double X0 = M[0] * x0 + M[1] * y + M[2], Y0 = M[3] * x0 + M[4] * y + M[5];
+            const double W0 = M[6] * x0 + M[7] * y + M[8];
+            for (int x1 = 0; x1 < blockWidth_ && x0 + x1 < width; ++x1) {
+                double W = W0 + M[6] * x1;
+                W = W ? 1. / W : 0;
+                const double fX = std::max((double)INT_MIN, std::min((double)INT_MAX, (X0 + M[0] * x1) * W));
+                const double fY = std::max((double)INT_MIN, std::min((double)INT_MAX, (Y0 + M[3] * x1) * W));
+                ix[x0 + x1] = toShort(roundToInt(fX));
+                iy[x0 + x1] = toShort(roundToInt(fY));
+            }
+        }
+    }
+
+private:
+    Matx33d m_;
+    int blockWidth_;
+};
+
+//! warpAffine in fixed point: 10 fractional bits, the row's offset and each
+//! column's step rounded apart, half a unit added, then shifted down; the
+//! sum wraps around as cv2's int does.
+class FixedPointAffinePoints : public NearestPoints {
+public:
+    explicit FixedPointAffinePoints(const Matx33d& toSource) : m_(toSource) {}
+
+    void row(int y, int width, int* ix, int* iy) const override {
+        constexpr int kBits = 10, kScale = 1 << kBits;
+        const double* M = m_.val;
+        const unsigned X0 = (unsigned)roundToInt((M[1] * y + M[2]) * kScale) + kScale / 2;
+        const unsigned Y0 = (unsigned)roundToInt((M[4] * y + M[5]) * kScale) + kScale / 2;
+        for (int x = 0; x < width; ++x) {
+            ix[x] = toShort((int)(X0 + (unsigned)roundToInt(M[0] * x * kScale)) >> kBits);
+            iy[x] = toShort((int)(Y0 + (unsigned)roundToInt(M[3] * x * kScale)) >> kBits);
+        }
+    }
+
+private:
+    Matx33d m_;
+};
+
+//! remap's float maps (a CV_32FC1 pair, or CV_32FC2): each entry rounded as
+//! the float kernels round it, saturated to 16 bits by the double-precision
+//! ones (where NaN also goes to the top).
+class FloatMapPoints : public NearestPoints {
+public:
+    FloatMapPoints(const Mat& map1, const Mat& map2, bool saturate) : map1_(map1), map2_(map2), saturate_(saturate) {}
+
+    void row(int y, int width, int* ix, int* iy) const override {
+        const float* a = map1_.ptr<float>(y);
+        const float* b = map2_.empty() ? a + 1 : map2_.ptr<float>(y);
+        const int step = map2_.empty() ? 2 : 1;
+        for (int x = 0; x < width; ++x) {
+            ix[x] = roundClamped(a[x * step]);
+            iy[x] = roundClamped(b[x * step]);
+            if (saturate_) ix[x] = toShort(ix[x]), iy[x] = toShort(iy[x]);
+        }
+    }
+
+private:
+    Mat map1_, map2_;
+    bool saturate_;
+};
+
+//! remap's fixed-point maps (cv::convertMaps): the integer point, plus one
+//! where the CV_16UC1 index's 1/32 fraction is a half or more, in 16 bits.
+class FixedPointMapPoints : public NearestPoints {
+public:
+    FixedPointMapPoints(const Mat& map1, const Mat& map2) : map1_(map1), map2_(map2) {}
+
+    void row(int y, int width, int* ix, int* iy) const override {
+        const short* p = map1_.ptr<short>(y);
+        const ushort* a = map2_.empty() ? nullptr : map2_.ptr<ushort>(y);
+        constexpr int kHalf = INTER_TAB_SIZE / 2;
+        for (int x = 0; x < width; ++x) {
+            const int index = a ? a[x] & (INTER_TAB_SIZE2 - 1) : 0;
+            ix[x] = (short)(p[2 * x] + (index % INTER_TAB_SIZE >= kHalf));
+            iy[x] = (short)(p[2 * x + 1] + (index / INTER_TAB_SIZE >= kHalf));
+        }
+    }
+
+private:
+    Mat map1_, map2_;
+};
+
+} // namespace
+
+std::unique_ptr<NearestPoints> perspectivePoints(const Matx33d& toSource, int type, Size dsize) {
+    if (floatKernels(type)) return std::make_unique<FloatKernelPoints>(toSource, true);
+    return std::make_unique<DoublePerspectivePoints>(toSource, dsize);
+}
+
+std::unique_ptr<NearestPoints> affinePoints(const Matx33d& toSource, int type) {
+    if (floatKernels(type)) return std::make_unique<FloatKernelPoints>(toSource, false);
+    return std::make_unique<FixedPointAffinePoints>(toSource);
+}
+
+std::unique_ptr<NearestPoints> remapPoints(const Mat& map1, const Mat& map2, int type) {
+    if (map1.depth() == CV_16S) return std::make_unique<FixedPointMapPoints>(map1, map2);
+    return std::make_unique<FloatMapPoints>(map1, map2, !floatKernels(type));
+}
+
+} // namespace mipwarp
+} // namespace cv
