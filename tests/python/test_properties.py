@@ -40,7 +40,7 @@ def homographies(draw):
     H = np.array([[sx, k * sx, tx], [0, sy, ty], [px, py, 1]]) @ R
     singular = np.linalg.svd(H, compute_uv=False)
     if singular[-1] < 1e-9 * singular[0]:
-        H = np.eye(3)  # too close to singular: mipwarp rightly refuses it (test_reliability.py)
+        H = np.eye(3)  # too close to singular: degenerate footprints, tested in test_cv2_parity.py
     return H
 
 

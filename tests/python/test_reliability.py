@@ -37,10 +37,6 @@ def remap_into_its_map():
     return mipwarp.remap(np.ones((4, 4), np.float32), xs, ys, cv2.INTER_LINEAR, xs)
 
 
-def near_singular():
-    return np.diag([1.0, 1e-15, 1.0])
-
-
 # (label, call, error, words in the message): none of them is in test_errors.py.
 BAD_INPUTS = [
     # 2^41 bytes: more than this machine holds.
@@ -55,14 +51,7 @@ BAD_INPUTS = [
      ValueError, "finite"),
     ("M one NaN", perspective(SRC, np.array([[1, 0, np.nan], [0, 1, 0], [0, 0, 1]]), (8, 8)),
      ValueError, "finite"),
-    ("M rank 2", perspective(SRC, np.array([[1, 2, 3], [2, 4, 6], [0, 0, 1]]), (8, 8)), ValueError, "singular"),
-    ("M rank 1", perspective(SRC, np.ones((3, 3)), (8, 8)), ValueError, "singular"),
-    ("M nearly singular", perspective(SRC, near_singular(), (8, 8)), ValueError, "singular"),
-    ("M zero, inverse map", perspective(SRC, np.zeros((3, 3)), (8, 8), flags=cv2.WARP_INVERSE_MAP),
-     ValueError, "singular"),
     ("M 4x4", perspective(SRC, np.eye(4), (8, 8)), ValueError, "M must be 3x3"),
-    ("affine singular", affine(np.array([[1.0, 2, 0], [2, 4, 0]])), ValueError, "singular"),
-    ("affine zero", affine(np.zeros((2, 3))), ValueError, "singular"),
     ("affine NaN", affine(np.array([[1.0, 0, np.nan], [0, 1, 0]])), ValueError, "finite"),
     ("affine 3x2", affine(np.ones((3, 2))), ValueError, "M must be 2x3"),
     ("texels negative", perspective(SRC, EYE, (8, 8), texels=-5), ValueError, "texels"),
@@ -72,14 +61,14 @@ BAD_INPUTS = [
     ("lod negative", perspective(SRC, EYE, (8, 8), lod=-1), ValueError, "lod"),
     ("borderMode negative", perspective(SRC, EYE, (8, 8), borderMode=-1), ValueError, "borderMode"),
     ("borderMode 6", perspective(SRC, EYE, (8, 8), borderMode=6), ValueError, "borderMode"),
-    ("borderMode | ISOLATED", perspective(SRC, EYE, (8, 8), borderMode=cv2.BORDER_REFLECT_101 | cv2.BORDER_ISOLATED),
-     ValueError, "borderMode"),
+    ("borderMode 6 | ISOLATED", perspective(SRC, EYE, (8, 8), borderMode=6 | cv2.BORDER_ISOLATED), ValueError,
+     "borderMode"),
     ("flags negative", perspective(SRC, EYE, (8, 8), flags=-1), ValueError, "flags"),
     ("flags WARP_POLAR_LOG", perspective(SRC, EYE, (8, 8), flags=cv2.WARP_POLAR_LOG), ValueError, "flags"),
     ("Mipmap empty", lambda: mipwarp.Mipmap(np.zeros((0, 4), np.uint8)), ValueError, "src"),
     ("Mipmap float16", lambda: mipwarp.Mipmap(np.zeros((4, 4), np.float16)), TypeError, "float16"),
-    ("pyramid, singular M", lambda: mipwarp.warpPerspective(mipwarp.Mipmap(SRC), np.zeros((3, 3)), (4, 4)),
-     ValueError, "singular"),
+    ("pyramid, NaN in M", lambda: mipwarp.warpPerspective(mipwarp.Mipmap(SRC), np.diag([1.0, np.nan, 1.0]), (4, 4)),
+     ValueError, "finite"),
     ("pyramid, bad dsize", lambda: mipwarp.warpAffine(mipwarp.Mipmap(SRC), np.eye(3)[:2], (-3, 4)),
      ValueError, "dsize"),
     ("pyramid, bad texels", lambda: mipwarp.warpPerspective(mipwarp.Mipmap(SRC), EYE, (4, 4), texels=0),
