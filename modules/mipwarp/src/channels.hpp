@@ -1,6 +1,6 @@
-// Images of more than 4 channels, which the pyramid and the filters take in
-// groups of at most 4 channels (every channel is computed alone, so the
-// grouping changes no result).
+// Images of more than 4 channels, which the pyramid builds channel by channel
+// and the filters warp in groups of at most 4 channels (every channel is
+// computed alone, so the grouping changes no result).
 #ifndef MIPWARP_CHANNELS_HPP
 #define MIPWARP_CHANNELS_HPP
 

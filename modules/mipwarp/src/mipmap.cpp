@@ -76,19 +76,16 @@ void finishLevel(const Mat& src, Mat& dst, int evenCols, int evenRows, int span,
 
 void downsample(const Mat& src, Mat& dst, int span, Size full);
 
-// More than 4 channels: groups of 4, the last one padded with zero channels,
-// each downsampled as a 4-channel image, whose every channel cv::resize
-// computes as it computes a 1-channel image (tests/test_mipmap.cpp). So each
-// channel's levels are those of the channel alone.
-void downsampleInGroups(const Mat& src, Mat& dst, int span, Size full) {
-    const int cn = src.channels();
+// More than 4 channels: each channel downsampled as a one-channel image, so
+// that its levels are those of the channel alone (cv::resize may sum other
+// channel counts in another order, which moves a float's last place).
+void downsampleByChannel(const Mat& src, Mat& dst, int span, Size full) {
     dst.create((src.rows + 1) / 2, (src.cols + 1) / 2, src.type());
-    for (int c0 = 0; c0 < cn; c0 += 4) {
-        const int n = std::min(4, cn - c0);
-        Mat group = Mat::zeros(src.size(), CV_MAKETYPE(src.depth(), 4)), reduced;
-        copyChannels(src, c0, group, 0, n);
-        downsample(group, reduced, span, full);
-        copyChannels(reduced, 0, dst, c0, n);
+    Mat channel(src.size(), src.depth()), reduced;
+    for (int c = 0; c < src.channels(); ++c) {
+        copyChannels(src, c, channel, 0, 1);
+        downsample(channel, reduced, span, full);
+        copyChannels(reduced, 0, dst, c, 1);
     }
 }
 
@@ -99,7 +96,7 @@ void downsampleInGroups(const Mat& src, Mat& dst, int span, Size full) {
 // the odd last column and row weigh their children by area.
 // Two-channel images take a plain loop (see equalBlockTwoChannels).
 void downsample(const Mat& src, Mat& dst, int span, Size full) {
-    if (src.channels() > 4) return downsampleInGroups(src, dst, span, full);
+    if (src.channels() > 4) return downsampleByChannel(src, dst, span, full);
     dst.create((src.rows + 1) / 2, (src.cols + 1) / 2, src.type());
     const int evenCols = evenParents(src.cols, span, full.width);
     const int evenRows = evenParents(src.rows, span, full.height);
