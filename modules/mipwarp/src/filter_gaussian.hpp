@@ -290,16 +290,19 @@ private:
         int stride = side > maxSide_ ? (int)std::ceil(side / maxSide_) : 1;
         const double boxTexels = stride == 1 ? (double)(j1 - j0 + 1) * (double)(i1 - i0 + 1)
                                              : (double)((j1 - j0) / stride + 1) * ((i1 - i0) / stride + 1);
-        Accumulator<T, CN> acc = tex_.accumulatorAt(k, cvRound(q.centre.x), cvRound(q.centre.y));
         if constexpr (std::is_same<Edges, EdgeCoverage<float>>::value) {
-            // The common footprint: small and inside the level, read in blocks.
+            // The common footprint: small and inside the level, read in blocks,
+            // relative to the block's first texel.
             if (blocks && stride == 1 && boxTexels <= budget_ && i1 - i0 < 4 * kMaxGroups &&
                 tex_.interior(k, i0, blockEnd(i0, i1), j0, j1)) {
+                Accumulator<T, CN> acc;
+                acc.relativeTo(tex_.level(k).template ptr<T>(j0) + i0 * CN, tex_.borderValue());
                 if (flat_) scanBlocks<true>(edges, k, i0, i1, j0, j1, acc);
                 else scanBlocks<false>(edges, k, i0, i1, j0, j1, acc);
                 return finish(acc, q, k, out);
             }
         }
+        Accumulator<T, CN> acc = tex_.accumulatorAt(k, cvRound(q.centre.x), cvRound(q.centre.y));
         const auto forEachSpan = [&](int stride, auto&& visit) {
             for (int j = j0; j <= j1; j += stride) {
                 R lo = box.lo.x - edges.reach, hi = box.hi.x + edges.reach;

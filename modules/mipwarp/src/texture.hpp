@@ -40,6 +40,16 @@ struct Accumulator {
     WT weight = 0;       //!< weight of texels inside the image
     WT borderWeight = 0; //!< weight of BORDER_CONSTANT texels
 
+    //! Takes the terms relative to `texel`, or to `border` (the border value)
+    //! where it is null; to 0 where that is not finite, so that a NaN or Inf
+    //! reaches only the sums that weigh it. A no-op for 8-bit sums.
+    void relativeTo(const T* texel, const WT* border) {
+        if constexpr (kRelativeSums<T>)
+            for (int c = 0; c < CN; ++c) {
+                const WT v = texel ? (WT)texel[c] : border[c];
+                ref[c] = std::isfinite(v) ? v : WT(0);
+            }
+    }
     void add(const T* texel, WT w) {
         if (texel) addInside(texel, w);
         else borderWeight += w;
@@ -281,18 +291,10 @@ public:
     }
 
     //! An empty sum relative to texel (i, j) of level k (or the border value
-    //! there), which a sum around it reads: kRelativeSums. A reference that
-    //! is not finite is 0, so that a NaN or Inf reaches only the sums that
-    //! weigh it.
+    //! there), for a sum around it: kRelativeSums.
     Accumulator<T, CN> accumulatorAt(int k, int i, int j) const {
         Accumulator<T, CN> acc;
-        if constexpr (kRelativeSums<T>) {
-            const T* t = texel(k, i, j);
-            for (int c = 0; c < CN; ++c) {
-                const WT v = t ? (WT)t[c] : border_[c];
-                acc.ref[c] = std::isfinite(v) ? v : WT(0);
-            }
-        }
+        acc.relativeTo(texel(k, i, j), border_);
         return acc;
     }
 
@@ -383,14 +385,16 @@ private:
 
     //! The TAPS x TAPS kernel with corner (x0, y0), reading rows straight
     //! where it lies inside the level (the texels and their order are the
-    //! same), relative to the texel (ix, iy) it is centred on.
+    //! same), relative to the texel (ix, iy) that it is centred on.
     template <int TAPS>
     void separable(int k, int x0, int y0, const R* wx, const R* wy, WT* out) const {
         // Taps of weight zero are skipped: at a centre that falls on a texel
         // they would turn a NaN or Inf neighbour into 0 * NaN = NaN.
-        Accumulator<T, CN> acc = accumulatorAt(k, x0 + (TAPS - 1) / 2, y0 + (TAPS - 1) / 2);
+        constexpr int kCentre = (TAPS - 1) / 2;
+        Accumulator<T, CN> acc;
         const Mat& m = levels_[k];
         if (interior(k, x0, x0 + TAPS - 1, y0, y0 + TAPS - 1)) {
+            acc.relativeTo(m.template ptr<T>(y0 + kCentre) + (x0 + kCentre) * CN, border_);
             InteriorSum<T, CN> sum(acc);
             for (int r = 0; r < TAPS; ++r) {
                 const T* row = m.template ptr<T>(y0 + r) + x0 * CN;
@@ -401,6 +405,7 @@ private:
             }
             sum.addTo(acc);
         } else {
+            acc.relativeTo(texel(k, x0 + kCentre, y0 + kCentre), border_);
             for (int r = 0; r < TAPS; ++r)
                 for (int c = 0; c < TAPS; ++c) {
                     const WT w = (WT)(wx[c] * wy[r]);
