@@ -387,8 +387,10 @@ M: the transformation matrix, any array of real numbers or nested list.
 dsize: (width, height) of the output; (0, 0) means the size of src.
 dst: an array to fill, of the output's shape and the dtype of src (returned);
     if None, a new array is returned.
-flags: an INTER_* value (the reconstruction where a pixel is smaller than a
-    texel), optionally | WARP_INVERSE_MAP. cv2's constants work too.
+flags: an INTER_* value, optionally | WARP_INVERSE_MAP; cv2's constants work
+    too. INTER_NEAREST is cv2's nearest-neighbour warp to the bit, never
+    filtered; the others reconstruct where a pixel is smaller than a texel.
+    M is inverted as cv2 inverts it: a singular M is warped as cv2 warps it.
 borderMode: a BORDER_* value; with BORDER_TRANSPARENT pixels mapped outside
     src are left as they are in dst (0 in a new array).
 borderValue: the BORDER_CONSTANT colour; like cv2, a number sets the first
@@ -445,8 +447,9 @@ map1: the x coordinates, (h, w) float32; or the points, (h, w, 2) float32; or
 map2: the y coordinates, (h, w) float32, with a float32 x map; None with
     float32 points; with int16 points, the (h, w) uint16 subpixel index of
     cv2.convertMaps, or None for integer points.
-interpolation: an INTER_* value, the reconstruction where a pixel is smaller
-    than a texel. cv2's constants work too.
+interpolation: an INTER_* value; cv2's constants work too. INTER_NEAREST is
+    cv2.remap's copy, to the bit; the others reconstruct where a pixel is
+    smaller than a texel.
 dst: an array to fill, shaped like the maps with the channels and dtype of
     src (returned); if None, a new array is returned.
 borderMode: a BORDER_* value; with BORDER_TRANSPARENT pixels mapped outside
@@ -477,7 +480,7 @@ NB_MODULE(_mipwarp, m) {
     m.doc() = "The compiled core of mipwarp; import mipwarp instead.";
 
     // Type problems are caught above, before the core runs; what the core
-    // rejects is a value (flags, border, M singular, an option out of range).
+    // rejects is a value (flags, border, M not finite, an option out of range).
     nb::register_exception_translator([](const std::exception_ptr &p, void *) {
         try {
             std::rethrow_exception(p);

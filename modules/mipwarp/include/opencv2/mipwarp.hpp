@@ -33,6 +33,12 @@ the texel's bilinear tent that the quad covers, so that the sum is the mean of
 the bilinear reconstruction over the footprint, and the level follows the
 quad's area; LOD_PAPER keeps the paper's level and inside test exactly.
 docs/quality.md measures both against supersampled references.
+
+Where nothing is filtered the results are cv2's (docs/cv2_parity.md):
+INTER_NEAREST copies the pixel cv::warpPerspective, cv::warpAffine or
+cv::remap picks, to the bit, and magnified pixels are its interpolation.
+CV_64F images are warped in double precision throughout, and a constant image
+stays exactly constant in every depth.
 */
 
 namespace cv {
@@ -78,7 +84,8 @@ A Mipmap is immutable once built and may be shared by any number of threads.
 class CV_EXPORTS_W Mipmap {
 public:
     /** @brief Builds the pyramid.
-    @param src image of depth CV_8U, CV_16U, CV_32F or CV_64F with 1 to 4 channels.
+    @param src image of depth CV_8U, CV_16U, CV_16S, CV_32F or CV_64F with 1 to
+    CV_CN_MAX channels.
     */
     CV_WRAP explicit Mipmap(InputArray src);
     /** @brief Wraps a pyramid built elsewhere, such as the MIP levels of a `.tx` file made by maketx.
@@ -108,25 +115,38 @@ Same arguments and conventions as cv::warpPerspective: pixel centres at
 integer coordinates, `dst(x, y) = src(M^-1 (x, y))` unless `flags` has
 WARP_INVERSE_MAP, in which case M itself maps destination to source.
 
-@param src input image: CV_8U, CV_16U, CV_32F or CV_64F, 1 to 4 channels; may be a ROI.
+@param src input image: CV_8U, CV_16U, CV_16S, CV_32F or CV_64F, 1 to
+CV_CN_MAX channels (filtered in groups of at most 4, each channel as if alone);
+may be a ROI.
 @param dst output image of size `dsize` and the type of `src`; may be `src` itself.
-@param M 3x3 CV_32F or CV_64F transformation matrix, finite and invertible.
+@param M 3x3 CV_32F or CV_64F transformation matrix of finite numbers. It is
+inverted as cv::warpPerspective inverts it (cv::invert, DECOMP_LU), so a
+singular M is warped as cv2 warps it: an exactly singular one has the zero
+inverse, which puts every pixel at infinity; a nearly singular one has
+degenerate footprints, filtered with bounded work.
 @param dsize size of the output; an empty size means the size of `src`.
-@param flags the interpolation used where a pixel is smaller than a texel
-(INTER_NEAREST, INTER_LINEAR, INTER_CUBIC, INTER_LANCZOS4; INTER_AREA means
-INTER_LINEAR, since the footprint filter already integrates the area),
-optionally combined with WARP_INVERSE_MAP.
+@param flags the interpolation, optionally combined with WARP_INVERSE_MAP.
+INTER_NEAREST is cv2's nearest-neighbour warp to the bit (its coordinate
+arithmetic and ties), never filtered, so that a label map stays a label map.
+INTER_LINEAR, INTER_CUBIC and INTER_LANCZOS4 reconstruct the pixels smaller
+than a texel; INTER_AREA means INTER_LINEAR, since the footprint filter
+already integrates the area.
 @param borderMode BORDER_CONSTANT, BORDER_REPLICATE, BORDER_REFLECT,
 BORDER_REFLECT_101, BORDER_WRAP (periodic over any number of periods) or
 BORDER_TRANSPARENT (pixels whose centre maps outside the source are left
-untouched). Points at or behind the line at infinity get the border value
-(BORDER_CONSTANT), are left untouched (BORDER_TRANSPARENT), or get the mean of
-the texture (the limit of an ever larger footprint) for the other modes.
+untouched), optionally | BORDER_ISOLATED, which changes nothing (a warp never
+reads outside its source). Under BORDER_CONSTANT every texel or tap beyond the
+edge takes the border value, with its weight, as in cv::remap. Under the
+flags other than INTER_NEAREST (which maps every point as cv2 does), points at
+or behind the line at infinity get the border value (BORDER_CONSTANT), are
+left untouched (BORDER_TRANSPARENT), or get the mean of the texture (the limit
+of an ever larger footprint) for the other modes.
 Which side of that line is in front follows the sign of M, as for a camera
 matrix K [r1 r2 t] with positive depth in front, except that a destination the
 line misses is wholly in front, and under a non-periodic border the side that
 holds the whole source is the front (so M and -M render alike there).
-@param borderValue value used with BORDER_CONSTANT.
+@param borderValue value used with BORDER_CONSTANT, saturated to the type;
+channel c takes borderValue[c % 4], as in cv2.
 @param params the footprint filter's options.
 */
 CV_EXPORTS_W void warpPerspective(InputArray src, OutputArray dst, InputArray M, Size dsize,
@@ -144,8 +164,10 @@ CV_EXPORTS void warpPerspective(const Mipmap& src, OutputArray dst, InputArray M
 
 /** @brief Applies an affine transformation with footprint filtering.
 
-Same arguments and conventions as cv::warpAffine; `M` is 2x3. See
-warpPerspective for the other parameters.
+Same arguments and conventions as cv::warpAffine; `M` is 2x3, inverted with
+cv::warpAffine's formula (a singular M has the zero inverse, which sends every
+pixel to the source's origin, as in cv2). See warpPerspective for the other
+parameters.
 */
 CV_EXPORTS_W void warpAffine(InputArray src, OutputArray dst, InputArray M, Size dsize,
                              int flags = INTER_LINEAR, int borderMode = BORDER_CONSTANT,
@@ -171,9 +193,10 @@ texel; an entry that marks an invalid pixel by a point far away or by NaN; the
 map's edge) the footprint is taken from the other side, and where neither
 side can be trusted the pixel is plain interpolation at its map point, as in
 cv::remap. A pixel whose map entry is NaN is treated as one that maps to
-infinity (see warpPerspective).
+infinity (see warpPerspective). INTER_NEAREST is cv::remap's, to the bit.
 
-@param src input image: CV_8U, CV_16U, CV_32F or CV_64F, 1 to 4 channels; may be a ROI.
+@param src input image: CV_8U, CV_16U, CV_16S, CV_32F or CV_64F, 1 to CV_CN_MAX
+channels; may be a ROI.
 @param dst output image of the size of the maps and the type of `src`; may be
 `src` itself, but not one of the maps.
 @param map1 the x coordinates (CV_32FC1), the (x, y) points (CV_32FC2), or the
@@ -182,9 +205,9 @@ fixed-point points of cv::convertMaps (CV_16SC2, integer parts).
 CV_32FC2 `map1`; with a CV_16SC2 `map1`, the CV_16UC1 subpixel index
 y * INTER_TAB_SIZE + x in 1/32 of a pixel, or empty for integer points. Of
 the same size as `map1`.
-@param interpolation the interpolation used where a pixel is smaller than a
-texel (INTER_NEAREST, INTER_LINEAR, INTER_CUBIC, INTER_LANCZOS4; INTER_AREA
-means INTER_LINEAR).
+@param interpolation as `flags` in warpPerspective (without WARP_* flags):
+INTER_NEAREST is cv::remap's copy, the others reconstruct the pixels smaller
+than a texel.
 @param borderMode as in warpPerspective; with BORDER_TRANSPARENT, pixels whose
 map point lies outside the source are left untouched.
 @param borderValue value used with BORDER_CONSTANT.
