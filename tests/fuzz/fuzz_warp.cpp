@@ -3,8 +3,10 @@
 // warpAffine, remap; on an array or a Mipmap). Built by .ci/fuzz.sh with
 // -fsanitize=fuzzer,address,undefined.
 //
-// Half of the inputs are built to be valid (a well-conditioned map, every
-// argument in range; remap's maps may hold NaN and Inf): they must not throw,
+// Half of the inputs are built to be valid (a well-conditioned map, or one in
+// 8 singular or nearly so, which cv2 takes too; every argument in range, any
+// depth mipwarp takes with 1 to 6 channels, BORDER_ISOLATED or not; remap's
+// maps may hold NaN and Inf): they must not throw,
 // must give the destination's size and type, and with a finite float source
 // and a convex reconstruction (INTER_NEAREST, INTER_LINEAR) every output value
 // must lie between the smallest and largest of the source, the border value
@@ -37,10 +39,10 @@ cv::Size sourceSize(FuzzedDataProvider& in) {
 }
 
 cv::Mat source(FuzzedDataProvider& in, bool valid) {
-    static const int kValidDepths[] = {CV_8U, CV_16U, CV_32F, CV_64F};
+    static const int kValidDepths[] = {CV_8U, CV_16U, CV_16S, CV_32F, CV_64F};
     static const int kAnyDepths[] = {CV_8U, CV_8S, CV_16U, CV_16S, CV_32S, CV_32F, CV_64F, CV_16F};
     const int depth = valid ? in.PickValueInArray(kValidDepths) : in.PickValueInArray(kAnyDepths);
-    const int cn = valid ? in.ConsumeIntegralInRange(1, 4) : in.ConsumeIntegralInRange(1, 5);
+    const int cn = in.ConsumeIntegralInRange(1, 6);
     const cv::Size size = sourceSize(in);
     cv::Mat m(size.height, size.width * cn, CV_MAKETYPE(depth, 1));
     cv::RNG rng(in.ConsumeIntegral<uint64_t>());
@@ -129,7 +131,16 @@ void runOne(FuzzedDataProvider& in) {
 
     cv::Mat M;
     const cv::Matx33d H = structuredMatrix(in);
-    if (valid) {
+    if (valid && in.ConsumeIntegralInRange(0, 7) == 0) {
+        // Singular or nearly so, as cv2 takes it: a row or the whole matrix
+        // scaled towards zero, or two rows made parallel.
+        cv::Matx33d S = H;
+        const int r = in.ConsumeIntegralInRange(0, rows - 1);
+        const double t = in.PickValueInArray({0.0, 1e-15, 1e-8});
+        for (int c = 0; c < 3; ++c) S(r, c) = in.ConsumeBool() ? t * S(r, c) : t * S(r, c) + S((r + 1) % rows, c);
+        if (in.ConsumeBool()) S = S * t;
+        M = cv::Mat(S).rowRange(0, rows).clone();
+    } else if (valid) {
         if (!wellConditioned(H)) return;
         M = cv::Mat(H).rowRange(0, rows).clone();
         if (kind == AFFINE &&
@@ -148,7 +159,8 @@ void runOne(FuzzedDataProvider& in) {
 
     static const int kBorders[] = {cv::BORDER_CONSTANT,    cv::BORDER_REPLICATE, cv::BORDER_REFLECT,
                                    cv::BORDER_REFLECT_101, cv::BORDER_WRAP,      cv::BORDER_TRANSPARENT};
-    const int border = valid ? in.PickValueInArray(kBorders) : in.ConsumeIntegralInRange(-1, 17);
+    const int border = (valid ? in.PickValueInArray(kBorders) : in.ConsumeIntegralInRange(-1, 17)) |
+                       (in.ConsumeBool() ? cv::BORDER_ISOLATED : 0);
     const cv::Scalar borderValue = cv::Scalar::all(in.ConsumeFloatingPointInRange(0.0, 300.0));
 
     mw::WarpParams p;
@@ -170,7 +182,9 @@ void runOne(FuzzedDataProvider& in) {
 
     const double untouched = in.ConsumeFloatingPointInRange(0.0, 300.0); // what BORDER_TRANSPARENT leaves
     cv::Mat dst;
-    if (valid && border == cv::BORDER_TRANSPARENT) dst = cv::Mat(expectedSize, src.type(), cv::Scalar::all(untouched));
+    if (valid && (border & ~cv::BORDER_ISOLATED) == cv::BORDER_TRANSPARENT)
+        dst = cv::Mat(expectedSize.height, expectedSize.width * src.channels(), src.depth(), cv::Scalar(untouched))
+                  .reshape(src.channels());
     const bool usePyramid = in.ConsumeBool();
     if (std::getenv("FUZZ_WARP_PRINT")) // to read what a saved input asks for
         std::cerr << (valid ? "valid" : "arbitrary") << " kind " << kind << " src " << src.size() << " type "

@@ -41,7 +41,7 @@ inline int roundClamped(float v) {
 }
 
 //! The 16-bit point of the double-precision kernels.
-inline int toShort(int v) { return saturate_cast<short>(v); }
+inline int toShort(int v) { return std::min(std::max(v, (int)SHRT_MIN), (int)SHRT_MAX); }
 
 //! warpPerspective and warpAffine in float32: the matrix rounded to float, a
 //! vector block's points through fused multiply-adds and a true division,
