@@ -98,6 +98,29 @@ TEST(Cv2Parity, DoubleOnesRotatedStayOne) {
     EXPECT_EQ(cv::countNonZero(dst != 1.0), 0);
 }
 
+// CV_64F keeps double precision through the points and the weights: bilinear
+// interpolation reproduces a linear ramp exactly, so a warp of one is the ramp
+// at each pixel's point, to double rounding (a few ulps of values near 300:
+// 1e-12 allowed), where float geometry misses by float's 1e-7 of the
+// coordinates times the slope (3.4e-6 here on the float geometry before).
+TEST(Cv2Parity, DoubleImagesKeepDoublePrecision) {
+    const double a = 1.37, b = -0.61, c = 100.0;
+    cv::Mat ramp(64, 80, CV_64FC1);
+    for (int y = 0; y < ramp.rows; ++y)
+        for (int x = 0; x < ramp.cols; ++x) ramp.at<double>(y, x) = a * x + b * y + c;
+    const cv::Matx33d toSource(0.41, -0.23, 20.3, 0.19, 0.37, 15.7, 0.0011, -0.0007, 1); // magnifies 2-3x
+    cv::Mat dst;
+    mw::warpPerspective(ramp, dst, toSource, cv::Size(60, 50), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+                        cv::BORDER_REPLICATE);
+    double worst = 0;
+    for (int y = 0; y < dst.rows; ++y)
+        for (int x = 0; x < dst.cols; ++x) {
+            const cv::Vec3d h = toSource * cv::Vec3d(x, y, 1);
+            worst = std::max(worst, std::abs(dst.at<double>(y, x) - (a * h[0] / h[2] + b * h[1] / h[2] + c)));
+        }
+    EXPECT_LE(worst, 1e-12) << "worst error " << worst;
+}
+
 // ---------------------------------------------------------------------------
 // Pure magnification (every footprint below a texel: plain interpolation)
 // equals cv::warpPerspective within OpenCV's coordinate grid. OpenCV rounds
