@@ -124,11 +124,12 @@ nb::object toArray(const cv::Mat &mat, bool hasChannelAxis, nb::handle owner) {
         .cast();
 }
 
-//! A new array that owns `mat` (the cv::Mat's reference count is held by a capsule).
-nb::object ownedArray(cv::Mat mat, bool hasChannelAxis) {
+//! A new array that owns `mat` (the cv::Mat's reference count is held by a capsule),
+//! shaped as cv2 returns a cv::Mat: (h, w) for one channel, (h, w, c) for more.
+nb::object ownedArray(cv::Mat mat) {
     auto *kept = new cv::Mat(std::move(mat));
     nb::capsule owner(kept, [](void *p) noexcept { delete static_cast<cv::Mat *>(p); });
-    return toArray<>(*kept, hasChannelAxis, owner);
+    return toArray<>(*kept, kept->channels() > 1, owner);
 }
 
 // ---------------------------------------------------------------- the pyramid
@@ -166,9 +167,11 @@ Matrix readMatrix(nb::handle obj) {
     const std::string kind = text(a.attr("dtype").attr("kind"));
     if (kind.size() != 1 || std::string("biuf").find(kind) == std::string::npos)
         throw nb::type_error(("mipwarp: M must hold real numbers, got " + describe(a)).c_str());
-    if (nb::cast<int>(a.attr("ndim")) != 2)
-        throw nb::value_error(("mipwarp: M must be a 2-D matrix, got shape " +
-                               text(a.attr("shape"))).c_str());
+    // cv2 reads an (r, c, 1) array as an r x c matrix of one channel.
+    const nb::tuple shape = nb::cast<nb::tuple>(a.attr("shape"));
+    if (shape.size() == 3 && nb::cast<size_t>(shape[2]) == 1) a = a.attr("reshape")(shape[0], shape[1]);
+    else if (shape.size() != 2)
+        throw nb::value_error(("mipwarp: M must be a 2-D matrix, got shape " + text(shape)).c_str());
     a = numpy().attr("ascontiguousarray")(a, "dtype"_a = "float64");
     const auto m = nb::cast<nb::ndarray<nb::ro, const double, nb::ndim<2>, nb::c_contig>>(a);
     return {a, cv::Mat((int)m.shape(0), (int)m.shape(1), CV_64F, (void *)m.data())};
@@ -205,14 +208,18 @@ Map readMap(nb::handle obj, const char *name) {
     return {std::move(a), std::move(mat)};
 }
 
-int readInt(nb::handle obj, const char *what) {
-    int v;
-    if (!nb::try_cast(obj, v)) throw nb::type_error(("mipwarp: " + std::string(what) + ", got " + describe(obj)).c_str());
+//! An integer argument; None gives `ifNone`, as cv2 gives an argument's default for None.
+int readInt(nb::handle obj, const char *what, int ifNone = 0) {
+    int v = ifNone;
+    if (!obj.is_none() && !nb::try_cast(obj, v))
+        throw nb::type_error(("mipwarp: " + std::string(what) + ", got " + describe(obj)).c_str());
     return v;
 }
 
+//! (width, height); None is cv2's default, the empty size.
 cv::Size readSize(nb::handle obj) {
     const char *what = "dsize must be a (width, height) pair of integers";
+    if (obj.is_none()) return cv::Size();
     if (!PySequence_Check(obj.ptr()) || PyUnicode_Check(obj.ptr()))
         throw nb::type_error(("mipwarp: " + std::string(what) + ", got " + describe(obj)).c_str());
     if (nb::len(obj) != 2)
@@ -220,21 +227,23 @@ cv::Size readSize(nb::handle obj) {
     return cv::Size(readInt(obj[0], what), readInt(obj[1], what));
 }
 
-//! A number fills the first channel only and a sequence its first 1 to 4, as
-//! cv2 converts a Python object to cv::Scalar.
+//! A number fills the first channel only and a sequence its first 0 to 4 (None
+//! none), the others being 0, as cv2 converts a Python object to cv::Scalar.
 cv::Scalar readScalar(nb::handle obj) {
-    const char *what = "borderValue must be a number or a sequence of 1 to 4 numbers";
+    const char *what = "borderValue must be a number or a sequence of up to 4 numbers";
     const auto wrongType = [&](nb::handle o) {
         return nb::type_error(("mipwarp: " + std::string(what) + ", got " + describe(o)).c_str());
     };
     double v;
+    if (obj.is_none()) return cv::Scalar();
     if (PyUnicode_Check(obj.ptr())) throw wrongType(obj);
-    if (!PySequence_Check(obj.ptr())) {
+    const bool zeroDimensional = nb::hasattr(obj, "ndim") && nb::cast<int>(obj.attr("ndim")) == 0;
+    if (!PySequence_Check(obj.ptr()) || zeroDimensional) {
         if (!nb::try_cast(obj, v)) throw wrongType(obj);
         return cv::Scalar(v);
     }
     const size_t n = nb::len(obj);
-    if (n < 1 || n > 4)
+    if (n > 4)
         throw nb::value_error(("mipwarp: " + std::string(what) + ", got " + std::to_string(n) + " numbers").c_str());
     cv::Scalar s;
     for (size_t i = 0; i < n; ++i)
@@ -288,59 +297,68 @@ mw::WarpParams readParams(const nb::kwargs &kwargs, const char *function) {
 
 // ---------------------------------------------------------------- the warps
 
-//! The cv::Mat the warp writes to: a header over `dst` after checking it
-//! fits a `size` output of `source`, or a new image where `dst` is None.
-cv::Mat outputFor(nb::handle dst, const Image &source, cv::Size size, int borderMode) {
+//! The cv::Mat the warp writes to and whether it is `dst`'s memory.
+struct Output {
+    cv::Mat mat;
+    bool intoDst = false;
+};
+
+//! As cv2 does with dst: an array of the output's size, dtype and channels is
+//! filled (and returned); any other array is left as it is and a new image is
+//! made, as for None. Like cv2, refuses a dst it cannot write in place.
+Output outputFor(nb::handle dst, const Image &source, cv::Size size, int borderMode) {
     if (!dst.is_none()) {
-        int depth, cn;
-        const auto d = readArray<nb::ndarray<nb::device::cpu>>(dst, "dst", depth, cn);
-        if (depth != source.mat.depth())
-            throw nb::type_error(("mipwarp: dst must have the dtype of src, got " + describe(dst)).c_str());
-        if ((int)d.shape(0) != size.height || (int)d.shape(1) != size.width || cn != source.mat.channels())
-            throw nb::value_error(("mipwarp: dst must be shaped (" + std::to_string(size.height) + ", " +
-                                   std::to_string(size.width) + ", " + std::to_string(source.mat.channels()) +
-                                   ") for this src and dsize, got " + text(dst.attr("shape")))
-                                      .c_str());
-        if (!rowsOfPixels(d, cn))
+        nb::ndarray<nb::device::cpu> d;
+        nb::ndarray<nb::ro> readable;
+        if (!nb::try_cast(dst, d)) {
+            if (nb::try_cast(dst, readable)) throw nb::value_error("mipwarp: dst must be a writable array");
+            throw nb::type_error(("mipwarp: dst must be a numpy array or None, got " + describe(dst)).c_str());
+        }
+        const int cn = d.ndim() == 3 ? (int)d.shape(2) : 1;
+        if ((d.ndim() == 2 || d.ndim() == 3) && !rowsOfPixels(d, cn))
             throw nb::value_error("mipwarp: dst must hold its pixels row by row (C order, or a slice of rows and "
                                   "columns of such an array)");
-        return header(d, depth, cn);
+        if (depthOf(d.dtype()) == source.mat.depth() && (d.ndim() == 2 || d.ndim() == 3) &&
+            cn == source.mat.channels() && d.shape(0) == (size_t)size.height && d.shape(1) == (size_t)size.width)
+            return {header(d, source.mat.depth(), cn), true};
     }
     // Pixels left untouched read 0 rather than whatever the allocation held.
     if (borderMode == cv::BORDER_TRANSPARENT && size.width > 0 && size.height > 0)
-        return cv::Mat::zeros(size, source.mat.type());
-    return cv::Mat();
+        return {cv::Mat::zeros(size, source.mat.type())};
+    return {};
 }
 
 enum class Transform { Perspective, Affine };
 
 template <Transform transform>
-nb::object warp(nb::handle src, nb::handle M, nb::handle dsizeArg, nb::handle dst, int flags, int borderMode,
-                nb::handle borderValueArg, const nb::kwargs &kwargs) {
+nb::object warp(nb::handle src, nb::handle M, nb::handle dsizeArg, nb::handle dst, nb::handle flagsArg,
+                nb::handle borderModeArg, nb::handle borderValueArg, const nb::kwargs &kwargs) {
     const char *function = transform == Transform::Perspective ? "warpPerspective" : "warpAffine";
     Pyramid *pyramid = nb::isinstance<Pyramid>(src) ? nb::cast<Pyramid *>(src) : nullptr;
     Image image;
     if (!pyramid) image = readImage(src);
     const Matrix matrix = readMatrix(M);
     const cv::Size dsize = readSize(dsizeArg);
+    const int flags = readInt(flagsArg, "flags must be an INTER_* integer", cv::INTER_LINEAR);
+    const int borderMode = readInt(borderModeArg, "borderMode must be a BORDER_* integer", cv::BORDER_CONSTANT);
     const cv::Scalar borderValue = readScalar(borderValueArg);
     const mw::WarpParams params = readParams(kwargs, function);
 
     const Image &source = pyramid ? pyramid->source : image;
-    cv::Mat out = outputFor(dst, source, dsize == cv::Size() ? source.mat.size() : dsize, borderMode);
+    Output out = outputFor(dst, source, dsize == cv::Size() ? source.mat.size() : dsize, borderMode);
 
     {
         nb::gil_scoped_release release;
         const auto run = [&](const auto &from) {
             if constexpr (transform == Transform::Perspective)
-                mw::warpPerspective(from, out, matrix.mat, dsize, flags, borderMode, borderValue, params);
+                mw::warpPerspective(from, out.mat, matrix.mat, dsize, flags, borderMode, borderValue, params);
             else
-                mw::warpAffine(from, out, matrix.mat, dsize, flags, borderMode, borderValue, params);
+                mw::warpAffine(from, out.mat, matrix.mat, dsize, flags, borderMode, borderValue, params);
         };
         if (pyramid) run(pyramid->mipmap);
         else run(source.mat);
     }
-    return dst.is_none() ? ownedArray(std::move(out), source.hasChannelAxis) : nb::borrow(dst);
+    return out.intoDst ? nb::borrow(dst) : ownedArray(std::move(out.mat));
 }
 
 //! The signature shown by help() and written to the stub: `head` (the
@@ -355,9 +373,10 @@ std::string signature(const std::string &head) {
 
 std::string warpSignature(const char *function) {
     return signature(std::string("def ") + function +
-                     "(src: numpy.ndarray | Mipmap, M: numpy.typing.ArrayLike, dsize: tuple[int, int], "
-                     "dst: numpy.ndarray | None = None, flags: int = INTER_LINEAR, "
-                     "borderMode: int = BORDER_CONSTANT, borderValue: float | collections.abc.Sequence[float] = 0");
+                     "(src: numpy.ndarray | Mipmap, M: numpy.typing.ArrayLike, dsize: tuple[int, int] | None, "
+                     "dst: numpy.ndarray | None = None, flags: int | None = INTER_LINEAR, "
+                     "borderMode: int | None = BORDER_CONSTANT, "
+                     "borderValue: float | collections.abc.Sequence[float] | None = 0");
 }
 
 //! The end of every warp's docstring: the filter options and what it returns.
@@ -366,10 +385,20 @@ std::string optionsDoc() {
     for (const Keyword &k : kKeywords) doc += std::string("\n") + k.name + ": " + k.doc;
     return doc + R"(
 
-Returns the warped image, of the dtype and channel layout of src. Raises
+Returns dst if it was filled, else a new array of the dtype of src, shaped
+(h, w) for one channel and (h, w, c) for more, as cv2 returns it. Raises
 TypeError for an argument of the wrong type or dtype and ValueError for a wrong
 shape or value. The warp runs with the GIL released.)";
 }
+
+//! The arguments after dst, the same in every function.
+const std::string kBorderDoc = R"(
+borderMode: a BORDER_* value; with BORDER_TRANSPARENT pixels mapped outside
+    src are left as they are in dst (0 in a new array).
+borderValue: the BORDER_CONSTANT colour; like cv2, a number sets the first
+    channel and the others are 0, a sequence sets channel by channel (None or
+    () is 0).
+None for an argument that has a default means that default, as in cv2.)";
 
 std::string warpDoc(const char *summary) {
     return std::string(summary) + R"(
@@ -383,47 +412,46 @@ src: a (h, w) or (h, w, c) array (c = 1..4) of dtype uint8, uint16, float32 or
     float64, any strides, or a Mipmap built once to warp it many times.
 M: the transformation matrix, any array of real numbers or nested list.
 dsize: (width, height) of the output; (0, 0) means the size of src.
-dst: an array to fill, of the output's shape and the dtype of src (returned);
-    if None, a new array is returned.
+dst: an array of the output's size and the dtype and channels of src is filled
+    and returned; for None, or any other array (left as it is), a new one.
 flags: an INTER_* value (the reconstruction where a pixel is smaller than a
-    texel), optionally | WARP_INVERSE_MAP. cv2's constants work too.
-borderMode: a BORDER_* value; with BORDER_TRANSPARENT pixels mapped outside
-    src are left as they are in dst (0 in a new array).
-borderValue: the BORDER_CONSTANT colour; like cv2, a number sets the first
-    channel and the others are 0, a sequence sets channel by channel.)" +
-           optionsDoc();
+    texel), optionally | WARP_INVERSE_MAP. cv2's constants work too.)" +
+           kBorderDoc + optionsDoc();
 }
 
 template <Transform transform>
 void defineWarp(nb::module_ &m, const char *function, const char *summary) {
     // None is let through to the argument readers, whose messages are clearer than nanobind's.
     m.def(function, &warp<transform>, "src"_a.none(), "M"_a.none(), "dsize"_a.none(), "dst"_a.none() = nb::none(),
-          "flags"_a = (int)cv::INTER_LINEAR, "borderMode"_a = (int)cv::BORDER_CONSTANT, "borderValue"_a.none() = 0,
+          "flags"_a.none() = (int)cv::INTER_LINEAR, "borderMode"_a.none() = (int)cv::BORDER_CONSTANT,
+          "borderValue"_a.none() = 0,
           "kwargs"_a, nb::sig(warpSignature(function).c_str()), warpDoc(summary).c_str());
 }
 
 nb::object remap(nb::handle src, nb::handle map1Arg, nb::handle map2Arg, nb::handle interpolationArg, nb::handle dst,
-                 int borderMode, nb::handle borderValueArg, const nb::kwargs &kwargs) {
+                 nb::handle borderModeArg, nb::handle borderValueArg, const nb::kwargs &kwargs) {
     Pyramid *pyramid = nb::isinstance<Pyramid>(src) ? nb::cast<Pyramid *>(src) : nullptr;
     Image image;
     if (!pyramid) image = readImage(src);
     const Map map1 = readMap(map1Arg, "map1"), map2 = readMap(map2Arg, "map2");
     const int interpolation = readInt(interpolationArg, "interpolation must be an INTER_* integer");
+    const int borderMode = readInt(borderModeArg, "borderMode must be a BORDER_* integer", cv::BORDER_CONSTANT);
     const cv::Scalar borderValue = readScalar(borderValueArg);
     const mw::WarpParams params = readParams(kwargs, "remap");
 
+    const Image &source = pyramid ? pyramid->source : image;
+    Output out = outputFor(dst, source, map1.mat.size(), borderMode);
     // The maps are read while dst is written.
     for (nb::handle map : {map1Arg, map2Arg})
-        if (!dst.is_none() && !map.is_none() && nb::cast<bool>(numpy().attr("may_share_memory")(dst, map)))
+        if (out.intoDst && !map.is_none() && nb::cast<bool>(numpy().attr("may_share_memory")(dst, map)))
             throw nb::value_error("mipwarp: dst must not share memory with map1 or map2");
-    const Image &source = pyramid ? pyramid->source : image;
-    cv::Mat out = outputFor(dst, source, map1.mat.size(), borderMode);
     {
         nb::gil_scoped_release release;
-        if (pyramid) mw::remap(pyramid->mipmap, out, map1.mat, map2.mat, interpolation, borderMode, borderValue, params);
-        else mw::remap(source.mat, out, map1.mat, map2.mat, interpolation, borderMode, borderValue, params);
+        if (pyramid)
+            mw::remap(pyramid->mipmap, out.mat, map1.mat, map2.mat, interpolation, borderMode, borderValue, params);
+        else mw::remap(source.mat, out.mat, map1.mat, map2.mat, interpolation, borderMode, borderValue, params);
     }
-    return dst.is_none() ? ownedArray(std::move(out), source.hasChannelAxis) : nb::borrow(dst);
+    return out.intoDst ? nb::borrow(dst) : ownedArray(std::move(out.mat));
 }
 
 const char *const kRemapDoc = R"(Applies a generic geometrical transformation with footprint filtering.
@@ -444,13 +472,9 @@ map2: the y coordinates, (h, w) float32, with a float32 x map; None with
     float32 points; with int16 points, the (h, w) uint16 subpixel index of
     cv2.convertMaps, or None for integer points.
 interpolation: an INTER_* value, the reconstruction where a pixel is smaller
-    than a texel. cv2's constants work too.
-dst: an array to fill, shaped like the maps with the channels and dtype of
-    src (returned); if None, a new array is returned.
-borderMode: a BORDER_* value; with BORDER_TRANSPARENT pixels mapped outside
-    src are left as they are in dst (0 in a new array).
-borderValue: the BORDER_CONSTANT colour; like cv2, a number sets the first
-    channel and the others are 0, a sequence sets channel by channel.)";
+    than a texel. cv2's constants work too; None is 0 (INTER_NEAREST), as in cv2.
+dst: an array of the maps' size and the dtype and channels of src is filled
+    and returned; for None, or any other array (left as it is), a new one.)";
 
 // cv2's values, read from the same OpenCV headers cv2 is built from.
 #define MIPWARP_CONSTANT(scope, name) std::pair<const char *, int>(#name, (int)scope::name)
@@ -519,14 +543,14 @@ A Mipmap is immutable and may be shared by any number of threads.)")
                                   "Applies an affine transformation (2x3 M) with footprint filtering.");
 
     m.def("remap", &remap, "src"_a.none(), "map1"_a.none(), "map2"_a.none(), "interpolation"_a.none(),
-          "dst"_a.none() = nb::none(), "borderMode"_a = (int)cv::BORDER_CONSTANT, "borderValue"_a.none() = 0,
+          "dst"_a.none() = nb::none(), "borderMode"_a.none() = (int)cv::BORDER_CONSTANT, "borderValue"_a.none() = 0,
           "kwargs"_a,
           nb::sig(signature("def remap(src: numpy.ndarray | Mipmap, map1: numpy.ndarray, map2: numpy.ndarray | None, "
-                            "interpolation: int, dst: numpy.ndarray | None = None, "
-                            "borderMode: int = BORDER_CONSTANT, "
-                            "borderValue: float | collections.abc.Sequence[float] = 0")
+                            "interpolation: int | None, dst: numpy.ndarray | None = None, "
+                            "borderMode: int | None = BORDER_CONSTANT, "
+                            "borderValue: float | collections.abc.Sequence[float] | None = 0")
                       .c_str()),
-          (kRemapDoc + optionsDoc()).c_str());
+          (kRemapDoc + kBorderDoc + optionsDoc()).c_str());
 
     m.def("setNumThreads", &cv::setNumThreads, "nthreads"_a,
           "Sets the number of threads of mipwarp's own OpenCV thread pool (not cv2's, which is a separate "

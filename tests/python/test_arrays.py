@@ -15,7 +15,7 @@ def test_dtype_and_layout_are_kept(dtype, shape):
     src = random_image(shape, dtype)
     out = mipwarp.warpPerspective(src, scaling(0.5), (15, 12))
     assert out.dtype == src.dtype
-    assert out.shape == (12, 15) + shape[2:]
+    assert out.shape == (12, 15) + (shape[2:] if shape[2:] != (1,) else ())  # one channel: (h, w), as in cv2
     assert out.flags.c_contiguous and out.flags.writeable
     # Each channel is warped on its own: the same as warping it alone.
     if len(shape) == 3 and shape[2] > 1:
@@ -67,7 +67,7 @@ def test_read_only_and_broadcast_inputs():
     np.testing.assert_array_equal(mipwarp.warpPerspective(frozen, translation(1.5, 2.5), (60, 50)), expected)
     row = random_image((1, 60, 1), np.float32)
     broadcast = np.broadcast_to(row, (50, 60, 1))  # read-only, row step 0
-    np.testing.assert_array_equal(mipwarp.warpPerspective(broadcast, np.eye(3), (60, 50)), broadcast)
+    np.testing.assert_array_equal(mipwarp.warpPerspective(broadcast, np.eye(3), (60, 50)), broadcast[:, :, 0])
 
 
 def test_source_is_not_modified():

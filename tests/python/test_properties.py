@@ -115,7 +115,7 @@ def test_constant_image_stays_constant(w, level):
 def test_identity_reproduces_the_source(w):
     src = random_image(w["shape"], w["dtype"], seed=w["seed"])
     out = mipwarp.warpPerspective(src, np.eye(3), (0, 0), None, w["flags"], w["borderMode"], **w["options"])
-    np.testing.assert_array_equal(out, src)
+    np.testing.assert_array_equal(out, src.reshape(out.shape))  # (h, w, 1) comes back (h, w)
 
 
 @settings(max_examples=60, deadline=None)

@@ -110,7 +110,7 @@ def test_bad_arguments_raise():
     with pytest.raises(ValueError, match="unsupported maps"):
         mipwarp.remap(src, mapx, None, cv2.INTER_LINEAR)
     with pytest.raises(TypeError, match="interpolation"):
-        mipwarp.remap(src, mapx, mapy, None)
+        mipwarp.remap(src, mapx, mapy, "linear")
     with pytest.raises(ValueError, match="interpolation"):
         mipwarp.remap(src, mapx, mapy, cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP)
     with pytest.raises(TypeError, match="unexpected keyword"):
