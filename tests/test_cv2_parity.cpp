@@ -428,3 +428,19 @@ TEST(Cv2Parity, AcceptsWhatOpenCVAccepts) {
         }
     }
 }
+
+TEST(Cv2Parity, ADsizeWithASideOfZeroOrLessIsTheSourceSize) {
+    // cv::warpPerspective and cv::warpAffine take Size::empty() (a side <= 0) as src.size().
+    cv::Mat src(20, 30, CV_8UC3);
+    cv::randu(src, 0, 256);
+    const cv::Matx33d shift(1, 0, 3, 0, 1, -2, 0, 0, 1);
+    for (const cv::Size dsize : {cv::Size(0, 5), cv::Size(5, 0), cv::Size(-1, 5), cv::Size(5, -3)}) {
+        cv::Mat ours, theirs;
+        mw::warpPerspective(src, ours, shift, dsize);
+        cv::warpPerspective(src, theirs, shift, dsize);
+        EXPECT_EQ(ours.size(), src.size()) << dsize;
+        EXPECT_EQ(maxDiff(ours, theirs), 0) << dsize;
+        mw::warpAffine(src, ours, cv::Mat(shift).rowRange(0, 2), dsize);
+        EXPECT_EQ(ours.size(), src.size()) << dsize;
+    }
+}

@@ -99,10 +99,6 @@ std::vector<BadInput> badInputs() {
          }},
         {"MipmapLevelNegative", "index", [] { mw::Mipmap(kSrc).level(-1); }},
         {"MipmapLevelPastTop", "index", [] { const mw::Mipmap m(kSrc); m.level(m.levels()); }},
-        {"DsizeNegativeWidth", "dsize", perspective(kSrc, eye, cv::Size(-1, 8))},
-        {"DsizeNegativeHeight", "dsize", perspective(kSrc, eye, cv::Size(8, -1))},
-        {"DsizeZeroWidth", "dsize", perspective(kSrc, eye, cv::Size(0, 8))},
-        {"DsizeZeroHeight", "dsize", perspective(kSrc, eye, cv::Size(8, 0))},
         // 2^41 bytes: more than any machine here holds, and than AddressSanitizer serves.
         {"DsizeTooLargeToAllocate", "dsize", perspective(cv::Mat(4, 4, CV_8UC1, cv::Scalar(1)), eye, cv::Size(1 << 20, 1 << 21))},
         // (2^31 - 1)^2 texels of 32 bytes: the byte count does not fit in size_t.
@@ -163,7 +159,6 @@ std::vector<BadInput> badInputs() {
              mw::remap(kSrc, map, map, cv::noArray(), cv::INTER_LINEAR);
          }},
         {"MipmapOverloadBadM", "M", [] { cv::Mat d; mw::warpPerspective(mw::Mipmap(kSrc), d, eyeWith(1, 2, kNaN), cv::Size(4, 4)); }},
-        {"MipmapOverloadBadDsize", "dsize", [] { cv::Mat d; mw::warpAffine(mw::Mipmap(kSrc), d, cv::Matx23d(1, 0, 0, 0, 1, 0), cv::Size(-3, 4)); }},
         {"MipmapOverloadBadTexels", "texels", [] {
              cv::Mat d;
              mw::WarpParams p;

@@ -79,13 +79,10 @@ WarpCall prepare(Size srcSize, InputArray M, int matrixRows, Size dsize, int fla
     CV_Check(flags, (flags & ~(INTER_MAX | WARP_FILL_OUTLIERS | WARP_INVERSE_MAP)) == 0,
              "flags may only combine an INTER_* value, WARP_FILL_OUTLIERS and WARP_INVERSE_MAP");
     checkParams(params);
-    // Not dsize.area(), which overflows int above 2^31 pixels.
-    if (dsize.width < 0 || dsize.height < 0 || ((dsize.width == 0) != (dsize.height == 0)))
-        CV_Error(Error::StsBadSize, format("dsize must be positive, or (0, 0) for the size of src; got %dx%d",
-                                           dsize.width, dsize.height));
     WarpCall call;
     call.borderMode = borderModeOf(borderMode);
-    call.dsize = dsize == Size() ? srcSize : dsize;
+    // As cv::warpPerspective: a size with a side <= 0 (Size::empty) means the source's.
+    call.dsize = dsize.empty() ? srcSize : dsize;
     call.interpolation = interpolationOf(flags);
     call.affine = matrixRows == 2;
     const Matx33d m = readMatrix(M, matrixRows);
