@@ -43,7 +43,7 @@ def homographies(draw):
     H = np.array([[sx, k * sx, tx], [0, sy, ty], [px, py, 1]]) @ R
     singular = np.linalg.svd(H, compute_uv=False)
     if singular[-1] < 1e-9 * singular[0]:
-        H = np.eye(3)  # too close to singular: mipwarp rightly refuses it (test_reliability.py)
+        H = np.eye(3)  # too close to singular: degenerate footprints, tested in test_cv2_parity.py
     return H
 
 
@@ -83,13 +83,13 @@ def case(shape, dtype, M, dsize, flags, borderMode, **options):
 LANCZOS_BELOW_A_TEXEL_CENTRE = case((3, 3), np.float32, [[1, 0, 0], [0, 1, -1e-9], [0, 0, 1]], (3, 3),
                                     cv2.INTER_LANCZOS4 | cv2.WARP_INVERSE_MAP, cv2.BORDER_REPLICATE)
 # Found on a fresh clone of 6b5c8c8: a 1x1 uint16 image of 49151 magnified 20x
-# with INTER_NEAREST became 49152 (issue 12).
+# with INTER_NEAREST became 49152 (fixed by issue 12).
 NEAREST_MAGNIFIED_UINT16 = case((1, 1), np.uint16, np.diag([20.08553692, 33.11545196, 1.0]), (1, 1),
                                 cv2.INTER_NEAREST | cv2.WARP_INVERSE_MAP, cv2.BORDER_REPLICATE, texels=57,
                                 lod=mipwarp.LOD_PAPER)
 # Found by the default profile with mipwarp imported from the source tree: a
 # constant uint8 image magnified 2.7x along x with INTER_CUBIC, the border value
-# the same constant, became 150 where it is 128 (issue 12).
+# the same constant, became 150 where it is 128 (fixed by issue 12).
 CUBIC_MAGNIFIED_AT_A_CONSTANT_BORDER = case((1, 2), np.uint8, np.diag([np.e, 1.0, 1.0]), (2, 1), cv2.INTER_CUBIC,
                                             cv2.BORDER_CONSTANT, texels=1)
 # Found by the explore profile: the same with a rotation by 1 radian.
@@ -130,12 +130,9 @@ def test_shape_dtype_finite_and_in_range(w, border_fraction, fill_fraction):
 
 @given(warps(), st.floats(0, 1))
 @example(LANCZOS_BELOW_A_TEXEL_CENTRE, 0.25)
-@example(NEAREST_MAGNIFIED_UINT16, 0.75).xfail(
-    raises=AssertionError, reason="issue 12: a constant uint16 image magnified with INTER_NEAREST is not constant")
-@example(CUBIC_MAGNIFIED_AT_A_CONSTANT_BORDER, 0.5).xfail(
-    raises=AssertionError, reason="issue 12: INTER_CUBIC's weights at a constant border do not sum to one")
-@example(CUBIC_ROTATED_AT_A_CONSTANT_BORDER, 0.5).xfail(
-    raises=AssertionError, reason="issue 12: INTER_CUBIC's weights at a constant border do not sum to one")
+@example(NEAREST_MAGNIFIED_UINT16, 0.75)
+@example(CUBIC_MAGNIFIED_AT_A_CONSTANT_BORDER, 0.5)
+@example(CUBIC_ROTATED_AT_A_CONSTANT_BORDER, 0.5)
 def test_constant_image_stays_constant(w, level):
     value = level * scale(w["dtype"])
     if np.issubdtype(w["dtype"], np.integer):
@@ -151,7 +148,7 @@ def test_constant_image_stays_constant(w, level):
 def test_identity_reproduces_the_source(w):
     src = random_image(w["shape"], w["dtype"], seed=w["seed"])
     out = mipwarp.warpPerspective(src, np.eye(3), (0, 0), None, w["flags"], w["borderMode"], **w["options"])
-    np.testing.assert_array_equal(out, src)
+    np.testing.assert_array_equal(out, src.reshape(out.shape))  # (h, w, 1) comes back (h, w)
 
 
 @given(warps())
