@@ -5,6 +5,7 @@ add_subdirectory(${PROJECT_SOURCE_DIR}/modules/mipwarp_io ${PROJECT_BINARY_DIR}/
 add_library(mipwarp_tools STATIC tools.cpp)
 target_include_directories(mipwarp_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mipwarp_tools PUBLIC mipwarp_io)
+target_compile_definitions(mipwarp_tools PRIVATE MIPWARP_VERSION="${PROJECT_VERSION}")
 target_compile_options(mipwarp_tools PRIVATE -Wall -Wextra)
 
 foreach(tool rectify plane)

@@ -33,13 +33,14 @@ int plane(int argc, const char** argv) {
     std::vector<std::string> files;
     GroundCamera camera;
     OIIO::ArgParse ap;
-    startCommandLine(ap, "mipwarp_plane -- a texture tiled on an infinite ground plane, filtered by mipwarp",
-                     "mipwarp_plane TEXTURE OUTPUT [options]", files);
-    ap.arg("--size WxH").help("output size of each view (default 640x400)").defaultval("640x400");
-    ap.arg("--height H").help("camera height above the plane, in texture widths (default 0.25)").defaultval(camera.height);
-    ap.arg("--pitch DEG").help("degrees the camera looks below the horizon, in (0, 90] (default 20)").defaultval(camera.pitch);
-    ap.arg("--yaw DEG").help("degrees the camera turns right (default 30)").defaultval(camera.yaw);
-    ap.arg("--fov DEG").help("horizontal field of view in degrees (default 60)").defaultval(camera.fov);
+    startCommandLine(ap, "mipwarp_plane", "a texture tiled on an infinite ground plane, filtered by mipwarp",
+                     "TEXTURE OUTPUT [options]",
+                     "texture.png plane.png --size 960x300 --height 40 --pitch 8 --filter all", files);
+    ap.arg("--size WxH").help("output size of each view").defaultval("640x400");
+    ap.arg("--height H").help("camera height above the plane, in texture widths").defaultval(camera.height);
+    ap.arg("--pitch DEG").help("degrees the camera looks below the horizon, in (0, 90]").defaultval(camera.pitch);
+    ap.arg("--yaw DEG").help("degrees the camera turns right").defaultval(camera.yaw);
+    ap.arg("--fov DEG").help("horizontal field of view in degrees").defaultval(camera.fov);
     ap.arg("--filter NAME").help("gaussian, trilinear, ewa, linear (OpenCV's warp, unfiltered), or all for a "
                                  "labelled montage of every filter side by side").defaultval("gaussian");
     if (!parseCommandLine(ap, argc, argv, files, "TEXTURE")) return 0;

@@ -34,8 +34,9 @@ std::string cornersFromJson(const std::string& path) {
 int rectify(int argc, const char** argv) {
     std::vector<std::string> files;
     OIIO::ArgParse ap;
-    startCommandLine(ap, "mipwarp_rectify -- a fronto-parallel image of a planar object in a photo, filtered by mipwarp",
-                     "mipwarp_rectify INPUT OUTPUT --corners x0,y0,x1,y1,x2,y2,x3,y3 [options]", files);
+    startCommandLine(ap, "mipwarp_rectify", "a fronto-parallel image of a planar object in a photo, filtered by mipwarp",
+                     "INPUT OUTPUT --corners x0,y0,x1,y1,x2,y2,x3,y3 [options]",
+                     "photo.jpg page.png --corners 300,120,820,190,900,860,180,820 --size 850x1100", files);
     ap.arg("--corners CORNERS")
         .help("the object's corners clockwise from top-left, in pixel coordinates of INPUT: "
               "x0,y0,x1,y1,x2,y2,x3,y3, or a JSON file {\"corners\": [[x0, y0], ...]}");

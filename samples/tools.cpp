@@ -173,11 +173,12 @@ cv::Mat warp(const cv::mipwarp::Mipmap& pyramid, const cv::Matx33d& M, cv::Size 
     return dst;
 }
 
-void startCommandLine(OIIO::ArgParse& ap, const char* intro, const char* usage, std::vector<std::string>& files) {
-    // Errors are thrown, so that every tool reports them on one line.
-    ap.exit_on_error(false).add_help(false);
-    ap.intro(intro).usage(usage);
-    ap.arg("--help").help("print this help and exit").store_true();
+void startCommandLine(OIIO::ArgParse& ap, const std::string& tool, const std::string& intro, const std::string& usage,
+                      const std::string& example, std::vector<std::string>& files) {
+    // Errors are thrown, so that every tool reports them on one line; --help
+    // and --version print, and stop the parse.
+    ap.exit_on_error(false).add_help(true).print_defaults(true).add_version(tool + " " + MIPWARP_VERSION);
+    ap.intro(tool + " -- " + intro).usage(tool + " " + usage).epilog("Example:\n  " + tool + " " + example + "\n");
     ap.arg("filename").hidden().action([&files](OIIO::cspan<const char*> a) { files.emplace_back(a[0]); });
 }
 
@@ -190,10 +191,7 @@ bool parseCommandLine(OIIO::ArgParse& ap, int argc, const char** argv, const std
         .help(std::string("output bit depth: same (as ") + source + "), uint8, uint16, half or float")
         .defaultval("same");
     if (ap.parse_args(argc, argv) < 0) fail(ap.geterror() + " (see --help)");
-    if (ap["help"].get<int>()) {
-        ap.print_help();
-        return false;
-    }
+    if (ap.aborted()) return false;
     if (files.size() != 2) fail(std::string("need ") + source + " and OUTPUT (see --help)");
     return true;
 }

@@ -90,12 +90,17 @@ cv::Mat warp(const cv::mipwarp::Mipmap& pyramid, const cv::Matx33d& M, cv::Size 
 //! Scalar from a list of 1 to 4 numbers (a single one fills every channel).
 cv::Scalar parseScalar(const std::string& text);
 
-//! The command line every tool starts with: intro, usage, --help and two
-//! positional file names collected into `files`. The tool adds its options next.
-void startCommandLine(OIIO::ArgParse& ap, const char* intro, const char* usage, std::vector<std::string>& files);
+/** @brief The command line every tool starts with: --help, --version and two
+positional file names collected into `files`. The tool adds its options next;
+the help prints their defaults.
+@param tool the program's name, which starts the intro, the usage, the example and the version.
+@param intro what the tool does; usage, the arguments after the name; example, an example's.
+*/
+void startCommandLine(OIIO::ArgParse& ap, const std::string& tool, const std::string& intro, const std::string& usage,
+                      const std::string& example, std::vector<std::string>& files);
 /** @brief Adds the options every tool ends with (--texels, --depth), then parses.
 @param source the input's name in the usage (INPUT, TEXTURE), for the help and messages.
-@return false when --help was asked for (and printed).
+@return false when --help or --version was asked for (and printed).
 @throws cv::Exception on an unknown option, or unless exactly two files were given.
 */
 bool parseCommandLine(OIIO::ArgParse& ap, int argc, const char** argv, const std::vector<std::string>& files,

@@ -10,8 +10,6 @@
 // with the maps of cv::fisheye::initUndistortRectifyMap: they shrink the
 // fisheye's centre about 5x, which is where cv::remap aliases. The reference
 // is the same remap done at 8x8 samples per output pixel and box-filtered.
-//
-//   fisheye_rectify [output directory]   writes the images there as PNG
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/mipwarp.hpp>
@@ -101,6 +99,15 @@ double psnr(const cv::Mat& img, const cv::Mat& ref) {
     return 10.0 * std::log10(255.0 * 255.0 / mse);
 }
 
+const char* const kHelp =
+    "fisheye_rectify -- cv::remap against cv::mipwarp::remap on a synthetic fisheye undistortion\n"
+    "Usage: fisheye_rectify [OUTPUT_FOLDER]\n"
+    "    OUTPUT_FOLDER   an existing folder for the images, as PNG (default: none, the table alone)\n"
+    "    --help          print this help and exit\n"
+    "    --version       print the version and exit\n"
+    "Example:\n"
+    "  mkdir -p out/fisheye && fisheye_rectify out/fisheye\n";
+
 double millisecondsOf(const std::function<void()>& run) {
     run(); // warm-up
     const int repeats = 5;
@@ -112,7 +119,20 @@ double millisecondsOf(const std::function<void()>& run) {
 } // namespace
 
 int main(int argc, char** argv) {
-    const std::string outDir = argc > 1 ? argv[1] : "";
+    const std::string arg = argc > 1 ? argv[1] : "";
+    if (arg == "--help" || arg == "-h") {
+        std::printf("%s", kHelp);
+        return 0;
+    }
+    if (arg == "--version") {
+        std::printf("fisheye_rectify %s\n", MIPWARP_VERSION);
+        return 0;
+    }
+    if (argc > 2 || arg.rfind('-', 0) == 0) {
+        std::fprintf(stderr, "fisheye_rectify: error: unknown argument '%s' (see --help)\n", argv[argc > 2 ? 2 : 1]);
+        return 1;
+    }
+    const std::string outDir = arg;
     const cv::Mat fisheye = renderFisheye();
     const cv::Mat ref = reference(fisheye);
     cv::Mat mapx, mapy, fixed1, fixed2;
