@@ -9,12 +9,14 @@ import math
 import sys
 from typing import Callable, Sequence
 
-import cv2
 import numpy as np
 
 import mipwarp
 
+from . import need
 from ._io import ToolError
+
+cv2 = need("cv2")
 
 #: Every filter, in the order of the montage: mipwarp's three, then cv2's own warp as the aliased baseline.
 FILTERS = {"gaussian": mipwarp.FILTER_GAUSSIAN, "trilinear": mipwarp.FILTER_TRILINEAR,
@@ -25,8 +27,23 @@ BORDERS = {"constant": mipwarp.BORDER_CONSTANT, "replicate": mipwarp.BORDER_REPL
 DEPTHS = {"same": None, "uint8": "uint8", "uint16": "uint16", "half": "half", "float": "float"}
 
 
+class _Formatter(argparse.HelpFormatter):
+    """Fills the description and epilog paragraph by paragraph, keeping a
+    paragraph indented by two spaces (an example's command line) as it is."""
+
+    def _fill_text(self, text: str, width: int, indent: str) -> str:
+        return "\n\n".join(p if p.startswith("  ") else super(_Formatter, self)._fill_text(p, width, indent)
+                           for p in text.split("\n\n"))
+
+
 class Parser(argparse.ArgumentParser):
-    """argparse with the tools' one-line errors and exit code 1."""
+    """argparse with the tools' one-line errors and exit code 1, --version, and
+    after the options an example (the arguments after the program's name)."""
+
+    def __init__(self, prog: str, description: str, example: str, epilog: str = ""):
+        super().__init__(prog=prog, description=description, formatter_class=_Formatter,
+                         epilog=(epilog + "\n\n" if epilog else "") + f"example:\n\n  {prog} {example}")
+        self.add_argument("--version", action="version", version=f"%(prog)s {mipwarp.__version__}")
 
     def error(self, message: str):
         self.exit(1, f"{self.prog}: error: {message} (see --help)\n")

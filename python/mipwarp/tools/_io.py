@@ -12,9 +12,12 @@ from __future__ import annotations
 import os
 
 import numpy as np
-import OpenImageIO as oiio
 
 import mipwarp
+
+from . import need
+
+oiio = need("OpenImageIO")
 
 
 class ToolError(Exception):

@@ -31,10 +31,12 @@ import sys
 from dataclasses import dataclass, field
 
 import numpy as np
-from tqdm import tqdm
 
 from . import _common as c
+from . import MissingDependency, need
 from ._io import ToolError, read_mipmap, write_image
+
+tqdm = need("tqdm").tqdm
 
 
 @dataclass
@@ -160,6 +162,7 @@ def plan(args) -> list[Group]:
 
 def parser() -> c.Parser:
     p = c.Parser(prog="mipwarp-batch", description=__doc__.split("\n\n")[0].replace("\n", " "),
+                 example="photos/*.jpg --homography 0.5,0.1,2,-0.05,0.6,1,0.001,0.002,1 --outdir out --size 640x480",
                  epilog="Job lists: " + " ".join(__doc__.split("\n\n")[2].split()))
     p.add_argument("inputs", nargs="*", metavar="INPUT", help="images to warp with --homography")
     p.add_argument("--homography", metavar="H", help="h00,h01,...,h22: one homography (source to destination) for all")
@@ -167,14 +170,17 @@ def parser() -> c.Parser:
     p.add_argument("--outdir", metavar="DIR", help="folder of the outputs the list does not name")
     p.add_argument("--size", metavar="WxH", help="output size (default: each input's)")
     p.add_argument("--filter", default="gaussian", type=c.choice(c.FILTERS, "filter"),
-                   help="gaussian, trilinear, ewa or linear; default gaussian")
-    p.add_argument("--texels", type=int, default=32, metavar="M", help="texel budget of the gaussian filter")
+                   help="gaussian, trilinear, ewa or linear; default %(default)s")
+    p.add_argument("--texels", type=int, default=32, metavar="M",
+                   help="texel budget of the gaussian filter; default %(default)s")
     p.add_argument("--border", default="constant", type=c.choice(c.BORDERS, "border"), metavar="MODE",
-                   help="constant, replicate, reflect, reflect101, wrap or transparent")
-    p.add_argument("--border-value", default="0", metavar="V", help="one number, or one per channel")
+                   help="constant, replicate, reflect, reflect101, wrap or transparent; default %(default)s")
+    p.add_argument("--border-value", default="0", metavar="V",
+                   help="one number, or one per channel; default %(default)s")
     p.add_argument("--depth", default="same", type=c.choice(c.DEPTHS, "bit depth"), metavar="FORMAT",
-                   help="output bit depth: same (as each input), uint8, uint16, half or float")
-    p.add_argument("--jobs", type=int, default=os.cpu_count(), metavar="N", help="local worker processes")
+                   help="output bit depth: same (as each input), uint8, uint16, half or float; default %(default)s")
+    p.add_argument("--jobs", type=int, default=os.cpu_count(), metavar="N",
+                   help="local worker processes; default %(default)s (the CPUs here)")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run on the Dask distributed cluster whose scheduler is at ADDRESS (tcp://host:8786)")
     p.add_argument("--overwrite", action="store_true", help="replace outputs that exist (never an input)")
@@ -200,7 +206,7 @@ CONNECT_TIMEOUT = 10
 def _connect(address: str, quiet: bool):
     """A Client of the Dask scheduler at `address` whose workers can run the
     jobs, or a ToolError within about CONNECT_TIMEOUT seconds."""
-    from distributed import Client
+    Client = need("distributed").Client
 
     if not quiet:
         print(f"mipwarp-batch: connecting to the Dask scheduler at {address} ...", file=sys.stderr, flush=True)
@@ -219,6 +225,8 @@ def _connect(address: str, quiet: bool):
                 import mipwarp.tools.batch  # noqa: F401
             except ImportError as e:  # the package that is missing, not the module that needed it
                 return e.name.partition(".")[0] if e.name else str(e)
+            except MissingDependency as e:  # one the tools import through need()
+                return e.package
             return None
 
         lacking = {worker: name for worker, name in client.run(missing).items() if name}

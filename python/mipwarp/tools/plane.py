@@ -9,11 +9,13 @@ import math
 import sys
 import time
 
-import cv2
 import numpy as np
 
 from . import _common as c
+from . import need
 from ._io import ToolError, check_writable, read_mipmap, write_image
+
+cv2 = need("cv2")
 
 
 def groundPlaneHomography(texture: tuple[int, int], output: tuple[int, int], height: float = 0.25,
@@ -77,24 +79,26 @@ def label(panel: np.ndarray, text: str) -> None:
 
 def parser() -> c.Parser:
     p = c.Parser(prog="mipwarp-plane",
-                 description="A texture tiled on an infinite ground plane, filtered by mipwarp.")
+                 description="A texture tiled on an infinite ground plane, filtered by mipwarp.",
+                 example="texture.png plane.png --size 960x300 --height 40 --pitch 8 --filter all")
     p.add_argument("texture", metavar="TEXTURE", help="any file OpenImageIO reads (a .tx uses its MIP levels)")
     p.add_argument("output", metavar="OUTPUT", help="the result; its extension chooses the format")
-    p.add_argument("--size", default="640x400", metavar="WxH", help="output size of each view; default 640x400")
+    p.add_argument("--size", default="640x400", metavar="WxH", help="output size of each view; default %(default)s")
     p.add_argument("--height", type=float, default=0.25, metavar="H",
-                   help="camera height above the plane, in texture widths; default 0.25")
+                   help="camera height above the plane, in texture widths; default %(default)s")
     p.add_argument("--pitch", type=float, default=20.0, metavar="DEG",
-                   help="degrees the camera looks below the horizon; default 20")
-    p.add_argument("--yaw", type=float, default=30.0, metavar="DEG", help="degrees the camera turns right; default 30")
+                   help="degrees the camera looks below the horizon; default %(default)s")
+    p.add_argument("--yaw", type=float, default=30.0, metavar="DEG",
+                   help="degrees the camera turns right; default %(default)s")
     p.add_argument("--fov", type=float, default=60.0, metavar="DEG",
-                   help="horizontal field of view in degrees; default 60")
+                   help="horizontal field of view in degrees; default %(default)s")
     p.add_argument("--filter", default="gaussian", type=c.choice({**c.FILTERS, "all": None}, "filter"),
                    metavar="NAME", help="gaussian, trilinear, ewa, linear (cv2's warp, unfiltered), or all for a "
-                                        "labelled montage of every filter side by side; default gaussian")
+                                        "labelled montage of every filter side by side; default %(default)s")
     p.add_argument("--texels", type=int, default=32, metavar="M",
-                   help="texel budget per pixel of the gaussian filter, in [1, 1024]; default 32")
+                   help="texel budget per pixel of the gaussian filter, in [1, 1024]; default %(default)s")
     p.add_argument("--depth", default="same", type=c.choice(c.DEPTHS, "bit depth"), metavar="FORMAT",
-                   help="output bit depth: same (as TEXTURE), uint8, uint16, half or float")
+                   help="output bit depth: same (as TEXTURE), uint8, uint16, half or float; default %(default)s")
     return p
 
 

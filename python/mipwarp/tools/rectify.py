@@ -27,7 +27,8 @@ def corners_from_json(path: str) -> str:
 
 def parser() -> c.Parser:
     p = c.Parser(prog="mipwarp-rectify",
-                 description="A fronto-parallel image of a planar object in a photo, filtered by mipwarp.")
+                 description="A fronto-parallel image of a planar object in a photo, filtered by mipwarp.",
+                 example="photo.jpg page.png --corners 300,120,820,190,900,860,180,820 --size 850x1100")
     p.add_argument("input", metavar="INPUT", help="the photo: any file OpenImageIO reads (a .tx uses its MIP levels)")
     p.add_argument("output", metavar="OUTPUT", help="the result; its extension chooses the format")
     p.add_argument("--corners", required=True, metavar="CORNERS",
@@ -36,15 +37,15 @@ def parser() -> c.Parser:
     p.add_argument("--size", metavar="WxH",
                    help="output size (default: implied by the corners; one side 0 keeps their aspect ratio)")
     p.add_argument("--filter", default="gaussian", type=c.choice(c.FILTERS, "filter"),
-                   help="gaussian, trilinear, ewa or linear (cv2's warp, unfiltered); default gaussian")
+                   help="gaussian, trilinear, ewa or linear (cv2's warp, unfiltered); default %(default)s")
     p.add_argument("--texels", type=int, default=32, metavar="M",
-                   help="texel budget per pixel of the gaussian filter, in [1, 1024]; default 32")
+                   help="texel budget per pixel of the gaussian filter, in [1, 1024]; default %(default)s")
     p.add_argument("--border", default="constant", type=c.choice(c.BORDERS, "border"), metavar="MODE",
-                   help="constant, replicate, reflect, reflect101, wrap or transparent; default constant")
+                   help="constant, replicate, reflect, reflect101, wrap or transparent; default %(default)s")
     p.add_argument("--border-value", default="0", metavar="V",
-                   help="value outside INPUT with constant border: one number, or one per channel")
+                   help="value outside INPUT with constant border: one number, or one per channel; default %(default)s")
     p.add_argument("--depth", default="same", type=c.choice(c.DEPTHS, "bit depth"), metavar="FORMAT",
-                   help="output bit depth: same (as INPUT), uint8, uint16, half or float")
+                   help="output bit depth: same (as INPUT), uint8, uint16, half or float; default %(default)s")
     return p
 
 
