@@ -13,9 +13,24 @@ option(MIPWARP_BUILD_SAMPLES "Build the sample tools (needs OpenImageIO)" ON)
 option(MIPWARP_BUILD_BENCH   "Build the benchmarks" ON)
 option(MIPWARP_BUILD_PYTHON  "Build the Python extension (nanobind)" OFF)
 option(MIPWARP_BUILD_FUZZ    "Build the libFuzzer target (clang; see .ci/fuzz.sh)" OFF)
+option(MIPWARP_PORTABLE_WHEEL "Link the Python extension for a release wheel: a static OpenCV and libstdc++ inside, \
+their symbols hidden, their licences installed (see .ci/release-wheel.sh)" OFF)
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
-find_package(glm REQUIRED)
+# What is missing, in one message that says how to install it.
+find_package(OpenCV 4 QUIET COMPONENTS core imgproc)
+find_package(glm QUIET)
+set(missing "")
+if(NOT OpenCV_FOUND)
+  string(APPEND missing "\n  OpenCV 4 (core, imgproc) with its development files: apt-get install libopencv-dev \
+(Debian, Ubuntu), or -DOpenCV_DIR=<the folder holding OpenCVConfig.cmake>")
+endif()
+if(NOT glm_FOUND)
+  string(APPEND missing "\n  GLM: apt-get install libglm-dev (Debian, Ubuntu), or -Dglm_DIR=<the folder holding glmConfig.cmake>")
+endif()
+if(missing)
+  message(FATAL_ERROR "mipwarp cannot be built without:${missing}\n"
+    "(For Python alone, a wheel that needs no system OpenCV: bash .ci/release-wheel.sh)")
+endif()
 
 add_subdirectory(modules/mipwarp)
 
