@@ -8,7 +8,8 @@
 #   3. the Python test suite passes (tests that need the C++ build or tools
 #      from Debian skip, and say so);
 #   4. `pip install .` without OpenCV's development files fails with one
-#      message naming what to install.
+#      message naming what to install;
+#   5. the source distribution holds no pictures or benchmark JSON.
 # Usage: .ci/wheel-test.sh [WHEEL]   (default: builds one with .ci/release-wheel.sh)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -75,4 +76,11 @@ fi
 grep -q "mipwarp cannot be built without:" "$work/log" && grep -q "apt-get install libopencv-dev" "$work/log" ||
   { cat "$work/log" >&2 && exit 1; }
 grep -A3 "mipwarp cannot be built without:" "$work/log"
+
+echo "== the source distribution"
+sdist=$(cd "$root" && python3 -c "from scikit_build_core.build import build_sdist; print(build_sdist('$work/sdist'))")
+if tar tzf "$work/sdist/$sdist" | grep -E '\.(png|jpg|json)$'; then
+  echo "$sdist holds the pictures or the benchmark JSON above" >&2 && exit 1
+fi
+echo "$sdist: $(tar tzf "$work/sdist/$sdist" | wc -l) files, $(du -k "$work/sdist/$sdist" | cut -f1) KB, no pictures or JSON"
 echo "wheel test passed"
