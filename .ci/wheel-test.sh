@@ -78,9 +78,11 @@ grep -q "mipwarp cannot be built without:" "$work/log" && grep -q "apt-get insta
 grep -A3 "mipwarp cannot be built without:" "$work/log"
 
 echo "== the source distribution"
-sdist=$(cd "$root" && python3 -c "from scikit_build_core.build import build_sdist; print(build_sdist('$work/sdist'))")
-if tar tzf "$work/sdist/$sdist" | grep -E '\.(png|jpg|json)$'; then
-  echo "$sdist holds the pictures or the benchmark JSON above" >&2 && exit 1
+(cd "$root" && python3 -c "from scikit_build_core.build import build_sdist; build_sdist('$work/sdist')" >/dev/null)
+sdist=$(find "$work/sdist" -name 'mipwarp-*.tar.gz')
+files=$(tar tzf "$sdist")
+if grep -E '\.(png|jpg|json)$' <<<"$files"; then
+  echo "$(basename "$sdist") holds the pictures or the benchmark JSON above" >&2 && exit 1
 fi
-echo "$sdist: $(tar tzf "$work/sdist/$sdist" | wc -l) files, $(du -k "$work/sdist/$sdist" | cut -f1) KB, no pictures or JSON"
+echo "$(basename "$sdist"): $(wc -l <<<"$files") files, $(du -k "$sdist" | cut -f1) KB, no pictures or JSON"
 echo "wheel test passed"
