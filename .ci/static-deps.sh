@@ -6,6 +6,7 @@
 # A dependency is a recipe below (its Debian source package, CMake flags and
 # licence files) and a name in `deps`; the wheel's CMake finds each one through
 # CMAKE_PREFIX_PATH and ships its share/licenses/.
+# The compilers are CC and CXX (.ci/release-wheel.sh sets zig's), part of the hash.
 # Usage: .ci/static-deps.sh   (MIPWARP_CACHE moves the cache, MIPWARP_JOBS sets -j)
 set -euo pipefail
 cache=${MIPWARP_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/mipwarp}
@@ -57,14 +58,15 @@ EOF
   apt-get update -q >&2
 }
 
-build() { # name: prints the prefix, building it unless it is there
+build() { # name: appends its prefix to `prefixes`, building it unless it is there
   local name=$1 package flags version key prefix src
   package=${name}_package && package=${!package}
   flags="${name}_flags[*]" && flags=${!flags}
   licenses="${name}_licenses[@]" && licenses=("${!licenses}")
   ensure_deb_src "$package"
   version=$(apt-get source --print-uris -q "$package" | sed -n "s/.* ${package}_\(.*\)\.dsc .*/\1/p")
-  key=$(printf '%s\n' "$flags" "${licenses[@]}" "$(c++ --version | head -1)" | sha256sum | cut -c1-12)
+  key=$(printf '%s\n' "$flags" "${licenses[@]}" "$(sha256sum "$(command -v "${CC:-cc}")" "$(command -v "${CXX:-c++}")")" \
+        "$("${CXX:-c++}" --version | head -1)" | sha256sum | cut -c1-12)
   prefix="$cache/$name-$version-$key"
   if [ ! -f "$prefix/.complete" ]; then
     src="$cache/src/$package-$version"
@@ -85,9 +87,9 @@ build() { # name: prints the prefix, building it unless it is there
     rm -rf "$prefix.build"
     touch "$prefix/.complete"
   fi
-  echo "$prefix"
+  prefixes+=("$prefix")
 }
 
 prefixes=()
-for d in "${deps[@]}"; do prefixes+=("$(build "$d")"); done
+for d in "${deps[@]}"; do build "$d"; done
 (IFS=';' && echo "${prefixes[*]}")

@@ -10,9 +10,9 @@ find_package(nanobind CONFIG REQUIRED)
 nanobind_add_module(_mipwarp STABLE_ABI NB_STATIC src/mipwarp_ext.cpp)
 target_link_libraries(_mipwarp PRIVATE mipwarp::mipwarp)
 
-# A release wheel's extension needs only glibc and libgcc_s: OpenCV (static,
-# from CMAKE_PREFIX_PATH) and libstdc++ are linked in, and none of their
-# symbols are exported, so they cannot collide with cv2's copies in the process.
+# A release wheel's extension needs only glibc: OpenCV (static, from
+# CMAKE_PREFIX_PATH) and the C++ runtime are linked in, and it exports nothing
+# but its entry point, so none of theirs can collide with cv2's in the process.
 if(MIPWARP_PORTABLE_WHEEL)
   if(NOT SKBUILD)
     message(FATAL_ERROR "MIPWARP_PORTABLE_WHEEL is for pip's build of a wheel: use .ci/release-wheel.sh")
@@ -21,9 +21,8 @@ if(MIPWARP_PORTABLE_WHEEL)
     message(FATAL_ERROR "MIPWARP_PORTABLE_WHEEL needs a static OpenCV (OpenCV_DIR=${OpenCV_DIR} is shared): "
       "build the wheel with .ci/release-wheel.sh")
   endif()
-  target_link_options(_mipwarp PRIVATE -static-libstdc++ LINKER:--exclude-libs,ALL)
-  set_target_properties(mipwarp PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-  target_compile_options(mipwarp PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/portable/glibc_floor.h)
+  target_link_options(_mipwarp PRIVATE $<$<CXX_COMPILER_ID:GNU>:-static-libstdc++>
+                      LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/portable/exports.map)
   # Each bundled library's licences, from share/licenses/ of the prefixes it came from.
   foreach(prefix ${CMAKE_PREFIX_PATH})
     if(IS_DIRECTORY ${prefix}/share/licenses)
