@@ -47,7 +47,9 @@ done
 echo "the tools name the extra to install: $(cat "$work/err")"
 
 echo "== with opencv-python-headless and the extras"
-"$py" -m pip install -q --disable-pip-version-check "$wheel[tools,dask,test]"
+# hypothesis at the version of the default suite (.ci/install-deps.sh), whose examples the suite derives.
+"$py" -m pip install -q --disable-pip-version-check "$wheel[tools,dask,test]" \
+  "hypothesis==$(python3 -c 'import hypothesis; print(hypothesis.__version__)')"
 for order in "cv2, mipwarp" "mipwarp, cv2"; do
   "$py" - "$order" <<'EOF'
 import sys

@@ -45,10 +45,10 @@ def test_version_names_the_tool_and_the_package_version(prog):
     ("mipwarp-plane", "cv2", "tools", ["--help"]),
     ("mipwarp-batch", "tqdm", "tools", ["--help"]),
     ("mipwarp-batch", "distributed", "dask",
-     ["in.png", "--homography", "1,0,0,0,1,0,0,0,1", "--outdir", ".", "--scheduler", "tcp://127.0.0.1:1", "--quiet"]),
+     ["in.png", "--homography", "1,0,0,0,1,0,0,0,1", "--outdir", "{d}", "--scheduler", "tcp://127.0.0.1:1", "--quiet"]),
 ])
-def test_a_missing_optional_dependency_is_one_line_naming_the_extra(prog, module, extra, argv):
+def test_a_missing_optional_dependency_is_one_line_naming_the_extra(tmp_path, prog, module, extra, argv):
     # None in sys.modules makes `import module` raise ModuleNotFoundError, as when it is not installed.
-    r = run_tool(prog, argv, before=f"sys.modules[{module!r}] = None")
+    r = run_tool(prog, [a.format(d=tmp_path) for a in argv], before=f"sys.modules[{module!r}] = None")
     assert r.returncode == 1
     assert r.stderr.count("\n") == 1 and f"pip install 'mipwarp[{extra}]'" in r.stderr, r.stderr

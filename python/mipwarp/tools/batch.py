@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _common as c
-from . import MissingDependency, need
+from . import need
 from ._io import ToolError, read_mipmap, write_image
 
 tqdm = need("tqdm").tqdm
@@ -225,8 +225,8 @@ def _connect(address: str, quiet: bool):
                 import mipwarp.tools.batch  # noqa: F401
             except ImportError as e:  # the package that is missing, not the module that needed it
                 return e.name.partition(".")[0] if e.name else str(e)
-            except MissingDependency as e:  # one the tools import through need()
-                return e.package
+            except SystemExit as e:  # need()'s MissingDependency, by a builtin name: nothing of mipwarp's travels
+                return getattr(e, "package", str(e))
             return None
 
         lacking = {worker: name for worker, name in client.run(missing).items() if name}
