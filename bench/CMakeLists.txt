@@ -4,3 +4,9 @@
 add_executable(mipwarp_bench bench_warp.cpp)
 target_link_libraries(mipwarp_bench PRIVATE mipwarp)
 target_compile_options(mipwarp_bench PRIVATE -Wall -Wextra)
+
+# mipwarp_golden hashes a fixed corpus of warps against bench/golden/hashes.txt:
+# the proof that a refactoring changed no output (docs/architecture.md).
+add_executable(mipwarp_golden golden.cpp)
+target_link_libraries(mipwarp_golden PRIVATE mipwarp)
+target_compile_options(mipwarp_golden PRIVATE -Wall -Wextra)

@@ -1,0 +1,428 @@
+// mipwarp_golden: a fixed corpus of warps, each output hashed, compared with
+// (or written to) a committed hash file, so that a refactoring proves it
+// changed no bit of any output.
+//
+//   mipwarp_golden --check bench/golden/hashes.txt   exit 1 and name every case that differs
+//   mipwarp_golden --write bench/golden/hashes.txt   record this machine's paths' hashes
+//   mipwarp_golden --list                             every case and its hash, to stdout
+//
+// Each line is "<path> <case> <hash>". The path names the code that computed
+// the case (the kernels' build, or INTER_NEAREST's cv2 block width, which
+// follows the CPU): --check compares the lines of the paths this machine runs
+// and says which it skipped; --write replaces those lines and keeps the
+// others. A kernel build that may reorder float sums (a wider one) records
+// hashes of its own under its own path.
+#include <opencv2/mipwarp.hpp>
+
+#include <opencv2/core/utility.hpp>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace mw = cv::mipwarp;
+
+namespace {
+
+//! FNV-1a over the type, the size and the pixels' bytes.
+uint64_t hashOf(const cv::Mat& m) {
+    uint64_t h = 1469598103934665603ull;
+    const auto add = [&](const void* p, size_t n) {
+        for (size_t i = 0; i < n; ++i) h = (h ^ ((const uint8_t*)p)[i]) * 1099511628211ull;
+    };
+    const int header[3] = {m.type(), m.rows, m.cols};
+    add(header, sizeof header);
+    for (int y = 0; y < m.rows; ++y) add(m.ptr(y), m.cols * m.elemSize());
+    return h;
+}
+
+//! A seeded noise image, with a smooth ramp under it so that filters differ from noise means.
+cv::Mat source(cv::Size size, int type, uint64_t seed) {
+    cv::Mat noise(size, CV_MAKETYPE(CV_64F, CV_MAT_CN(type)));
+    cv::RNG rng(seed);
+    rng.fill(noise, cv::RNG::UNIFORM, 0.0, 1.0);
+    const int depth = CV_MAT_DEPTH(type);
+    const double scale = depth == CV_8U ? 255 : depth == CV_16U ? 65535 : depth == CV_16S ? 60000 : 1;
+    const double offset = depth == CV_16S ? -30000 : 0;
+    cv::Mat out;
+    noise.convertTo(out, type, scale, offset);
+    return out;
+}
+
+const char* depthName(int depth) {
+    switch (depth) {
+    case CV_8U: return "8U";
+    case CV_16U: return "16U";
+    case CV_16S: return "16S";
+    case CV_32F: return "32F";
+    default: return "64F";
+    }
+}
+
+std::string typeName(int type) { return std::string(depthName(CV_MAT_DEPTH(type))) + "C" + std::to_string(CV_MAT_CN(type)); }
+
+//! Destination-to-source homographies (used with WARP_INVERSE_MAP unless a case says otherwise).
+struct Geometry {
+    const char* name;
+    cv::Matx33d H;
+};
+
+cv::Matx33d quadTo(cv::Size dst, std::vector<cv::Point2f> src) {
+    const float W = dst.width - 0.5f, H = dst.height - 0.5f;
+    const std::vector<cv::Point2f> d = {{-0.5f, -0.5f}, {W, -0.5f}, {W, H}, {-0.5f, H}};
+    return cv::Matx33d(cv::getPerspectiveTransform(d, src));
+}
+
+const cv::Size kSrc(96, 80), kDst(64, 48);
+
+std::vector<Geometry> geometries() {
+    return {
+        // a ground plane, 1.5 to 12 texels per pixel, partly outside the source
+        {"plane", quadTo(kDst, {{-10, 2}, {105, 2}, {70, 79}, {20, 79}})},
+        // inside the source: the row kernels' interior runs
+        {"inside", quadTo(kDst, {{6, 5}, {90, 8}, {85, 74}, {10, 70}})},
+        // a rotation and a 3.3x shrink, beyond every edge
+        {"affine", cv::Matx33d(3.0 * std::cos(0.4), -3.0 * std::sin(0.4), 10, 3.0 * std::sin(0.4), 3.0 * std::cos(0.4),
+                               -40, 0, 0, 1)},
+        // 1.1x: the hand-over between interpolation and filtering
+        {"handover", cv::Matx33d(1.1, 0.02, 3.3, -0.03, 1.12, 2.7, 0.0001, 0.0002, 1)},
+        // 2.6x magnification, edges included
+        {"magnify", cv::Matx33d(0.38, 0.05, -4.2, -0.04, 0.39, 30.5, 0.0005, -0.0003, 1)},
+        // the line at infinity across the destination
+        {"horizon", cv::Matx33d(1, 0.2, 0, 0.1, 1, 0, 0.002, 0.03, -0.6)},
+        // a footprint larger than the texture: the strided scan and the budget
+        {"huge", cv::Matx33d(40, 3, -900, -2, 45, -700, 0, 0, 1)},
+    };
+}
+
+struct Filter {
+    const char* name;
+    mw::WarpParams params;
+};
+
+std::vector<Filter> filters() {
+    const auto make = [](int filter, int lod, float alpha, int texels) {
+        mw::WarpParams p;
+        p.filter = filter, p.lod = lod, p.alpha = alpha, p.texels = texels;
+        return p;
+    };
+    return {
+        {"gauss", make(mw::FILTER_GAUSSIAN, mw::LOD_AREA, 0, 32)},
+        {"gauss-a2-M8", make(mw::FILTER_GAUSSIAN, mw::LOD_AREA, 2, 8)},
+        {"gauss-M1", make(mw::FILTER_GAUSSIAN, mw::LOD_AREA, 0, 1)},
+        {"paper", make(mw::FILTER_GAUSSIAN, mw::LOD_PAPER, 0, 32)},
+        {"paper-a2-M128", make(mw::FILTER_GAUSSIAN, mw::LOD_PAPER, 2, 128)},
+        {"trilinear", make(mw::FILTER_TRILINEAR, mw::LOD_AREA, 0, 32)},
+        {"ewa", make(mw::FILTER_EWA, mw::LOD_AREA, 0, 32)},
+    };
+}
+
+const std::vector<std::pair<const char*, int>> kBorders = {
+    {"constant", cv::BORDER_CONSTANT},       {"replicate", cv::BORDER_REPLICATE},
+    {"reflect", cv::BORDER_REFLECT},         {"reflect101", cv::BORDER_REFLECT_101},
+    {"wrap", cv::BORDER_WRAP},               {"transparent", cv::BORDER_TRANSPARENT},
+    {"isolated", cv::BORDER_REFLECT | cv::BORDER_ISOLATED}};
+
+const std::vector<std::pair<const char*, int>> kInterpolations = {{"nearest", cv::INTER_NEAREST},
+                                                                  {"linear", cv::INTER_LINEAR},
+                                                                  {"cubic", cv::INTER_CUBIC},
+                                                                  {"lanczos", cv::INTER_LANCZOS4},
+                                                                  {"area", cv::INTER_AREA}};
+
+const int kTypes[] = {CV_8UC1, CV_8UC2, CV_8UC3, CV_8UC4, CV_8UC(6), CV_16UC1, CV_16UC3, CV_16SC1, CV_16SC4,
+                      CV_32FC1, CV_32FC3, CV_32FC4, CV_32FC(6), CV_64FC1, CV_64FC3};
+
+//! A destination for BORDER_TRANSPARENT to leave pixels of.
+cv::Mat background(int type) { return source(kDst, type, 7); }
+
+//! The cases, each a name and the warp that produces its output.
+struct Corpus {
+    std::vector<std::pair<std::string, std::function<cv::Mat()>>> cases;
+    void add(std::string name, std::function<cv::Mat()> run) { cases.emplace_back(std::move(name), std::move(run)); }
+};
+
+void addWarps(Corpus& corpus) {
+    const cv::Scalar value(17, 200, 3000, -1);
+    // Every type under every filter and geometry (INTER_LINEAR, BORDER_REFLECT_101,
+    // the Mat overload).
+    for (const int type : kTypes)
+        for (const Filter& f : filters())
+            for (const Geometry& g : geometries()) {
+                const std::string name = "perspective/" + typeName(type) + "/" + f.name + "/" + g.name;
+                const mw::WarpParams p = f.params;
+                const cv::Matx33d H = g.H;
+                corpus.add(name, [=] {
+                    cv::Mat dst;
+                    mw::warpPerspective(source(kSrc, type, type), dst, H, kDst,
+                                        cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REFLECT_101, value, p);
+                    return dst;
+                });
+            }
+    // Every border mode and interpolation under every filter, on the
+    // geometries that cross the edges, for a few types.
+    for (const int type : {CV_8UC1, CV_8UC3, CV_16SC1, CV_32FC1, CV_64FC3})
+        for (const auto& border : kBorders)
+            for (const auto& interp : kInterpolations)
+                for (const Filter& f : filters())
+                    for (const char* gname : {"plane", "magnify", "horizon", "handover"}) {
+                        cv::Matx33d H;
+                        for (const Geometry& g : geometries())
+                            if (std::string(g.name) == gname) H = g.H;
+                        const std::string name = "borders/" + typeName(type) + "/" + border.first + "/" +
+                                                 interp.first + "/" + f.name + "/" + gname;
+                        const mw::WarpParams p = f.params;
+                        const int mode = border.second, flags = interp.second | cv::WARP_INVERSE_MAP;
+                        corpus.add(name, [=] {
+                            cv::Mat dst = background(type);
+                            mw::warpPerspective(source(kSrc, type, type), dst, H, kDst, flags, mode, value, p);
+                            return dst;
+                        });
+                    }
+}
+
+void addOverloads(Corpus& corpus) {
+    const cv::Matx23d A(0.31, 0.05, 20.5, -0.06, 0.29, 15.2); // source to destination: a 3.3x shrink
+    const cv::Matx33d Hf(0.31, 0.05, 20.5, -0.06, 0.29, 15.2, 0.0004, 0.0011, 1); // source to destination
+    for (const int type : {CV_8UC1, CV_8UC3, CV_16UC4, CV_16SC3, CV_32FC1, CV_32FC(6), CV_64FC1, CV_64FC4})
+        for (const auto& interp : kInterpolations)
+            for (const Filter& f : filters()) {
+                const std::string tail = typeName(type) + "/" + interp.first + "/" + f.name;
+                const mw::WarpParams p = f.params;
+                const int flags = interp.second;
+                corpus.add("affine/" + tail, [=] {
+                    cv::Mat dst;
+                    mw::warpAffine(source(kSrc, type, 1), dst, A, kDst, flags, cv::BORDER_CONSTANT, cv::Scalar(9), p);
+                    return dst;
+                });
+                corpus.add("affine-mipmap/" + tail, [=] {
+                    cv::Mat dst;
+                    mw::warpAffine(mw::Mipmap(source(kSrc, type, 1)), dst, A, kDst, flags, cv::BORDER_WRAP,
+                                   cv::Scalar(), p);
+                    return dst;
+                });
+                corpus.add("perspective-forward/" + tail, [=] {
+                    cv::Mat dst;
+                    mw::warpPerspective(source(kSrc, type, 2), dst, Hf, kDst, flags, cv::BORDER_REPLICATE,
+                                        cv::Scalar(), p);
+                    return dst;
+                });
+                corpus.add("perspective-mipmap/" + tail, [=] {
+                    cv::Mat dst;
+                    mw::warpPerspective(mw::Mipmap(source(kSrc, type, 2)), dst, cv::Mat(Hf, false), kDst, flags,
+                                        cv::BORDER_CONSTANT, cv::Scalar(1, 2, 3, 4), p);
+                    return dst;
+                });
+                corpus.add("perspective-float-M/" + tail, [=] {
+                    cv::Mat dst, M;
+                    cv::Mat(Hf).convertTo(M, CV_32F);
+                    mw::warpPerspective(source(kSrc, type, 2), dst, M, cv::Size(), flags, cv::BORDER_REFLECT,
+                                        cv::Scalar(), p);
+                    return dst;
+                });
+                // A pyramid made elsewhere: every level a blur of the one below, not its mean.
+                corpus.add("from-levels/" + tail, [=] {
+                    std::vector<cv::Mat> levels = {source(kSrc, type, 3)};
+                    while (levels.back().size() != cv::Size(1, 1)) {
+                        cv::Mat next;
+                        const cv::Mat& last = levels.back();
+                        cv::resize(last, next, cv::Size((last.cols + 1) / 2, (last.rows + 1) / 2), 0, 0,
+                                   cv::INTER_LINEAR);
+                        levels.push_back(next);
+                    }
+                    cv::Mat dst;
+                    mw::warpPerspective(mw::Mipmap::fromLevels(levels), dst, Hf, kDst, flags, cv::BORDER_REFLECT_101,
+                                        cv::Scalar(), p);
+                    return dst;
+                });
+                // dst is src itself.
+                corpus.add("in-place/" + tail, [=] {
+                    cv::Mat img = source(kSrc, type, 4);
+                    mw::warpPerspective(img, img, Hf, img.size(), flags, cv::BORDER_TRANSPARENT, cv::Scalar(), p);
+                    return img;
+                });
+            }
+}
+
+void addRemaps(Corpus& corpus) {
+    // A smooth map with a fold and a seam, NaN entries and points far away.
+    cv::Mat xy(kDst, CV_32FC2);
+    for (int y = 0; y < kDst.height; ++y)
+        for (int x = 0; x < kDst.width; ++x) {
+            const float u = 1.7f * x + 0.02f * x * y - 8, v = 1.5f * y + 0.01f * x * x - 5;
+            xy.at<cv::Vec2f>(y, x) = x < 40 ? cv::Vec2f(u, v) : cv::Vec2f(200 - 2.1f * x, v + 3);
+        }
+    xy.at<cv::Vec2f>(10, 10) = cv::Vec2f(NAN, 3);
+    xy.at<cv::Vec2f>(20, 30) = cv::Vec2f(1e9f, 1e9f);
+    cv::Mat planes[2];
+    cv::split(xy, planes);
+    cv::Mat fixed, index;
+    cv::convertMaps(xy, cv::noArray(), fixed, index, CV_16SC2);
+    cv::Mat magnify(kDst, CV_32FC2);
+    for (int y = 0; y < kDst.height; ++y)
+        for (int x = 0; x < kDst.width; ++x) magnify.at<cv::Vec2f>(y, x) = cv::Vec2f(0.4f * x + 3, 0.35f * y + 60);
+    const std::vector<std::tuple<const char*, cv::Mat, cv::Mat>> maps = {
+        {"32FC2", xy, cv::Mat()},      {"32FC1", planes[0], planes[1]},       {"16SC2", fixed, index},
+        {"16SC2-int", fixed, cv::Mat()}, {"magnify", magnify, cv::Mat()}};
+    for (const int type : {CV_8UC1, CV_8UC3, CV_16UC1, CV_16SC1, CV_32FC1, CV_32FC4, CV_64FC1, CV_8UC(6)})
+        for (const auto& map : maps)
+            for (const auto& interp : kInterpolations)
+                for (const Filter& f : filters()) {
+                    const std::string tail =
+                        typeName(type) + "/" + std::get<0>(map) + "/" + interp.first + "/" + f.name;
+                    const mw::WarpParams p = f.params;
+                    const cv::Mat m1 = std::get<1>(map), m2 = std::get<2>(map);
+                    const int interpolation = interp.second;
+                    corpus.add("remap/" + tail, [=] {
+                        cv::Mat dst;
+                        mw::remap(source(kSrc, type, 5), dst, m1, m2, interpolation, cv::BORDER_CONSTANT,
+                                  cv::Scalar(50, 60, 70, 80), p);
+                        return dst;
+                    });
+                    corpus.add("remap-mipmap/" + tail, [=] {
+                        cv::Mat dst = background(type);
+                        mw::remap(mw::Mipmap(source(kSrc, type, 5)), dst, m1, m2, interpolation,
+                                  cv::BORDER_TRANSPARENT, cv::Scalar(), p);
+                        return dst;
+                    });
+                }
+}
+
+void addDegenerate(Corpus& corpus) {
+    const std::vector<std::pair<const char*, cv::Matx33d>> matrices = {
+        {"zero", cv::Matx33d::zeros()},
+        {"rank1", cv::Matx33d(1, 2, 3, 2, 4, 6, 0, 0, 1)},
+        {"rank2", cv::Matx33d(1, 2, 0, 2, 4, 0, 0, 0, 1)},
+        {"nearly", cv::Matx33d(1, 2, 0, 1, 2 + 1e-12, 0, 0, 0, 1)},
+        {"tiny", cv::Matx33d(1e-9, 0, 40, 0, 1e-9, 30, 0, 0, 1)},
+        {"negative", cv::Matx33d(-0.3, -0.01, -20, 0.02, -0.31, -15, -0.0002, -0.0001, -1)},
+        {"behind", cv::Matx33d(0.3, 0, 0, 0, 0.3, 0, 0, 0, -1)},
+    };
+    for (const int type : {CV_8UC3, CV_16SC1, CV_32FC1, CV_64FC1})
+        for (const auto& m : matrices)
+            for (const auto& border : {kBorders[0], kBorders[2], kBorders[5]})
+                for (const int interp : {cv::INTER_NEAREST, cv::INTER_LINEAR})
+                    for (const Filter& f : filters()) {
+                        const std::string tail = typeName(type) + "/" + m.first + "/" + border.first + "/" +
+                                                 (interp == cv::INTER_NEAREST ? "nearest" : "linear") + "/" + f.name;
+                        const mw::WarpParams p = f.params;
+                        const cv::Matx33d M = m.second;
+                        const int mode = border.second;
+                        corpus.add("singular/" + tail, [=] {
+                            cv::Mat dst = background(type);
+                            mw::warpPerspective(source(kSrc, type, 6), dst, M, kDst, interp, mode, cv::Scalar(5), p);
+                            return dst;
+                        });
+                        corpus.add("singular-affine/" + tail, [=] {
+                            cv::Mat dst = background(type);
+                            mw::warpAffine(source(kSrc, type, 6), dst, cv::Mat(M).rowRange(0, 2), kDst, interp, mode,
+                                           cv::Scalar(5), p);
+                            return dst;
+                        });
+                    }
+    // Float images holding NaN and Inf, and a NaN border value.
+    for (const int type : {CV_32FC1, CV_64FC3})
+        for (const Filter& f : filters())
+            for (const Geometry& g : geometries()) {
+                const mw::WarpParams p = f.params;
+                const cv::Matx33d H = g.H;
+                corpus.add("nonfinite/" + typeName(type) + "/" + f.name + "/" + g.name, [=] {
+                    cv::Mat src = source(kSrc, type, 8);
+                    for (int i = 0; i < 40; ++i) {
+                        uchar* px = src.ptr(7 * i % kSrc.height) + (11 * i % kSrc.width) * src.elemSize();
+                        const double v = i % 3 == 0 ? NAN : i % 3 == 1 ? HUGE_VAL : -HUGE_VAL;
+                        if (CV_MAT_DEPTH(type) == CV_32F) *(float*)px = (float)v;
+                        else *(double*)px = v;
+                    }
+                    cv::Mat dst;
+                    mw::warpPerspective(src, dst, H, kDst, cv::INTER_CUBIC | cv::WARP_INVERSE_MAP,
+                                        cv::BORDER_CONSTANT, cv::Scalar::all(NAN), p);
+                    return dst;
+                });
+            }
+}
+
+//! The path a case runs on: INTER_NEAREST follows cv2's block width, which
+//! follows the CPU; every other case the kernels' build.
+std::string pathOf(const std::string& name) {
+    if (name.find("/nearest") != std::string::npos)
+        return cv::checkHardwareSupport(CV_CPU_AVX2) ? "nearest16" : "nearest8";
+    return "kernels-baseline";
+}
+
+std::map<std::string, std::string> readFile(const std::string& file, std::vector<std::string>& order) {
+    std::map<std::string, std::string> lines;
+    std::ifstream in(file);
+    for (std::string line; std::getline(in, line);) {
+        if (line.empty() || line[0] == '#') continue;
+        std::istringstream fields(line);
+        std::string path, name, hash;
+        fields >> path >> name >> hash;
+        const std::string key = path + " " + name;
+        if (!lines.count(key)) order.push_back(key);
+        lines[key] = hash;
+    }
+    return lines;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    const std::string mode = argc > 1 ? argv[1] : "--list";
+    const std::string file = argc > 2 ? argv[2] : "";
+    if ((mode != "--list" && mode != "--check" && mode != "--write") || (mode != "--list" && file.empty())) {
+        std::fprintf(stderr, "usage: mipwarp_golden --check FILE | --write FILE | --list\n");
+        return 2;
+    }
+    Corpus corpus;
+    addWarps(corpus);
+    addOverloads(corpus);
+    addRemaps(corpus);
+    addDegenerate(corpus);
+
+    std::map<std::string, std::string> computed; // "path name" -> hash
+    std::vector<std::string> order;
+    for (const auto& c : corpus.cases) {
+        char hex[17];
+        std::snprintf(hex, sizeof hex, "%016llx", (unsigned long long)hashOf(c.second()));
+        const std::string key = pathOf(c.first) + " " + c.first;
+        order.push_back(key);
+        computed[key] = hex;
+    }
+    if (mode == "--list") {
+        for (const auto& key : order) std::cout << key << " " << computed[key] << "\n";
+        return 0;
+    }
+    std::vector<std::string> recordedOrder;
+    std::map<std::string, std::string> recorded = readFile(file, recordedOrder);
+    if (mode == "--write") {
+        std::map<std::string, bool> ours;
+        for (const auto& key : order) ours[key.substr(0, key.find(' '))] = true;
+        std::ofstream out(file);
+        out << "# mipwarp_golden hashes: <path> <case> <hash>; regenerate with mipwarp_golden --write\n";
+        for (const auto& key : recordedOrder) // other paths' lines, kept
+            if (!ours.count(key.substr(0, key.find(' ')))) out << key << " " << recorded[key] << "\n";
+        for (const auto& key : order) out << key << " " << computed[key] << "\n";
+        std::printf("wrote %zu hashes to %s\n", order.size(), file.c_str());
+        return 0;
+    }
+    int differ = 0, missing = 0;
+    std::map<std::string, int> skipped;
+    for (const auto& key : order) {
+        const auto it = recorded.find(key);
+        if (it == recorded.end()) ++missing, std::printf("not recorded: %s\n", key.c_str());
+        else if (it->second != computed[key]) ++differ, std::printf("differs: %s\n", key.c_str());
+    }
+    for (const auto& key : recordedOrder)
+        if (!computed.count(key)) ++skipped[key.substr(0, key.find(' '))];
+    for (const auto& s : skipped) std::printf("skipped %d cases of path %s (not this machine's)\n", s.second, s.first.c_str());
+    std::printf("%zu cases: %zu same, %d differ, %d not recorded\n", order.size(), order.size() - differ - missing,
+                differ, missing);
+    return differ || missing ? 1 : 0;
+}
