@@ -9,4 +9,5 @@ target_compile_options(mipwarp_bench PRIVATE -Wall -Wextra)
 # the proof that a refactoring changed no output (docs/architecture.md).
 add_executable(mipwarp_golden golden.cpp)
 target_link_libraries(mipwarp_golden PRIVATE mipwarp)
+target_include_directories(mipwarp_golden PRIVATE ${PROJECT_SOURCE_DIR}/modules/mipwarp/src)
 target_compile_options(mipwarp_golden PRIVATE -Wall -Wextra)

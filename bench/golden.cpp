@@ -16,6 +16,8 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "kernel_builds.hpp" // the kernels' build this CPU runs
+
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -353,7 +355,7 @@ void addDegenerate(Corpus& corpus) {
 std::string pathOf(const std::string& name) {
     if (name.find("/nearest") != std::string::npos)
         return cv::checkHardwareSupport(CV_CPU_AVX2) ? "nearest16" : "nearest8";
-    return "kernels-baseline";
+    return std::string("kernels-") + mw::chooseKernels().name;
 }
 
 std::map<std::string, std::string> readFile(const std::string& file, std::vector<std::string>& order) {

@@ -6,14 +6,6 @@ using namespace mipwarp_test;
 namespace mw = cv::mipwarp;
 
 namespace {
-const int kFilters[] = {mw::FILTER_GAUSSIAN, mw::FILTER_TRILINEAR, mw::FILTER_EWA};
-
-mw::WarpParams withFilter(int filter) {
-    mw::WarpParams p;
-    p.filter = filter;
-    return p;
-}
-
 // dst(x) = src(x - 2) on the row [10 20 30 40]: dst 0 and 1 read src -2 and -1.
 cv::Mat shiftedRow(int border, int filter, cv::Mat dst = cv::Mat()) {
     const cv::Mat src = (cv::Mat_<uchar>(1, 4) << 10, 20, 30, 40);

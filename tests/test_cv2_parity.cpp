@@ -11,6 +11,8 @@
 
 namespace mw = cv::mipwarp;
 using mipwarp_test::maxDiff;
+using mipwarp_test::kFilters;
+using mipwarp_test::withFilter;
 
 namespace {
 
@@ -20,14 +22,6 @@ const int kInterpolations[] = {cv::INTER_NEAREST, cv::INTER_LINEAR, cv::INTER_CU
                                cv::INTER_AREA};
 const int kDepths[] = {CV_8U, CV_16U, CV_16S, CV_32F, CV_64F};
 const int kChannels[] = {1, 3, 4, 6};
-const int kFilters[] = {mw::FILTER_GAUSSIAN, mw::FILTER_TRILINEAR, mw::FILTER_EWA};
-
-mw::WarpParams withFilter(int filter) {
-    mw::WarpParams p;
-    p.filter = filter;
-    return p;
-}
-
 //! A `cn`-channel image of `depth` whose every element is `value` (cv::Mat's
 //! Scalar constructor takes 4 channels at most).
 cv::Mat filled(cv::Size size, int depth, int cn, double value) {

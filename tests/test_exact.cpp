@@ -7,13 +7,6 @@ namespace mw = cv::mipwarp;
 
 namespace {
 
-mw::WarpParams withFilter(int filter) {
-    mw::WarpParams p;
-    p.filter = filter;
-    return p;
-}
-
-const int kFilters[] = {mw::FILTER_GAUSSIAN, mw::FILTER_TRILINEAR, mw::FILTER_EWA};
 const int kDepths[] = {CV_8U, CV_16U, CV_32F, CV_64F};
 
 // Every depth x channel count x filter.

@@ -105,9 +105,12 @@ TEST(FastPaths, ChannelsWarpAsSingleChannelImages) {
 
 // The vector row kernel of FILTER_GAUSSIAN's tent cover against the reference
 // kernel, texel by texel, on random quads: the same weights to the bit.
-#include "filter_gaussian.hpp"
+#include "edge_functions.hpp"
 
 namespace {
+
+//! The kernels' build these tests run (the only one: simd_build.hpp).
+namespace simd = cv::mipwarp::MIPWARP_SIMD;
 
 TEST(FastPaths, CoverageRowWeightsMatchTheReferenceKernel) {
     cv::RNG rng(5);
@@ -123,7 +126,7 @@ TEST(FastPaths, CoverageRowWeightsMatchTheReferenceKernel) {
         const glm::vec2 corners[4] = {{-0.5f, -0.5f}, {0.5f, -0.5f}, {0.5f, 0.5f}, {-0.5f, 0.5f}};
         for (int i = 0; i < 4; ++i)
             q.p[i] = centre + J * corners[i] * (1.0f + rng.uniform(-0.2f, 0.2f));
-        mw::EdgeCoverage<float> edges;
+        simd::EdgeCoverage<float> edges;
         if (!edges.build(q)) continue;
         for (const auto& profile : profiles)
             for (int stride = 1; stride <= 3; ++stride) {
@@ -131,7 +134,7 @@ TEST(FastPaths, CoverageRowWeightsMatchTheReferenceKernel) {
                 const float v = (float)(cvFloor(centre.y) + rng.uniform(-6, 7));
                 float fast[44], reference[44];
                 edges.weightRow(v, u0, stride, count, profile, fast);
-                mw::weightRowOneByOne(edges, v, u0, stride, count, profile, reference);
+                simd::weightRowOneByOne(edges, v, u0, stride, count, profile, reference);
                 for (int t = 0; t < count; ++t) ASSERT_EQ(fast[t], reference[t]) << "quad " << n << " texel " << t;
                 ++rows;
             }
@@ -144,18 +147,22 @@ TEST(FastPaths, CoverageRowWeightsMatchTheReferenceKernel) {
 // FILTER_GAUSSIAN's block kernel, taken by footprints inside their level,
 // against the general row scan on the same footprints: the same texels and
 // weights, summed in another order, so equal to float rounding.
+#include "filter_gaussian.hpp"
+
 namespace {
+
+namespace simd = cv::mipwarp::MIPWARP_SIMD;
 
 template <typename T, int CN>
 void expectBlocksMatchRows(float alpha) {
     cv::Mat src(97, 131, CV_MAKETYPE(cv::DataType<T>::depth, CN));
     cv::randu(src, 0, 255);
     const mw::Mipmap pyramid(src);
-    const mw::Texture<T, CN> tex(pyramid, cv::BORDER_REPLICATE, cv::Scalar());
+    const simd::Texture<T, CN> tex(pyramid, cv::BORDER_REPLICATE, cv::Scalar());
     mw::WarpParams params;
     params.alpha = alpha;
     const mw::FilterSetup setup(params, cv::INTER_LINEAR);
-    const mw::GaussianFilter<T, CN> filter(tex, setup);
+    const simd::GaussianFilter<T, CN> filter(tex, setup);
     cv::RNG rng(11);
     for (int n = 0; n < 4000; ++n) {
         // Footprints from a fraction of a texel to a few levels up, all over
@@ -226,7 +233,7 @@ TEST(FastPaths, HomographyInteriorRunIsWhatTheClassifierSays) {
             std::vector<uchar> status(dst.width);
             for (int y = 0; y < dst.height; ++y) {
                 footprints.row(y, cv::Range(0, dst.width), quads.data(), status.data());
-                const cv::Range run = footprints.interior(y, cv::Range(0, dst.width));
+                const cv::Range run = footprints.projectiveRun(y, cv::Range(0, dst.width)).xs;
                 interior += run.size();
                 others += dst.width - run.size();
                 for (int x = 0; x < dst.width; ++x) {
@@ -262,6 +269,8 @@ TEST(FastPaths, HomographyInteriorRunIsWhatTheClassifierSays) {
 
 namespace {
 
+namespace simd = cv::mipwarp::MIPWARP_SIMD;
+
 template <int CN>
 void expectRowKernelMatchesQuadFilter(int interpolation, long& pixels, long& equal) {
     cv::RNG rng(17 + CN + interpolation);
@@ -269,11 +278,11 @@ void expectRowKernelMatchesQuadFilter(int interpolation, long& pixels, long& equ
         cv::Mat src(size, CV_8UC(CN));
         cv::randu(src, 0, 256);
         const mw::Mipmap pyramid(src);
-        const mw::Texture<uchar, CN> tex(pyramid, cv::BORDER_REPLICATE, cv::Scalar());
+        const simd::Texture<uchar, CN> tex(pyramid, cv::BORDER_REPLICATE, cv::Scalar());
         mw::WarpParams params;
         params.filter = mw::FILTER_TRILINEAR;
         const mw::FilterSetup setup(params, interpolation);
-        const mw::TrilinearFilter<uchar, CN> filter(tex, setup);
+        const simd::TrilinearFilter<uchar, CN> filter(tex, setup);
         const cv::Size dst(120, 90);
         for (int n = 0; n < 30; ++n) {
             // From 3x magnified to 8x shrunk, under perspective.
@@ -287,9 +296,8 @@ void expectRowKernelMatchesQuadFilter(int interpolation, long& pixels, long& equ
             std::vector<uchar> status(dst.width);
             std::vector<uchar> fast(dst.width * CN);
             for (int y = 0; y < dst.height; ++y) {
-                const cv::Range run = footprints.interior(y, cv::Range(0, dst.width));
+                const cv::Range run = filter.shadeRun(footprints, y, cv::Range(0, dst.width), fast.data());
                 if (run.empty()) continue;
-                filter.shadeRow(H, y, run, fast.data());
                 footprints.row(y, run, quads.data(), status.data());
                 for (int x = run.start; x < run.end; ++x) {
                     float value[CN];

@@ -14,20 +14,15 @@
 namespace mw = cv::mipwarp;
 using mipwarp_test::maxDiff;
 using mipwarp_test::randomImage;
+using mipwarp_test::kFilters;
+using mipwarp_test::withFilter;
 
 namespace {
 
-const int kFilters[] = {mw::FILTER_GAUSSIAN, mw::FILTER_TRILINEAR, mw::FILTER_EWA};
 const int kBorders[] = {cv::BORDER_CONSTANT,    cv::BORDER_REPLICATE, cv::BORDER_REFLECT,
                         cv::BORDER_REFLECT_101, cv::BORDER_WRAP,      cv::BORDER_TRANSPARENT};
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
-
-mw::WarpParams withFilter(int filter) {
-    mw::WarpParams p;
-    p.filter = filter;
-    return p;
-}
 
 // ---------------------------------------------------------------------------
 // The bad-input matrix: each row is a call that must throw a cv::Exception

@@ -1,4 +1,5 @@
-// Helpers shared by the C++ tests: synthetic images and common homographies.
+// Helpers shared by the C++ tests: synthetic images, common homographies and
+// the filters every test runs.
 #ifndef MIPWARP_TEST_UTIL_HPP
 #define MIPWARP_TEST_UTIL_HPP
 
@@ -8,6 +9,16 @@
 #include <limits>
 
 namespace mipwarp_test {
+
+//! Every FootprintFilter.
+constexpr int kFilters[] = {cv::mipwarp::FILTER_GAUSSIAN, cv::mipwarp::FILTER_TRILINEAR, cv::mipwarp::FILTER_EWA};
+
+//! The default WarpParams with `filter`.
+inline cv::mipwarp::WarpParams withFilter(int filter) {
+    cv::mipwarp::WarpParams p;
+    p.filter = filter;
+    return p;
+}
 
 //! Random image of the given type; values span the depth's usual range
 //! (0..255 for 8U, 0..65535 for 16U, 0..1 for floats).

@@ -1,16 +1,20 @@
 # The core library: OpenCV (core, imgproc) and GLM, nothing else.
+# src/ by room (docs/architecture.md): entry points and validation, the
+# pyramid, the footprint sources, INTER_NEAREST, the dispatcher (render.cpp),
+# and the kernels' build (warp_kernels.cpp, compiled once per instruction set).
 add_library(mipwarp
   src/arguments.cpp
-  src/border.cpp
-  src/mipmap.cpp
   src/warp.cpp
-  src/warp_driver.cpp
+  src/remap.cpp
+  src/mipmap.cpp
+  src/border.cpp
+  src/footprint_classifier.cpp
+  src/homography_footprints.cpp
+  src/remap_footprints.cpp
   src/nearest.cpp
   src/nearest_points.cpp
-  src/footprint_status.cpp
-  src/homography_footprints.cpp
-  src/remap.cpp
-  src/remap_footprints.cpp
+  src/render.cpp
+  src/warp_kernels.cpp
 )
 add_library(mipwarp::mipwarp ALIAS mipwarp)
 target_include_directories(mipwarp PUBLIC

@@ -11,6 +11,11 @@ namespace mipwarp {
 //! Throws unless src is a non-empty 2-D CV_8U/16U/16S/32F/64F image of 1 to
 //! CV_CN_MAX channels; the messages call it `name`.
 void checkSource(InputArray src, const char* name = "src");
+//! checkSource(src), then src as a Mat.
+inline Mat checkedSource(InputArray src) {
+    checkSource(src);
+    return src.getMat();
+}
 //! The interpolation part of `flags`, as INTER_NEAREST, INTER_LINEAR,
 //! INTER_CUBIC or INTER_LANCZOS4; throws on an unknown one.
 int interpolationOf(int flags);

@@ -1,19 +1,22 @@
-// FILTER_EWA: Heckbert's elliptical weighted average (1989), the in-library
-// quality reference. The pixel's circle of radius 1 maps through the Jacobian
-// to an ellipse; its squared radii grow by one texel^2 (the unit-texel clamp,
-// so that the ellipse never falls between texel centres) and texels inside are
-// weighted by exp(-2 r^2). The level keeps the minor radius at one to two
-// texels, and the anisotropy is capped, which bounds the texels per pixel;
-// the two levels around it are blended as pbrt does.
-#ifndef MIPWARP_FILTER_EWA_HPP
-#define MIPWARP_FILTER_EWA_HPP
-
+// FILTER_EWA, the in-library quality reference: Heckbert's elliptical
+// weighted average (1989) with the unit-texel clamp, exp(-2 r^2) inside the
+// ellipse, the anisotropy capped, and the two levels around the minor axis
+// blended as pbrt does.
 #include "filter_setup.hpp"
-#include "footprint.hpp"
-#include "texture.hpp"
+#include "footprint_source.hpp"
+#include "level_of_detail.hpp"
+#include "reconstruction.hpp"
+
+#if defined(MIPWARP_FILTER_EWA_HPP) == defined(MIPWARP_SIMD_TOGGLE)
+#ifdef MIPWARP_FILTER_EWA_HPP
+#undef MIPWARP_FILTER_EWA_HPP
+#else
+#define MIPWARP_FILTER_EWA_HPP
+#endif
 
 namespace cv {
 namespace mipwarp {
+namespace MIPWARP_SIMD {
 
 template <typename T, int CN>
 class EwaFilter {
@@ -37,16 +40,12 @@ public:
         const R minor = std::max(std::sqrt(std::max(mid - dev, R(0))), major / kMaxAnisotropy);
         const R angle = R(0.5) * std::atan2(R(2) * sxy, sxx - syy);
         const Ellipse0 e{q.centre, std::cos(angle), std::sin(angle), major, minor};
-
-        const R lambda = std::min(std::log2(std::max(minor, R(1e-30))), (R)tex_.top());
-        if (!(lambda > 0)) return atLevel(e, 0, out);
-        const int k = std::min((int)lambda, tex_.top() - 1);
-        const R f = lambda - (R)k;
-        WT fine[CN], coarse[CN];
-        atLevel(e, k, fine);
-        atLevel(e, k + 1, coarse);
-        for (int c = 0; c < CN; ++c) out[c] = fine[c] + (WT)f * (coarse[c] - fine[c]);
+        blendLevels<WT, CN>(
+            lodOfLength(minor), tex_.top(), out, [&](int k, WT* level) { atLevel(e, k, level); },
+            [&](WT* level) { atLevel(e, 0, level); });
     }
+    //! The row-kernel hook (WarpRows): none, every pixel takes apply().
+    Range shadeRun(const FootprintSource&, int, Range xs, T*) const { return Range(xs.start, xs.start); }
 
 private:
     struct Ellipse0 {
@@ -62,7 +61,7 @@ private:
         const R A = cc / r1sq + ss / r2sq, B = 2 * cs * (1 / r1sq - 1 / r2sq);
         const R C = ss / r1sq + cc / r2sq;
         const R halfW = std::sqrt(r1sq * cc + r2sq * ss), halfH = std::sqrt(r1sq * ss + r2sq * cc);
-        const Vec2<R> c = (e.centre + R(0.5)) * s - R(0.5);
+        const Vec2<R> c(toLevel(e.centre.x, k), toLevel(e.centre.y, k));
         const int stride = std::max(1, (int)std::ceil(2 * std::max(halfW, halfH) / kMaxSide));
 
         Accumulator<T, CN> acc = tex_.accumulatorAt(k, cvRound(c.x), cvRound(c.y));
@@ -81,7 +80,7 @@ private:
                 acc.add(texel, (WT)weights_((float)std::min(r2, R(1))));
             });
         }
-        if (!(acc.total() > 0)) return tex_.bilinear(k, c.x, c.y, out);
+        if (!(acc.total() > 0)) return bilinear(tex_, k, c.x, c.y, out);
         acc.result(tex_.borderValue(), out);
     }
 
@@ -89,6 +88,7 @@ private:
     const WeightTable& weights_;
 };
 
+} // namespace MIPWARP_SIMD
 } // namespace mipwarp
 } // namespace cv
 

@@ -1,18 +1,22 @@
-// FILTER_TRILINEAR: the classic MIPmap (Williams 1983) the paper compares
-// against: bilinear reads on the two levels around lambda = log2(rho), rho the
-// longer of the Jacobian's two columns (as OpenGL does), blended linearly.
-// apply() and sample() are the reference; 8-bit images under a homography take
-// TrilinearRows (trilinear_rows.hpp) where the footprints lie inside the source.
-#ifndef MIPWARP_FILTER_TRILINEAR_HPP
-#define MIPWARP_FILTER_TRILINEAR_HPP
-
+// FILTER_TRILINEAR, the classic MIPmap (Williams 1983) the paper compares
+// against: bilinear reads on the two levels around the Jacobian rule's
+// lambda, blended. sample() is the reference of its row kernel (trilinear_rows.hpp).
 #include "filter_setup.hpp"
-#include "footprint.hpp"
-#include "texture.hpp"
+#include "footprint_source.hpp"
+#include "level_of_detail.hpp"
+#include "reconstruction.hpp"
 #include "trilinear_rows.hpp"
+
+#if defined(MIPWARP_FILTER_TRILINEAR_HPP) == defined(MIPWARP_SIMD_TOGGLE)
+#ifdef MIPWARP_FILTER_TRILINEAR_HPP
+#undef MIPWARP_FILTER_TRILINEAR_HPP
+#else
+#define MIPWARP_FILTER_TRILINEAR_HPP
+#endif
 
 namespace cv {
 namespace mipwarp {
+namespace MIPWARP_SIMD {
 
 template <typename T, int CN>
 class TrilinearFilter {
@@ -21,39 +25,35 @@ public:
     using R = WT; //!< the geometry's precision
     //! lambda <= 0 is magnification, which the filter itself hands to interpolation.
     static constexpr bool kHandover = false;
-    //! 8-bit images have a row kernel for the interior of a homography (shadeRow).
-    static constexpr bool kRowKernel = std::is_same<T, uchar>::value;
 
     TrilinearFilter(const Texture<T, CN>& tex, const FilterSetup& setup)
         : tex_(tex), interpolation_(setup.interpolation), rows_(tex, setup.interpolation) {}
 
-    void apply(const Quad_<R>& q, WT* out) const {
-        const auto J = quadJacobian(q);
-        const R rho = std::max(glm::length(J[0]), glm::length(J[1]));
-        sample(q.centre.x, q.centre.y, std::log2(std::max(rho, R(1e-30))), out);
-    }
+    void apply(const Quad_<R>& q, WT* out) const { sample(q.centre.x, q.centre.y, lodJacobian(q), out); }
 
-    //! The filter at level-0 point (x, y) for level of detail `lambda`, which
-    //! is clamped to the pyramid's top here.
+    //! The filter at level-0 point (x, y) for level of detail `lambda`.
     void sample(R x, R y, R lambda, WT* out) const {
-        lambda = std::min(lambda, (R)tex_.top());
-        if (!(lambda > 0)) return tex_.interpolate(interpolation_, x, y, out);
-        const int k = std::min((int)lambda, tex_.top() - 1);
-        const R f = lambda - (R)k;
-        WT fine[CN], coarse[CN];
-        tex_.bilinear(k, toLevel(x, k), toLevel(y, k), fine);
-        tex_.bilinear(k + 1, toLevel(x, k + 1), toLevel(y, k + 1), coarse);
-        for (int c = 0; c < CN; ++c) out[c] = fine[c] + (WT)f * (coarse[c] - fine[c]);
+        blendLevels<WT, CN>(
+            lambda, tex_.top(), out,
+            [&](int k, WT* level) { bilinear(tex_, k, toLevel(x, k), toLevel(y, k), level); },
+            [&](WT* level) { interpolate(tex_, interpolation_, x, y, level); });
     }
 
-    //! Pixels `xs` of row y, whose footprints under `toSource` lie inside the
-    //! source (FootprintSource::interior), into the destination row `out`.
-    void shadeRow(const Matx33d& toSource, int y, Range xs, T* out) const {
-        rows_.shade(toSource, y, xs, out, [this](float u, float v, float lambda, T* pixel) {
-            WT value[CN];
-            sample(u, v, lambda, value);
-            for (int c = 0; c < CN; ++c) pixel[c] = saturate_cast<T>(value[c]);
-        });
+    //! The row-kernel hook (WarpRows): 8-bit images shade the projective run
+    //! of row y with TrilinearRows and return it; other types take apply().
+    Range shadeRun(const FootprintSource& footprints, int y, Range xs, T* out) const {
+        if constexpr (!std::is_same<T, uchar>::value) {
+            return Range(xs.start, xs.start);
+        } else {
+            const ProjectiveRun run = footprints.projectiveRun(y, xs);
+            if (run.xs.empty()) return run.xs;
+            rows_.shade(run.toSource, y, run.xs, out, [this](float u, float v, float lambda, T* pixel) {
+                WT value[CN];
+                sample(u, v, lambda, value);
+                for (int c = 0; c < CN; ++c) pixel[c] = saturate_cast<T>(value[c]);
+            });
+            return run.xs;
+        }
     }
 
 private:
@@ -62,6 +62,7 @@ private:
     TrilinearRows<T, CN> rows_;
 };
 
+} // namespace MIPWARP_SIMD
 } // namespace mipwarp
 } // namespace cv
 

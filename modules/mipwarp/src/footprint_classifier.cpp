@@ -1,4 +1,4 @@
-#include "footprint_status.hpp"
+#include "footprint_classifier.hpp"
 
 namespace cv {
 namespace mipwarp {

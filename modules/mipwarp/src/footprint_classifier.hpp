@@ -2,10 +2,10 @@
 // every FootprintSource: what the border mode makes of a footprint outside the
 // source, and the whole-period shift that keeps a footprint under a periodic
 // border near the source, where float coordinates stay precise.
-#ifndef MIPWARP_FOOTPRINT_STATUS_HPP
-#define MIPWARP_FOOTPRINT_STATUS_HPP
+#ifndef MIPWARP_FOOTPRINT_CLASSIFIER_HPP
+#define MIPWARP_FOOTPRINT_CLASSIFIER_HPP
 
-#include "warp_driver.hpp"
+#include "footprint_source.hpp"
 
 namespace cv {
 namespace mipwarp {

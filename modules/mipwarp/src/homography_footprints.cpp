@@ -4,11 +4,9 @@ namespace cv {
 namespace mipwarp {
 namespace {
 
-//! Points of a line of the destination, x0 + i for i < n, projected into the
-//! source: homogeneous h = h0 + x dx, then (h.x / h.z, h.y / h.z), valid where
-//! h.z > 0 (in front of the line at infinity). Plain loops over arrays, which
-//! the compiler vectorises; an invalid point keeps whatever the division gave,
-//! since it marks its footprint unbounded before its position is used.
+//! Points x0 + i (i < n) of a destination line projected into the source,
+//! h = h0 + x dx, valid where h.z > 0 (an invalid point's position is never
+//! used); a loop the compiler vectorises.
 constexpr int kChunk = 64;
 
 struct ProjectedLine {
@@ -30,23 +28,15 @@ struct ProjectedLine {
 } // namespace
 
 Range HomographyFootprints::interior(int y, Range xs) const {
-    // The pixels whose corners, on the lines Y = y -+ 1/2 at X = x -+ 1/2, all
-    // lie in the interior box. Along a line the homogeneous point is
-    // h(X) = h(0) + X dx, and lo <= h.xy / h.z <= hi with h.z > 0 is a set of
-    // constraints a + b X >= 0: their intersection is one run of X. The solve
-    // uses a box kSlack texels smaller than the check that follows, which
-    // projects the run's four outer corners: since a homography maps a segment
-    // in front of the camera to a segment, those four points bound every
-    // footprint of the run, so the check alone decides, and the rounding of
-    // the solve (or a NaN of a huge matrix) can only shorten the run. kMargin
-    // keeps the corners that row() rounds otherwise inside the source.
+    // Linear constraints on X solved in a box kSlack smaller, then the run's
+    // four outer corners checked, which alone decide (docs/derivations.md).
     constexpr double kMargin = 0.5, kSlack = 0.5;
     const Range none(xs.start, xs.start);
     glm::dvec2 lo, hi, solveLo, solveHi;
     if (xs.empty() || !classifier_.interiorBox(kMargin, lo, hi) ||
         !classifier_.interiorBox(kMargin + kSlack, solveLo, solveHi))
         return none;
-    const glm::dvec3 dx(H_(0, 0), H_(1, 0), H_(2, 0));
+    const glm::dvec3 dx = H_[0];
     double first = xs.start, last = xs.end - 1; // pixel x needs x - 1/2 and x + 1/2 in the run of X
     const auto require = [&](double a, double b) {
         if (b > 0) first = std::max(first, std::ceil(-a / b + 0.5));
@@ -74,7 +64,7 @@ Range HomographyFootprints::interior(int y, Range xs) const {
 
 template <typename R>
 void HomographyFootprints::rows(int y, Range xs, Quad_<R>* quads, uchar* status) const {
-    const glm::dvec3 dx(H_(0, 0), H_(1, 0), H_(2, 0));
+    const glm::dvec3 dx = H_[0];
     const glm::dvec3 top0 = project(-0.5, y - 0.5), bottom0 = project(-0.5, y + 0.5), centre0 = project(0.0, y);
     const Range inside = interior(y, xs);
 

@@ -5,7 +5,7 @@
 #include "arguments.hpp"
 #include "nearest.hpp"
 #include "remap_footprints.hpp"
-#include "warp_driver.hpp"
+#include "render.hpp"
 
 namespace cv {
 namespace mipwarp {
@@ -80,8 +80,7 @@ void remap(const Mipmap& src, OutputArray dst, InputArray map1, InputArray map2,
 
 void remap(InputArray src, OutputArray dst, InputArray map1, InputArray map2, int interpolation, int borderMode,
            const Scalar& borderValue, const WarpParams& params) {
-    checkSource(src);
-    render(src.getMat(), dst, prepare(dst, map1, map2, interpolation, borderMode, params), borderValue, params);
+    render(checkedSource(src), dst, prepare(dst, map1, map2, interpolation, borderMode, params), borderValue, params);
 }
 
 } // namespace mipwarp

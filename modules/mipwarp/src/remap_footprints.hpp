@@ -4,7 +4,7 @@
 #ifndef MIPWARP_REMAP_FOOTPRINTS_HPP
 #define MIPWARP_REMAP_FOOTPRINTS_HPP
 
-#include "footprint_status.hpp"
+#include "footprint_classifier.hpp"
 
 namespace cv {
 namespace mipwarp {

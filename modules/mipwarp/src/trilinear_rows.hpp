@@ -1,23 +1,24 @@
-// FILTER_TRILINEAR's row kernel for 8-bit images under a homography. Where a
-// row's footprints lie inside the source (FootprintSource::interior) the filter
-// needs no quad, only each pixel's centre and level of detail, and both follow
-// from the matrix. Vectorised across pixels as cv::remap is, with OpenCV's
-// 128-bit universal intrinsics: the centres, lambda and bilinear taps of four
-// pixels at a time, then each pixel's two levels with all its channels in one
-// vector, in fixed point as cv::remap reads 8-bit images.
-//
-// Two things differ from the quad-based TrilinearFilter::apply, each by far
-// less than a grey level (tested): lambda comes from the analytic Jacobian and
-// a polynomial log2, and the eight weights of the two bilinear reads, blend
-// included, are rounded to 1/16384 and summed in integers.
-#ifndef MIPWARP_TRILINEAR_ROWS_HPP
-#define MIPWARP_TRILINEAR_ROWS_HPP
+// FILTER_TRILINEAR's row kernel for 8-bit images on a ProjectiveRun: each
+// pixel's centre and level of detail from the matrix, four pixels at a time,
+// then its two levels' bilinear taps in fixed point as cv::remap reads 8-bit
+// images. It differs from TrilinearFilter::sample by far less than a grey
+// level (tests/test_fast_paths.cpp; docs/derivations.md).
+#include "level_access.hpp"
 
-#include "footprint.hpp"
-#include "texture.hpp"
+#include <opencv2/core/hal/intrin.hpp>
+
+#include <cstring>
+
+#if defined(MIPWARP_TRILINEAR_ROWS_HPP) == defined(MIPWARP_SIMD_TOGGLE)
+#ifdef MIPWARP_TRILINEAR_ROWS_HPP
+#undef MIPWARP_TRILINEAR_ROWS_HPP
+#else
+#define MIPWARP_TRILINEAR_ROWS_HPP
+#endif
 
 namespace cv {
 namespace mipwarp {
+namespace MIPWARP_SIMD {
 
 //! log2(x) for positive normal x: the exponent bits plus a polynomial in the
 //! mantissa 1 + t, t in [0, 1), fitted to log2(1 + t) within 2.2e-6 (libm
@@ -34,25 +35,21 @@ inline v_float32x4 log2Approx(const v_float32x4& x) {
     return exponent + p * t;
 }
 
-//! The centres and levels of detail along row y under the destination-to-
-//! source matrix H, four pixels at a time from pixel x on, for pixels in front
-//! of the camera. With h = H (X, y, 1) and (u, v) = h.xy / h.z, the Jacobian's
-//! columns are
-//!   d(u, v)/dX = (h00 h.z - h.x h20, h10 h.z - h.y h20) / h.z^2,
-//!   d(u, v)/dY = (h01 h.z - h.x h21, h11 h.z - h.y h21) / h.z^2,
-//! whose numerators are constant and linear in X along the row; lambda =
-//! log2(rho) = log2(rho^2) / 2 with rho the longer column (the quad filter's
-//! central differences of the corners approximate the same). The centres in
-//! double, with h stepped along the row (exact to far below a texel's 1/16384);
-//! lambda in float, which a blend rounded to 1/16384 cannot tell from double.
-//! H is scaled by a power of two (which changes no rounding) to entries near
-//! 1, so that the numerators and h.z^-2 stay well inside float's range.
+//! The centres (in double, h stepped along the row) and the Jacobian rule's
+//! lambda (in float, from the analytic Jacobian) along row y under the
+//! destination-to-source matrix, four pixels at a time from pixel x on
+//! (docs/derivations.md). The matrix is scaled by a power of two to entries
+//! near 1, which changes no rounding and keeps float in range.
 class RowGeometry {
 public:
-    RowGeometry(const Matx33d& toSource, int y, int x) {
+    RowGeometry(const glm::dmat3& toSource, int y, int x) {
+        double largest = 0; // cv::norm(NORM_INF)
+        for (int c = 0; c < 3; ++c)
+            for (int r = 0; r < 3; ++r) largest = std::max(largest, std::abs(toSource[c][r]));
         int e;
-        std::frexp(cv::norm(toSource, NORM_INF), &e);
-        const Matx33d H = toSource * std::ldexp(1.0, -e);
+        std::frexp(largest, &e);
+        const glm::dmat3 M = toSource * std::ldexp(1.0, -e);
+        const auto H = [&](int r, int c) { return M[c][r]; };
         const double cx = H(0, 1) * y + H(0, 2), cy = H(1, 1) * y + H(1, 2), cz = H(2, 1) * y + H(2, 2);
         const v_float64x2 X = v_setall_f64(x) + v_float64x2(0.0, 1.0);
         hx_ = v_setall_f64(cx) + X * v_setall_f64(H(0, 0));
@@ -123,7 +120,7 @@ public:
     //! does the run's last pixel, so that the kernel may store a 3-channel
     //! pixel as a word, whose fourth byte the next pixel overwrites.
     template <class Reference>
-    void shade(const Matx33d& H, int y, Range xs, uchar* out, Reference&& reference) const {
+    void shade(const glm::dmat3& H, int y, Range xs, uchar* out, Reference&& reference) const {
         static_assert(std::is_same<T, uchar>::value, "the row kernel reads 8-bit texels");
         RowGeometry geometry(H, y, xs.start);
         // Locals, which the stores through `out` cannot alias.
@@ -194,12 +191,12 @@ private:
         const v_float32x4 xf = Uh * scale - half, yf = Vh * scale - half;
         const v_float32x4 coarse = scale * half;
         const v_float32x4 xc = Uh * coarse - half, yc = Vh * coarse - half;
-        // The taps of both levels inside their rows, also for an 8-byte read
-        // (two texels of up to 4 channels): ix + 2 < cols_k = ceil(width 2^-k)
-        // and iy + 1 < rows_k. Tested on the fine level, with margins that
-        // cover the coarse one (x_k+1 = x_k / 2 - 1/4), and alike for every
-        // channel count, so that every one takes the same pixels.
-        const v_float32x4 inside = (xf >= half) & (xf < v_setall_f32(width_) * scale - v_setall_f32(3.5f)) &
+        // The taps of both levels readable: ix + 1 + kReadMargin < cols_k =
+        // ceil(width 2^-k) and iy + 1 < rows_k, tested on the fine level with
+        // margins that cover the coarse one (x_k+1 = x_k / 2 - 1/4), alike for
+        // every channel count.
+        const v_float32x4 inside = (xf >= half) &
+                                   (xf < v_setall_f32(width_) * scale - v_setall_f32(2.5f + kReadMargin)) &
                                    (yf >= half) & (yf < v_setall_f32(height_) * scale - v_setall_f32(1.5f));
         const v_float32x4 linear = v_reinterpret_as_f32(v_setall_s32(linear_ ? -1 : 0));
         const v_int32x4 read = v_reinterpret_as_s32(inside & ((lambda > v_setzero_f32()) | linear));
@@ -267,6 +264,7 @@ private:
     float width_, height_;           //!< level 0's extent
 };
 
+} // namespace MIPWARP_SIMD
 } // namespace mipwarp
 } // namespace cv
 

@@ -5,7 +5,7 @@
 #include "arguments.hpp"
 #include "homography_footprints.hpp"
 #include "nearest.hpp"
-#include "warp_driver.hpp"
+#include "render.hpp"
 
 namespace cv {
 namespace mipwarp {
@@ -94,9 +94,11 @@ WarpCall prepare(Size srcSize, InputArray M, int matrixRows, Size dsize, int fla
 
 // INTER_NEAREST copies the pixels cv2 picks; the other flags filter the
 // footprints on the pyramid (built here from an image, only for them).
+// `matrixRows` is 3 for warpPerspective and 2 for warpAffine.
 template <class Source>
-void warp(const Source& src, OutputArray dst, const WarpCall& call, const Scalar& borderValue,
-          const WarpParams& params) {
+void warp(const Source& src, OutputArray dst, InputArray M, int matrixRows, Size dsize, int flags, int borderMode,
+          const Scalar& borderValue, const WarpParams& params) {
+    const WarpCall call = prepare(levelZero(src).size(), M, matrixRows, dsize, flags, borderMode, params);
     if (call.interpolation == INTER_NEAREST) {
         const Mat& image = levelZero(src);
         const auto points = call.affine ? affinePoints(call.toSource, image.type())
@@ -114,24 +116,22 @@ void warp(const Source& src, OutputArray dst, const WarpCall& call, const Scalar
 
 void warpPerspective(const Mipmap& src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
                      const Scalar& borderValue, const WarpParams& params) {
-    warp(src, dst, prepare(src.size(), M, 3, dsize, flags, borderMode, params), borderValue, params);
+    warp(src, dst, M, 3, dsize, flags, borderMode, borderValue, params);
 }
 
 void warpPerspective(InputArray src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
                      const Scalar& borderValue, const WarpParams& params) {
-    checkSource(src);
-    warp(src.getMat(), dst, prepare(src.size(), M, 3, dsize, flags, borderMode, params), borderValue, params);
+    warp(checkedSource(src), dst, M, 3, dsize, flags, borderMode, borderValue, params);
 }
 
 void warpAffine(const Mipmap& src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
                 const Scalar& borderValue, const WarpParams& params) {
-    warp(src, dst, prepare(src.size(), M, 2, dsize, flags, borderMode, params), borderValue, params);
+    warp(src, dst, M, 2, dsize, flags, borderMode, borderValue, params);
 }
 
 void warpAffine(InputArray src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
                 const Scalar& borderValue, const WarpParams& params) {
-    checkSource(src);
-    warp(src.getMat(), dst, prepare(src.size(), M, 2, dsize, flags, borderMode, params), borderValue, params);
+    warp(checkedSource(src), dst, M, 2, dsize, flags, borderMode, borderValue, params);
 }
 
 } // namespace mipwarp

@@ -1,0 +1,222 @@
+// The edge functions of Eqs. 4-5 that weigh FILTER_GAUSSIAN's texels: the
+// paper's inside test and distance (EdgeRatios, LOD_PAPER) and the quad's
+// cover of each texel's bilinear tent (EdgeCoverage, LOD_AREA; docs/quality.md).
+#include "quad_measures.hpp"
+#include "weights.hpp"
+
+#include <opencv2/core/hal/intrin.hpp>
+
+#if defined(MIPWARP_EDGE_FUNCTIONS_HPP) == defined(MIPWARP_SIMD_TOGGLE)
+#ifdef MIPWARP_EDGE_FUNCTIONS_HPP
+#undef MIPWARP_EDGE_FUNCTIONS_HPP
+#else
+#define MIPWARP_EDGE_FUNCTIONS_HPP
+#endif
+
+namespace cv {
+namespace mipwarp {
+namespace MIPWARP_SIMD {
+
+//! Narrows [lo, hi] to the u where row v lies within Edges::reach of all
+//! four edges a_i u + b_i v + c_i.
+template <class Edges, typename R>
+inline void edgeSpan(const Edges& e, R v, R& lo, R& hi) {
+    for (int i = 0; i < 4; ++i) {
+        R t = e.b[i] * v + e.c[i];
+        if constexpr (Edges::reach != 0) t += Edges::reach;
+        if (e.a[i] > 0) lo = std::max(lo, -t / e.a[i]);
+        else if (e.a[i] < 0) hi = std::min(hi, -t / e.a[i]);
+        else if (t < 0) hi = lo - 1;
+    }
+}
+
+//! Edges::weight() at the n texels u0, u0 + stride, ... of row v, into w:
+//! the row kernel of the reference loop.
+template <class Edges, typename R>
+void weightRowOneByOne(const Edges& edges, R v, int u0, int stride, int n, const WeightTable& profile, R* w) {
+    for (int t = 0; t < n; ++t) w[t] = edges.weight((R)(u0 + t * stride), v, profile);
+}
+
+//! The four edge functions of Eqs. 4-5, each divided by its value at the
+//! projected centre: r_i(u, v) = E_i(u, v) / E_i,max is an affine function,
+//! 1 at the centre and 0 on edge i, and the normalisation of du, dv cancels.
+//! A texel is inside when every r_i >= 0, and d = 1 - min_i r_i.
+template <typename R>
+struct EdgeRatios {
+    R a[4], b[4], c[4]; //!< r_i(u, v) = a_i u + b_i v + c_i
+    static constexpr R reach = 0; //!< only texels inside the quad count
+
+    //! False for a quad too thin to have a centre away from its edges.
+    bool build(const Quad_<R>& q) {
+        for (int i = 0; i < 4; ++i) {
+            const Vec2<R> p = q.p[i], e = q.p[(i + 1) & 3] - p;
+            const R atCentre = cross(e, q.centre - p);
+            if (!(std::abs(atCentre) > R(1e-6) * (std::abs(e.x) + std::abs(e.y)))) return false;
+            a[i] = -e.y / atCentre;
+            b[i] = e.x / atCentre;
+            c[i] = (e.y * p.x - e.x * p.y) / atCentre;
+        }
+        return true;
+    }
+
+    void span(R v, R& lo, R& hi) const { edgeSpan(*this, v, lo, hi); }
+
+    //! Eq. 3 at texel (u, v), d = 1 - min_i r_i.
+    R weight(R u, R v, const WeightTable& profile) const {
+        R r = a[0] * u + b[0] * v + c[0];
+        for (int i = 1; i < 4; ++i) r = std::min(r, a[i] * u + b[i] * v + c[i]);
+        return profile((float)std::min(std::max(R(1) - r, R(0)), R(1)));
+    }
+
+    void weightRow(R v, int u0, int stride, int n, const WeightTable& profile, R* w) const {
+        weightRowOneByOne(*this, v, u0, stride, n, profile, w);
+    }
+};
+
+//! The quad's cover of each texel's bilinear tent (1 - |du|)(1 - |dv|), so that
+//! the weighted sum is the mean of the level's bilinear reconstruction over the
+//! quad: the box integral that defines a pixel, and in the limit of a point,
+//! bilinear interpolation itself. Across an edge the tent's integral is a
+//! quadratic ramp over +-1 texel (the tent's spread, matched in variance for an
+//! edge at any angle); opposite edges combine as a slab, c_0 + c_2 - 1, which
+//! stays right for a quad thinner than a texel. So a thin footprint reads the
+//! texels it passes between instead of none, and the level can follow the
+//! quad's area rather than its longest side.
+template <typename R>
+struct EdgeCoverage {
+    R a[4], b[4], c[4]; //!< signed distance to edge i, positive inside: a_i u + b_i v + c_i
+    R invCentre[4];     //!< 1 / (distance to edge i at the projected centre), for d
+    static constexpr R reach = 1; //!< a tent reaches one texel beyond the quad
+
+    //! False for a quad too thin to have a centre away from its edges. Edge i
+    //! runs from corner i to corner i + 1; in float the four edges are the
+    //! four lanes of a vector.
+    bool build(const Quad_<R>& q) {
+        if constexpr (!std::is_same<R, float>::value) {
+            for (int i = 0; i < 4; ++i) {
+                const Vec2<R> p = q.p[i], e = q.p[(i + 1) & 3] - p;
+                const R len2 = e.x * e.x + e.y * e.y, len = std::sqrt(len2);
+                const R atCentre = e.x * (q.centre.y - p.y) - e.y * (q.centre.x - p.x);
+                if (!(std::abs(atCentre) > R(1e-6) * len2)) return false;
+                const R s = (atCentre > 0 ? R(1) : R(-1)) / len;
+                a[i] = R(0) - s * e.y;
+                b[i] = s * e.x;
+                c[i] = s * (e.y * p.x - e.x * p.y);
+                invCentre[i] = len / std::abs(atCentre);
+            }
+            return true;
+        } else {
+            return buildFourLanes(q);
+        }
+    }
+
+    //! build() in float, the four edges at once.
+    bool buildFourLanes(const Quad& q) {
+        static_assert(sizeof(Quad::p) == 8 * sizeof(float), "corners are packed (x, y) pairs");
+        v_float32x4 px, py;
+        v_load_deinterleave(&q.p[0].x, px, py);
+        const v_float32x4 ex = v_extract<1>(px, px) - px, ey = v_extract<1>(py, py) - py;
+        const v_float32x4 len2 = ex * ex + ey * ey, len = v_sqrt(len2);
+        const v_float32x4 atCentre = ex * (v_setall_f32(q.centre.y) - py) - ey * (v_setall_f32(q.centre.x) - px);
+        const v_float32x4 absCentre = v_abs(atCentre);
+        if (!v_check_all(absCentre > v_setall_f32(1e-6f) * len2)) return false;
+        const v_float32x4 s = v_select(atCentre > v_setzero_f32(), v_setall_f32(1.0f), v_setall_f32(-1.0f)) / len;
+        v_store(a, v_setzero_f32() - s * ey);
+        v_store(b, s * ex);
+        v_store(c, s * (ey * px - ex * py));
+        v_store(invCentre, len / absCentre);
+        return true;
+    }
+
+    void span(R v, R& lo, R& hi) const { edgeSpan(*this, v, lo, hi); }
+
+    //! The tent's cover across the slab between opposite edges, from their
+    //! distances clamped to [-1, 1]: the tent's integral up to distance t
+    //! is 1/2 + t - t|t| / 2 (its quadratic ramp on either side), and the slab
+    //! holds the sum of the two edges' covers less one.
+    static R slab(R t, R tOpposite) {
+        return std::max((t + tOpposite) - R(0.5) * (t * std::abs(t) + tOpposite * std::abs(tOpposite)), R(0));
+    }
+
+    //! The tent's share inside the quad times Eq. 3 at texel (u, v): the
+    //! reference for weight4().
+    R weight(R u, R v, const WeightTable& profile) const {
+        R t[4], r = 1;
+        for (int i = 0; i < 4; ++i) {
+            const R dist = a[i] * u + (b[i] * v + c[i]);
+            t[i] = std::min(std::max(dist, R(-1)), R(1));
+            r = std::min(r, dist * invCentre[i]);
+        }
+        const R d = std::min(std::max(R(1) - r, R(0)), R(1));
+        return slab(t[0], t[2]) * slab(t[1], t[3]) * profile((float)d);
+    }
+
+    //! What weight4() shares (float only): each edge's slope in u and 1 / its
+    //! distance at the centre, one per vector, and after setRow(v) its distance
+    //! at u = 0 on row v (the four at once, each then spread over a vector).
+    struct Terms {
+        v_float32x4 a[4], invCentre[4], offset[4], b, c;
+
+        explicit Terms(const EdgeCoverage& edges) : b(v_load(edges.b)), c(v_load(edges.c)) {
+            for (int e = 0; e < 4; ++e) {
+                a[e] = v_setall_f32(edges.a[e]);
+                invCentre[e] = v_setall_f32(edges.invCentre[e]);
+            }
+        }
+        void setRow(float v) {
+            const v_float32x4 o = b * v_setall_f32(v) + c;
+            offset[0] = v_broadcast_element<0>(o);
+            offset[1] = v_broadcast_element<1>(o);
+            offset[2] = v_broadcast_element<2>(o);
+            offset[3] = v_broadcast_element<3>(o);
+        }
+    };
+
+    //! weight() at the four texels u of a row, with its operations in its
+    //! order, so the same weights to the bit (tests/test_fast_paths.cpp).
+    //! kFlat: the profile is constant 1 (alpha = 0, the default), which
+    //! needs no distance d and multiplies by exactly 1.
+    //! au[e] is edge e's a_e u at the four texels, which every row of a block
+    //! shares.
+    template <bool kFlat>
+    CV_ALWAYS_INLINE v_float32x4 weight4(const Terms& row, const v_float32x4* au, const WeightTable& profile) const {
+        const v_float32x4 one = v_setall_f32(1.0f), half = v_setall_f32(0.5f), zero = v_setzero_f32();
+        v_float32x4 t[4], r = one;
+        for (int e = 0; e < 4; ++e) {
+            const v_float32x4 dist = au[e] + row.offset[e];
+            t[e] = v_min(v_max(dist, v_setall_f32(-1.0f)), one);
+            if (!kFlat) r = v_min(r, dist * row.invCentre[e]);
+        }
+        const auto slab = [&](v_float32x4 s, v_float32x4 sOpposite) {
+            return v_max((s + sOpposite) - half * (s * v_abs(s) + sOpposite * v_abs(sOpposite)), zero);
+        };
+        const v_float32x4 cover = slab(t[0], t[2]) * slab(t[1], t[3]);
+        if (kFlat) return cover;
+        float d[4];
+        v_store(d, v_min(v_max(one - r, zero), one));
+        return cover * v_float32x4(profile(d[0]), profile(d[1]), profile(d[2]), profile(d[3]));
+    }
+
+    //! weight() at the n texels u0, u0 + stride, ... of row v, into w (which
+    //! has room for n rounded up to a multiple of 4); in float four at a time.
+    void weightRow(R v, int u0, int stride, int n, const WeightTable& profile, R* w) const {
+        if constexpr (!std::is_same<R, float>::value) {
+            weightRowOneByOne(*this, v, u0, stride, n, profile, w);
+        } else {
+            Terms terms(*this);
+            terms.setRow(v);
+            const v_int32x4 steps(0, stride, 2 * stride, 3 * stride);
+            for (int t = 0; t < n; t += 4) {
+                const v_float32x4 u = v_cvt_f32(v_setall_s32(u0 + t * stride) + steps);
+                const v_float32x4 au[4] = {terms.a[0] * u, terms.a[1] * u, terms.a[2] * u, terms.a[3] * u};
+                v_store(w + t, weight4<false>(terms, au, profile));
+            }
+        }
+    }
+};
+
+} // namespace MIPWARP_SIMD
+} // namespace mipwarp
+} // namespace cv
+
+#endif

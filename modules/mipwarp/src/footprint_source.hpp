@@ -1,0 +1,45 @@
+// The footprints' interface: what the kernels read of the destination pixels'
+// footprints, whatever produces them (a homography, remap's maps).
+#ifndef MIPWARP_FOOTPRINT_SOURCE_HPP
+#define MIPWARP_FOOTPRINT_SOURCE_HPP
+
+#include "quad.hpp"
+
+namespace cv {
+namespace mipwarp {
+
+//! What to do with one destination pixel, decided with its footprint.
+enum FootprintStatus : uchar {
+    FOOTPRINT_FILTER = 0, //!< filter the quad
+    FOOTPRINT_SKIP,       //!< leave the pixel untouched (BORDER_TRANSPARENT)
+    FOOTPRINT_BORDER,     //!< write the border value (BORDER_CONSTANT)
+    FOOTPRINT_MEAN        //!< unbounded footprint under a periodic or extending border: the image's mean
+};
+
+//! Pixels of a row whose footprints are their unit squares under one
+//! homography and lie inside the source: every status is FOOTPRINT_FILTER and
+//! no footprint moves by a period, so a row kernel may shade them from the
+//! matrix alone.
+struct ProjectiveRun {
+    Range xs;             //!< empty where no such run is known
+    glm::dmat3 toSource;  //!< destination to source
+};
+
+//! Footprints of the destination pixels, one row at a time; thread-safe.
+class FootprintSource {
+public:
+    virtual ~FootprintSource() {}
+    //! Fills quads[x] and status[x] for x in `xs` of destination row y, in
+    //! float or (for CV_64F sources) double.
+    virtual void row(int y, Range xs, Quad_<float>* quads, uchar* status) const = 0;
+    virtual void row(int y, Range xs, Quad_<double>* quads, uchar* status) const = 0;
+    //! The ProjectiveRun of `xs` on row y; an empty one where not known.
+    virtual ProjectiveRun projectiveRun(int /*y*/, Range xs) const {
+        return ProjectiveRun{Range(xs.start, xs.start), glm::dmat3(1.0)};
+    }
+};
+
+} // namespace mipwarp
+} // namespace cv
+
+#endif
