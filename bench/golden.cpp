@@ -22,6 +22,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
+#include <cmath>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -33,8 +35,24 @@ namespace mw = cv::mipwarp;
 
 namespace {
 
-//! FNV-1a over the type, the size and the pixels' bytes.
-uint64_t hashOf(const cv::Mat& m) {
+//! Every NaN of a float image as one NaN: IEEE 754 leaves the sign and payload
+//! of a NaN result open, and they follow the order in which the compiler puts
+//! the operands of an addition or a product.
+void canonicalNaNs(cv::Mat& m) {
+    if (m.depth() == CV_32F) {
+        for (int y = 0; y < m.rows; ++y)
+            for (float* p = m.ptr<float>(y); p < m.ptr<float>(y) + m.cols * m.channels(); ++p)
+                if (std::isnan(*p)) *p = std::numeric_limits<float>::quiet_NaN();
+    } else if (m.depth() == CV_64F) {
+        for (int y = 0; y < m.rows; ++y)
+            for (double* p = m.ptr<double>(y); p < m.ptr<double>(y) + m.cols * m.channels(); ++p)
+                if (std::isnan(*p)) *p = std::numeric_limits<double>::quiet_NaN();
+    }
+}
+
+//! FNV-1a over the type, the size and the pixels' bytes, NaNs canonical.
+uint64_t hashOf(cv::Mat m) {
+    canonicalNaNs(m);
     uint64_t h = 1469598103934665603ull;
     const auto add = [&](const void* p, size_t n) {
         for (size_t i = 0; i < n; ++i) h = (h ^ ((const uint8_t*)p)[i]) * 1099511628211ull;

@@ -300,7 +300,9 @@ Keyword keyword(const char *name, const char *doc) {
 const Keyword kKeywords[] = {
     MIPWARP_KEYWORD(filter, "FILTER_GAUSSIAN (the paper), FILTER_TRILINEAR or FILTER_EWA (the quality reference)"),
     MIPWARP_KEYWORD(texels, "texels read per output pixel at the chosen pyramid level (the paper's M), in [1, 1024]"),
-    MIPWARP_KEYWORD(alpha, "a in the Gaussian weight exp(-a d), in [0, 32]; 0 gives a box filter"),
+    // WarpParams::alpha's own text, word for word.
+    MIPWARP_KEYWORD(alpha, "the paper's a in W = exp(-a d), in [0, 32]; 0, the best against the pixel's box, "
+                           "leaves the footprint's own weights"),
     MIPWARP_KEYWORD(lod, "how FILTER_GAUSSIAN picks its level: LOD_AREA (the default) or LOD_PAPER (Eq. 1 exactly)"),
 };
 #undef MIPWARP_KEYWORD

@@ -1,5 +1,5 @@
-"""Shared helpers of the Python tests: seeded random images of every dtype,
-and the hypothesis profiles.
+"""The Python tests' hypothesis profiles and fixtures (their helpers are in
+helpers.py).
 
 The default profile gives the same verdict on every run of a commit: the
 examples are derived from each test's code (derandomize), their number is
@@ -19,6 +19,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from hypothesis import HealthCheck, settings  # noqa: E402
 from hypothesis.database import DirectoryBasedExampleDatabase  # noqa: E402
+from helpers import random_image  # noqa: E402
 
 _PROPERTY = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("default", derandomize=True, max_examples=300, database=None, **_PROPERTY)
@@ -26,24 +27,6 @@ settings.register_profile("explore", derandomize=False, max_examples=6000, **_PR
                           DirectoryBasedExampleDatabase(os.path.join(os.environ["HYPOTHESIS_STORAGE_DIRECTORY"],
                                                                      "examples")))
 settings.load_profile("default")  # --hypothesis-profile replaces it after this file is read
-
-DTYPES = [np.uint8, np.uint16, np.float32, np.float64]
-
-
-def random_image(shape, dtype, seed=0):
-    """A seeded noise image of `shape`, spanning the dtype's range (floats in [0, 1])."""
-    values = np.random.default_rng(seed).random(shape)
-    if np.issubdtype(dtype, np.integer):
-        return (values * np.iinfo(dtype).max).round().astype(dtype)
-    return values.astype(dtype)
-
-
-def translation(dx, dy):
-    return np.array([[1.0, 0.0, dx], [0.0, 1.0, dy], [0.0, 0.0, 1.0]])
-
-
-def scaling(s, dx=0.0, dy=0.0):
-    return np.array([[s, 0.0, dx], [0.0, s, dy], [0.0, 0.0, 1.0]])
 
 
 @pytest.fixture

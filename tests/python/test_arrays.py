@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import mipwarp
-from conftest import DTYPES, random_image, scaling, translation
+from helpers import DTYPES, random_image, scaling, translation
 
 SHAPES = [(24, 30), (24, 30, 1), (24, 30, 2), (24, 30, 3), (24, 30, 4)]
 

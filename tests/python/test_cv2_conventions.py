@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import mipwarp
-from conftest import DTYPES, random_image, scaling, translation
+from helpers import DTYPES, random_image, scaling, translation
 
 
 def test_constants_are_cv2s():

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import mipwarp
-from conftest import random_image, translation
+from helpers import random_image, translation
 
 SHIFT = translation(3, 2)
 DSIZE = (25, 15)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import mipwarp
-from conftest import random_image
+from helpers import random_image
 
 SRC = random_image((20, 30, 3), np.uint8)
 H = np.eye(3)

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import mipwarp
-from conftest import DTYPES, random_image, scaling
+from helpers import DTYPES, random_image, scaling
 
 FILTERS = [mipwarp.FILTER_GAUSSIAN, mipwarp.FILTER_TRILINEAR, mipwarp.FILTER_EWA]
 BORDERS = [cv2.BORDER_CONSTANT, cv2.BORDER_REPLICATE, cv2.BORDER_REFLECT, cv2.BORDER_REFLECT_101,

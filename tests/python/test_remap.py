@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import mipwarp
-from conftest import random_image
+from helpers import random_image
 
 FILTERS = [mipwarp.FILTER_GAUSSIAN, mipwarp.FILTER_TRILINEAR, mipwarp.FILTER_EWA]
 

@@ -12,7 +12,7 @@ import cv2
 import numpy as np
 
 import mipwarp
-from conftest import random_image
+from helpers import random_image
 
 
 def homographies(n):

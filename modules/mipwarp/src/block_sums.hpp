@@ -14,9 +14,7 @@
 #define MIPWARP_BLOCK_SUMS_HPP
 #endif
 
-namespace cv {
-namespace mipwarp {
-namespace MIPWARP_SIMD {
+MIPWARP_SIMD_BEGIN
 
 //! Four 8-bit texels, or one 8-bit texel of 3 or 4 channels, as floats.
 //! Through an aligned word: v_load_expand_q reads its 4 bytes as an int, which
@@ -199,8 +197,6 @@ struct BlockSum<uchar, 3> {
 };
 #endif
 
-} // namespace MIPWARP_SIMD
-} // namespace mipwarp
-} // namespace cv
+MIPWARP_SIMD_END
 
 #endif

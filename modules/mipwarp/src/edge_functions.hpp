@@ -13,9 +13,7 @@
 #define MIPWARP_EDGE_FUNCTIONS_HPP
 #endif
 
-namespace cv {
-namespace mipwarp {
-namespace MIPWARP_SIMD {
+MIPWARP_SIMD_BEGIN
 
 //! Narrows [lo, hi] to the u where row v lies within Edges::reach of all
 //! four edges a_i u + b_i v + c_i.
@@ -75,13 +73,9 @@ struct EdgeRatios {
 
 //! The quad's cover of each texel's bilinear tent (1 - |du|)(1 - |dv|), so that
 //! the weighted sum is the mean of the level's bilinear reconstruction over the
-//! quad: the box integral that defines a pixel, and in the limit of a point,
-//! bilinear interpolation itself. Across an edge the tent's integral is a
-//! quadratic ramp over +-1 texel (the tent's spread, matched in variance for an
-//! edge at any angle); opposite edges combine as a slab, c_0 + c_2 - 1, which
-//! stays right for a quad thinner than a texel. So a thin footprint reads the
-//! texels it passes between instead of none, and the level can follow the
-//! quad's area rather than its longest side.
+//! quad, the pixel's box integral: per edge a quadratic ramp over +-1 texel,
+//! opposite edges as a slab, right also for a quad thinner than a texel
+//! (docs/quality.md, "The tent cover").
 template <typename R>
 struct EdgeCoverage {
     R a[4], b[4], c[4]; //!< signed distance to edge i, positive inside: a_i u + b_i v + c_i
@@ -215,8 +209,6 @@ struct EdgeCoverage {
     }
 };
 
-} // namespace MIPWARP_SIMD
-} // namespace mipwarp
-} // namespace cv
+MIPWARP_SIMD_END
 
 #endif

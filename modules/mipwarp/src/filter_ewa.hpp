@@ -14,9 +14,7 @@
 #define MIPWARP_FILTER_EWA_HPP
 #endif
 
-namespace cv {
-namespace mipwarp {
-namespace MIPWARP_SIMD {
+MIPWARP_SIMD_BEGIN
 
 template <typename T, int CN>
 class EwaFilter {
@@ -88,8 +86,6 @@ private:
     const WeightTable& weights_;
 };
 
-} // namespace MIPWARP_SIMD
-} // namespace mipwarp
-} // namespace cv
+MIPWARP_SIMD_END
 
 #endif

@@ -16,9 +16,7 @@
 #define MIPWARP_FILTER_GAUSSIAN_HPP
 #endif
 
-namespace cv {
-namespace mipwarp {
-namespace MIPWARP_SIMD {
+MIPWARP_SIMD_BEGIN
 
 //! The texels within `reach` of box b, columns [i0, i1] and rows [j0, j1]:
 //! the ceiling of the low ends and the floor of the high ones, as -ceil(-x);
@@ -190,8 +188,6 @@ private:
     bool flat_; //!< alpha = 0: Eq. 3 weighs every texel 1
 };
 
-} // namespace MIPWARP_SIMD
-} // namespace mipwarp
-} // namespace cv
+MIPWARP_SIMD_END
 
 #endif

@@ -14,9 +14,7 @@
 #define MIPWARP_FILTER_TRILINEAR_HPP
 #endif
 
-namespace cv {
-namespace mipwarp {
-namespace MIPWARP_SIMD {
+MIPWARP_SIMD_BEGIN
 
 template <typename T, int CN>
 class TrilinearFilter {
@@ -62,8 +60,6 @@ private:
     TrilinearRows<T, CN> rows_;
 };
 
-} // namespace MIPWARP_SIMD
-} // namespace mipwarp
-} // namespace cv
+MIPWARP_SIMD_END
 
 #endif

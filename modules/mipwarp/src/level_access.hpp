@@ -13,9 +13,7 @@
 #define MIPWARP_LEVEL_ACCESS_HPP
 #endif
 
-namespace cv {
-namespace mipwarp {
-namespace MIPWARP_SIMD {
+MIPWARP_SIMD_BEGIN
 
 //! Texels that must follow, inside the level, the last texel that a read
 //! straight from the rows weighs: 8-bit loads reach past it by up to one (a
@@ -95,8 +93,6 @@ private:
     WT mean_[CN];
 };
 
-} // namespace MIPWARP_SIMD
-} // namespace mipwarp
-} // namespace cv
+MIPWARP_SIMD_END
 
 #endif

@@ -13,9 +13,7 @@
 #define MIPWARP_LEVEL_OF_DETAIL_HPP
 #endif
 
-namespace cv {
-namespace mipwarp {
-namespace MIPWARP_SIMD {
+MIPWARP_SIMD_BEGIN
 
 //! 2^-k, the size of a level-0 texel at level k (0 <= k < 127), from its
 //! exponent bits: exactly std::ldexp(1.0f, -k) without a libm call.
@@ -67,7 +65,7 @@ inline int ceilLog2(float x) {
 //! Eq. 1 (LOD_PAPER): floor(log2(max(Width D_U, Height D_V) / sqrt(M))) of
 //! the bounding box `b`. Not clamped.
 template <typename R>
-inline int lodPaper(const Box_<R>& b, int texels) {
+CV_ALWAYS_INLINE int lodPaper(const Box_<R>& b, int texels) {
     const float side = (float)std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y);
     return floorLog2(std::max(side / std::sqrt((float)texels), 1e-30f));
 }
@@ -76,7 +74,7 @@ inline int lodPaper(const Box_<R>& b, int texels) {
 //! M texels and its box at most `maxSide`, so that a thin footprint keeps its
 //! short side (docs/quality.md). Not clamped.
 template <typename R>
-inline int lodArea(R area, const Box_<R>& b, int texels, float maxSide) {
+CV_ALWAYS_INLINE int lodArea(R area, const Box_<R>& b, int texels, float maxSide) {
     const float side = (float)std::max(b.hi.x - b.lo.x, b.hi.y - b.lo.y);
     // ceil(log2(x) / 2) = ceil(ceil(log2(x)) / 2), and ceil(n / 2) = (n + 1) >> 1.
     const int byArea = (ceilLog2(std::max((float)area / (float)texels, 1e-30f)) + 1) >> 1;
@@ -86,14 +84,14 @@ inline int lodArea(R area, const Box_<R>& b, int texels, float maxSide) {
 
 //! lambda = log2 of a footprint's axis `length` in level-0 texels.
 template <typename R>
-inline R lodOfLength(R length) {
+CV_ALWAYS_INLINE R lodOfLength(R length) {
     return std::log2(std::max(length, R(1e-30)));
 }
 
 //! The Jacobian rule (FILTER_TRILINEAR, as OpenGL): lodOfLength of the
 //! longer of the Jacobian's columns.
 template <typename R>
-inline R lodJacobian(const Quad_<R>& q) {
+CV_ALWAYS_INLINE R lodJacobian(const Quad_<R>& q) {
     const auto J = quadJacobian(q);
     return lodOfLength(std::max(glm::length(J[0]), glm::length(J[1])));
 }
@@ -116,8 +114,6 @@ inline void blendLevels(R lambda, int top, WT* out, AtLevel&& atLevel, Magnified
     for (int c = 0; c < CN; ++c) out[c] = fine[c] + (WT)f * (coarse[c] - fine[c]);
 }
 
-} // namespace MIPWARP_SIMD
-} // namespace mipwarp
-} // namespace cv
+MIPWARP_SIMD_END
 
 #endif

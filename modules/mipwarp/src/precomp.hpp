@@ -10,4 +10,11 @@
 #include <cmath>
 #include <type_traits>
 
+//! Keeps a function out of line where inlining it would crowd a hot loop's registers.
+#if defined(__GNUC__)
+#define MIPWARP_NOINLINE __attribute__((noinline))
+#else
+#define MIPWARP_NOINLINE
+#endif
+
 #endif

@@ -9,9 +9,7 @@
 #define MIPWARP_QUAD_MEASURES_HPP
 #endif
 
-namespace cv {
-namespace mipwarp {
-namespace MIPWARP_SIMD {
+MIPWARP_SIMD_BEGIN
 
 template <typename R>
 inline R cross(Vec2<R> a, Vec2<R> b) {
@@ -42,8 +40,6 @@ CV_ALWAYS_INLINE Box_<R> boundingBox(const Quad_<R>& q) {
     return b;
 }
 
-} // namespace MIPWARP_SIMD
-} // namespace mipwarp
-} // namespace cv
+MIPWARP_SIMD_END
 
 #endif

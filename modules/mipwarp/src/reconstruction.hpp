@@ -12,9 +12,7 @@
 #define MIPWARP_RECONSTRUCTION_HPP
 #endif
 
-namespace cv {
-namespace mipwarp {
-namespace MIPWARP_SIMD {
+MIPWARP_SIMD_BEGIN
 
 template <typename R>
 inline void linearWeights(R f, R* w) {
@@ -57,7 +55,7 @@ inline void lanczos4Weights(R f, R* w) {
 //! (the texels and their order are the same). Taps of weight zero are
 //! skipped: 0 * NaN would be NaN.
 template <int TAPS, typename T, int CN>
-void separable(const Texture<T, CN>& tex, int k, int x0, int y0, const WorkType<T>* wx, const WorkType<T>* wy,
+inline void separable(const Texture<T, CN>& tex, int k, int x0, int y0, const WorkType<T>* wx, const WorkType<T>* wy,
                WorkType<T>* out) {
     using WT = WorkType<T>;
     constexpr int kCentre = (TAPS - 1) / 2;
@@ -85,9 +83,10 @@ void separable(const Texture<T, CN>& tex, int k, int x0, int y0, const WorkType<
     acc.result(tex.borderValue(), out);
 }
 
-//! Bilinear reconstruction at level-k coordinates (x, y).
+//! Bilinear reconstruction at level-k coordinates (x, y); out of line, as the
+//! footprint filters' rare fallback.
 template <typename T, int CN>
-void bilinear(const Texture<T, CN>& tex, int k, WorkType<T> x, WorkType<T> y, WorkType<T>* out) {
+MIPWARP_NOINLINE void bilinear(const Texture<T, CN>& tex, int k, WorkType<T> x, WorkType<T> y, WorkType<T>* out) {
     using R = WorkType<T>;
     R wx[2], wy[2];
     const int ix = cvFloor(x), iy = cvFloor(y);
@@ -96,36 +95,34 @@ void bilinear(const Texture<T, CN>& tex, int k, WorkType<T> x, WorkType<T> y, Wo
     separable<2>(tex, k, ix, iy, wx, wy, out);
 }
 
+//! The TAPS x TAPS kernel of level 0 around level-0 point (x, y), its 1-D
+//! weights from weights(fraction, w).
+template <int TAPS, typename T, int CN, class Weights>
+inline void kernelAt(const Texture<T, CN>& tex, WorkType<T> x, WorkType<T> y, Weights&& weights, WorkType<T>* out) {
+    using R = WorkType<T>;
+    constexpr int kBefore = TAPS / 2 - 1; //!< taps before the texel at or left of (x, y)
+    const int ix = cvFloor(x), iy = cvFloor(y);
+    R wx[TAPS], wy[TAPS];
+    weights(x - (R)ix, wx);
+    weights(y - (R)iy, wy);
+    separable<TAPS>(tex, 0, ix - kBefore, iy - kBefore, wx, wy, out);
+}
+
 //! Reconstruction at level-0 coordinates with an OpenCV interpolation flag:
 //! INTER_LINEAR, INTER_CUBIC or INTER_LANCZOS4 (INTER_NEAREST is never
 //! filtered: nearest.hpp). Footprints are bounded well inside int's range
 //! (FootprintClassifier).
 template <typename T, int CN>
-void interpolate(const Texture<T, CN>& tex, int interpolation, WorkType<T> x, WorkType<T> y, WorkType<T>* out) {
+inline void interpolate(const Texture<T, CN>& tex, int interpolation, WorkType<T> x, WorkType<T> y,
+                        WorkType<T>* out) {
     using R = WorkType<T>;
-    const int ix = cvFloor(x), iy = cvFloor(y);
-    const R fx = (R)ix, fy = (R)iy;
     switch (interpolation) {
-    case INTER_CUBIC: {
-        R wx[4], wy[4];
-        cubicWeights(x - fx, wx);
-        cubicWeights(y - fy, wy);
-        separable<4>(tex, 0, ix - 1, iy - 1, wx, wy, out);
-        return;
-    }
-    case INTER_LANCZOS4: {
-        R wx[8], wy[8];
-        lanczos4Weights(x - fx, wx);
-        lanczos4Weights(y - fy, wy);
-        separable<8>(tex, 0, ix - 3, iy - 3, wx, wy, out);
-        return;
-    }
-    default: bilinear(tex, 0, x, y, out); return;
+    case INTER_CUBIC: return kernelAt<4>(tex, x, y, [](R f, R* w) { cubicWeights(f, w); }, out);
+    case INTER_LANCZOS4: return kernelAt<8>(tex, x, y, [](R f, R* w) { lanczos4Weights(f, w); }, out);
+    default: return bilinear(tex, 0, x, y, out);
     }
 }
 
-} // namespace MIPWARP_SIMD
-} // namespace mipwarp
-} // namespace cv
+MIPWARP_SIMD_END
 
 #endif

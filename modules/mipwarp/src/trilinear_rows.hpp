@@ -16,9 +16,7 @@
 #define MIPWARP_TRILINEAR_ROWS_HPP
 #endif
 
-namespace cv {
-namespace mipwarp {
-namespace MIPWARP_SIMD {
+MIPWARP_SIMD_BEGIN
 
 //! log2(x) for positive normal x: the exponent bits plus a polynomial in the
 //! mantissa 1 + t, t in [0, 1), fitted to log2(1 + t) within 2.2e-6 (libm
@@ -264,8 +262,6 @@ private:
     float width_, height_;           //!< level 0's extent
 };
 
-} // namespace MIPWARP_SIMD
-} // namespace mipwarp
-} // namespace cv
+MIPWARP_SIMD_END
 
 #endif

@@ -114,24 +114,24 @@ void warp(const Source& src, OutputArray dst, InputArray M, int matrixRows, Size
 
 } // namespace
 
-void warpPerspective(const Mipmap& src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
-                     const Scalar& borderValue, const WarpParams& params) {
-    warp(src, dst, M, 3, dsize, flags, borderMode, borderValue, params);
-}
-
 void warpPerspective(InputArray src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
                      const Scalar& borderValue, const WarpParams& params) {
     warp(checkedSource(src), dst, M, 3, dsize, flags, borderMode, borderValue, params);
 }
 
-void warpAffine(const Mipmap& src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
-                const Scalar& borderValue, const WarpParams& params) {
-    warp(src, dst, M, 2, dsize, flags, borderMode, borderValue, params);
-}
-
 void warpAffine(InputArray src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
                 const Scalar& borderValue, const WarpParams& params) {
     warp(checkedSource(src), dst, M, 2, dsize, flags, borderMode, borderValue, params);
+}
+
+void warpPerspective(const Mipmap& src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
+                     const Scalar& borderValue, const WarpParams& params) {
+    warp(src, dst, M, 3, dsize, flags, borderMode, borderValue, params);
+}
+
+void warpAffine(const Mipmap& src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
+                const Scalar& borderValue, const WarpParams& params) {
+    warp(src, dst, M, 2, dsize, flags, borderMode, borderValue, params);
 }
 
 } // namespace mipwarp

@@ -10,9 +10,7 @@
 #define MIPWARP_WEIGHTED_SUM_HPP
 #endif
 
-namespace cv {
-namespace mipwarp {
-namespace MIPWARP_SIMD {
+MIPWARP_SIMD_BEGIN
 
 //! Whether sums of T texels are taken relative to a reference texel, as
 //! t_ref + sum w (t - t_ref) / sum w, which is exactly t_ref for a constant in
@@ -65,8 +63,6 @@ struct Accumulator {
     }
 };
 
-} // namespace MIPWARP_SIMD
-} // namespace mipwarp
-} // namespace cv
+MIPWARP_SIMD_END
 
 #endif
