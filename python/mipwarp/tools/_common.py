@@ -49,6 +49,33 @@ class Parser(argparse.ArgumentParser):
         self.exit(1, f"{self.prog}: error: {message} (see --help)\n")
 
 
+def add_filter(p: argparse.ArgumentParser, montage: bool = False) -> None:
+    """--filter: one of FILTERS, or with `montage` also "all"."""
+    names = "gaussian, trilinear, ewa, linear (cv2's warp, unfiltered)"
+    if montage:
+        names += ", or all for a labelled montage of every filter side by side"
+    table = {**FILTERS, "all": None} if montage else FILTERS
+    p.add_argument("--filter", default="gaussian", type=choice(table, "filter"), metavar="NAME",
+                   help=names + "; default %(default)s")
+
+
+def add_border(p: argparse.ArgumentParser, source: str) -> None:
+    """--border and --border-value; `source` names the input in the help (INPUT)."""
+    p.add_argument("--border", default="constant", type=choice(BORDERS, "border"), metavar="MODE",
+                   help="constant, replicate, reflect, reflect101, wrap or transparent; default %(default)s")
+    p.add_argument("--border-value", default="0", metavar="V",
+                   help=f"value outside {source} with constant border: one number, or one per channel; "
+                        "default %(default)s")
+
+
+def add_common_tail(p: argparse.ArgumentParser, source: str) -> None:
+    """The options every tool ends with (--texels, --depth), as samples/tools.hpp's parseCommandLine adds them."""
+    p.add_argument("--texels", type=int, default=32, metavar="M",
+                   help="texel budget per pixel of the gaussian filter, in [1, 1024]; default %(default)s")
+    p.add_argument("--depth", default="same", type=choice(DEPTHS, "bit depth"), metavar="FORMAT",
+                   help=f"output bit depth: same (as {source}), uint8, uint16, half or float; default %(default)s")
+
+
 def choice(table: dict, what: str) -> Callable[[str], str]:
     """An argparse type accepting the keys of `table`, with the tools' message otherwise."""
     def check(name: str) -> str:

@@ -169,16 +169,9 @@ def parser() -> c.Parser:
     p.add_argument("--list", metavar="FILE", help="a JSON or CSV job list, one homography per job")
     p.add_argument("--outdir", metavar="DIR", help="folder of the outputs the list does not name")
     p.add_argument("--size", metavar="WxH", help="output size (default: each input's)")
-    p.add_argument("--filter", default="gaussian", type=c.choice(c.FILTERS, "filter"),
-                   help="gaussian, trilinear, ewa or linear; default %(default)s")
-    p.add_argument("--texels", type=int, default=32, metavar="M",
-                   help="texel budget of the gaussian filter; default %(default)s")
-    p.add_argument("--border", default="constant", type=c.choice(c.BORDERS, "border"), metavar="MODE",
-                   help="constant, replicate, reflect, reflect101, wrap or transparent; default %(default)s")
-    p.add_argument("--border-value", default="0", metavar="V",
-                   help="one number, or one per channel; default %(default)s")
-    p.add_argument("--depth", default="same", type=c.choice(c.DEPTHS, "bit depth"), metavar="FORMAT",
-                   help="output bit depth: same (as each input), uint8, uint16, half or float; default %(default)s")
+    c.add_filter(p)
+    c.add_border(p, "each input")
+    c.add_common_tail(p, "each input")
     p.add_argument("--jobs", type=int, default=os.cpu_count(), metavar="N",
                    help="local worker processes; default %(default)s (the CPUs here)")
     p.add_argument("--scheduler", metavar="ADDRESS",

@@ -92,13 +92,8 @@ def parser() -> c.Parser:
                    help="degrees the camera turns right; default %(default)s")
     p.add_argument("--fov", type=float, default=60.0, metavar="DEG",
                    help="horizontal field of view in degrees; default %(default)s")
-    p.add_argument("--filter", default="gaussian", type=c.choice({**c.FILTERS, "all": None}, "filter"),
-                   metavar="NAME", help="gaussian, trilinear, ewa, linear (cv2's warp, unfiltered), or all for a "
-                                        "labelled montage of every filter side by side; default %(default)s")
-    p.add_argument("--texels", type=int, default=32, metavar="M",
-                   help="texel budget per pixel of the gaussian filter, in [1, 1024]; default %(default)s")
-    p.add_argument("--depth", default="same", type=c.choice(c.DEPTHS, "bit depth"), metavar="FORMAT",
-                   help="output bit depth: same (as TEXTURE), uint8, uint16, half or float; default %(default)s")
+    c.add_filter(p, montage=True)
+    c.add_common_tail(p, "TEXTURE")
     return p
 
 

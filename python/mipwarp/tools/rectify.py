@@ -36,16 +36,9 @@ def parser() -> c.Parser:
                         "x0,y0,x1,y1,x2,y2,x3,y3, or a JSON file {\"corners\": [[x0, y0], ...]}")
     p.add_argument("--size", metavar="WxH",
                    help="output size (default: implied by the corners; one side 0 keeps their aspect ratio)")
-    p.add_argument("--filter", default="gaussian", type=c.choice(c.FILTERS, "filter"),
-                   help="gaussian, trilinear, ewa or linear (cv2's warp, unfiltered); default %(default)s")
-    p.add_argument("--texels", type=int, default=32, metavar="M",
-                   help="texel budget per pixel of the gaussian filter, in [1, 1024]; default %(default)s")
-    p.add_argument("--border", default="constant", type=c.choice(c.BORDERS, "border"), metavar="MODE",
-                   help="constant, replicate, reflect, reflect101, wrap or transparent; default %(default)s")
-    p.add_argument("--border-value", default="0", metavar="V",
-                   help="value outside INPUT with constant border: one number, or one per channel; default %(default)s")
-    p.add_argument("--depth", default="same", type=c.choice(c.DEPTHS, "bit depth"), metavar="FORMAT",
-                   help="output bit depth: same (as INPUT), uint8, uint16, half or float; default %(default)s")
+    c.add_filter(p)
+    c.add_border(p, "INPUT")
+    c.add_common_tail(p, "INPUT")
     return p
 
 
