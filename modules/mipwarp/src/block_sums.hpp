@@ -19,14 +19,14 @@ MIPWARP_SIMD_BEGIN
 //! Four 8-bit texels, or one 8-bit texel of 3 or 4 channels, as floats.
 //! Through an aligned word: v_load_expand_q reads its 4 bytes as an int, which
 //! a texel of 3 bytes may not be aligned for (undefined behaviour that UBSan
-//! reports). A texel of 3 channels reads a byte of the next one.
+//! reports). A texel of 3 channels reads into the next one (kReadMargin).
 inline v_float32x4 loadFourBytes(const uchar* p) {
     alignas(int) uchar word[4];
     std::memcpy(word, p, 4);
     return v_cvt_f32(v_reinterpret_as_s32(v_load_expand_q(word)));
 }
 
-//! A weighted sum of texels inside the image (Texture::interior), in texel
+//! A weighted sum of texels inside the image (Texture::readable), in texel
 //! order and channel by channel, so that any channel count does the same
 //! arithmetic per channel; relative to the accumulator's reference.
 template <typename T, int CN, bool kWide = std::is_same<T, uchar>::value && (CN == 3 || CN == 4)>
@@ -168,7 +168,7 @@ struct BlockSum<uchar, 4> : WideBlockSum<4> {
 //! 8-bit texels of 3 channels: the group's 12 bytes as three vectors, lane l
 //! of vector v holding byte 4 v + l, that is place (4 v + l) / 3 and channel
 //! (4 v + l) % 3, times the weights spread to match; the places are summed
-//! apart as in the generic form. Reads 4 bytes past the group.
+//! apart as in the generic form. Its 16-byte load reaches past the group (GaussianFilter::blockEnd).
 template <>
 struct BlockSum<uchar, 3> {
     v_float32x4 part[3] = {v_setzero_f32(), v_setzero_f32(), v_setzero_f32()};

@@ -204,7 +204,7 @@ private:
         weights(xc, yc, blend * unit, c.coarse, i);
     }
 
-    //! Texture::bilinear's weights times `share`, rounded, and the position
+    //! bilinear()'s weights times `share`, rounded, and the position
     //! of the taps. Where the taps are inside, x and y are positive and the
     //! truncation is the floor.
     static void weights(const v_float32x4& x, const v_float32x4& y, const v_float32x4& share, Taps& t, int i) {
