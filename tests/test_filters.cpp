@@ -184,6 +184,8 @@ TEST(GaussianFilter, PaperLevelOfDetailFollowsEquationOne) {
         const cv::Mat expected = boxMeans(level);
         EXPECT_LE(maxDiff(dst(interior), expected), 1e-5) << "M " << texels << " level " << level;
         for (int other : {level - 1, level + 1})
-            if (other >= 0) EXPECT_GT(maxDiff(boxMeans(other), expected), 0.01) << "levels " << level << ", " << other;
+            if (other >= 0) {
+                EXPECT_GT(maxDiff(boxMeans(other), expected), 0.01) << "levels " << level << ", " << other;
+            }
     }
 }
