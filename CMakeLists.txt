@@ -19,6 +19,7 @@ their symbols hidden, their licences installed (see .ci/release-wheel.sh)" OFF)
 # What is missing, in one message that says how to install it.
 find_package(OpenCV 4 QUIET COMPONENTS core imgproc)
 find_package(glm QUIET)
+find_path(HWY_INCLUDE_DIR hwy/highway.h) # Google Highway, headers only
 set(missing "")
 if(NOT OpenCV_FOUND)
   string(APPEND missing "\n  OpenCV 4 (core, imgproc) with its development files: apt-get install libopencv-dev \
@@ -26,6 +27,9 @@ if(NOT OpenCV_FOUND)
 endif()
 if(NOT glm_FOUND)
   string(APPEND missing "\n  GLM: apt-get install libglm-dev (Debian, Ubuntu), or -Dglm_DIR=<the folder holding glmConfig.cmake>")
+endif()
+if(NOT HWY_INCLUDE_DIR)
+  string(APPEND missing "\n  Google Highway's headers: apt-get install libhwy-dev (Debian, Ubuntu), or -DHWY_INCLUDE_DIR=<the folder holding hwy/highway.h>")
 endif()
 if(missing)
   message(FATAL_ERROR "mipwarp cannot be built without:${missing}\n"

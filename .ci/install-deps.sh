@@ -5,7 +5,7 @@ set -euo pipefail
 
 debian_packages=(
   build-essential cmake ninja-build pkg-config
-  libopencv-dev libopenimageio-dev openimageio-tools libglm-dev
+  libopencv-dev libopenimageio-dev openimageio-tools libglm-dev libhwy-dev
   libgtest-dev libbenchmark-dev imagemagick fonts-dejavu-core
   clang libclang-rt-14-dev
 )

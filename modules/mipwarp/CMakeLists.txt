@@ -22,6 +22,13 @@ target_include_directories(mipwarp PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(mipwarp PUBLIC opencv_core opencv_imgproc PRIVATE $<BUILD_INTERFACE:glm::glm>) # header-only: nothing to export
 target_compile_options(mipwarp PRIVATE -Wall -Wextra)
+# Google Highway, headers only (src/simd_build.hpp): foreach_target.h
+# re-includes warp_kernels.cpp by its name from src/, once per instruction set.
+target_include_directories(mipwarp PRIVATE ${HWY_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# No build contracts a multiply and an add into one FMA unless its code says
+# so: every build then does the arithmetic its source states (the scalar
+# references' order), whichever instruction set compiles it.
+set_source_files_properties(src/warp_kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # cv2's INTER_NEAREST points are plain float arithmetic: a contracted
 # multiply-add (-march with FMA) would move its ties.
 set_source_files_properties(src/nearest_points.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -7,7 +7,7 @@
 
 #include <cstring>
 
-#if defined(MIPWARP_BLOCK_SUMS_HPP) == defined(MIPWARP_SIMD_TOGGLE)
+#if defined(MIPWARP_BLOCK_SUMS_HPP) == defined(HWY_TARGET_TOGGLE)
 #ifdef MIPWARP_BLOCK_SUMS_HPP
 #undef MIPWARP_BLOCK_SUMS_HPP
 #else

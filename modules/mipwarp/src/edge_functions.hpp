@@ -6,7 +6,7 @@
 
 #include <opencv2/core/hal/intrin.hpp>
 
-#if defined(MIPWARP_EDGE_FUNCTIONS_HPP) == defined(MIPWARP_SIMD_TOGGLE)
+#if defined(MIPWARP_EDGE_FUNCTIONS_HPP) == defined(HWY_TARGET_TOGGLE)
 #ifdef MIPWARP_EDGE_FUNCTIONS_HPP
 #undef MIPWARP_EDGE_FUNCTIONS_HPP
 #else

@@ -7,7 +7,7 @@
 #include "level_of_detail.hpp"
 #include "reconstruction.hpp"
 
-#if defined(MIPWARP_FILTER_EWA_HPP) == defined(MIPWARP_SIMD_TOGGLE)
+#if defined(MIPWARP_FILTER_EWA_HPP) == defined(HWY_TARGET_TOGGLE)
 #ifdef MIPWARP_FILTER_EWA_HPP
 #undef MIPWARP_FILTER_EWA_HPP
 #else

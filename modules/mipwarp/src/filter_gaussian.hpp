@@ -9,7 +9,7 @@
 #include "level_of_detail.hpp"
 #include "reconstruction.hpp"
 
-#if defined(MIPWARP_FILTER_GAUSSIAN_HPP) == defined(MIPWARP_SIMD_TOGGLE)
+#if defined(MIPWARP_FILTER_GAUSSIAN_HPP) == defined(HWY_TARGET_TOGGLE)
 #ifdef MIPWARP_FILTER_GAUSSIAN_HPP
 #undef MIPWARP_FILTER_GAUSSIAN_HPP
 #else

@@ -7,7 +7,7 @@
 #include "reconstruction.hpp"
 #include "trilinear_rows.hpp"
 
-#if defined(MIPWARP_FILTER_TRILINEAR_HPP) == defined(MIPWARP_SIMD_TOGGLE)
+#if defined(MIPWARP_FILTER_TRILINEAR_HPP) == defined(HWY_TARGET_TOGGLE)
 #ifdef MIPWARP_FILTER_TRILINEAR_HPP
 #undef MIPWARP_FILTER_TRILINEAR_HPP
 #else

@@ -5,6 +5,8 @@
 
 #include "precomp.hpp"
 
+#include <vector>
+
 namespace cv {
 namespace mipwarp {
 
@@ -16,11 +18,18 @@ using RunWarp = void (*)(const Mipmap& pyramid, const FootprintSource& footprint
                          const Scalar& borderValue, const FilterSetup& setup);
 
 struct KernelBuild {
-    const char* name; //!< the instruction set it was compiled for
+    const char* name; //!< Highway's name of its instruction set: EMU128, SSE4, AVX2, AVX3
     RunWarp runWarp;
+    bool supported; //!< this CPU runs it, as cv::checkHardwareSupport says (OPENCV_CPU_DISABLE turns it off)
 };
 
-//! The build that this CPU runs best, chosen once per call.
+//! Every build compiled in, best first, the last one (EMU128) run by any CPU:
+//! the tests run each one this CPU supports.
+const std::vector<KernelBuild>& kernelBuilds();
+
+//! The best build this CPU supports, chosen once per call; where the
+//! environment variable MIPWARP_KERNELS names a build (MIPWARP_KERNELS=SSE4,
+//! for tests and benchmarks), the best one from it down.
 KernelBuild chooseKernels();
 
 } // namespace mipwarp

@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#if defined(MIPWARP_LEVEL_ACCESS_HPP) == defined(MIPWARP_SIMD_TOGGLE)
+#if defined(MIPWARP_LEVEL_ACCESS_HPP) == defined(HWY_TARGET_TOGGLE)
 #ifdef MIPWARP_LEVEL_ACCESS_HPP
 #undef MIPWARP_LEVEL_ACCESS_HPP
 #else

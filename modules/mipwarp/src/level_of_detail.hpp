@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <cstring>
 
-#if defined(MIPWARP_LEVEL_OF_DETAIL_HPP) == defined(MIPWARP_SIMD_TOGGLE)
+#if defined(MIPWARP_LEVEL_OF_DETAIL_HPP) == defined(HWY_TARGET_TOGGLE)
 #ifdef MIPWARP_LEVEL_OF_DETAIL_HPP
 #undef MIPWARP_LEVEL_OF_DETAIL_HPP
 #else

@@ -2,7 +2,7 @@
 #include "quad.hpp"
 #include "simd_build.hpp"
 
-#if defined(MIPWARP_QUAD_MEASURES_HPP) == defined(MIPWARP_SIMD_TOGGLE)
+#if defined(MIPWARP_QUAD_MEASURES_HPP) == defined(HWY_TARGET_TOGGLE)
 #ifdef MIPWARP_QUAD_MEASURES_HPP
 #undef MIPWARP_QUAD_MEASURES_HPP
 #else

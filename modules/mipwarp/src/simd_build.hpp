@@ -1,12 +1,13 @@
 // The per-build part of the library: the row driver, the filters and their
-// kernels, written once and compiled once per instruction set, each build in
-// a namespace of its own so that their inline helpers never meet (the
-// one-definition rule). Only the baseline build exists; Highway's
-// hwy/foreach_target.h turns on more (docs/architecture.md).
+// kernels, written once and compiled once per instruction set by Highway's
+// hwy/foreach_target.h (warp_kernels.cpp), each build in a namespace of its
+// own, HWY_NAMESPACE, so that their inline helpers never meet (the
+// one-definition rule). Highway is used for its headers alone: the build is
+// picked by chooseKernels (docs/architecture.md), so no libhwy is linked.
 //
 // A per-build header guards itself so that it opens once per build, and puts
 // its code between MIPWARP_SIMD_BEGIN and MIPWARP_SIMD_END:
-//   #if defined(MIPWARP_X_HPP) == defined(MIPWARP_SIMD_TOGGLE)
+//   #if defined(MIPWARP_X_HPP) == defined(HWY_TARGET_TOGGLE)
 //   #ifdef MIPWARP_X_HPP
 //   #undef MIPWARP_X_HPP
 //   #else
@@ -16,25 +17,27 @@
 //   #endif
 // What it includes from outside that part (OpenCV, GLM, the common headers)
 // it includes before the guard.
+
+// Once per build: Highway's ops for the target being compiled.
+#include <hwy/highway.h>
+
 #ifndef MIPWARP_SIMD_BUILD_HPP
 #define MIPWARP_SIMD_BUILD_HPP
 
-//! The build's namespace (HWY_NAMESPACE with Highway) and its name.
-#define MIPWARP_SIMD baseline
-#define MIPWARP_SIMD_NAME "baseline"
+//! The build's namespace (N_EMU128, N_SSE4, N_AVX2, N_AVX3).
+#define MIPWARP_SIMD HWY_NAMESPACE
 
-//! Opens and closes cv::mipwarp::MIPWARP_SIMD (with Highway, also
-//! HWY_BEFORE_NAMESPACE() and HWY_AFTER_NAMESPACE(), which compile it for the target).
+//! Opens and closes cv::mipwarp::MIPWARP_SIMD, compiled for the build's
+//! target (HWY_BEFORE_NAMESPACE sets its instruction set).
 #define MIPWARP_SIMD_BEGIN \
+    HWY_BEFORE_NAMESPACE(); \
     namespace cv {         \
     namespace mipwarp {    \
     namespace MIPWARP_SIMD {
 #define MIPWARP_SIMD_END \
     }                    \
     }                    \
-    }
-
-// MIPWARP_SIMD_TOGGLE, defined by Highway as HWY_TARGET_TOGGLE, flips between
-// builds; left undefined, the per-build guards are plain include guards.
+    }                    \
+    HWY_AFTER_NAMESPACE();
 
 #endif

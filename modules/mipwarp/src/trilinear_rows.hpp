@@ -9,7 +9,7 @@
 
 #include <cstring>
 
-#if defined(MIPWARP_TRILINEAR_ROWS_HPP) == defined(MIPWARP_SIMD_TOGGLE)
+#if defined(MIPWARP_TRILINEAR_ROWS_HPP) == defined(HWY_TARGET_TOGGLE)
 #ifdef MIPWARP_TRILINEAR_ROWS_HPP
 #undef MIPWARP_TRILINEAR_ROWS_HPP
 #else

@@ -1,8 +1,19 @@
-// The kernels' build, compiled once per instruction set (simd_build.hpp): the
-// row driver shared by every filter (a filter's row kernel where it offers
-// one, then per pixel its status, the hand-over between interpolation and
-// footprint filtering, and the saturating store), instantiated for every type,
-// channel count and filter; and chooseKernels, which picks the build.
+// The kernels' builds, this file compiled once per instruction set by
+// Highway's foreach_target.h (simd_build.hpp): the row driver shared by every
+// filter (a filter's row kernel where it offers one, then per pixel its
+// status, the hand-over between interpolation and footprint filtering, and
+// the saturating store), instantiated for every type, channel count and
+// filter; and, once, chooseKernels, which picks the build.
+
+// The builds: EMU128 (the compiler's baseline, any x86-64), SSE4, AVX2 and
+// AVX3 (AVX-512 F/BW/DQ/VL); SSSE3 would be SSE4's twin.
+#ifndef HWY_DISABLED_TARGETS
+#define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_AVX3_DL)
+#endif
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "warp_kernels.cpp"
+#include <hwy/foreach_target.h>
+
 #include "kernel_builds.hpp"
 
 #include "filter_ewa.hpp"
@@ -126,12 +137,74 @@ void runWarp(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst,
 
 MIPWARP_SIMD_END
 
-// Compiled once, after every build (HWY_ONCE with Highway): the one function
-// that picks a build, here the only one.
+#if HWY_ONCE
+// Compiled once, after every build.
+#include <cstdlib>
+
 namespace cv {
 namespace mipwarp {
+namespace {
 
-KernelBuild chooseKernels() { return KernelBuild{MIPWARP_SIMD_NAME, &MIPWARP_SIMD::runWarp}; }
+//! Whether this CPU runs Highway target `target`, as OpenCV sees it, so that
+//! OPENCV_CPU_DISABLE turns builds off. Each build may use what its target
+//! compiles for (hwy/ops/set_macros-inl.h): SSE4 also SSSE3 and SSE4.2, AVX2
+//! also FMA and F16C (and BMI1/2, which every AVX2 CPU has), AVX3 AVX-512
+//! F/BW/DQ/VL, which OpenCV's Skylake-X group holds.
+bool runsTarget(int64_t target) {
+    const auto has = [](std::initializer_list<int> features) {
+        for (const int f : features)
+            if (!checkHardwareSupport(f)) return false;
+        return true;
+    };
+    const bool sse4 = has({CV_CPU_SSSE3, CV_CPU_SSE4_1, CV_CPU_SSE4_2});
+    const bool avx2 = sse4 && has({CV_CPU_AVX, CV_CPU_AVX2, CV_CPU_FMA3, CV_CPU_FP16});
+    switch (target) {
+    case HWY_AVX3: return avx2 && has({CV_CPU_AVX512_SKX});
+    case HWY_AVX2: return avx2;
+    case HWY_SSE4: return sse4;
+    default: return target == HWY_STATIC_TARGET;
+    }
+}
+
+//! The builds compiled in, best first.
+std::vector<KernelBuild> compiledBuilds() {
+    std::vector<KernelBuild> builds;
+    const auto add = [&](int64_t target, RunWarp runWarp) {
+        builds.push_back(KernelBuild{hwy::TargetName(target), runWarp, runsTarget(target)});
+    };
+#if HWY_TARGETS & HWY_AVX3
+    add(HWY_AVX3, &N_AVX3::runWarp);
+#endif
+#if HWY_TARGETS & HWY_AVX2
+    add(HWY_AVX2, &N_AVX2::runWarp);
+#endif
+#if HWY_TARGETS & HWY_SSE4
+    add(HWY_SSE4, &N_SSE4::runWarp);
+#endif
+    add(HWY_STATIC_TARGET, &HWY_STATIC_DISPATCH(runWarp));
+    return builds;
+}
+
+} // namespace
+
+const std::vector<KernelBuild>& kernelBuilds() {
+    static const std::vector<KernelBuild> builds = compiledBuilds();
+    return builds;
+}
+
+KernelBuild chooseKernels() {
+    const std::vector<KernelBuild>& builds = kernelBuilds();
+    // MIPWARP_KERNELS=<name> (tests, benchmarks): that build or, where the
+    // CPU does not run it, the best below it.
+    const char* cap = std::getenv("MIPWARP_KERNELS");
+    bool allowed = !cap || !*cap;
+    for (const KernelBuild& b : builds) {
+        allowed = allowed || toUpperCase(cap) == b.name;
+        if (allowed && b.supported) return b;
+    }
+    return builds.back();
+}
 
 } // namespace mipwarp
 } // namespace cv
+#endif

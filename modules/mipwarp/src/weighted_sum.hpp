@@ -3,7 +3,7 @@
 #include "simd_build.hpp"
 #include "work_type.hpp"
 
-#if defined(MIPWARP_WEIGHTED_SUM_HPP) == defined(MIPWARP_SIMD_TOGGLE)
+#if defined(MIPWARP_WEIGHTED_SUM_HPP) == defined(HWY_TARGET_TOGGLE)
 #ifdef MIPWARP_WEIGHTED_SUM_HPP
 #undef MIPWARP_WEIGHTED_SUM_HPP
 #else
