@@ -3,6 +3,7 @@
 # from the same OpenCV build, in one process; run_perf.py drives it.
 add_executable(mipwarp_bench bench_warp.cpp)
 target_link_libraries(mipwarp_bench PRIVATE mipwarp)
+target_include_directories(mipwarp_bench PRIVATE ${PROJECT_SOURCE_DIR}/modules/mipwarp/src) # kernel_builds.hpp
 target_compile_options(mipwarp_bench PRIVATE -Wall -Wextra)
 
 # mipwarp_golden hashes a fixed corpus of warps against bench/golden/hashes.txt:
@@ -11,3 +12,12 @@ add_executable(mipwarp_golden golden.cpp)
 target_link_libraries(mipwarp_golden PRIVATE mipwarp)
 target_include_directories(mipwarp_golden PRIVATE ${PROJECT_SOURCE_DIR}/modules/mipwarp/src)
 target_compile_options(mipwarp_golden PRIVATE -Wall -Wextra)
+
+# mipwarp_micro: Google Benchmark's timings of per-call costs, the pyramid and
+# workload (c), for quick before/after checks; built where libbenchmark-dev is.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(mipwarp_micro bench_micro.cpp)
+  target_link_libraries(mipwarp_micro PRIVATE mipwarp benchmark::benchmark)
+  target_compile_options(mipwarp_micro PRIVATE -Wall -Wextra)
+endif()

@@ -36,16 +36,23 @@ def texture(n, type_name):
     return rng.random(size=shape, dtype=np.float32)
 
 
-def methods(src, pyramid, M, dsize, dst):
+def methods(src, pyramid, Ms, dsize, dst):
+    """Each method warps with every matrix of the workload in turn, as the C++ harness's call does."""
     flags = cv2.WARP_INVERSE_MAP
     border = cv2.BORDER_REPLICATE
 
     def cv_warp(interp):
-        return lambda: cv2.warpPerspective(src, M, dsize, dst=dst, flags=interp | flags, borderMode=border)
+        def run():
+            for M in Ms:
+                cv2.warpPerspective(src, M, dsize, dst=dst, flags=interp | flags, borderMode=border)
+        return run
 
     def mw_warp(source, **kw):
-        return lambda: mipwarp.warpPerspective(source, M, dsize, dst=dst, flags=cv2.INTER_LINEAR | flags,
-                                               borderMode=border, **kw)
+        def run():
+            for M in Ms:
+                mipwarp.warpPerspective(source, M, dsize, dst=dst, flags=cv2.INTER_LINEAR | flags,
+                                        borderMode=border, **kw)
+        return run
 
     return {
         "cv_linear": cv_warp(cv2.INTER_LINEAR),
@@ -80,6 +87,7 @@ def main():
     ap.add_argument("--types", default="8UC3")
     ap.add_argument("--threads", default="1,2")
     ap.add_argument("--reps", type=int, default=5)
+    ap.add_argument("--methods", default="", help="a comma-separated subset of the methods; all by default")
     ap.add_argument("--warmup", type=int, default=1)
     args = ap.parse_args()
 
@@ -88,28 +96,33 @@ def main():
     matrices = [json.loads(line) for line in out.splitlines()]
     print(json.dumps({"kind": "python_info", "cv2": cv2.__version__, "numpy": np.__version__,
                       "mipwarp": mipwarp.__version__}), flush=True)
+    chosen = [m for m in args.methods.split(",") if m]
     for type_name in args.types.split(","):
-        src = texture(args.texture, type_name)
-        pyramid = mipwarp.Mipmap(src)
         for m in matrices:
-            M = np.array(m["M"], dtype=np.float64).reshape(3, 3)
+            src = texture(m["texture"], type_name)
+            pyramid = mipwarp.Mipmap(src)
+            Ms = [np.array(M, dtype=np.float64).reshape(3, 3) for M in m["M"]]
             dsize = tuple(m["dsize"])
             dst = np.zeros((dsize[1], dsize[0]) + src.shape[2:], src.dtype)
             # The result is dst itself: no copy of the output on the way back.
-            same = np.shares_memory(mipwarp.warpPerspective(src, M, dsize, dst=dst), dst)
+            same = np.shares_memory(mipwarp.warpPerspective(src, Ms[0], dsize, dst=dst), dst)
+            named = methods(src, pyramid, Ms, dsize, dst)
+            named = {k: v for k, v in named.items() if not chosen or k in chosen}
             for threads in args.threads.split(","):
                 cv2.setNumThreads(int(threads))
                 mipwarp.setNumThreads(int(threads))
-                times = measure(methods(src, pyramid, M, dsize, dst), args.warmup, args.reps)
+                times = measure(named, args.warmup, args.reps)
                 for name, (wall, cpu) in times.items():
+                    per = 1e3 / len(Ms)  # ms per warp
                     print(json.dumps({"kind": "python_warp", "workload": m["workload"], "type": type_name,
-                                      "threads": int(threads), "texture": args.texture, "method": name,
-                                      "median_ms": 1e3 * statistics.median(wall), "min_ms": 1e3 * min(wall),
-                                      "cpu_ms": 1e3 * statistics.median(cpu), "reps": args.reps,
-                                      "dst_returned_in_place": bool(same)}), flush=True)
+                                      "threads": int(threads), "texture": m["texture"], "method": name,
+                                      "median_ms": per * statistics.median(wall), "min_ms": per * min(wall),
+                                      "cpu_ms": per * statistics.median(cpu), "reps": args.reps,
+                                      "warps_per_call": len(Ms), "dst_returned_in_place": bool(same)}), flush=True)
         # The fixed cost of a call: a 1x1 destination.
         tiny = np.zeros((1, 1) + src.shape[2:], src.dtype)
         M = np.eye(3)
+        pyramid = mipwarp.Mipmap(texture(8, type_name))
         t = measure({"call": lambda: mipwarp.warpPerspective(pyramid, M, (1, 1), dst=tiny)}, 10, 201)["call"][0]
         print(json.dumps({"kind": "python_call_overhead", "type": type_name, "median_us": 1e6 * statistics.median(t)}),
               flush=True)

@@ -4,10 +4,12 @@
 // Every measurement is a median over repetitions after a warm-up, and the
 // methods of one (workload, type, threads) cell run interleaved, one call of
 // each per round, so that the load of a shared machine falls on all of them
-// alike and the ratios stay meaningful when the absolute times do not.
+// alike and the ratios stay meaningful when the absolute times do not. The
+// workloads are those of bench/workloads.hpp; a call of workload (c) warps its
+// 200 matrices, and the times printed are per warp.
 //
-//   mipwarp_bench [--texture N] [--workloads a,b,c,d] [--types 8UC1,8UC3,8UC4,32FC1]
-//                 [--threads 1,2] [--methods cv_linear,...,mw_gauss32] [--reps R] [--warmup W]
+//   mipwarp_bench [--texture N] [--workloads a,b,c,d,e] [--types 8UC1,8UC3,8UC4,32FC1]
+//                 [--threads 1,2] [--methods cv_linear,...,mw_gauss32] [--reps R] [--warmup W] [--count N]
 //   mipwarp_bench --pyramid [--texture N] [--types ...] [--threads ...] [--reps R]
 //   mipwarp_bench --memory METHOD [--texture N] [--workloads a] [--types 8UC3]
 //   mipwarp_bench --info
@@ -17,6 +19,9 @@
 #include <opencv2/mipwarp.hpp>
 
 #include <opencv2/core/utility.hpp>
+
+#include "kernel_builds.hpp" // the kernels' build this CPU runs
+#include "workloads.hpp"
 
 #include <sys/resource.h>
 
@@ -28,6 +33,7 @@
 #include <functional>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -38,59 +44,12 @@ namespace mw = cv::mipwarp;
 
 namespace {
 
-const cv::Size kDst(1920, 1080);
-
 std::vector<std::string> split(const std::string& s) {
     std::vector<std::string> out;
     std::stringstream in(s);
     for (std::string item; std::getline(in, item, ',');)
         if (!item.empty()) out.push_back(item);
     return out;
-}
-
-// The destination-to-source homography of a workload (used with
-// WARP_INVERSE_MAP by both libraries): the destination's outer edges, at
-// -1/2 and size - 1/2, go to a quad that lies inside the texture, so the
-// texture covers every destination pixel.
-cv::Matx33d workload(char name, int n) {
-    const float s = n / 4096.0f; // the quads are drawn for 4096 and scale with --texture
-    const float W = kDst.width - 0.5f, H = kDst.height - 0.5f;
-    const std::vector<cv::Point2f> dst = {{-0.5f, -0.5f}, {W, -0.5f}, {W, H}, {-0.5f, H}};
-    std::vector<cv::Point2f> src;
-    switch (name) {
-    case 'a': // ground plane: 1 texel per pixel across the bottom row, 2.1 x 8 at the top
-        src = {{0, 0}, {4095, 0}, {3007.5f, 4095}, {1087.5f, 4095}};
-        break;
-    case 'b': // a document in keystone perspective: about 2x across, 3.3-3.8x down
-        src = {{300, 250}, {3800, 120}, {3950, 3950}, {150, 3800}};
-        break;
-    case 'c': // a uniform 2x shrink per axis, 3840x2160 to 1920x1080 (4x fewer pixels)
-        src = {{128, 968}, {3968, 968}, {3968, 3128}, {128, 3128}};
-        break;
-    default: // 'd', a uniform 2x magnification
-        src = {{1000, 1000}, {1960, 1000}, {1960, 1540}, {1000, 1540}};
-        break;
-    }
-    for (auto& p : src) p = p * s;
-    return cv::Matx33d(cv::getPerspectiveTransform(dst, src));
-}
-
-// Footprint side sqrt(|det J|) of the workload at the destination's corners
-// and centre, to document the minification each one spans.
-std::pair<double, double> scaleRange(const cv::Matx33d& H) {
-    double lo = 1e300, hi = 0;
-    for (double y : {0.0, kDst.height / 2.0, kDst.height - 1.0})
-        for (double x : {0.0, kDst.width / 2.0, kDst.width - 1.0}) {
-            const auto map = [&](double X, double Y) {
-                const cv::Vec3d q = H * cv::Vec3d(X, Y, 1);
-                return cv::Vec2d(q[0] / q[2], q[1] / q[2]);
-            };
-            const cv::Vec2d du = (map(x + 0.5, y) - map(x - 0.5, y)), dv = (map(x, y + 0.5) - map(x, y - 0.5));
-            const double side = std::sqrt(std::abs(du[0] * dv[1] - du[1] * dv[0]));
-            lo = std::min(lo, side);
-            hi = std::max(hi, side);
-        }
-    return {lo, hi};
 }
 
 int parseType(const std::string& t) {
@@ -102,43 +61,39 @@ int parseType(const std::string& t) {
     throw std::runtime_error("unknown type " + t);
 }
 
-// A texture with detail at every scale: uniform noise, which is also the
-// worst case for any cache of decoded texels.
-cv::Mat makeTexture(int n, int type) {
-    cv::Mat tex(n, n, type);
-    cv::RNG rng(12345);
-    if (CV_MAT_DEPTH(type) == CV_8U) rng.fill(tex, cv::RNG::UNIFORM, 0, 256);
-    else rng.fill(tex, cv::RNG::UNIFORM, 0.0, 1.0);
-    return tex;
-}
-
 struct Method {
     std::string name;
     std::function<void()> run;
 };
 
-// The methods that fill `dst` from `tex` under H. mw_* run the one-shot
-// entry point (pyramid included) unless they end in "_pre", which warp a
-// Mipmap built beforehand.
+// The methods that fill `dst` from `tex` under each of the workload's
+// matrices in turn. mw_* run the one-shot entry point (pyramid included in
+// every warp) unless they end in "_pre", which warp a Mipmap built beforehand.
 std::vector<Method> warpMethods(const std::vector<std::string>& names, const cv::Mat& tex, const mw::Mipmap& pyr,
-                                const cv::Matx33d& H, cv::Mat& dst) {
+                                const bench::Workload& w, cv::Mat& dst) {
     std::vector<Method> out;
     const int inv = cv::WARP_INVERSE_MAP;
     const int border = cv::BORDER_REPLICATE;
     for (const std::string& name : names) {
         std::function<void()> f;
         const auto cvWarp = [&, inv, border](int interp) {
-            return [&, interp, inv, border] { cv::warpPerspective(tex, dst, H, kDst, interp | inv, border); };
+            return [&, interp, inv, border] {
+                for (const cv::Matx33d& H : w.H) cv::warpPerspective(tex, dst, H, w.dst, interp | inv, border);
+            };
         };
         const auto mwWarp = [&, inv, border](int filter, int texels, bool prebuilt) {
             mw::WarpParams p;
             p.filter = filter;
             p.texels = texels;
             if (prebuilt)
-                return std::function<void()>(
-                    [&, p, inv, border] { mw::warpPerspective(pyr, dst, H, kDst, cv::INTER_LINEAR | inv, border, {}, p); });
-            return std::function<void()>(
-                [&, p, inv, border] { mw::warpPerspective(tex, dst, H, kDst, cv::INTER_LINEAR | inv, border, {}, p); });
+                return std::function<void()>([&, p, inv, border] {
+                    for (const cv::Matx33d& H : w.H)
+                        mw::warpPerspective(pyr, dst, H, w.dst, cv::INTER_LINEAR | inv, border, {}, p);
+                });
+            return std::function<void()>([&, p, inv, border] {
+                for (const cv::Matx33d& H : w.H)
+                    mw::warpPerspective(tex, dst, H, w.dst, cv::INTER_LINEAR | inv, border, {}, p);
+            });
         };
         const bool pre = name.size() > 4 && name.compare(name.size() - 4, 4, "_pre") == 0;
         const std::string base = pre ? name.substr(0, name.size() - 4) : name;
@@ -183,22 +138,23 @@ double median(std::vector<double> v) {
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// Runs the methods interleaved and prints one JSON line per method.
-void measure(const std::vector<Method>& methods, int warmup, int reps, const std::string& cell) {
+// Runs the methods interleaved and prints one JSON line per method; a call
+// of a method runs `calls` warps, and the times are per warp.
+void measure(const std::vector<Method>& methods, int warmup, int reps, const std::string& cell, int calls = 1) {
     std::vector<std::vector<double>> times(methods.size()), cpu(methods.size());
     for (int r = 0; r < warmup + reps; ++r)
         for (size_t m = 0; m < methods.size(); ++m) {
             const Timing t = seconds(methods[m].run);
             if (r < warmup) continue;
-            times[m].push_back(t.wall);
-            cpu[m].push_back(t.cpu);
+            times[m].push_back(t.wall / calls);
+            cpu[m].push_back(t.cpu / calls);
         }
     for (size_t m = 0; m < methods.size(); ++m) {
         const auto& t = times[m];
         std::printf("{%s, \"method\": \"%s\", \"median_ms\": %.3f, \"min_ms\": %.3f, \"max_ms\": %.3f, "
-                    "\"cpu_ms\": %.3f, \"reps\": %d}\n",
+                    "\"cpu_ms\": %.4f, \"reps\": %d, \"warps_per_call\": %d}\n",
                     cell.c_str(), methods[m].name.c_str(), 1e3 * median(t), 1e3 * *std::min_element(t.begin(), t.end()),
-                    1e3 * *std::max_element(t.begin(), t.end()), 1e3 * median(cpu[m]), reps);
+                    1e3 * *std::max_element(t.begin(), t.end()), 1e3 * median(cpu[m]), reps, calls);
         std::fflush(stdout);
     }
 }
@@ -235,6 +191,7 @@ size_t pyramidBytes(const std::vector<cv::Mat>& levels) {
 
 struct Options {
     int texture = 4096, reps = 5, warmup = 1;
+    size_t count = 0; //!< warps of a workload's first `count` matrices only (0: all), for callgrind
     std::vector<std::string> workloads = {"a"}, types = {"8UC3"}, threads = {"1", "2"};
     std::vector<std::string> methods = {"cv_linear", "cv_cubic", "cv_lanczos4", "mw_gauss16", "mw_gauss32",
                                         "mw_gauss64", "mw_trilinear"};
@@ -252,6 +209,7 @@ Options parse(int argc, char** argv) {
         if (a == "--texture") o.texture = std::stoi(next());
         else if (a == "--reps") o.reps = std::stoi(next());
         else if (a == "--warmup") o.warmup = std::stoi(next());
+        else if (a == "--count") o.count = std::stoul(next());
         else if (a == "--workloads") o.workloads = split(next());
         else if (a == "--types") o.types = split(next());
         else if (a == "--threads") o.threads = split(next());
@@ -265,6 +223,9 @@ Options parse(int argc, char** argv) {
     return o;
 }
 
+// The kernels' code path of this CPU, named in every report: the dispatcher's choice.
+const char* kernelPath() { return mw::chooseKernels().name; }
+
 void info() {
     const std::string b = cv::getBuildInformation();
     std::string framework = "?";
@@ -273,8 +234,9 @@ void info() {
         const size_t from = b.find_first_not_of(' ', at + 19);
         framework = b.substr(from, b.find('\n', from) - from);
     }
-    std::printf("{\"opencv\": \"%s\", \"parallel_framework\": \"%s\", \"default_threads\": %d", CV_VERSION,
-                framework.c_str(), cv::getNumThreads());
+    std::printf("{\"opencv\": \"%s\", \"parallel_framework\": \"%s\", \"default_threads\": %d, "
+                "\"kernels\": \"%s\"",
+                CV_VERSION, framework.c_str(), cv::getNumThreads(), kernelPath());
     for (int n : {1, 2}) {
         cv::setNumThreads(n);
         std::printf(", \"threads_seen_at_%d\": %d", n, threadsSeen());
@@ -299,32 +261,42 @@ void info() {
 // The workloads' destination-to-source matrices, so that other harnesses
 // (bench_python.py) time the same warps.
 void printMatrices(const Options& o) {
-    for (const std::string& w : o.workloads) {
-        const cv::Matx33d H = workload(w[0], o.texture);
+    for (const std::string& name : o.workloads) {
+        const bench::Workload w = bench::workload(name[0], o.texture);
         std::printf("{\"kind\": \"matrix\", \"workload\": \"%s\", \"texture\": %d, \"dsize\": [%d, %d], \"M\": [",
-                    w.c_str(), o.texture, kDst.width, kDst.height);
-        for (int i = 0; i < 9; ++i) std::printf("%s%.17g", i ? ", " : "", H.val[i]);
+                    name.c_str(), w.texture, w.dst.width, w.dst.height);
+        for (size_t k = 0; k < w.H.size(); ++k) {
+            std::printf("%s[", k ? ", " : "");
+            for (int i = 0; i < 9; ++i) std::printf("%s%.17g", i ? ", " : "", w.H[k].val[i]);
+            std::printf("]");
+        }
         std::printf("]}\n");
     }
 }
 
 void runWarps(const Options& o) {
     for (const std::string& type : o.types) {
-        const cv::Mat tex = makeTexture(o.texture, parseType(type));
-        const mw::Mipmap pyr(tex);
-        for (const std::string& w : o.workloads) {
-            const cv::Matx33d H = workload(w[0], o.texture);
-            const auto range = scaleRange(H);
+        cv::Mat tex;
+        std::optional<mw::Mipmap> pyr;
+        for (const std::string& name : o.workloads) {
+            bench::Workload w = bench::workload(name[0], o.texture);
+            if (o.count > 0 && w.H.size() > o.count) w.H.resize(o.count);
+            if (tex.rows != w.texture) {
+                tex = bench::makeTexture(w.texture, parseType(type));
+                pyr.emplace(tex);
+            }
+            const auto range = bench::scaleRange(w);
             for (const std::string& t : o.threads) {
                 cv::setNumThreads(std::stoi(t));
-                cv::Mat dst(kDst, tex.type());
-                const auto methods = warpMethods(o.methods, tex, pyr, H, dst);
-                char cell[256];
+                cv::Mat dst(w.dst, tex.type());
+                const auto methods = warpMethods(o.methods, tex, *pyr, w, dst);
+                char cell[320];
                 std::snprintf(cell, sizeof cell,
                               "\"kind\": \"warp\", \"workload\": \"%s\", \"type\": \"%s\", \"threads\": %s, "
-                              "\"texture\": %d, \"scale_lo\": %.2f, \"scale_hi\": %.2f",
-                              w.c_str(), type.c_str(), t.c_str(), o.texture, range.first, range.second);
-                measure(methods, o.warmup, o.reps, cell);
+                              "\"texture\": %d, \"dst\": [%d, %d], \"scale_lo\": %.2f, \"scale_hi\": %.2f",
+                              name.c_str(), type.c_str(), t.c_str(), w.texture, w.dst.width, w.dst.height,
+                              range.first, range.second);
+                measure(methods, o.warmup, o.reps, cell, (int)w.H.size());
             }
         }
     }
@@ -333,7 +305,7 @@ void runWarps(const Options& o) {
 // The pyramid build against cv::buildPyramid to the same depth (down to 1x1).
 void runPyramid(const Options& o) {
     for (const std::string& type : o.types) {
-        const cv::Mat tex = makeTexture(o.texture, parseType(type));
+        const cv::Mat tex = bench::makeTexture(o.texture, parseType(type));
         const int depth = mw::Mipmap(tex).levels() - 1;
         std::vector<cv::Mat> cvLevels;
         for (const std::string& t : o.threads) {
@@ -363,13 +335,13 @@ void runPyramid(const Options& o) {
 void runMemory(const Options& o) {
     cv::setNumThreads(std::stoi(o.threads.front()));
     const std::string type = o.types.front();
-    const cv::Mat tex = makeTexture(o.texture, parseType(type));
-    cv::Mat dst(kDst, tex.type());
+    const bench::Workload w = bench::workload(o.workloads.front()[0], o.texture);
+    const cv::Mat tex = bench::makeTexture(w.texture, parseType(type));
+    cv::Mat dst(w.dst, tex.type());
     dst.setTo(0);
-    const cv::Matx33d H = workload(o.workloads.front()[0], o.texture);
     std::vector<cv::Mat> cvLevels;
     int depth = 0; // Mipmap's: halvings down to 1x1
-    for (int n = o.texture; n > 1; n = (n + 1) / 2) ++depth;
+    for (int n = w.texture; n > 1; n = (n + 1) / 2) ++depth;
     const long before = statusKb("VmRSS:");
     if (o.memoryMethod == "mw_mipmap") {
         mw::Mipmap m(tex);
@@ -377,13 +349,13 @@ void runMemory(const Options& o) {
         cv::buildPyramid(tex, cvLevels, depth);
     } else {
         const mw::Mipmap none(cv::Mat(1, 1, tex.type(), cv::Scalar::all(0)));
-        const auto m = warpMethods({o.memoryMethod}, tex, none, H, dst);
+        const auto m = warpMethods({o.memoryMethod}, tex, none, w, dst);
         m[0].run();
     }
     const long peak = statusKb("VmHWM:");
     std::printf("{\"kind\": \"memory\", \"method\": \"%s\", \"workload\": \"%s\", \"type\": \"%s\", \"texture\": %d, "
                 "\"source_bytes\": %zu, \"peak_above_kb\": %ld}\n",
-                o.memoryMethod.c_str(), o.workloads.front().c_str(), type.c_str(), o.texture,
+                o.memoryMethod.c_str(), o.workloads.front().c_str(), type.c_str(), w.texture,
                 tex.total() * tex.elemSize(), peak - before);
 }
 

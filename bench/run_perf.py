@@ -26,14 +26,27 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
 WORKLOADS = {
-    "a": "ground plane, 1 texel per pixel across the bottom, 2.1 x 8 at the top",
-    "b": "document in keystone perspective, about 2x across and 3.3-3.8x down",
-    "c": "uniform 2x shrink per axis (3840x2160 to 1920x1080)",
-    "d": "uniform 2x magnification",
+    "a": "4096^2 ground plane to the horizon -> 1920x1080: 1 texel per pixel across the bottom, 2.1 x 8 at the top",
+    "b": "4096^2 document in keystone perspective -> 1920x1080, about 2x across and 3.3-3.8x down",
+    "c": "augmentation: 512^2 -> 224^2, 200 random perspectives (a crop of 3/4 to all of the side, turned by up "
+         "to 20 degrees, corners moved by up to 8%; fixed seed), one-shot (the pyramid built in every call); "
+         "times per warp",
+    "d": "uniform 2x shrink per axis (3840x2160 to 1920x1080)",
+    "e": "uniform 2x magnification",
 }
+#: issue 17's workloads, where its targets are checked.
+TARGET_WORKLOADS = ["a", "b", "c"]
+#: the workloads of the matrix of every type and thread count (c is timed in the targets' runs).
+MATRIX_WORKLOADS = ["a", "b", "d", "e"]
+THREADED = ["mw_gauss32", "mw_gauss16", "mw_trilinear"]
+AUGMENT_TEXTURE = 512  # bench/workloads.hpp's kAugmentTexture
+AUGMENT_CALLGRIND_WARPS = 20  # of (c)'s 200, under callgrind
 GAUSS = ["mw_gauss16", "mw_gauss32", "mw_gauss64"]
 MATRIX_METHODS = ["cv_linear", "cv_cubic", "cv_lanczos4"] + GAUSS + ["mw_trilinear"]
-HEADLINE_METHODS = MATRIX_METHODS + ["mw_gauss32_pre", "mw_trilinear_pre", "mw_ewa"]
+#: the methods of issue 17's targets, timed on every target workload in one process per workload.
+TARGET_METHODS = ["cv_linear", "cv_cubic", "cv_lanczos4", "mw_gauss32", "mw_gauss16", "mw_trilinear",
+                  "mw_gauss32_pre", "mw_trilinear_pre"]
+HEADLINE_METHODS = TARGET_METHODS + ["mw_ewa"]
 LABELS = {
     "cv_linear": "cv::warpPerspective INTER_LINEAR",
     "cv_cubic": "cv::warpPerspective INTER_CUBIC",
@@ -108,12 +121,12 @@ def cpu_model():
     return platform.processor()
 
 
-def callgrind_ir(exe, method, texture, pattern):
-    """Instructions executed inside `pattern` (a function glob) for one call."""
-    out = os.path.join("/tmp", f"mipwarp_callgrind_{method}.out")
+def callgrind_ir(exe, method, texture, pattern, workload="a", count=0):
+    """Instructions executed inside `pattern` (a function glob) for one call (of the first `count` matrices)."""
+    out = os.path.join("/tmp", f"mipwarp_callgrind_{workload}_{method}.out")
     cmd = ["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", f"--toggle-collect={pattern}",
-           exe, "--texture", str(texture), "--workloads", "a", "--types", "8UC3", "--threads", "1", "--reps", "1",
-           "--warmup", "0", "--methods", method]
+           exe, "--texture", str(texture), "--workloads", workload, "--types", "8UC3", "--threads", "1", "--reps",
+           "1", "--warmup", "0", "--methods", method] + (["--count", str(count)] if count else [])
     log = subprocess.run(cmd, check=True, capture_output=True, text=True).stderr
     shown = " ".join(shlex.quote(display(c)) for c in cmd)
     total = next((int(line.split(":")[-1].strip()) for line in log.splitlines() if "Collected :" in line), None)
@@ -153,9 +166,11 @@ def main():
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "performance.md"))
     ap.add_argument("--texture", type=int, default=4096)
-    ap.add_argument("--reps", type=int, default=5, help="repetitions of the headline cell")
+    ap.add_argument("--reps", type=int, default=5, help="repetitions of the target cells (a) and (b)")
+    ap.add_argument("--augment-reps", type=int, default=3,
+                    help="repetitions of the target cells of (c), each a call of its 200 warps")
     ap.add_argument("--matrix-reps", type=int, default=3, help="repetitions of every other cell")
-    ap.add_argument("--quick", action="store_true", help="headline cell, pyramid and memory only")
+    ap.add_argument("--quick", action="store_true", help="the targets, pyramid and memory only")
     ap.add_argument("--no-python", action="store_true")
     ap.add_argument("--no-callgrind", action="store_true")
     ap.add_argument("--raw", default=os.path.join(ROOT, "docs", "performance.json"),
@@ -178,15 +193,28 @@ def main():
     info = run.json_lines([exe, "--info"])[0]
     info["measured_utc"] = f"{datetime.datetime.utcnow():%Y-%m-%d %H:%M}"
 
-    headline = run.json_lines([exe, *common, "--workloads", "a", "--types", "8UC3", "--threads", "1,2", "--reps",
-                               str(args.reps), "--methods", ",".join(HEADLINE_METHODS)])
+    # The targets' cells: every method in one process per workload group, both thread counts; EWA beside
+    # the default on one thread (its own rows, after the others: `one` finds those first); TRILINEAR in 32FC1.
+    headline = []
+    for workloads, reps in [("a,b", args.reps), ("c", args.augment_reps)]:
+        cell = [exe, *common, "--workloads", workloads, "--reps", str(reps)]
+        headline += run.json_lines(cell + ["--types", "8UC3", "--threads", "1,2", "--methods",
+                                           ",".join(TARGET_METHODS)])
+        headline += run.json_lines(cell + ["--types", "32FC1", "--threads", "1", "--methods",
+                                           "cv_linear,mw_trilinear,mw_trilinear_pre"])
+    for workloads, reps in [("a,b", args.reps), ("c", args.augment_reps)]:
+        headline += [dict(r, set="ewa") for r in run.json_lines(
+            [exe, *common, "--workloads", workloads, "--reps", str(reps), "--types", "8UC3", "--threads", "1",
+             "--methods", "mw_gauss32,mw_ewa"])]
     matrix = []
     if not args.quick:
-        matrix = run.json_lines([exe, *common, "--workloads", "a,b,c,d", "--types", "8UC1,8UC3,8UC4,32FC1",
-                                 "--threads", "1,2", "--reps", str(args.matrix_reps), "--methods",
-                                 ",".join(MATRIX_METHODS)])
-    pyramid = run.json_lines([exe, *common, "--pyramid", "--types", "8UC1,8UC3,8UC4,32FC1", "--threads", "1,2",
-                              "--reps", str(args.reps)])
+        matrix = run.json_lines([exe, *common, "--workloads", ",".join(MATRIX_WORKLOADS), "--types",
+                                 "8UC1,8UC3,8UC4,32FC1", "--threads", "1,2", "--reps", str(args.matrix_reps),
+                                 "--methods", ",".join(MATRIX_METHODS)])
+    pyramid = []
+    for texture, types in [(args.texture, "8UC1,8UC3,8UC4,32FC1"), (AUGMENT_TEXTURE, "8UC3")]:
+        pyramid += run.json_lines([exe, "--texture", str(texture), "--pyramid", "--types", types, "--threads",
+                                   "1,2", "--reps", str(args.reps if texture > AUGMENT_TEXTURE else 50)])
     memory = []
     for method in ["mw_mipmap", "cv_buildPyramid", "cv_linear", "cv_lanczos4", "mw_gauss32", "mw_trilinear"]:
         memory += run.json_lines([exe, *common, "--memory", method, "--workloads", "a", "--types", "8UC3",
@@ -195,13 +223,17 @@ def main():
     python_rows, python_error = [], None
     if not args.no_python:
         try:
-            python_rows = run.json_lines([sys.executable, os.path.join(HERE, "bench_python.py"), "--bench-exe", exe,
-                                          *common, "--workloads", "a", "--types", "8UC3", "--threads", "1,2",
-                                          "--reps", str(args.reps)])
+            bench_python = [sys.executable, os.path.join(HERE, "bench_python.py"), "--bench-exe", exe, *common,
+                            "--types", "8UC3"]
+            python_rows = run.json_lines(bench_python + ["--workloads", "a", "--threads", "1,2", "--reps",
+                                                         str(args.reps)])
+            python_rows += [r for r in run.json_lines(
+                bench_python + ["--workloads", "b,c", "--threads", "1", "--reps", str(args.augment_reps),
+                                "--methods", "cv_linear,mw_gauss32,mw_trilinear"]) if r["kind"] == "python_warp"]
         except subprocess.CalledProcessError as e:
             python_error = (e.stderr or "").strip().splitlines()[-1:] or ["failed"]
 
-    profile = []
+    profile, augment_profile = [], []
     if not args.no_callgrind and shutil.which("valgrind"):
         for method, pattern in [("cv_linear", "cv::warpPerspective*"), ("cv_cubic", "cv::warpPerspective*"),
                                 ("cv_lanczos4", "cv::warpPerspective*"),
@@ -209,7 +241,12 @@ def main():
                                 ("mw_gauss32_pre", "cv::mipwarp::renderWarp*"),
                                 ("mw_trilinear_pre", "cv::mipwarp::renderWarp*")]:
             profile.append((method, *callgrind_ir(exe, method, args.texture, pattern)))
-
+        # Workload (c) one-shot, as a user calls it: the whole entry point, pyramid and validation included.
+        for method in ["cv_linear", "cv_cubic", "cv_lanczos4", "mw_gauss32", "mw_gauss16", "mw_trilinear",
+                       "mw_gauss32_pre", "mw_trilinear_pre"]:
+            pattern = "cv::warpPerspective*" if method.startswith("cv") else "cv::mipwarp::warpPerspective*"
+            ir, shown, top = callgrind_ir(exe, method, args.texture, pattern, "c", AUGMENT_CALLGRIND_WARPS)
+            augment_profile.append((method, ir and ir / AUGMENT_CALLGRIND_WARPS, shown, top))
     peers = []
     if not args.no_python and os.path.isdir(args.quality_cache):
         try:
@@ -218,8 +255,8 @@ def main():
         except subprocess.CalledProcessError as e:
             print("bench_reference.py failed:", (e.stderr or "").strip()[-300:], file=sys.stderr)
     measured = dict(info=info, headline=headline, matrix=matrix, pyramid=pyramid, memory=memory,
-                    python_rows=python_rows, python_error=python_error, profile=profile, peers=peers,
-                    commands=run.commands)
+                    python_rows=python_rows, python_error=python_error, profile=profile,
+                    augment_profile=augment_profile, peers=peers, commands=run.commands)
     os.makedirs(os.path.dirname(args.raw), exist_ok=True)
     with open(args.raw, "w") as f:
         json.dump(measured, f, indent=1)
@@ -264,8 +301,54 @@ def write_readme_table(path, lines):
         f.write(text)
 
 
+def targets_table(headline, pyramid, python_rows):
+    """Issue 17's targets on every target workload: CPU time ratios on one thread in one process (8UC3 but
+    where named), the 2-thread wall speed-up, the pyramid against cv::buildPyramid (a pyrDown chain)."""
+    c1 = lambda m, wl, ty="8UC3", n=1: cpu(headline, method=m, workload=wl, type=ty, threads=n)  # noqa: E731
+    t1 = lambda m, wl, n=1: ms(headline, method=m, workload=wl, type="8UC3", threads=n)  # noqa: E731
+    ewa = [r for r in headline if r.get("set") == "ewa"]
+    pyr = {(r["texture"], r["type"], r["threads"], r["method"]): r["cpu_ms"] for r in pyramid if r["kind"] == "pyramid"}
+    textures = {r["workload"]: r["texture"] for r in headline}
+
+    def row(label, bound, values, ok):
+        cells = [f"{fmt(v, 2)}x {verdict(ok(v))}" if v == v else "n/a" for v in values]
+        return f"| {label} | {bound} | " + " | ".join(cells) + " |"
+
+    per = {wl: {} for wl in TARGET_WORKLOADS}
+    for wl in TARGET_WORKLOADS:
+        v = per[wl]
+        v["g_cubic"] = c1("mw_gauss32", wl) / c1("cv_cubic", wl)
+        v["g_lanczos"] = c1("mw_gauss32", wl) / c1("cv_lanczos4", wl)
+        v["g16_cubic"] = c1("mw_gauss16", wl) / c1("cv_cubic", wl)
+        v["tri_lin"] = c1("mw_trilinear", wl) / c1("cv_linear", wl)
+        v["tri_lin_f"] = c1("mw_trilinear", wl, "32FC1") / c1("cv_linear", wl, "32FC1")
+        v["ewa"] = cpu(ewa, method="mw_ewa", workload=wl) / cpu(ewa, method="mw_gauss32", workload=wl)
+        tex = textures.get(wl)
+        v["pyramid"] = pyr.get((tex, "8UC3", 1, "mw_mipmap"), NAN) / pyr.get((tex, "8UC3", 1, "cv_buildPyramid"), NAN)
+        v["threads"] = min(t1(m, wl) / t1(m, wl, 2) for m in THREADED)
+        py = one(python_rows, kind="python_warp", method="mw_gauss32", workload=wl, threads=1)
+        v["python"] = py["cpu_ms"] / c1("mw_gauss32", wl) if py else NAN
+    L = ["| target | bound | " + " | ".join(f"({wl})" for wl in TARGET_WORKLOADS) + " |",
+         "|---|---|" + "---|" * len(TARGET_WORKLOADS)]
+    for key, label, bound, ok in [
+            ("g_cubic", "default (M=32) / INTER_CUBIC", "<= 2", lambda x: x <= 2),
+            ("g_lanczos", "default (M=32) / INTER_LANCZOS4", "<= 0.6", lambda x: x <= 0.6),
+            ("g16_cubic", "M=16 / INTER_CUBIC", "<= 1.5", lambda x: x <= 1.5),
+            ("tri_lin", "TRILINEAR one-shot / INTER_LINEAR, 8UC3", "<= 1.3", lambda x: x <= 1.3),
+            ("tri_lin_f", "TRILINEAR one-shot / INTER_LINEAR, 32FC1", "<= 2", lambda x: x <= 2),
+            ("ewa", "EWA / default", "<= 2", lambda x: x <= 2),
+            ("pyramid", "Mipmap build / cv::buildPyramid (pyrDown chain), the workload's texture", "<= 0.5",
+             lambda x: x <= 0.5),
+            ("threads", "2 threads' wall speed-up, the least of M=32, M=16, TRILINEAR", ">= 1.9",
+             lambda x: x >= 1.9),
+            ("python", "Python call / C++ call, M=32 (CPU, separate processes)", "within 5%",
+             lambda x: abs(x - 1) <= 0.05)]:
+        L.append(row(label, bound, [per[wl][key] for wl in TARGET_WORKLOADS], ok))
+    return L
+
+
 def write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, peers,
-                 commands):
+                 commands, augment_profile=()):
     L = []
     w = L.append
     w("# Performance")
@@ -285,24 +368,47 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
       f"{info['spin_speedup_at_2']:.2f}x faster on two threads than on one during this run: that is what the "
       "machine gave a second thread, and the bound on any wall-clock speed-up below.")
     w("")
-    w(f"The texture is {args.texture}x{args.texture} uniform noise, the destination 1920x1080, covered completely "
-      "by the texture (the matrices are destination-to-source, used with `WARP_INVERSE_MAP` by both libraries, "
-      "`BORDER_REPLICATE`). The workloads, with the footprint side sqrt(|det J|) in texels that each spans:")
+    w(f"The texture is {args.texture}x{args.texture} uniform noise (512x512 for (c)), the destination 1920x1080 "
+      "(224x224 for (c)), covered completely by the texture (the matrices are destination-to-source, used with "
+      "`WARP_INVERSE_MAP` by both libraries, `BORDER_REPLICATE`). The workloads (bench/workloads.hpp), with the "
+      "footprint side sqrt(|det J|) in texels that each spans:")
     w("")
     scale = {r["workload"]: (r["scale_lo"], r["scale_hi"]) for r in headline + matrix}
     for k, text in WORKLOADS.items():
         lo, hi = scale.get(k, (NAN, NAN))
         w(f"- ({k}) {text}: {fmt(lo, 2)} to {fmt(hi, 2)}")
     w("")
-    w("A 4096-texel texture cannot cover 1920 columns at more than a 2.13x shrink across, so the issue's "
-      "\"3-4x\" (b) is the shrink down the page and its \"4x\" (c) is 4x fewer pixels (2x per axis).")
+    w("")
+    w("## Issue 17's targets on every workload")
+    w("")
+    w(f"On {cpu_model()}, kernels' code path `{info.get('kernels', 'baseline')}`. One thread, one process per "
+      "workload group, CPU-time medians (the wall time of an idle machine; a second thread on this shared machine "
+      "often gets a fraction of a core); the speed-up is of wall time. Workload (c) is timed per warp over calls "
+      "of its 200 warps.")
+    w("")
+    L.extend(targets_table(headline, pyramid, python_rows))
+    w("")
+    w("| workload | type | method | 1 thread wall, ms | CPU, ms | 2 threads wall, ms | / LINEAR | / CUBIC | "
+      "/ LANCZOS4 |")
+    w("|---|---|---|---|---|---|---|---|---|")
+    for wl in TARGET_WORKLOADS:
+        for ty in ["8UC3", "32FC1"]:
+            key = dict(workload=wl, type=ty)
+            base = {m: cpu(headline, method=m, threads=1, **key) for m in ["cv_linear", "cv_cubic", "cv_lanczos4"]}
+            for m in HEADLINE_METHODS:
+                r = one(headline, method=m, threads=1, **key)
+                if not r:
+                    continue
+                w(f"| ({wl}) | {ty} | {LABELS[m]} | {fmt(r['median_ms'], 2)} | {fmt(r['cpu_ms'], 2)} | "
+                  f"{fmt(ms(headline, method=m, threads=2, **key), 2)} | "
+                  + " | ".join(fmt(r["cpu_ms"] / base[b], 2) for b in base) + " |")
     w("")
 
     # Headline and targets.
     cell = dict(workload="a", type="8UC3")
     t1 = lambda m, n=1: ms(headline, method=m, threads=n, **cell)  # noqa: E731
     c1 = lambda m, n=1: cpu(headline, method=m, threads=n, **cell)  # noqa: E731
-    w("## Workload (a), 8UC3, the targets")
+    w("## Workload (a), 8UC3")
     w("")
     w("Wall time and the CPU time of all the process's threads, medians. On this shared machine a thread often "
       "gets a fraction of a core, so the single-thread ratios (and the targets) use the CPU time, which is the "
@@ -319,35 +425,22 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
           f"{fmt(c / c1('cv_lanczos4'), 2)} | {fmt(t1(m, 2))} | {fmt(c1(m, 2))} | {fmt(a / t1(m, 2), 2)} | "
           f"{fmt(c / c1(m, 2), 2)} |")
     w("")
-    pyr = {(r["type"], r["threads"], r["method"]): r["median_ms"] for r in pyramid if r["kind"] == "pyramid"}
-    pyr_cpu = {(r["type"], r["threads"], r["method"]): r["cpu_ms"] for r in pyramid if r["kind"] == "pyramid"}
-    sizes = {r["type"]: r for r in pyramid if r["kind"] == "pyramid_bytes"}
-    build_ratio = pyr_cpu.get(("8UC3", 1, "mw_mipmap"), NAN) / pyr_cpu.get(("8UC3", 1, "cv_buildPyramid"), NAN)
+    pyr = {(r["texture"], r["type"], r["threads"], r["method"]): r["median_ms"] for r in pyramid
+           if r["kind"] == "pyramid"}
+    pyr_cpu = {(r["texture"], r["type"], r["threads"], r["method"]): r["cpu_ms"] for r in pyramid
+               if r["kind"] == "pyramid"}
+    sizes = {r["type"]: r for r in pyramid if r["kind"] == "pyramid_bytes" and r["texture"] == args.texture}
+    build_ratio = (pyr_cpu.get((args.texture, "8UC3", 1, "mw_mipmap"), NAN) /
+                   pyr_cpu.get((args.texture, "8UC3", 1, "cv_buildPyramid"), NAN))
     extra = sizes["8UC3"]["mipmap_extra_bytes"] / sizes["8UC3"]["source_bytes"] if "8UC3" in sizes else NAN
-    threaded = ["mw_gauss32", "mw_gauss16", "mw_trilinear"]
-    speedups = [t1(m) / t1(m, 2) for m in threaded]
-    shares = [c1(m) / c1(m, 2) for m in threaded]
-    w("| target (CPU time, one thread) | measured | |")
+    shares = [c1(m) / c1(m, 2) for m in THREADED]
+    w("| other targets (CPU time, one thread) | measured | |")
     w("|---|---|---|")
-    g16c = c1("mw_gauss16") / c1("cv_cubic")
-    g32l = c1("mw_gauss32") / c1("cv_lanczos4")
-    tril = c1("mw_trilinear") / c1("cv_linear")
-    w(f"| GAUSSIAN M=16 no slower than INTER_CUBIC | {fmt(g16c, 2)}x | {verdict(g16c <= 1)} |")
-    w(f"| GAUSSIAN M=32 no slower than INTER_LANCZOS4 | {fmt(g32l, 2)}x | {verdict(g32l <= 1)} |")
-    w("| GAUSSIAN against INTER_LINEAR, M = 16 / 32 / 64 | " +
-      " / ".join(fmt(c1(m) / c1("cv_linear"), 1) + "x" for m in GAUSS) + " | reported |")
-    w(f"| TRILINEAR at most 2x INTER_LINEAR | {fmt(tril, 2)}x | {verdict(tril <= 2)} |")
-    w(f"| Mipmap at most half of cv::buildPyramid | {fmt(build_ratio, 2)}x | {verdict(build_ratio <= 0.5)} |")
+    w(f"| Mipmap at most half of cv::buildPyramid, {args.texture}^2 | {fmt(build_ratio, 2)}x | "
+      f"{verdict(build_ratio <= 0.5)} |")
     w(f"| Mipmap memory at most 1/3 of the source above it | {fmt(extra, 4)} | {verdict(extra <= 1 / 3 + 1e-12)} |")
-    w(f"| 2 threads at least 1.8x faster than 1 (M=32, M=16, trilinear), wall | "
-      f"{' / '.join(fmt(s, 2) + 'x' for s in speedups)} | {verdict(min(speedups) >= 1.8)} |")
-    w(f"| the same, CPU(1) / CPU(2): the speed-up bound on two free cores is 2x this | "
-      f"{' / '.join(fmt(s, 2) for s in shares)} | {verdict(2 * min(shares) >= 1.8)} |")
-    py = one(python_rows, kind="python_warp", method="mw_gauss32", threads=1, **cell)
-    if py:
-        ratio = py["cpu_ms"] / c1("mw_gauss32")
-        w(f"| Python call within 5% of the C++ call (M=32, CPU time, separate processes) | {fmt(ratio, 3)}x | "
-          f"{verdict(abs(ratio - 1) <= 0.05)} |")
+    w(f"| CPU(1) / CPU(2) (M=32, M=16, trilinear): the speed-up bound on two free cores is 2x this | "
+      f"{' / '.join(fmt(s, 2) for s in shares)} | {verdict(2 * min(shares) >= 1.9)} |")
     w("")
 
     if matrix:
@@ -358,7 +451,7 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
         w("| wl | type | thr | LINEAR | CUBIC | LANCZOS4 | M=16 | M=32 | M=64 | TRILIN | M=16/CUBIC | "
           "M=32/LANCZOS4 | M=16/LIN | M=32/LIN | M=64/LIN | TRILIN/LIN |")
         w("|" + "---|" * 16)
-        for wl in WORKLOADS:
+        for wl in MATRIX_WORKLOADS:
             for ty in ["8UC1", "8UC3", "8UC4", "32FC1"]:
                 for n in (1, 2):
                     t = {m: ms(matrix, method=m, workload=wl, type=ty, threads=n) for m in MATRIX_METHODS}
@@ -374,16 +467,17 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
       "against `cv::buildPyramid` (5x5 Gaussian, its level buffers reused across calls) to the same depth, "
       "down to 1x1.")
     w("")
-    w("| type | threads | Mipmap wall, ms | buildPyramid wall, ms | wall ratio | CPU ratio | "
+    w("| texture | type | threads | Mipmap wall, ms | buildPyramid wall, ms | wall ratio | CPU ratio | "
       "levels above the source / source bytes |")
-    w("|---|---|---|---|---|---|---|")
-    for ty in ["8UC1", "8UC3", "8UC4", "32FC1"]:
+    w("|---|---|---|---|---|---|---|---|")
+    for tex, ty in [(args.texture, t) for t in ["8UC1", "8UC3", "8UC4", "32FC1"]] + [(AUGMENT_TEXTURE, "8UC3")]:
         for n in (1, 2):
-            a, b = pyr.get((ty, n, "mw_mipmap"), NAN), pyr.get((ty, n, "cv_buildPyramid"), NAN)
-            ca, cb = pyr_cpu.get((ty, n, "mw_mipmap"), NAN), pyr_cpu.get((ty, n, "cv_buildPyramid"), NAN)
+            a, b = pyr.get((tex, ty, n, "mw_mipmap"), NAN), pyr.get((tex, ty, n, "cv_buildPyramid"), NAN)
+            ca, cb = pyr_cpu.get((tex, ty, n, "mw_mipmap"), NAN), pyr_cpu.get((tex, ty, n, "cv_buildPyramid"), NAN)
             s = sizes.get(ty)
             frac = s["mipmap_extra_bytes"] / s["source_bytes"] if s else NAN
-            w(f"| {ty} | {n} | {fmt(a)} | {fmt(b)} | {fmt(a / b, 2)} | {fmt(ca / cb, 2)} | {fmt(frac, 4)} |")
+            w(f"| {tex}^2 | {ty} | {n} | {fmt(a, 2)} | {fmt(b, 2)} | {fmt(a / b, 2)} | {fmt(ca / cb, 2)} | "
+              f"{fmt(frac, 4)} |")
     w("")
 
     w("## Peak memory")
@@ -404,20 +498,21 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
         pinfo = one(python_rows, kind="python_info")
         over = one(python_rows, kind="python_call_overhead")
         w(f"`mipwarp.warpPerspective` beside `cv2.warpPerspective` (pip's cv2 {pinfo['cv2']}, its own OpenCV "
-          "build, not the one mipwarp links), workload (a), 8UC3, in one Python process; the C++ column is the "
+          "build, not the one mipwarp links), 8UC3, in one Python process per run (per warp on (c)); the C++ column is the "
           "C++ harness's run above. The destination array is filled in place and returned "
           f"({'checked' if py and py['dst_returned_in_place'] else 'not the case'}: `np.shares_memory`), the "
           "source is wrapped without a copy, and the fixed cost of a call (a 1x1 warp of a prebuilt Mipmap) is "
           f"{fmt(over['median_us'])} us.")
         w("")
-        w("| method | threads | Python wall, ms | Python CPU, ms | C++ wall, ms | C++ CPU, ms | CPU Python / C++ |")
-        w("|---|---|---|---|---|---|---|")
+        w("| workload | method | threads | Python wall, ms | Python CPU, ms | C++ wall, ms | C++ CPU, ms | "
+          "CPU Python / C++ |")
+        w("|---|---|---|---|---|---|---|---|")
         for r in by(python_rows, kind="python_warp"):
             # pip's cv2 is another OpenCV build than the C++ harness's: no C++ column for it.
-            key = dict(method=r["method"], threads=r["threads"], **cell)
+            key = dict(method=r["method"], threads=r["threads"], workload=r["workload"], type=r["type"])
             cw, cc = (ms(headline, **key), cpu(headline, **key)) if r["method"].startswith("mw") else (NAN, NAN)
-            w(f"| {r['method']} | {r['threads']} | {fmt(r['median_ms'])} | {fmt(r['cpu_ms'])} | {fmt(cw)} | "
-              f"{fmt(cc)} | {fmt(r['cpu_ms'] / cc, 3)} |")
+            w(f"| ({r['workload']}) | {r['method']} | {r['threads']} | {fmt(r['median_ms'], 2)} | "
+              f"{fmt(r['cpu_ms'], 2)} | {fmt(cw, 2)} | {fmt(cc, 2)} | {fmt(r['cpu_ms'] / cc, 3)} |")
     else:
         w(f"Not run ({' '.join(python_error) if python_error else 'disabled'}).")
     w("")
@@ -476,6 +571,30 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
                 w(f"| {n / (1920 * 1080):.0f} | {share} | `{name}` |")
             w("")
 
+    if augment_profile:
+        w("## Instruction counts of workload (c), one-shot")
+        w("")
+        w(f"Instructions per warp inside the entry point (`--toggle-collect`: `cv::warpPerspective` or "
+          f"`cv::mipwarp::warpPerspective`, so mipwarp's include its validation, pyramid and set-up), the first "
+          f"{AUGMENT_CALLGRIND_WARPS} of (c)'s matrices, 8UC3, one thread; `_pre` warps a Mipmap built beforehand.")
+        w("")
+        w("| method | instructions per warp | per destination pixel | / INTER_LINEAR |")
+        w("|---|---|---|---|")
+        lin = next((ir for m, ir, _, _ in augment_profile if m == "cv_linear"), None)
+        for m, ir, _, _ in augment_profile:
+            w(f"| {m} | {ir:,.0f} | {ir / 224 ** 2:.0f} | {ir / lin:.2f} |" if ir and lin else f"| {m} | n/a | | |")
+        w("")
+        for m, ir, _, top in augment_profile:
+            if m not in ("mw_gauss32", "mw_trilinear") or not ir:
+                continue
+            w(f"Where {m} spends its instructions on (c) (own instructions per function, per warp):")
+            w("")
+            w("| instructions per warp | share | function |")
+            w("|---|---|---|")
+            for n, share, name in top:
+                w(f"| {n / AUGMENT_CALLGRIND_WARPS:,.0f} | {share} | `{name}` |")
+            w("")
+
     w("## What bounds the missed targets")
     w("")
     total = {m: ir for m, ir, _, _ in profile if ir}
@@ -501,7 +620,7 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
       "at level 0 but for the top rows (they hold at most 17 texels), so M = 16 reads almost what M = 32 reads: its groups alone take about 500 "
       f"instructions per pixel against INTER_CUBIC's {ipp('cv_cubic')} in all, out of reach for a filter that "
       "reads the whole footprint.")
-    pyr_ms = pyr_cpu.get(("8UC3", 1, "mw_mipmap"), NAN)
+    pyr_ms = pyr_cpu.get((args.texture, "8UC3", 1, "mw_mipmap"), NAN)
     w(f"- **FILTER_TRILINEAR** one call costs {fmt(c1('mw_trilinear') / c1('cv_linear'), 2)}x INTER_LINEAR, "
       f"the warp alone {fmt(c1('mw_trilinear_pre') / c1('cv_linear'), 2)}x (a Mipmap built beforehand): the "
       f"row kernel (src/trilinear_rows.hpp, four pixels at a time) executes {ipp('mw_trilinear_pre')} "
@@ -517,7 +636,7 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
     for m in ["mw_gauss32", "mw_trilinear"]:
         cells = [(ms(matrix, method=m, workload=wl, type=ty, threads=1) /
                   ms(matrix, method=m, workload=wl, type=ty, threads=2), wl, ty)
-                 for wl in WORKLOADS for ty in ["8UC1", "8UC3", "8UC4", "32FC1"]]
+                 for wl in MATRIX_WORKLOADS for ty in ["8UC1", "8UC3", "8UC4", "32FC1"]]
         cells = [c for c in cells if c[0] == c[0]]
         if cells:
             b = max(cells)
@@ -538,7 +657,7 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
     w("")
     for c in commands:
         w(f"    {c}")
-    for _, _, c, _ in profile:
+    for _, _, c, _ in list(profile) + list(augment_profile):
         w(f"    {c}")
     w("")
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
