@@ -45,14 +45,14 @@ void warpWith(Method m, const Src& src, cv::Mat& dst, const cv::Matx33d& H, cv::
                         paramsOf(m));
 }
 
-//! The fixed cost of a call: a 4x4 destination from an 8x8 8UC3 source, a 2x shrink.
+//! The fixed cost of a call: one warp of workload (t), an 8x8 8UC3 source to 4x4.
 void BM_TinyCall(benchmark::State& state) {
     cv::setNumThreads(1);
     const Method m = (Method)state.range(0);
-    const cv::Mat tex = bench::makeTexture(8, CV_8UC3);
-    const cv::Matx33d H(2, 0, 0.5, 0, 2, 0.5, 0, 0, 1);
+    const bench::Workload w = bench::workload('t', 0);
+    const cv::Mat tex = bench::makeTexture(w.texture, CV_8UC3);
     cv::Mat dst;
-    for (auto _ : state) warpWith(m, tex, dst, H, cv::Size(4, 4));
+    for (auto _ : state) warpWith(m, tex, dst, w.H[0], w.dst);
     state.SetLabel(kMethodNames[m]);
 }
 BENCHMARK(BM_TinyCall)->DenseRange(CV_LINEAR, MW_EWA);
@@ -61,10 +61,10 @@ BENCHMARK(BM_TinyCall)->DenseRange(CV_LINEAR, MW_EWA);
 void BM_TinyCallPrebuilt(benchmark::State& state) {
     cv::setNumThreads(1);
     const Method m = (Method)state.range(0);
-    const mw::Mipmap pyramid(bench::makeTexture(8, CV_8UC3));
-    const cv::Matx33d H(2, 0, 0.5, 0, 2, 0.5, 0, 0, 1);
+    const bench::Workload w = bench::workload('t', 0);
+    const mw::Mipmap pyramid(bench::makeTexture(w.texture, CV_8UC3));
     cv::Mat dst;
-    for (auto _ : state) warpWith(m, pyramid, dst, H, cv::Size(4, 4));
+    for (auto _ : state) warpWith(m, pyramid, dst, w.H[0], w.dst);
     state.SetLabel(kMethodNames[m]);
 }
 BENCHMARK(BM_TinyCallPrebuilt)->DenseRange(MW_GAUSS32, MW_EWA);

@@ -6,9 +6,9 @@
 // each per round, so that the load of a shared machine falls on all of them
 // alike and the ratios stay meaningful when the absolute times do not. The
 // workloads are those of bench/workloads.hpp; a call of workload (c) warps its
-// 200 matrices, and the times printed are per warp.
+// 200 matrices, one of (t) its 1000, and the times printed are per warp.
 //
-//   mipwarp_bench [--texture N] [--workloads a,b,c,d,e] [--types 8UC1,8UC3,8UC4,32FC1]
+//   mipwarp_bench [--texture N] [--workloads a,b,c,d,e,t] [--types 8UC1,8UC3,8UC4,32FC1]
 //                 [--threads 1,2] [--methods cv_linear,...,mw_gauss32] [--reps R] [--warmup W] [--count N]
 //   mipwarp_bench --pyramid [--texture N] [--types ...] [--threads ...] [--reps R]
 //   mipwarp_bench --memory METHOD [--texture N] [--workloads a] [--types 8UC3]
@@ -151,8 +151,8 @@ void measure(const std::vector<Method>& methods, int warmup, int reps, const std
         }
     for (size_t m = 0; m < methods.size(); ++m) {
         const auto& t = times[m];
-        std::printf("{%s, \"method\": \"%s\", \"median_ms\": %.3f, \"min_ms\": %.3f, \"max_ms\": %.3f, "
-                    "\"cpu_ms\": %.4f, \"reps\": %d, \"warps_per_call\": %d}\n",
+        std::printf("{%s, \"method\": \"%s\", \"median_ms\": %.6f, \"min_ms\": %.6f, \"max_ms\": %.6f, "
+                    "\"cpu_ms\": %.6f, \"reps\": %d, \"warps_per_call\": %d}\n",
                     cell.c_str(), methods[m].name.c_str(), 1e3 * median(t), 1e3 * *std::min_element(t.begin(), t.end()),
                     1e3 * *std::max_element(t.begin(), t.end()), 1e3 * median(cpu[m]), reps, calls);
         std::fflush(stdout);

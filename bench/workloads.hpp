@@ -58,6 +58,9 @@ inline std::vector<cv::Matx33d> augmentations(int n) {
     return out;
 }
 
+//! The 2x shrink of workload (t): destination pixel x at source 2 x + 1/2.
+inline cv::Matx33d tinyShrink() { return cv::Matx33d(2, 0, 0.5, 0, 2, 0.5, 0, 0, 1); }
+
 //! A workload by name; `n` is the texture side of (a), (b), (d) and (e),
 //! whose quads are drawn for 4096 and scale with it.
 inline Workload workload(char name, int n) {
@@ -79,6 +82,8 @@ inline Workload workload(char name, int n) {
     case 'e': // a uniform 2x magnification
         src = {{1000, 1000}, {1960, 1000}, {1960, 1540}, {1000, 1540}};
         break;
+    case 't': // the fixed cost of a call: 1000 warps of an 8x8 texture to 4x4, a 2x shrink
+        return Workload{name, 8, cv::Size(4, 4), std::vector<cv::Matx33d>(1000, tinyShrink())};
     default: throw std::runtime_error(std::string("unknown workload ") + name);
     }
     for (auto& p : src) p = p * s;
