@@ -43,23 +43,26 @@ TEST(Mipmap, EightBitLevelRoundsTheMean) {
         }
 }
 
-// Every channel count on its own path (cv::resize's exact 2x for 1, 3 and 4
-// channels, mipwarp's loop for 2), wide enough for vector loops and their
-// tails, with an odd last column and row.
+// Every channel count on both paths of a level, cv::resize's exact 2x (1, 3
+// and 4 channels, level 1 here) and mipwarp's loop (2 channels, and small
+// integer levels: level 2 but for 4 channels), wide enough for vector loops
+// and their tails; at 75x17 all but the last column and row of levels 1 and 2
+// have four equal children.
 TEST(Mipmap, EightBitLevelRoundsTheMeanInEveryChannelCount) {
     for (int cn = 1; cn <= 4; ++cn) {
-        const cv::Mat src = randomImage(cv::Size(75, 9), CV_8UC(cn));
-        const mw::Mipmap pyr(src);
-        const cv::Mat& level = pyr.level(1);
-        for (int y = 0; y < 4; ++y)
-            for (int x = 0; x < 37; ++x)
-                for (int c = 0; c < cn; ++c) {
-                    const auto at = [&](int r, int col) { return (int)src.ptr<uchar>(r)[col * cn + c]; };
-                    const int sum = at(2 * y, 2 * x) + at(2 * y, 2 * x + 1) + at(2 * y + 1, 2 * x) +
-                                    at(2 * y + 1, 2 * x + 1);
-                    ASSERT_EQ((int)level.ptr<uchar>(y)[x * cn + c], (sum + 2) / 4)
-                        << cn << " channels, texel " << x << ", " << y << " channel " << c;
-                }
+        const mw::Mipmap pyr(randomImage(cv::Size(75, 17), CV_8UC(cn)));
+        for (int k = 1; k <= 2; ++k) {
+            const cv::Mat &below = pyr.level(k - 1), &level = pyr.level(k);
+            for (int y = 0; y < level.rows - 1; ++y)
+                for (int x = 0; x < level.cols - 1; ++x)
+                    for (int c = 0; c < cn; ++c) {
+                        const auto at = [&](int r, int col) { return (int)below.ptr<uchar>(r)[col * cn + c]; };
+                        const int sum = at(2 * y, 2 * x) + at(2 * y, 2 * x + 1) + at(2 * y + 1, 2 * x) +
+                                        at(2 * y + 1, 2 * x + 1);
+                        ASSERT_EQ((int)level.ptr<uchar>(y)[x * cn + c], (sum + 2) / 4)
+                            << cn << " channels, level " << k << ", texel " << x << ", " << y << " channel " << c;
+                    }
+        }
     }
 }
 

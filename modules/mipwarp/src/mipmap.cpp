@@ -52,24 +52,30 @@ inline T mean4(T a, T b, T c, T d) {
     else return ((a + b) + (c + d)) * T(0.25);
 }
 
-// The equal-children block for two channels, which cv::resize's exact 2x path
-// leaves out (it falls back to generic area weights that round differently).
+// The equal-children block in a plain loop: for two channels, which
+// cv::resize's exact 2x path leaves out (it falls back to generic area weights
+// that round differently), and for small integer levels, where a call of
+// cv::resize costs more than its texels (about 2000 instructions, callgrind).
 template <typename T>
-void equalBlockTwoChannels(const Mat& src, Mat& dst, int evenCols, int evenRows) {
+void equalBlock(const Mat& src, Mat& dst, int evenCols, int evenRows) {
+    const int cn = src.channels();
     for (int y = 0; y < evenRows; ++y) {
         const T* s0 = src.ptr<T>(2 * y);
         const T* s1 = src.ptr<T>(2 * y + 1);
         T* d = dst.ptr<T>(y);
-        for (int i = 0; i < 2 * evenCols; ++i) {
-            const int j = 2 * (i & ~1) + (i & 1); // first child's element of output element i
-            d[i] = mean4<T>(s0[j], s0[j + 2], s1[j], s1[j + 2]);
+        for (int i = 0; i < cn * evenCols; ++i) {
+            const int j = 2 * i - i % cn; // first child's element of output element i
+            d[i] = mean4<T>(s0[j], s0[j + cn], s1[j], s1[j + cn]);
         }
     }
 }
 
+//! Below this many elements (parents times channels) an integer level takes equalBlock.
+constexpr int kSmallLevel = 256;
+
 template <typename T>
-void finishLevel(const Mat& src, Mat& dst, int evenCols, int evenRows, int span, Size full) {
-    if (src.channels() == 2) equalBlockTwoChannels<T>(src, dst, evenCols, evenRows);
+void finishLevel(const Mat& src, Mat& dst, int evenCols, int evenRows, int span, Size full, bool byResize) {
+    if (!byResize) equalBlock<T>(src, dst, evenCols, evenRows);
     for (int y = 0; y < dst.rows; ++y)
         for (int x = y < evenRows ? evenCols : 0; x < dst.cols; ++x) weightedTexel<T>(src, dst, x, y, span, full);
 }
@@ -93,24 +99,25 @@ void downsampleByChannel(const Mat& src, Mat& dst, int span, Size full) {
 // Where a parent's four children cover equal areas its texel is their plain
 // mean, which is what cv::resize computes with INTER_AREA at an exact 2x
 // (vectorised, and for integer types rounded as (a + b + c + d + 2) >> 2);
-// the odd last column and row weigh their children by area.
-// Two-channel images take a plain loop (see equalBlockTwoChannels).
+// the odd last column and row weigh their children by area. Two-channel
+// images and small integer levels take equalBlock.
 void downsample(const Mat& src, Mat& dst, int span, Size full) {
     if (src.channels() > 4) return downsampleByChannel(src, dst, span, full);
     dst.create((src.rows + 1) / 2, (src.cols + 1) / 2, src.type());
-    const int evenCols = evenParents(src.cols, span, full.width);
     const int evenRows = evenParents(src.rows, span, full.height);
-    if (evenCols > 0 && evenRows > 0 && src.channels() != 2) {
+    const int evenCols = evenRows > 0 ? evenParents(src.cols, span, full.width) : 0;
+    const bool integer = src.depth() == CV_8U || src.depth() == CV_16U || src.depth() == CV_16S;
+    const bool byResize = src.channels() != 2 && !(integer && evenCols * evenRows * src.channels() < kSmallLevel);
+    if (byResize && evenCols > 0) {
         Mat inner = dst(Rect(0, 0, evenCols, evenRows));
         resize(src(Rect(0, 0, 2 * evenCols, 2 * evenRows)), inner, inner.size(), 0, 0, INTER_AREA);
     }
-    const int cols = evenRows > 0 ? evenCols : 0;
     switch (src.depth()) {
-    case CV_8U: return finishLevel<uchar>(src, dst, cols, evenRows, span, full);
-    case CV_16U: return finishLevel<ushort>(src, dst, cols, evenRows, span, full);
-    case CV_16S: return finishLevel<short>(src, dst, cols, evenRows, span, full);
-    case CV_32F: return finishLevel<float>(src, dst, cols, evenRows, span, full);
-    default: return finishLevel<double>(src, dst, cols, evenRows, span, full);
+    case CV_8U: return finishLevel<uchar>(src, dst, evenCols, evenRows, span, full, byResize);
+    case CV_16U: return finishLevel<ushort>(src, dst, evenCols, evenRows, span, full, byResize);
+    case CV_16S: return finishLevel<short>(src, dst, evenCols, evenRows, span, full, byResize);
+    case CV_32F: return finishLevel<float>(src, dst, evenCols, evenRows, span, full, byResize);
+    default: return finishLevel<double>(src, dst, evenCols, evenRows, span, full, byResize);
     }
 }
 
@@ -118,8 +125,11 @@ void downsample(const Mat& src, Mat& dst, int span, Size full) {
 
 Mipmap::Mipmap(InputArray src) {
     checkSource(src, "Mipmap: src");
+    const Size full = src.size();
+    int count = 1; // levels down to 1x1
+    for (int side = std::max(full.width, full.height); side > 1; side = (side + 1) / 2) ++count;
+    levels_.reserve(count);
     levels_.push_back(src.getMat());
-    const Size full = levels_[0].size();
     for (int span = 1; levels_.back().cols > 1 || levels_.back().rows > 1; span *= 2) {
         Mat next;
         downsample(levels_.back(), next, span, full);
