@@ -7,10 +7,12 @@ add_executable(mipwarp_test
   test_remap.cpp
   test_reliability.cpp
   test_fast_paths.cpp
+  test_kernel_paths.cpp
   test_cv2_parity.cpp
 )
 target_link_libraries(mipwarp_test PRIVATE mipwarp GTest::gtest_main)
-# test_fast_paths.cpp compares internal vector kernels with their scalar references.
+# test_fast_paths.cpp compares internal vector kernels with their scalar references,
+# test_kernel_paths.cpp every build of them (kernel_builds.hpp) with the scalar one.
 target_include_directories(mipwarp_test PRIVATE ${PROJECT_SOURCE_DIR}/modules/mipwarp/src)
 target_link_libraries(mipwarp_test PRIVATE glm::glm)
 target_compile_options(mipwarp_test PRIVATE -Wall -Wextra)

@@ -132,7 +132,7 @@ TEST(FastPaths, CoverageRowWeightsMatchTheReferenceKernel) {
             for (int stride = 1; stride <= 3; ++stride) {
                 const int count = rng.uniform(1, 40), u0 = cvFloor(centre.x) - rng.uniform(0, 20);
                 const float v = (float)(cvFloor(centre.y) + rng.uniform(-6, 7));
-                float fast[44], reference[44];
+                float fast[64], reference[64]; // room for count rounded up to any build's vector
                 edges.weightRow(v, u0, stride, count, profile, fast);
                 simd::weightRowOneByOne(edges, v, u0, stride, count, profile, reference);
                 for (int t = 0; t < count; ++t) ASSERT_EQ(fast[t], reference[t]) << "quad " << n << " texel " << t;

@@ -1,6 +1,8 @@
 // Sums of texels read straight from a level's rows in vector registers: the
-// interior taps of a reconstruction (InteriorSum) and the Gaussian's blocks
-// of four texels (BlockSum), each doing the scalar sum's arithmetic per channel.
+// interior taps of a reconstruction (InteriorSum, OpenCV's 128-bit
+// intrinsics) and the Gaussian's blocks of texels in groups as wide as the
+// build's vectors (BlockSum, Highway), each doing the scalar sum's
+// arithmetic per channel.
 #include "level_access.hpp"
 
 #include <opencv2/core/hal/intrin.hpp>
@@ -69,133 +71,146 @@ struct InteriorSum<uchar, CN, true> {
     }
 };
 
+namespace hn = ::hwy::HWY_NAMESPACE;
+
+//! The block kernels' vectors of floats, as wide as the build's registers: 4
+//! lanes on SSE4, 8 on AVX2, 16 on AVX3, 1 on SCALAR.
+using BlockD = hn::ScalableTag<float>;
+using BlockV = hn::Vec<BlockD>;
+constexpr int kBlockLanes = (int)hn::MaxLanes(BlockD());
+
+//! A group of the block kernel: kGroupCols neighbours along a row on each of
+//! kGroupRows rows, lane l at column l % kGroupCols of row l / kGroupCols.
+//! Footprints at their level are mostly 5-8 texels wide (M = 32), so a
+//! vector wider than 8 lanes takes two rows rather than idle lanes.
+constexpr int kGroupCols = kBlockLanes < 8 ? kBlockLanes : 8;
+constexpr int kGroupRows = kBlockLanes / kGroupCols;
+static_assert(kGroupRows <= 2, "a group spans one or two rows");
+
 //! The lanes of v added up in lane order, the order every BlockSum keeps.
-inline float sumOfFourLanes(v_float32x4 v) {
-    float l[4];
-    v_store(l, v);
-    return ((l[0] + l[1]) + l[2]) + l[3];
+inline float sumOfLanes(BlockV v) {
+    float l[kBlockLanes];
+    hn::StoreU(v, BlockD(), l);
+    float sum = l[0];
+    for (int t = 1; t < kBlockLanes; ++t) sum += l[t];
+    return sum;
 }
 
-//! The weighted sum of a block of texels inside the image, taken as groups of
-//! four neighbours along a row with one partial sum per place in the group:
-//! four independent chains of additions instead of one, added up in a fixed
-//! order at the end, the same arithmetic per channel for any channel count.
-//! The generic form skips texels of weight 0, since 0 * NaN is NaN. Terms
-//! are relative to the accumulator's reference (kRelativeSums).
+//! Vector v of a group's values of type V, CN to a texel, in group order:
+//! the group's rows, CN kGroupCols values each, read as one sequence.
+template <typename V, int CN>
+HWY_INLINE hn::Vec<hn::Rebind<V, BlockD>> loadGroup(const V* const* rows, int v) {
+    const hn::Rebind<V, BlockD> d;
+    if constexpr (kGroupRows == 1) {
+        return hn::LoadU(d, rows[0] + v * kBlockLanes);
+    } else {
+        // Each half of the vector lies on one row: kGroupCols values, CN of
+        // them to a row. (Combine unqualified, found at instantiation: the
+        // one-lane build has none.)
+        const hn::Half<decltype(d)> dh;
+        const int lo = 2 * v, hi = 2 * v + 1;
+        return Combine(d, hn::LoadU(dh, rows[hi / CN] + (hi % CN) * kGroupCols),
+                           hn::LoadU(dh, rows[lo / CN] + (lo % CN) * kGroupCols));
+    }
+}
+
+//! The weighted sum of a block of texels inside the image, taken in groups
+//! (kGroupCols x kGroupRows) with one partial sum per place in the group:
+//! independent chains of additions instead of one, added up in place order
+//! at the end, the same arithmetic per channel for any channel count. The
+//! generic form skips texels of weight 0, since 0 * NaN is NaN. Terms are
+//! relative to the accumulator's reference (kRelativeSums).
 template <typename T, int CN>
 struct BlockSum {
     using WT = WorkType<T>;
     const WT* ref;
-    WT part[4][CN] = {};
-    v_float32x4 weight = v_setzero_f32();
+    WT part[kBlockLanes][CN] = {};
+    BlockV weight = hn::Zero(BlockD());
 
     explicit BlockSum(const Accumulator<T, CN>& acc) : ref(acc.ref) {}
-    //! The four texels at `texels` with weights w.
-    void add(const T* texels, v_float32x4 w) {
-        weight = weight + w;
-        float ws[4];
-        v_store(ws, w);
-        for (int t = 0; t < 4; ++t)
-            if (ws[t] != 0)
-                for (int c = 0; c < CN; ++c) part[t][c] += (WT)ws[t] * ((WT)texels[t * CN + c] - ref[c]);
+    //! The group's texels, from the group's first column on each of its rows, with weights w.
+    void add(const T* const* rows, BlockV w) {
+        weight = hn::Add(weight, w);
+        float ws[kBlockLanes];
+        hn::StoreU(w, BlockD(), ws);
+        for (int t = 0; t < kBlockLanes; ++t)
+            if (ws[t] != 0) {
+                const T* texel = rows[t / kGroupCols] + (t % kGroupCols) * CN;
+                for (int c = 0; c < CN; ++c) part[t][c] += (WT)ws[t] * ((WT)texel[c] - ref[c]);
+            }
     }
     void addTo(Accumulator<T, CN>& acc) const {
-        for (int c = 0; c < CN; ++c) acc.sum[c] += ((part[0][c] + part[1][c]) + part[2][c]) + part[3][c];
-        acc.weight += sumOfFourLanes(weight);
+        for (int c = 0; c < CN; ++c) {
+            WT sum = part[0][c];
+            for (int t = 1; t < kBlockLanes; ++t) sum += part[t][c];
+            acc.sum[c] += sum;
+        }
+        acc.weight += sumOfLanes(weight);
     }
 };
 
-//! One channel of 8-bit or float texels: the group's four texels are one
-//! vector, lane t the partial sum of place t. A float texel of weight 0 adds
-//! exactly 0, as in the generic form, whatever its value (an 8-bit one is
-//! never NaN, so it needs no select); float terms are relative to the
-//! reference, 8-bit ones plain (kRelativeSums).
-template <typename T>
-struct OneChannelBlockSum {
-    v_float32x4 ref, part = v_setzero_f32(), weight = v_setzero_f32();
-
-    explicit OneChannelBlockSum(const Accumulator<T, 1>& acc) : ref(v_setall_f32(acc.ref[0])) {}
-    void add(const T* texels, v_float32x4 w) {
-        weight = weight + w;
-        if constexpr (std::is_same<T, float>::value)
-            part = part + v_select(w != v_setzero_f32(), w * (v_load(texels) - ref), v_setzero_f32());
-        else
-            part = part + w * loadFourBytes(texels);
-    }
-    void addTo(Accumulator<T, 1>& acc) const {
-        acc.sum[0] += sumOfFourLanes(part);
-        acc.weight += sumOfFourLanes(weight);
-    }
-};
+//! One channel of float texels: the group's texels are one vector, lane t
+//! the partial sum of place t. A texel of weight 0 adds exactly 0, as in the
+//! generic form, whatever its value.
 template <>
-struct BlockSum<uchar, 1> : OneChannelBlockSum<uchar> {
-    using OneChannelBlockSum::OneChannelBlockSum;
-};
-template <>
-struct BlockSum<float, 1> : OneChannelBlockSum<float> {
-    using OneChannelBlockSum::OneChannelBlockSum;
+struct BlockSum<float, 1> {
+    BlockV ref, part = hn::Zero(BlockD()), weight = hn::Zero(BlockD());
+
+    explicit BlockSum(const Accumulator<float, 1>& acc) : ref(hn::Set(BlockD(), acc.ref[0])) {}
+    void add(const float* const* rows, BlockV w) {
+        const BlockD d;
+        weight = hn::Add(weight, w);
+        const BlockV term = hn::Mul(w, hn::Sub(loadGroup<float, 1>(rows, 0), ref));
+        part = hn::Add(part, hn::IfThenElseZero(hn::Ne(w, hn::Zero(d)), term));
+    }
+    void addTo(Accumulator<float, 1>& acc) const {
+        acc.sum[0] += sumOfLanes(part);
+        acc.weight += sumOfLanes(weight);
+    }
 };
 
-//! 8-bit texels of 3 or 4 channels: a texel's channels in one vector, lane c
-//! doing the generic form's arithmetic for channel c.
+//! 8-bit texels of 1 to 4 channels (plain sums, kRelativeSums; never NaN, so
+//! no select): the group's CN kBlockLanes bytes as CN vectors, lane l of
+//! vector v holding byte b = v kBlockLanes + l, that is place b / CN and
+//! channel b % CN, times the weights spread to match; each byte's product
+//! is the generic form's, and the places are summed in order at the end.
 template <int CN>
-struct WideBlockSum {
-    v_float32x4 part[4] = {v_setzero_f32(), v_setzero_f32(), v_setzero_f32(), v_setzero_f32()};
-    v_float32x4 weight = v_setzero_f32();
+struct BlockSum<uchar, CN> {
+    using Spread = decltype(hn::SetTableIndices(BlockD(), (const int32_t*)nullptr));
+    BlockV part[CN];
+    BlockV weight = hn::Zero(BlockD());
+    Spread spread[CN]; //!< lane l of vector v takes the weight of place (v kBlockLanes + l) / CN
 
-    explicit WideBlockSum(const Accumulator<uchar, CN>&) {}
-
-    void add(const uchar* texels, v_float32x4 w) {
-        weight = weight + w;
-        part[0] = part[0] + v_broadcast_element<0>(w) * loadFourBytes(texels);
-        part[1] = part[1] + v_broadcast_element<1>(w) * loadFourBytes(texels + CN);
-        part[2] = part[2] + v_broadcast_element<2>(w) * loadFourBytes(texels + 2 * CN);
-        part[3] = part[3] + v_broadcast_element<3>(w) * loadFourBytes(texels + 3 * CN);
+    static_assert(!kRelativeSums<uchar>, "8-bit sums are plain");
+    explicit BlockSum(const Accumulator<uchar, CN>&) {
+        for (int v = 0; v < CN; ++v) {
+            int32_t place[kBlockLanes];
+            for (int l = 0; l < kBlockLanes; ++l) place[l] = (v * kBlockLanes + l) / CN;
+            spread[v] = hn::SetTableIndices(BlockD(), place);
+            part[v] = hn::Zero(BlockD());
+        }
+    }
+    void add(const uchar* const* rows, BlockV w) {
+        const BlockD d;
+        const hn::Rebind<int32_t, BlockD> di;
+        weight = hn::Add(weight, w);
+        for (int v = 0; v < CN; ++v) {
+            const BlockV spreadW = CN == 1 ? w : hn::TableLookupLanes(w, spread[v]);
+            const BlockV texels = hn::ConvertTo(d, hn::PromoteTo(di, loadGroup<uchar, CN>(rows, v)));
+            part[v] = hn::Add(part[v], hn::Mul(spreadW, texels));
+        }
     }
     void addTo(Accumulator<uchar, CN>& acc) const {
-        float lanes[4];
-        v_store(lanes, ((part[0] + part[1]) + part[2]) + part[3]);
-        for (int c = 0; c < CN; ++c) acc.sum[c] += lanes[c];
-        acc.weight += sumOfFourLanes(weight);
+        float f[CN * kBlockLanes];
+        for (int v = 0; v < CN; ++v) hn::StoreU(part[v], BlockD(), f + v * kBlockLanes);
+        for (int c = 0; c < CN; ++c) {
+            float sum = f[c];
+            for (int t = 1; t < kBlockLanes; ++t) sum += f[CN * t + c];
+            acc.sum[c] += sum;
+        }
+        acc.weight += sumOfLanes(weight);
     }
 };
-template <>
-struct BlockSum<uchar, 4> : WideBlockSum<4> {
-    using WideBlockSum::WideBlockSum;
-};
-
-#if CV_SSE2
-//! 8-bit texels of 3 channels: the group's 12 bytes as three vectors, lane l
-//! of vector v holding byte 4 v + l, that is place (4 v + l) / 3 and channel
-//! (4 v + l) % 3, times the weights spread to match; the places are summed
-//! apart as in the generic form. Its 16-byte load reaches past the group (GaussianFilter::blockEnd).
-template <>
-struct BlockSum<uchar, 3> {
-    v_float32x4 part[3] = {v_setzero_f32(), v_setzero_f32(), v_setzero_f32()};
-    v_float32x4 weight = v_setzero_f32();
-
-    explicit BlockSum(const Accumulator<uchar, 3>&) {}
-
-    void add(const uchar* texels, v_float32x4 w) {
-        weight = weight + w;
-        v_uint16x8 lo, hi;
-        v_expand(v_load(texels), lo, hi);
-        v_uint32x4 b0, b1, b2, b3;
-        v_expand(lo, b0, b1);
-        v_expand(hi, b2, b3);
-        const __m128 x = w.val;
-        part[0] = part[0] + v_cvt_f32(v_reinterpret_as_s32(b0)) * v_float32x4(_mm_shuffle_ps(x, x, _MM_SHUFFLE(1, 0, 0, 0)));
-        part[1] = part[1] + v_cvt_f32(v_reinterpret_as_s32(b1)) * v_float32x4(_mm_shuffle_ps(x, x, _MM_SHUFFLE(2, 2, 1, 1)));
-        part[2] = part[2] + v_cvt_f32(v_reinterpret_as_s32(b2)) * v_float32x4(_mm_shuffle_ps(x, x, _MM_SHUFFLE(3, 3, 3, 2)));
-    }
-    void addTo(Accumulator<uchar, 3>& acc) const {
-        float f[12];
-        for (int v = 0; v < 3; ++v) v_store(f + 4 * v, part[v]);
-        for (int c = 0; c < 3; ++c) acc.sum[c] += ((f[c] + f[3 + c]) + f[6 + c]) + f[9 + c];
-        acc.weight += sumOfFourLanes(weight);
-    }
-};
-#endif
 
 MIPWARP_SIMD_END
 

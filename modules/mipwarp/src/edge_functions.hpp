@@ -1,6 +1,7 @@
 // The edge functions of Eqs. 4-5 that weigh FILTER_GAUSSIAN's texels: the
 // paper's inside test and distance (EdgeRatios, LOD_PAPER) and the quad's
 // cover of each texel's bilinear tent (EdgeCoverage, LOD_AREA; docs/quality.md).
+#include "block_sums.hpp"
 #include "quad_measures.hpp"
 #include "weights.hpp"
 
@@ -133,7 +134,7 @@ struct EdgeCoverage {
     }
 
     //! The tent's share inside the quad times Eq. 3 at texel (u, v): the
-    //! reference for weight4().
+    //! reference for weights().
     R weight(R u, R v, const WeightTable& profile) const {
         R t[4], r = 1;
         for (int i = 0; i < 4; ++i) {
@@ -145,65 +146,89 @@ struct EdgeCoverage {
         return slab(t[0], t[2]) * slab(t[1], t[3]) * profile((float)d);
     }
 
-    //! What weight4() shares (float only): each edge's slope in u and 1 / its
-    //! distance at the centre, one per vector, and after setRow(v) its distance
-    //! at u = 0 on row v (the four at once, each then spread over a vector).
+    //! What weights() shares (float only): each edge's slope in u and 1 / its
+    //! distance at the centre, one per vector, and after setRow(v) or
+    //! setGroupRows(j) its distance at u = 0 on each lane's row.
     struct Terms {
-        v_float32x4 a[4], invCentre[4], offset[4], b, c;
+        BlockV a[4], invCentre[4], offset[4], b[4], c[4];
 
-        explicit Terms(const EdgeCoverage& edges) : b(v_load(edges.b)), c(v_load(edges.c)) {
+        explicit Terms(const EdgeCoverage& edges) {
+            const BlockD d;
             for (int e = 0; e < 4; ++e) {
-                a[e] = v_setall_f32(edges.a[e]);
-                invCentre[e] = v_setall_f32(edges.invCentre[e]);
+                a[e] = hn::Set(d, edges.a[e]);
+                invCentre[e] = hn::Set(d, edges.invCentre[e]);
+                b[e] = hn::Set(d, edges.b[e]);
+                c[e] = hn::Set(d, edges.c[e]);
             }
         }
-        void setRow(float v) {
-            const v_float32x4 o = b * v_setall_f32(v) + c;
-            offset[0] = v_broadcast_element<0>(o);
-            offset[1] = v_broadcast_element<1>(o);
-            offset[2] = v_broadcast_element<2>(o);
-            offset[3] = v_broadcast_element<3>(o);
+        //! Every lane on row v.
+        void setRow(float v) { setRows(hn::Set(BlockD(), v)); }
+        //! A group's lanes on rows j, j + 1, ... (kGroupRows of them), as
+        //! rowOfLane() lays them out.
+        void setGroupRows(float j) { setRows(hn::Add(hn::Set(BlockD(), j), rowOfLane())); }
+
+    private:
+        void setRows(BlockV v) {
+            for (int e = 0; e < 4; ++e) offset[e] = hn::Add(hn::Mul(b[e], v), c[e]);
         }
     };
 
-    //! weight() at the four texels u of a row, with its operations in its
-    //! order, so the same weights to the bit (tests/test_fast_paths.cpp).
+    //! Each lane's row in a group, l / kGroupCols, and its column, l % kGroupCols.
+    static BlockV rowOfLane() {
+        const BlockD d;
+        if constexpr (kGroupRows == 1) return hn::Zero(d);
+        else return hn::IfThenElseZero(hn::Ge(hn::Iota(d, 0), hn::Set(d, (float)kGroupCols)), hn::Set(d, 1.0f));
+    }
+    static BlockV columnOfLane() {
+        const BlockD d;
+        return hn::Sub(hn::Iota(d, 0), hn::Mul(rowOfLane(), hn::Set(d, (float)kGroupCols)));
+    }
+
+    //! weight() at the texels of a vector's lanes (a group, or kBlockLanes
+    //! texels of a row), with its operations in its order, so the same
+    //! weights to the bit (tests/test_fast_paths.cpp).
     //! kFlat: the profile is constant 1 (alpha = 0, the default), which
     //! needs no distance d and multiplies by exactly 1.
-    //! au[e] is edge e's a_e u at the four texels, which every row of a block
-    //! shares.
+    //! au[e] is edge e's a_e u at the texels, which every row of a block shares.
     template <bool kFlat>
-    CV_ALWAYS_INLINE v_float32x4 weight4(const Terms& row, const v_float32x4* au, const WeightTable& profile) const {
-        const v_float32x4 one = v_setall_f32(1.0f), half = v_setall_f32(0.5f), zero = v_setzero_f32();
-        v_float32x4 t[4], r = one;
+    HWY_INLINE BlockV weights(const Terms& row, const BlockV* au, const WeightTable& profile) const {
+        const BlockD d;
+        const BlockV one = hn::Set(d, 1.0f), half = hn::Set(d, 0.5f), zero = hn::Zero(d);
+        BlockV t[4], r = one;
         for (int e = 0; e < 4; ++e) {
-            const v_float32x4 dist = au[e] + row.offset[e];
-            t[e] = v_min(v_max(dist, v_setall_f32(-1.0f)), one);
-            if (!kFlat) r = v_min(r, dist * row.invCentre[e]);
+            const BlockV dist = hn::Add(au[e], row.offset[e]);
+            t[e] = hn::Min(hn::Max(dist, hn::Set(d, -1.0f)), one);
+            if (!kFlat) r = hn::Min(r, hn::Mul(dist, row.invCentre[e]));
         }
-        const auto slab = [&](v_float32x4 s, v_float32x4 sOpposite) {
-            return v_max((s + sOpposite) - half * (s * v_abs(s) + sOpposite * v_abs(sOpposite)), zero);
+        const auto slab = [&](BlockV s, BlockV sOpposite) {
+            return hn::Max(hn::Sub(hn::Add(s, sOpposite),
+                                   hn::Mul(half, hn::Add(hn::Mul(s, hn::Abs(s)), hn::Mul(sOpposite, hn::Abs(sOpposite))))),
+                           zero);
         };
-        const v_float32x4 cover = slab(t[0], t[2]) * slab(t[1], t[3]);
+        const BlockV cover = hn::Mul(slab(t[0], t[2]), slab(t[1], t[3]));
         if (kFlat) return cover;
-        float d[4];
-        v_store(d, v_min(v_max(one - r, zero), one));
-        return cover * v_float32x4(profile(d[0]), profile(d[1]), profile(d[2]), profile(d[3]));
+        float dl[kBlockLanes];
+        hn::StoreU(hn::Min(hn::Max(hn::Sub(one, r), zero), one), d, dl);
+        for (int l = 0; l < kBlockLanes; ++l) dl[l] = profile(dl[l]);
+        return hn::Mul(cover, hn::LoadU(d, dl));
     }
 
     //! weight() at the n texels u0, u0 + stride, ... of row v, into w (which
-    //! has room for n rounded up to a multiple of 4); in float four at a time.
+    //! has room for n rounded up to a multiple of kBlockLanes); in float
+    //! kBlockLanes at a time.
     void weightRow(R v, int u0, int stride, int n, const WeightTable& profile, R* w) const {
         if constexpr (!std::is_same<R, float>::value) {
             weightRowOneByOne(*this, v, u0, stride, n, profile, w);
         } else {
+            const hn::Rebind<int32_t, BlockD> di;
             Terms terms(*this);
             terms.setRow(v);
-            const v_int32x4 steps(0, stride, 2 * stride, 3 * stride);
-            for (int t = 0; t < n; t += 4) {
-                const v_float32x4 u = v_cvt_f32(v_setall_s32(u0 + t * stride) + steps);
-                const v_float32x4 au[4] = {terms.a[0] * u, terms.a[1] * u, terms.a[2] * u, terms.a[3] * u};
-                v_store(w + t, weight4<false>(terms, au, profile));
+            const auto steps = hn::Mul(hn::Iota(di, 0), hn::Set(di, stride));
+            for (int t = 0; t < n; t += kBlockLanes) {
+                const BlockV u = hn::ConvertTo(BlockD(), hn::Add(hn::Set(di, u0 + t * stride), steps));
+                const BlockV au[4] = {hn::Mul(terms.a[0], u), hn::Mul(terms.a[1], u), hn::Mul(terms.a[2], u),
+                                      hn::Mul(terms.a[3], u)};
+                hn::StoreU(weights<false>(terms, au, profile), BlockD(), w + t);
             }
         }
     }

@@ -17,9 +17,8 @@ MIPWARP_SIMD_BEGIN
 
 //! Texels that must follow, inside the level, the last texel that a read
 //! straight from the rows weighs: 8-bit loads reach past it by up to one (a
-//! 3-channel texel read as a 4-byte word, two as 8 bytes). BlockSum's 16-byte
-//! load of four 3-channel texels reaches one further, which
-//! GaussianFilter::blockEnd counts as read.
+//! 3-channel texel read as a 4-byte word, two as 8 bytes). GaussianFilter's
+//! blocks count the column after their groups as read (blockEnd).
 constexpr int kReadMargin = 1;
 
 template <typename T, int CN>
