@@ -197,7 +197,7 @@ struct BlockSum<uchar, CN> {
         for (int v = 0; v < CN; ++v) {
             const BlockV spreadW = CN == 1 ? w : hn::TableLookupLanes(w, spread[v]);
             const BlockV texels = hn::ConvertTo(d, hn::PromoteTo(di, loadGroup<uchar, CN>(rows, v)));
-            part[v] = hn::Add(part[v], hn::Mul(spreadW, texels));
+            part[v] = hn::MulAdd(spreadW, texels, part[v]); // fused where the build has FMA
         }
     }
     void addTo(Accumulator<uchar, CN>& acc) const {

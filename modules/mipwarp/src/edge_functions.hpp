@@ -151,25 +151,36 @@ struct EdgeCoverage {
     //! setGroupRows(j) its distance at u = 0 on each lane's row.
     struct Terms {
         BlockV a[4], invCentre[4], offset[4], b[4], c[4];
+        const EdgeCoverage& edges;
 
-        explicit Terms(const EdgeCoverage& edges) {
+        explicit Terms(const EdgeCoverage& e) : edges(e) {
             const BlockD d;
-            for (int e = 0; e < 4; ++e) {
-                a[e] = hn::Set(d, edges.a[e]);
-                invCentre[e] = hn::Set(d, edges.invCentre[e]);
-                b[e] = hn::Set(d, edges.b[e]);
-                c[e] = hn::Set(d, edges.c[e]);
+            for (int i = 0; i < 4; ++i) {
+                a[i] = hn::Set(d, e.a[i]);
+                invCentre[i] = hn::Set(d, e.invCentre[i]);
+                b[i] = hn::Set(d, e.b[i]);
+                c[i] = hn::Set(d, e.c[i]);
             }
         }
-        //! Every lane on row v.
-        void setRow(float v) { setRows(hn::Set(BlockD(), v)); }
+        //! Every lane on row v: the four edges' b_i v + c_i in one vector of
+        //! four, each then spread over a vector.
+        void setRow(float v) {
+            const hn::CappedTag<float, 4> d4;
+            float o[4];
+            for (int i = 0; i < 4; i += (int)hn::Lanes(d4))
+                hn::StoreU(hn::Add(hn::Mul(hn::LoadU(d4, edges.b + i), hn::Set(d4, v)), hn::LoadU(d4, edges.c + i)), d4,
+                           o + i);
+            for (int i = 0; i < 4; ++i) offset[i] = hn::Set(BlockD(), o[i]);
+        }
         //! A group's lanes on rows j, j + 1, ... (kGroupRows of them), as
         //! rowOfLane() lays them out.
-        void setGroupRows(float j) { setRows(hn::Add(hn::Set(BlockD(), j), rowOfLane())); }
-
-    private:
-        void setRows(BlockV v) {
-            for (int e = 0; e < 4; ++e) offset[e] = hn::Add(hn::Mul(b[e], v), c[e]);
+        void setGroupRows(float j) {
+            if constexpr (kGroupRows == 1) {
+                setRow(j);
+            } else {
+                const BlockV v = hn::Add(hn::Set(BlockD(), j), rowOfLane());
+                for (int i = 0; i < 4; ++i) offset[i] = hn::Add(hn::Mul(b[i], v), c[i]);
+            }
         }
     };
 
@@ -185,8 +196,10 @@ struct EdgeCoverage {
     }
 
     //! weight() at the texels of a vector's lanes (a group, or kBlockLanes
-    //! texels of a row), with its operations in its order, so the same
-    //! weights to the bit (tests/test_fast_paths.cpp).
+    //! texels of a row), with its operations in its order: the same weights
+    //! to the bit on a build without FMA (SSE4, SCALAR: tests/test_fast_paths.cpp),
+    //! within a rounding per multiply-add where slab()'s fuse (AVX2, AVX3:
+    //! tests/test_kernel_paths.cpp).
     //! kFlat: the profile is constant 1 (alpha = 0, the default), which
     //! needs no distance d and multiplies by exactly 1.
     //! au[e] is edge e's a_e u at the texels, which every row of a block shares.
@@ -200,10 +213,11 @@ struct EdgeCoverage {
             t[e] = hn::Min(hn::Max(dist, hn::Set(d, -1.0f)), one);
             if (!kFlat) r = hn::Min(r, hn::Mul(dist, row.invCentre[e]));
         }
+        // MulAdd and NegMulAdd fuse where the build has FMA (AVX2, AVX3) and
+        // are slab()'s multiply and add elsewhere (docs/performance.md).
         const auto slab = [&](BlockV s, BlockV sOpposite) {
-            return hn::Max(hn::Sub(hn::Add(s, sOpposite),
-                                   hn::Mul(half, hn::Add(hn::Mul(s, hn::Abs(s)), hn::Mul(sOpposite, hn::Abs(sOpposite))))),
-                           zero);
+            const BlockV squares = hn::MulAdd(s, hn::Abs(s), hn::Mul(sOpposite, hn::Abs(sOpposite)));
+            return hn::Max(hn::NegMulAdd(half, squares, hn::Add(s, sOpposite)), zero);
         };
         const BlockV cover = hn::Mul(slab(t[0], t[2]), slab(t[1], t[3]));
         if (kFlat) return cover;
