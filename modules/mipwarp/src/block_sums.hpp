@@ -73,19 +73,14 @@ struct InteriorSum<uchar, CN, true> {
 
 namespace hn = ::hwy::HWY_NAMESPACE;
 
-//! The block kernels' vectors of floats, as wide as the build's registers: 4
-//! lanes on SSE4, 8 on AVX2, 16 on AVX3, 1 on SCALAR.
-using BlockD = hn::ScalableTag<float>;
+//! The block kernels' vectors of floats, as wide as the build's registers up
+//! to 8 lanes: 4 on SSE4, 8 on AVX2 and AVX3, 1 on SCALAR. A group is that
+//! many neighbours along a row: footprints at their level are mostly 5-8
+//! texels wide (M = 32), and 16 lanes as two rows of 8 took 20% longer than 8
+//! on AVX3 (Zen 4 splits 512-bit operations in two; docs/performance_kernels.md).
+using BlockD = hn::CappedTag<float, 8>;
 using BlockV = hn::Vec<BlockD>;
 constexpr int kBlockLanes = (int)hn::MaxLanes(BlockD());
-
-//! A group of the block kernel: kGroupCols neighbours along a row on each of
-//! kGroupRows rows, lane l at column l % kGroupCols of row l / kGroupCols.
-//! Footprints at their level are mostly 5-8 texels wide (M = 32), so a
-//! vector wider than 8 lanes takes two rows rather than idle lanes.
-constexpr int kGroupCols = kBlockLanes < 8 ? kBlockLanes : 8;
-constexpr int kGroupRows = kBlockLanes / kGroupCols;
-static_assert(kGroupRows <= 2, "a group spans one or two rows");
 
 //! The lanes of v added up in lane order, the order every BlockSum keeps.
 inline float sumOfLanes(BlockV v) {
@@ -96,26 +91,14 @@ inline float sumOfLanes(BlockV v) {
     return sum;
 }
 
-//! Vector v of a group's values of type V, CN to a texel, in group order:
-//! the group's rows, CN kGroupCols values each, read as one sequence.
-template <typename V, int CN>
-HWY_INLINE hn::Vec<hn::Rebind<V, BlockD>> loadGroup(const V* const* rows, int v) {
-    const hn::Rebind<V, BlockD> d;
-    if constexpr (kGroupRows == 1) {
-        return hn::LoadU(d, rows[0] + v * kBlockLanes);
-    } else {
-        // Each half of the vector lies on one row: kGroupCols values, CN of
-        // them to a row. (Combine unqualified, found at instantiation: the
-        // one-lane build has none.)
-        const hn::Half<decltype(d)> dh;
-        const int lo = 2 * v, hi = 2 * v + 1;
-        return Combine(d, hn::LoadU(dh, rows[hi / CN] + (hi % CN) * kGroupCols),
-                           hn::LoadU(dh, rows[lo / CN] + (lo % CN) * kGroupCols));
-    }
+//! kBlockLanes 8-bit values at p, as floats.
+HWY_INLINE BlockV loadBytes(const uchar* p) {
+    const hn::Rebind<int32_t, BlockD> di;
+    return hn::ConvertTo(BlockD(), hn::PromoteTo(di, hn::LoadU(hn::Rebind<uint8_t, BlockD>(), p)));
 }
 
-//! The weighted sum of a block of texels inside the image, taken in groups
-//! (kGroupCols x kGroupRows) with one partial sum per place in the group:
+//! The weighted sum of a block of texels inside the image, taken in groups of
+//! kBlockLanes neighbours along a row with one partial sum per place in the group:
 //! independent chains of additions instead of one, added up in place order
 //! at the end, the same arithmetic per channel for any channel count. The
 //! generic form skips texels of weight 0, since 0 * NaN is NaN. Terms are
@@ -128,16 +111,14 @@ struct BlockSum {
     BlockV weight = hn::Zero(BlockD());
 
     explicit BlockSum(const Accumulator<T, CN>& acc) : ref(acc.ref) {}
-    //! The group's texels, from the group's first column on each of its rows, with weights w.
-    void add(const T* const* rows, BlockV w) {
+    //! The group's texels at `texels` with weights w.
+    void add(const T* texels, BlockV w) {
         weight = hn::Add(weight, w);
         float ws[kBlockLanes];
         hn::StoreU(w, BlockD(), ws);
         for (int t = 0; t < kBlockLanes; ++t)
-            if (ws[t] != 0) {
-                const T* texel = rows[t / kGroupCols] + (t % kGroupCols) * CN;
-                for (int c = 0; c < CN; ++c) part[t][c] += (WT)ws[t] * ((WT)texel[c] - ref[c]);
-            }
+            if (ws[t] != 0)
+                for (int c = 0; c < CN; ++c) part[t][c] += (WT)ws[t] * ((WT)texels[t * CN + c] - ref[c]);
     }
     void addTo(Accumulator<T, CN>& acc) const {
         for (int c = 0; c < CN; ++c) {
@@ -157,10 +138,10 @@ struct BlockSum<float, 1> {
     BlockV ref, part = hn::Zero(BlockD()), weight = hn::Zero(BlockD());
 
     explicit BlockSum(const Accumulator<float, 1>& acc) : ref(hn::Set(BlockD(), acc.ref[0])) {}
-    void add(const float* const* rows, BlockV w) {
+    void add(const float* texels, BlockV w) {
         const BlockD d;
         weight = hn::Add(weight, w);
-        const BlockV term = hn::Mul(w, hn::Sub(loadGroup<float, 1>(rows, 0), ref));
+        const BlockV term = hn::Mul(w, hn::Sub(hn::LoadU(d, texels), ref));
         part = hn::Add(part, hn::IfThenElseZero(hn::Ne(w, hn::Zero(d)), term));
     }
     void addTo(Accumulator<float, 1>& acc) const {
@@ -190,14 +171,12 @@ struct BlockSum<uchar, CN> {
             part[v] = hn::Zero(BlockD());
         }
     }
-    void add(const uchar* const* rows, BlockV w) {
-        const BlockD d;
-        const hn::Rebind<int32_t, BlockD> di;
+    void add(const uchar* texels, BlockV w) {
         weight = hn::Add(weight, w);
         for (int v = 0; v < CN; ++v) {
             const BlockV spreadW = CN == 1 ? w : hn::TableLookupLanes(w, spread[v]);
-            const BlockV texels = hn::ConvertTo(d, hn::PromoteTo(di, loadGroup<uchar, CN>(rows, v)));
-            part[v] = hn::MulAdd(spreadW, texels, part[v]); // fused where the build has FMA
+            // Fused where the build has FMA (docs/performance_kernels.md).
+            part[v] = hn::MulAdd(spreadW, loadBytes(texels + v * kBlockLanes), part[v]);
         }
     }
     void addTo(Accumulator<uchar, CN>& acc) const {

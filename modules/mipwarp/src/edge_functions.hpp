@@ -147,23 +147,20 @@ struct EdgeCoverage {
     }
 
     //! What weights() shares (float only): each edge's slope in u and 1 / its
-    //! distance at the centre, one per vector, and after setRow(v) or
-    //! setGroupRows(j) its distance at u = 0 on each lane's row.
+    //! distance at the centre, one per vector, and after setRow(v) its
+    //! distance at u = 0 on row v, each spread over a vector.
     struct Terms {
-        BlockV a[4], invCentre[4], offset[4], b[4], c[4];
+        BlockV a[4], invCentre[4], offset[4];
         const EdgeCoverage& edges;
 
         explicit Terms(const EdgeCoverage& e) : edges(e) {
-            const BlockD d;
             for (int i = 0; i < 4; ++i) {
-                a[i] = hn::Set(d, e.a[i]);
-                invCentre[i] = hn::Set(d, e.invCentre[i]);
-                b[i] = hn::Set(d, e.b[i]);
-                c[i] = hn::Set(d, e.c[i]);
+                a[i] = hn::Set(BlockD(), e.a[i]);
+                invCentre[i] = hn::Set(BlockD(), e.invCentre[i]);
             }
         }
-        //! Every lane on row v: the four edges' b_i v + c_i in one vector of
-        //! four, each then spread over a vector.
+        //! The four edges' b_i v + c_i in one vector of four (of one lane on
+        //! SCALAR), each then spread over a vector.
         void setRow(float v) {
             const hn::CappedTag<float, 4> d4;
             float o[4];
@@ -172,31 +169,10 @@ struct EdgeCoverage {
                            o + i);
             for (int i = 0; i < 4; ++i) offset[i] = hn::Set(BlockD(), o[i]);
         }
-        //! A group's lanes on rows j, j + 1, ... (kGroupRows of them), as
-        //! rowOfLane() lays them out.
-        void setGroupRows(float j) {
-            if constexpr (kGroupRows == 1) {
-                setRow(j);
-            } else {
-                const BlockV v = hn::Add(hn::Set(BlockD(), j), rowOfLane());
-                for (int i = 0; i < 4; ++i) offset[i] = hn::Add(hn::Mul(b[i], v), c[i]);
-            }
-        }
     };
 
-    //! Each lane's row in a group, l / kGroupCols, and its column, l % kGroupCols.
-    static BlockV rowOfLane() {
-        const BlockD d;
-        if constexpr (kGroupRows == 1) return hn::Zero(d);
-        else return hn::IfThenElseZero(hn::Ge(hn::Iota(d, 0), hn::Set(d, (float)kGroupCols)), hn::Set(d, 1.0f));
-    }
-    static BlockV columnOfLane() {
-        const BlockD d;
-        return hn::Sub(hn::Iota(d, 0), hn::Mul(rowOfLane(), hn::Set(d, (float)kGroupCols)));
-    }
-
-    //! weight() at the texels of a vector's lanes (a group, or kBlockLanes
-    //! texels of a row), with its operations in its order: the same weights
+    //! weight() at the kBlockLanes texels u of a row, with its operations in
+    //! its order: the same weights
     //! to the bit on a build without FMA (SSE4, SCALAR: tests/test_fast_paths.cpp),
     //! within a rounding per multiply-add where slab()'s fuse (AVX2, AVX3:
     //! tests/test_kernel_paths.cpp).

@@ -131,43 +131,33 @@ private:
         finish(acc, q, k, out);
     }
 
-    //! The texels [i0, i1] x [j0, j1] of level k in groups (kGroupCols x
-    //! kGroupRows), with no span per row and no border: the caller checked
-    //! that the block, i1 rounded up to whole groups (at most kMaxColumns
-    //! texels), lies inside the level (blockEnd). Weights past i1 or j1 are
-    //! set to 0, so the texels they belong to add nothing; a group's rows
-    //! past j1 read row j1 again. The products a_e u and the mask past i1 are
-    //! the same on every row, so they are computed once per group: the kernel
-    //! is bound by the vector units' throughput. Float geometry only.
+    //! The texels [i0, i1] x [j0, j1] of level k in groups of kBlockLanes,
+    //! with no span per row and no border: the caller checked that the
+    //! block, i1 rounded up to whole groups (at most kMaxColumns texels), lies
+    //! inside the level (blockEnd). Weights past i1 are set to 0, so the
+    //! texels they belong to add nothing. The products a_e u and the mask past
+    //! i1 are the same on every row, so they are computed once per group: the
+    //! kernel is bound by the vector units' throughput. Float geometry only.
     template <bool kFlat>
     void scanBlocks(const EdgeCoverage<float>& edges, int k, int i0, int i1, int j0, int j1,
                     Accumulator<T, CN>& acc) const {
         const BlockD d;
         const Mat& level = tex_.level(k);
         EdgeCoverage<float>::Terms terms(edges);
-        const int groups = (i1 - i0) / kGroupCols + 1;
-        // inside: u <= i1; lastInside: also the lane's row <= j1, for the last rows.
-        const int lastJ = j0 + (j1 - j0) / kGroupRows * kGroupRows;
-        const auto lastRows = hn::Le(EdgeCoverage<float>::rowOfLane(), hn::Set(d, (float)(j1 - lastJ)));
-        BlockV au[kMaxGroups][4], inside[kMaxGroups], lastInside[kMaxGroups];
-        BlockV u = hn::Add(hn::Set(d, (float)i0), EdgeCoverage<float>::columnOfLane());
-        for (int g = 0; g < groups; ++g, u = hn::Add(u, hn::Set(d, (float)kGroupCols))) {
+        const int groups = (i1 - i0) / kBlockLanes + 1;
+        BlockV au[kMaxGroups][4], inside[kMaxGroups];
+        BlockV u = hn::ConvertTo(d, hn::Iota(hn::Rebind<int32_t, BlockD>(), i0));
+        for (int g = 0; g < groups; ++g, u = hn::Add(u, hn::Set(d, (float)kBlockLanes))) {
             for (int e = 0; e < 4; ++e) au[g][e] = hn::Mul(terms.a[e], u);
-            const auto in = hn::Le(u, hn::Set(d, (float)i1));
-            inside[g] = hn::VecFromMask(d, in);
-            lastInside[g] = hn::VecFromMask(d, hn::And(in, lastRows));
+            inside[g] = hn::VecFromMask(d, hn::Le(u, hn::Set(d, (float)i1)));
         }
         BlockSum<T, CN> sum(acc);
-        for (int j = j0; j <= j1; j += kGroupRows) {
-            terms.setGroupRows((float)j);
-            const T* rows[kGroupRows];
-            for (int r = 0; r < kGroupRows; ++r) rows[r] = level.ptr<T>(std::min(j + r, j1)) + i0 * CN;
-            const BlockV* mask = j == lastJ ? lastInside : inside;
-            for (int g = 0; g < groups; ++g) {
-                const T* groupRows[kGroupRows];
-                for (int r = 0; r < kGroupRows; ++r) groupRows[r] = rows[r] + kGroupCols * g * CN;
-                sum.add(groupRows, hn::And(edges.weights<kFlat>(terms, au[g], weights_), mask[g]));
-            }
+        for (int j = j0; j <= j1; ++j) {
+            terms.setRow((float)j);
+            const T* texels = level.ptr<T>(j) + i0 * CN;
+            for (int g = 0; g < groups; ++g)
+                sum.add(texels + kBlockLanes * g * CN,
+                        hn::And(edges.weights<kFlat>(terms, au[g], weights_), inside[g]));
         }
         sum.addTo(acc);
     }
@@ -175,11 +165,11 @@ private:
     //! The widest block scanBlocks takes, in texels, and in groups;
     //! wider boxes (footprints thin and long at their level) take the row scan.
     static constexpr int kMaxColumns = 16;
-    static constexpr int kMaxGroups = (kMaxColumns + kGroupCols - 1) / kGroupCols;
+    static constexpr int kMaxGroups = (kMaxColumns + kBlockLanes - 1) / kBlockLanes;
 
     //! The column after the whole groups that scanBlocks reads for columns
     //! [i0, i1], which Texture::readable takes as the last one read.
-    static int blockEnd(int i0, int i1) { return i0 + kGroupCols * ((i1 - i0) / kGroupCols + 1); }
+    static int blockEnd(int i0, int i1) { return i0 + kBlockLanes * ((i1 - i0) / kBlockLanes + 1); }
 
     void finish(const Accumulator<T, CN>& acc, const Quad_<R>& q, int k, WT* out) const {
         // No texel centre inside a thin quad (LOD_PAPER): reconstruct at the projected centre.
