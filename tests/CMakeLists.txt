@@ -7,6 +7,7 @@ add_executable(mipwarp_test
   test_remap.cpp
   test_reliability.cpp
   test_fast_paths.cpp
+  test_trilinear_paths.cpp
   test_cv2_parity.cpp
 )
 target_link_libraries(mipwarp_test PRIVATE mipwarp GTest::gtest_main)

@@ -37,10 +37,11 @@ public:
             [&](WT* level) { interpolate(tex_, interpolation_, x, y, level); });
     }
 
-    //! The row-kernel hook (WarpRows): 8-bit images shade the projective run
-    //! of row y with TrilinearRows and return it; other types take apply().
+    //! The row-kernel hook (WarpRows): 8-bit and float images shade the
+    //! projective run of row y with TrilinearRows and return it; other types
+    //! take apply().
     Range shadeRun(const FootprintSource& footprints, int y, Range xs, T* out) const {
-        if constexpr (!std::is_same<T, uchar>::value) {
+        if constexpr (!kRowKernel) {
             return Range(xs.start, xs.start);
         } else {
             const ProjectiveRun run = footprints.projectiveRun(y, xs);
@@ -55,9 +56,15 @@ public:
     }
 
 private:
+    static constexpr bool kRowKernel = std::is_same<T, uchar>::value || std::is_same<T, float>::value;
+    //! The row kernel, for the types it reads; an empty stand-in for the others.
+    struct NoRows {
+        NoRows(const Texture<T, CN>&, int) {}
+    };
+
     const Texture<T, CN>& tex_;
     int interpolation_;
-    TrilinearRows<T, CN> rows_;
+    typename std::conditional<kRowKernel, TrilinearRows<T, CN>, NoRows>::type rows_;
 };
 
 MIPWARP_SIMD_END

@@ -1,12 +1,17 @@
-// FILTER_TRILINEAR's row kernel for 8-bit images on a ProjectiveRun: each
-// pixel's centre and level of detail from the matrix, four pixels at a time,
-// then its two levels' bilinear taps in fixed point as cv::remap reads 8-bit
-// images. It differs from TrilinearFilter::sample by far less than a grey
-// level (tests/test_fast_paths.cpp; docs/derivations.md).
+// FILTER_TRILINEAR's row kernel for 8-bit and float images on a
+// ProjectiveRun: each pixel's centre and level of detail from the matrix, and
+// its two levels' bilinear positions and weights, as many pixels at a time as
+// the build's vectors hold (Highway: 4 on SSE4, 8 on AVX2, 16 on AVX3, 1 on
+// SCALAR, every lane doing the same arithmetic, so that every build gives the
+// same pixels); then per pixel its taps, in fixed point as cv::remap reads
+// 8-bit images, in float as lerps for float images. It differs from
+// TrilinearFilter::sample by far less than a grey level
+// (tests/test_trilinear_paths.cpp; docs/derivations.md).
 #include "level_access.hpp"
 
 #include <opencv2/core/hal/intrin.hpp>
 
+#include <cmath>
 #include <cstring>
 
 #if defined(MIPWARP_TRILINEAR_ROWS_HPP) == defined(HWY_TARGET_TOGGLE)
@@ -18,29 +23,51 @@
 
 MIPWARP_SIMD_BEGIN
 
+namespace hn = ::hwy::HWY_NAMESPACE;
+
+//! The row kernel's vectors: floats and int32 as wide as the build's
+//! registers, and doubles for the centres, half as many per vector.
+using RowD = hn::ScalableTag<float>;
+using RowDI = hn::RebindToSigned<RowD>;
+using RowDD = hn::ScalableTag<double>;
+using RowV = hn::Vec<RowD>;
+using RowVI = hn::Vec<RowDI>;
+
 //! log2(x) for positive normal x: the exponent bits plus a polynomial in the
 //! mantissa 1 + t, t in [0, 1), fitted to log2(1 + t) within 2.2e-6 (libm
 //! would be a call per pixel; a lambda that close moves no blend visibly).
-inline v_float32x4 log2Approx(const v_float32x4& x) {
-    const v_int32x4 bits = v_reinterpret_as_s32(x);
-    const v_float32x4 exponent = v_cvt_f32(v_shr<23>(bits) - v_setall_s32(127));
-    const v_float32x4 t =
-        v_reinterpret_as_f32((bits & v_setall_s32(0x7fffff)) | v_setall_s32(0x3f800000)) - v_setall_f32(1.f);
+//! Multiplies and adds apart, as without a fused multiply-add.
+inline RowV log2Approx(RowV x) {
+    const RowD d;
+    const RowDI di;
+    const RowVI bits = hn::BitCast(di, x);
+    const RowV exponent = hn::ConvertTo(d, hn::Sub(hn::ShiftRight<23>(bits), hn::Set(di, 127)));
+    const RowV t = hn::Sub(hn::BitCast(d, hn::Or(hn::And(bits, hn::Set(di, 0x7fffff)), hn::Set(di, 0x3f800000))),
+                           hn::Set(d, 1.f));
     static const float c[] = {1.4425531480f, -0.7182819762f, 0.4582711355f,
                               -0.2795389268f, 0.1234523171f, -0.0264577676f};
-    v_float32x4 p = v_setall_f32(c[5]);
-    for (int i = 4; i >= 0; --i) p = p * t + v_setall_f32(c[i]);
-    return exponent + p * t;
+    RowV p = hn::Set(d, c[5]);
+    for (int i = 4; i >= 0; --i) p = hn::Add(hn::Mul(p, t), hn::Set(d, c[i]));
+    return hn::Add(exponent, hn::Mul(p, t));
 }
 
-//! The centres (in double, h stepped along the row) and the Jacobian rule's
-//! lambda (in float, from the analytic Jacobian) along row y under the
-//! destination-to-source matrix, four pixels at a time from pixel x on
-//! (docs/derivations.md). The matrix is scaled by a power of two to entries
-//! near 1, which changes no rounding and keeps float in range.
+//! Round half to even of 0 <= x < 2^23, as cvtps2dq: adding and taking off
+//! 2^23 leaves float no fraction bits (Highway's scalar NearestInt rounds x +
+//! 1/2, which can round up once more).
+inline RowVI roundNonNegative(RowV x) {
+    const RowD d;
+    const RowV big = hn::Set(d, 8388608.f);
+    return hn::ConvertTo(RowDI(), hn::Sub(hn::Add(x, big), big));
+}
+
+//! The centres (in double) and the Jacobian rule's lambda (in float, from
+//! the analytic Jacobian) of the pixels of row y under the
+//! destination-to-source matrix (docs/derivations.md). The matrix is scaled
+//! by a power of two to entries near 1, which changes no rounding and keeps
+//! float in range.
 class RowGeometry {
 public:
-    RowGeometry(const glm::dmat3& toSource, int y, int x) {
+    RowGeometry(const glm::dmat3& toSource, int y) {
         double largest = 0; // cv::norm(NORM_INF)
         for (int c = 0; c < 3; ++c)
             for (int r = 0; r < 3; ++r) largest = std::max(largest, std::abs(toSource[c][r]));
@@ -48,48 +75,92 @@ public:
         std::frexp(largest, &e);
         const glm::dmat3 M = toSource * std::ldexp(1.0, -e);
         const auto H = [&](int r, int c) { return M[c][r]; };
-        const double cx = H(0, 1) * y + H(0, 2), cy = H(1, 1) * y + H(1, 2), cz = H(2, 1) * y + H(2, 2);
-        const v_float64x2 X = v_setall_f64(x) + v_float64x2(0.0, 1.0);
-        hx_ = v_setall_f64(cx) + X * v_setall_f64(H(0, 0));
-        hy_ = v_setall_f64(cy) + X * v_setall_f64(H(1, 0));
-        hz_ = v_setall_f64(cz) + X * v_setall_f64(H(2, 0));
-        dx_ = v_setall_f64(2 * H(0, 0)), dy_ = v_setall_f64(2 * H(1, 0)), dz_ = v_setall_f64(2 * H(2, 0));
-        const double ax = H(0, 0) * cz - cx * H(2, 0), ay = H(1, 0) * cz - cy * H(2, 0);
-        dx2_ = v_setall_f32((float)(ax * ax + ay * ay));
+        cx_ = H(0, 1) * y + H(0, 2), cy_ = H(1, 1) * y + H(1, 2), cz_ = H(2, 1) * y + H(2, 2);
+        h0x_ = H(0, 0), h0y_ = H(1, 0), h0z_ = H(2, 0);
+        const double ax = H(0, 0) * cz_ - cx_ * H(2, 0), ay = H(1, 0) * cz_ - cy_ * H(2, 0);
+        dx2_ = (float)(ax * ax + ay * ay);
         // The numerator of d(u, v)/dY is b0 + X b1.
-        b0x_ = v_setall_f32((float)(H(0, 1) * cz - cx * H(2, 1)));
-        b0y_ = v_setall_f32((float)(H(1, 1) * cz - cy * H(2, 1)));
-        b1x_ = v_setall_f32((float)(H(0, 1) * H(2, 0) - H(0, 0) * H(2, 1)));
-        b1y_ = v_setall_f32((float)(H(1, 1) * H(2, 0) - H(1, 0) * H(2, 1)));
-        X_ = v_setall_f32((float)x) + v_float32x4(0.f, 1.f, 2.f, 3.f);
+        b0x_ = (float)(H(0, 1) * cz_ - cx_ * H(2, 1));
+        b0y_ = (float)(H(1, 1) * cz_ - cy_ * H(2, 1));
+        b1x_ = (float)(H(0, 1) * H(2, 0) - H(0, 0) * H(2, 1));
+        b1y_ = (float)(H(1, 1) * H(2, 0) - H(1, 0) * H(2, 1));
     }
 
-    //! The next four pixels.
-    void next(v_float32x4& u, v_float32x4& v, v_float32x4& lambda) {
-        const v_float64x2 hx1 = hx_ + dx_, hy1 = hy_ + dy_, hz1 = hz_ + dz_;
-        const v_float64x2 r0 = v_setall_f64(1.0) / hz_, r1 = v_setall_f64(1.0) / hz1;
-        u = v_cvt_f32(hx_ * r0, hx1 * r1);
-        v = v_cvt_f32(hy_ * r0, hy1 * r1);
-        hx_ = hx1 + dx_, hy_ = hy1 + dy_, hz_ = hz1 + dz_;
-        const v_float32x4 bx = b0x_ + X_ * b1x_, by = b0y_ + X_ * b1y_;
-        X_ += v_setall_f32(4.f);
-        const v_float32x4 rz = v_cvt_f32(r0, r1), rz2 = rz * rz;
-        // Divided by h.z^2 twice, so that the intermediate, rho^2 h.z^2, stays
-        // in range wherever rho^2 does.
-        const v_float32x4 rho2 = v_max(dx2_, bx * bx + by * by) * rz2 * rz2;
-        // The floor keeps log2 on normal numbers; any lambda <= 0 magnifies.
-        lambda = v_setall_f32(0.5f) * log2Approx(v_max(rho2, v_setall_f32(1e-30f)));
+    //! Pixels x .. x + n - 1, n rounded up to whole vectors (within
+    //! `capacity`): their centres h.xy / h.z, with h = H (X, y, 1) from X
+    //! itself, and lambda.
+    void compute(int x, int n, float* u, float* v, float* lambda) const {
+        const RowDD dd;
+        const hn::Rebind<float, RowDD> dh;
+        alignas(64) float rz[kCapacity];
+        for (int i = 0; i < n; i += (int)hn::Lanes(dd)) {
+            const auto X = hn::Iota(dd, (double)(x + i));
+            const auto hx = hn::Add(hn::Set(dd, cx_), hn::Mul(X, hn::Set(dd, h0x_)));
+            const auto hy = hn::Add(hn::Set(dd, cy_), hn::Mul(X, hn::Set(dd, h0y_)));
+            const auto hz = hn::Add(hn::Set(dd, cz_), hn::Mul(X, hn::Set(dd, h0z_)));
+            const auto r = hn::Div(hn::Set(dd, 1.0), hz);
+            hn::StoreU(hn::DemoteTo(dh, hn::Mul(hx, r)), dh, u + i);
+            hn::StoreU(hn::DemoteTo(dh, hn::Mul(hy, r)), dh, v + i);
+            hn::StoreU(hn::DemoteTo(dh, r), dh, rz + i);
+        }
+        const RowD d;
+        for (int i = 0; i < n; i += (int)hn::Lanes(d)) {
+            const RowV X = hn::Iota(d, (float)(x + i));
+            const RowV bx = hn::Add(hn::Set(d, b0x_), hn::Mul(X, hn::Set(d, b1x_)));
+            const RowV by = hn::Add(hn::Set(d, b0y_), hn::Mul(X, hn::Set(d, b1y_)));
+            const RowV r = hn::LoadU(d, rz + i), r2 = hn::Mul(r, r);
+            // Divided by h.z^2 twice, so that the intermediate, rho^2 h.z^2,
+            // stays in range wherever rho^2 does.
+            const RowV b2 = hn::Add(hn::Mul(bx, bx), hn::Mul(by, by));
+            const RowV rho2 = hn::Mul(hn::Mul(hn::Max(hn::Set(d, dx2_), b2), r2), r2);
+            // The floor keeps log2 on normal numbers; any lambda <= 0 magnifies.
+            hn::StoreU(hn::Mul(hn::Set(d, 0.5f), log2Approx(hn::Max(rho2, hn::Set(d, 1e-30f)))), d, lambda + i);
+        }
     }
+
+    //! Pixels per call at most; a multiple of every build's vector.
+    static constexpr int kCapacity = 64;
 
 private:
-    v_float64x2 hx_, hy_, hz_;          //!< h of the next two pixels
-    v_float64x2 dx_, dy_, dz_;          //!< h's change over two pixels
-    v_float32x4 dx2_;                   //!< |numerator of d(u, v)/dX|^2
-    v_float32x4 b0x_, b0y_, b1x_, b1y_; //!< numerator of d(u, v)/dY: b0 + X b1
-    v_float32x4 X_;                     //!< the four pixels' columns
+    double cx_, cy_, cz_;    //!< h at X = 0
+    double h0x_, h0y_, h0z_; //!< h's change per pixel
+    float dx2_;              //!< |numerator of d(u, v)/dX|^2
+    float b0x_, b0y_, b1x_, b1y_; //!< numerator of d(u, v)/dY: b0 + X b1
 };
 
-//! TrilinearFilter::sample over runs of a row, for 8-bit texels.
+//! How a row kernel weighs one level's four taps: 8-bit texels by bilinear
+//! weights times the level's share of the blend, as integers in units of
+//! 2^-kBits paired for a dot product, (w00, w01) and (w10, w11) for the two
+//! rows, whose sum is 1 to within 4 units; float texels by the fractions fx
+//! and fy of two lerps (exact on a constant image), the blend kept apart.
+template <typename T>
+struct TapWeights {
+    static constexpr int kBits = 14;
+    using Type = int;
+    static void compute(RowV fx, RowV fy, RowV share, Type* first, Type* second, int i) {
+        const RowD d;
+        const RowV gx = hn::Sub(hn::Set(d, 1.f), fx);
+        const RowV top = hn::Sub(share, hn::Mul(fy, share)), bottom = hn::Mul(fy, share);
+        const auto pair = [&](RowV rowShare) {
+            return hn::Or(roundNonNegative(hn::Mul(gx, rowShare)),
+                          hn::ShiftLeft<16>(roundNonNegative(hn::Mul(fx, rowShare))));
+        };
+        hn::StoreU(pair(top), RowDI(), first + i);
+        hn::StoreU(pair(bottom), RowDI(), second + i);
+    }
+    static RowV unit() { return hn::Set(RowD(), (float)(1 << kBits)); }
+};
+template <>
+struct TapWeights<float> {
+    using Type = float;
+    static void compute(RowV fx, RowV fy, RowV, Type* first, Type* second, int i) {
+        hn::StoreU(fx, RowD(), first + i);
+        hn::StoreU(fy, RowD(), second + i);
+    }
+    static RowV unit() { return hn::Set(RowD(), 1.f); }
+};
+
+//! TrilinearFilter::sample over runs of a row, for 8-bit and float texels.
 template <typename T, int CN>
 class TrilinearRows {
 public:
@@ -115,106 +186,141 @@ public:
     //! read straight from the levels' rows (near their edges, or magnified
     //! under another interpolation than INTER_LINEAR) goes to reference(u, v,
     //! lambda, pixel): TrilinearFilter::sample, saturated into the pixel. So
-    //! does the run's last pixel, so that the kernel may store a 3-channel
-    //! pixel as a word, whose fourth byte the next pixel overwrites.
+    //! does, for 8-bit texels, the run's last pixel, so that the kernel may
+    //! store a 3-channel pixel as a word, whose fourth byte the next pixel
+    //! overwrites; and, for float texels, a pixel whose value is not finite,
+    //! so that a NaN or an infinity reaches only the pixels that weigh it.
     template <class Reference>
-    void shade(const glm::dmat3& H, int y, Range xs, uchar* out, Reference&& reference) const {
-        static_assert(std::is_same<T, uchar>::value, "the row kernel reads 8-bit texels");
-        RowGeometry geometry(H, y, xs.start);
+    void shade(const glm::dmat3& H, int y, Range xs, T* out, Reference&& reference) const {
+        const RowGeometry geometry(H, y);
         // Locals, which the stores through `out` cannot alias.
         const uchar* const* data = data_.data();
         const ptrdiff_t* steps = steps_.data();
         Chunk chunk;
         for (int x0 = xs.start; x0 < xs.end; x0 += kChunk) {
             const int n = std::min(kChunk, xs.end - x0);
-            for (int i = 0; i < n; i += 4) {
-                v_float32x4 u, v, lambda;
-                geometry.next(u, v, lambda);
-                prepare(u, v, lambda, chunk, i);
-            }
-            if (x0 + n == xs.end) chunk.level[n - 1] = -1;
+            geometry.compute(x0, n, chunk.u, chunk.v, chunk.lambda);
+            for (int i = 0; i < n; i += (int)hn::Lanes(RowD())) prepare(chunk, i);
+            if (kByteTexels && x0 + n == xs.end) chunk.level[n - 1] = -1;
             for (int i = 0; i < n; ++i) {
-                uchar* pixel = out + (x0 + i) * CN;
+                T* pixel = out + (x0 + i) * CN;
                 const int k = chunk.level[i];
-                if (k < 0) {
+                if (k < 0 || !shadePixel(data, steps, k, chunk, i, pixel))
                     reference(chunk.u[i], chunk.v[i], chunk.lambda[i], pixel);
-                    continue;
-                }
-                const v_int32x4 fine = taps(data[k], steps[k], chunk.fine, i);
-                store(fine + taps(data[k + 1], steps[k + 1], chunk.coarse, i), pixel);
             }
         }
     }
 
 private:
-    static constexpr int kChunk = 64;
-    //! The bilinear weights, each times the level's share of the blend, are
-    //! integers in units of 2^-kBits: their sum is 1 to within 4 units.
-    static constexpr int kBits = 14;
+    static constexpr bool kByteTexels = std::is_same<T, uchar>::value;
+    static_assert(kByteTexels || std::is_same<T, float>::value, "the row kernel reads 8-bit or float texels");
+    static constexpr int kChunk = RowGeometry::kCapacity;
+    using Weight = typename TapWeights<T>::Type;
 
-    //! One level's bilinear taps: the row and the byte column of the top-left
-    //! texel, and the weights as int16 pairs, (w00, w01) and (w10, w11) for
-    //! its two rows. The row times the level's step is taken per pixel, where
-    //! the level is a scalar (SSE2 has neither a gather nor a 32-bit multiply).
+    //! One level's bilinear taps: the row and the element column of the
+    //! top-left texel, and its TapWeights. The row times the level's step is
+    //! taken per pixel, where the level is a scalar.
     struct Taps {
-        alignas(16) int row[kChunk], column[kChunk], top[kChunk], bottom[kChunk];
+        alignas(64) int row[kChunk], column[kChunk];
+        alignas(64) Weight first[kChunk], second[kChunk];
     };
 
     //! What the kernel needs of each pixel of a chunk.
     struct Chunk {
-        alignas(16) float u[kChunk], v[kChunk], lambda[kChunk]; //!< for the reference
+        alignas(64) float u[kChunk], v[kChunk], lambda[kChunk]; //!< for the reference
         //! The fine level, k + 1 the coarse one; -1 for the reference. A
         //! magnified pixel reads level 0 (and level 1 with weight 0).
-        alignas(16) int level[kChunk];
+        alignas(64) int level[kChunk];
+        alignas(64) float blend[kChunk]; //!< the coarse level's share, for float texels
         Taps fine, coarse;
     };
 
     //! TrilinearFilter::sample's choice of levels and blend, and the taps, of
-    //! pixels i .. i + 3 with centres (U, V) and levels of detail `lambda`.
-    void prepare(const v_float32x4& U, const v_float32x4& V, const v_float32x4& lambda, Chunk& c, int i) const {
-        v_store(c.u + i, U);
-        v_store(c.v + i, V);
-        v_store(c.lambda + i, lambda);
-        const v_float32x4 half = v_setall_f32(0.5f);
-        // lambda clamped to [0, top], a NaN to 0 (max returns its second
-        // operand then); k <= top - 1, so that lod = top blends fully into
-        // the top. A magnified pixel, lod 0, reads level 0 at (U, V).
-        const v_float32x4 lod = v_min(v_max(lambda, v_setzero_f32()), v_setall_f32((float)tex_.top()));
-        const v_float32x4 kf = v_min(v_cvt_f32(v_trunc(lod)), v_setall_f32((float)std::max(tex_.top() - 1, 0)));
-        const v_int32x4 k = v_trunc(kf);
-        const v_float32x4 blend = lod - kf;
+    //! the vector of pixels from i on.
+    void prepare(Chunk& c, int i) const {
+        const RowD d;
+        const RowDI di;
+        const RowV U = hn::LoadU(d, c.u + i), V = hn::LoadU(d, c.v + i), lambda = hn::LoadU(d, c.lambda + i);
+        const RowV half = hn::Set(d, 0.5f), zero = hn::Zero(d);
+        // lambda clamped to [0, top], a NaN to 0; k <= top - 1, so that lod =
+        // top blends fully into the top. A magnified pixel, lod 0, reads level
+        // 0 at (U, V).
+        const RowV lod = hn::Min(hn::IfThenElseZero(hn::Gt(lambda, zero), lambda), hn::Set(d, (float)tex_.top()));
+        const RowV kf = hn::Min(hn::Trunc(lod), hn::Set(d, (float)std::max(tex_.top() - 1, 0)));
+        const RowVI k = hn::ConvertTo(di, kf);
+        const RowV blend = hn::Sub(lod, kf);
         // toLevel() at k and k + 1, with levelScale(k) from its exponent bits.
-        const v_float32x4 scale = v_reinterpret_as_f32(v_shl<23>(v_setall_s32(127) - k));
-        const v_float32x4 Uh = U + half, Vh = V + half;
-        const v_float32x4 xf = Uh * scale - half, yf = Vh * scale - half;
-        const v_float32x4 coarse = scale * half;
-        const v_float32x4 xc = Uh * coarse - half, yc = Vh * coarse - half;
+        const RowV scale = hn::BitCast(d, hn::ShiftLeft<23>(hn::Sub(hn::Set(di, 127), k)));
+        const RowV Uh = hn::Add(U, half), Vh = hn::Add(V, half);
+        const RowV xf = hn::Sub(hn::Mul(Uh, scale), half), yf = hn::Sub(hn::Mul(Vh, scale), half);
+        const RowV coarse = hn::Mul(scale, half);
+        const RowV xc = hn::Sub(hn::Mul(Uh, coarse), half), yc = hn::Sub(hn::Mul(Vh, coarse), half);
         // The taps of both levels readable: ix + 1 + kReadMargin < cols_k =
         // ceil(width 2^-k) and iy + 1 < rows_k, tested on the fine level with
         // margins that cover the coarse one (x_k+1 = x_k / 2 - 1/4), alike for
         // every channel count.
-        const v_float32x4 inside = (xf >= half) &
-                                   (xf < v_setall_f32(width_) * scale - v_setall_f32(2.5f + kReadMargin)) &
-                                   (yf >= half) & (yf < v_setall_f32(height_) * scale - v_setall_f32(1.5f));
-        const v_float32x4 linear = v_reinterpret_as_f32(v_setall_s32(linear_ ? -1 : 0));
-        const v_int32x4 read = v_reinterpret_as_s32(inside & ((lambda > v_setzero_f32()) | linear));
-        v_store(c.level + i, k | ~read);
-        const v_float32x4 unit = v_setall_f32((float)(1 << kBits));
-        weights(xf, yf, unit - blend * unit, c.fine, i);
-        weights(xc, yc, blend * unit, c.coarse, i);
+        const auto inside = hn::And(
+            hn::And(hn::Ge(xf, half),
+                    hn::Lt(xf, hn::Sub(hn::Mul(hn::Set(d, width_), scale), hn::Set(d, 2.5f + kReadMargin)))),
+            hn::And(hn::Ge(yf, half), hn::Lt(yf, hn::Sub(hn::Mul(hn::Set(d, height_), scale), hn::Set(d, 1.5f)))));
+        const auto read = linear_ ? inside : hn::And(inside, hn::Gt(lambda, zero));
+        hn::StoreU(hn::IfThenElse(hn::RebindMask(di, read), k, hn::Set(di, -1)), di, c.level + i);
+        hn::StoreU(blend, d, c.blend + i);
+        const RowV unit = TapWeights<T>::unit();
+        const RowV coarseShare = hn::Mul(blend, unit);
+        taps(xf, yf, hn::Sub(unit, coarseShare), read, c.fine, i);
+        taps(xc, yc, coarseShare, read, c.coarse, i);
     }
 
-    //! bilinear()'s weights times `share`, rounded, and the position
-    //! of the taps. Where the taps are inside, x and y are positive and the
-    //! truncation is the floor.
-    static void weights(const v_float32x4& x, const v_float32x4& y, const v_float32x4& share, Taps& t, int i) {
-        const v_int32x4 ix = v_trunc(x), iy = v_trunc(y);
-        const v_float32x4 fx = x - v_cvt_f32(ix), fy = y - v_cvt_f32(iy), gx = v_setall_f32(1.f) - fx;
-        const v_float32x4 top = share - fy * share, bottom = fy * share;
-        v_store(t.row + i, iy);
-        v_store(t.column + i, CN == 1 ? ix : CN == 2 ? ix + ix : CN == 3 ? ix + ix + ix : v_shl<2>(ix));
-        v_store(t.top + i, v_round(gx * top) | v_shl<16>(v_round(fx * top)));
-        v_store(t.bottom + i, v_round(gx * bottom) | v_shl<16>(v_round(fx * bottom)));
+    //! bilinear()'s taps at level coordinates (x, y), weighed by `share`.
+    //! Where they are read, x and y are positive and the truncation is the
+    //! floor; elsewhere the position is 0, so that no index overflows.
+    template <class Mask>
+    static void taps(RowV x, RowV y, RowV share, Mask read, Taps& t, int i) {
+        const RowD d;
+        const RowDI di;
+        const RowVI ix = hn::ConvertTo(di, hn::IfThenElseZero(read, x));
+        const RowVI iy = hn::ConvertTo(di, hn::IfThenElseZero(read, y));
+        const RowV fx = hn::Sub(x, hn::ConvertTo(d, ix)), fy = hn::Sub(y, hn::ConvertTo(d, iy));
+        hn::StoreU(iy, di, t.row + i);
+        hn::StoreU(CN == 1 ? ix : CN == 2 ? hn::Add(ix, ix) : CN == 3 ? hn::Add(hn::Add(ix, ix), ix) : hn::ShiftLeft<2>(ix),
+                   di, t.column + i);
+        TapWeights<T>::compute(fx, fy, share, t.first, t.second, i);
+    }
+
+    //! Pixel i of the chunk from levels k and k + 1; false where the reference
+    //! shades it instead.
+    static bool shadePixel(const uchar* const* data, const ptrdiff_t* steps, int k, const Chunk& c, int i, T* pixel) {
+        if constexpr (kByteTexels) {
+            const v_int32x4 fine = taps8(data[k], steps[k], c.fine, i);
+            store8(fine + taps8(data[k + 1], steps[k + 1], c.coarse, i), pixel);
+            return true;
+        } else {
+            float fine[CN], coarse[CN];
+            lerps(data[k], steps[k], c.fine, i, fine);
+            lerps(data[k + 1], steps[k + 1], c.coarse, i, coarse);
+            const float blend = c.blend[i];
+            bool finite = true;
+            for (int ch = 0; ch < CN; ++ch) {
+                const float value = fine[ch] + blend * (coarse[ch] - fine[ch]);
+                finite = finite && std::isfinite(value);
+                pixel[ch] = value;
+            }
+            return finite;
+        }
+    }
+
+    //! Float texels: the bilinear value of pixel i's taps on the level at
+    //! `data`, lerped along both rows and then between them.
+    static void lerps(const uchar* data, ptrdiff_t step, const Taps& t, int i, float* out) {
+        const float* top = (const float*)(data + (ptrdiff_t)t.row[i] * step) + t.column[i];
+        const float* bottom = (const float*)((const uchar*)top + step);
+        const float fx = t.first[i], fy = t.second[i];
+        for (int ch = 0; ch < CN; ++ch) {
+            const float a = top[ch] + fx * (top[CN + ch] - top[ch]);
+            const float b = bottom[ch] + fx * (bottom[CN + ch] - bottom[ch]);
+            out[ch] = a + fy * (b - a);
+        }
     }
 
     //! The two texels (ix, iy) and (ix + 1, iy) at p, in the low 8 bytes, and
@@ -232,24 +338,27 @@ private:
         }
     }
 
-    //! The weighted sum of pixel i's taps on the level at `data`, channel c
-    //! in lane c: integers, so that every channel count adds them alike. Each
-    //! row's second texel shifted under its first and zipped with it gives
-    //! the pairs (t0 c0, t1 c0, t0 c1, t1 c1, ...) that v_dotprod weighs.
-    static v_int32x4 taps(const uchar* data, ptrdiff_t step, const Taps& t, int i) {
+    //! 8-bit texels: the weighted sum of pixel i's taps on the level at
+    //! `data`, channel c in lane c: integers, so that every channel count adds
+    //! them alike. Each row's second texel shifted under its first and zipped
+    //! with it gives the pairs (t0 c0, t1 c0, t0 c1, t1 c1, ...) that
+    //! v_dotprod weighs. One pixel's channels fill a 128-bit vector, the
+    //! same on every build.
+    static v_int32x4 taps8(const uchar* data, ptrdiff_t step, const Taps& t, int i) {
         const v_uint8x16 both = square(data + (ptrdiff_t)t.row[i] * step + t.column[i], step);
         const v_uint8x16 second = v_reinterpret_as_u8(v_shr<8 * CN>(v_reinterpret_as_u64(both)));
         v_uint8x16 top, bottom;
         v_zip(both, second, top, bottom);
-        const v_int16x8 wTop = v_reinterpret_as_s16(v_setall_s32(t.top[i]));
-        const v_int16x8 wBottom = v_reinterpret_as_s16(v_setall_s32(t.bottom[i]));
+        const v_int16x8 wTop = v_reinterpret_as_s16(v_setall_s32(t.first[i]));
+        const v_int16x8 wBottom = v_reinterpret_as_s16(v_setall_s32(t.second[i]));
         return v_dotprod(v_reinterpret_as_s16(v_expand_low(top)), wTop) +
                v_dotprod(v_reinterpret_as_s16(v_expand_low(bottom)), wBottom);
     }
 
     //! The sum rounded to texels and saturated, into the pixel (and, for
     //! three channels, the byte after it).
-    static void store(const v_int32x4& sum, uchar* pixel) {
+    static void store8(const v_int32x4& sum, uchar* pixel) {
+        constexpr int kBits = TapWeights<uchar>::kBits;
         const v_int32x4 rounded = v_shr<kBits>(sum + v_setall_s32(1 << (kBits - 1)));
         const unsigned word = v_reinterpret_as_u32(v_pack_u(v_pack(rounded, rounded), v_setzero_s16())).get0();
         std::memcpy(pixel, &word, CN == 3 ? 4 : CN);

@@ -1,0 +1,137 @@
+// FILTER_TRILINEAR's row kernel (trilinear_rows.hpp) on every build this CPU
+// runs (kernelBuilds(), forced one by one with MIPWARP_KERNELS), against the
+// quad-based filter it stands in for, TrilinearFilter::apply, compiled here
+// as the scalar reference, pixel by pixel on random homographies. Not to the
+// bit: the kernel's lambda comes from the analytic Jacobian (the quad's
+// corners give its central differences) and a polynomial log2; for 8-bit
+// images its eight weights, blend included, are rounded to 1/16384 and summed
+// in integers, for float images its reads are lerps. Each moves a pixel by
+// far less than a grey level. Every lane of every build does the same
+// arithmetic, so the builds agree to the bit.
+#include <gtest/gtest.h>
+#include <opencv2/mipwarp.hpp>
+
+#include "filter_trilinear.hpp"
+#include "homography_footprints.hpp"
+#include "kernel_builds.hpp"
+
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+namespace mw = cv::mipwarp;
+
+namespace {
+
+namespace simd = cv::mipwarp::MIPWARP_SIMD;
+
+const cv::Size kDst(120, 90);
+
+//! The warp of `src` under the destination-to-source matrix H on build `name`.
+cv::Mat warpOn(const char* name, const cv::Mat& src, const cv::Matx33d& H, int interpolation) {
+    setenv("MIPWARP_KERNELS", name, 1);
+    mw::WarpParams params;
+    params.filter = mw::FILTER_TRILINEAR;
+    cv::Mat dst;
+    mw::warpPerspective(src, dst, H, kDst, interpolation | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE, {}, params);
+    unsetenv("MIPWARP_KERNELS");
+    return dst;
+}
+
+//! From 3x magnified to 8x shrunk, under perspective, inside a source of `size`.
+cv::Matx33d randomHomography(cv::RNG& rng, cv::Size size) {
+    const double s = std::exp(rng.uniform(std::log(0.3), std::log(8.0)));
+    const double a = rng.uniform(-0.6, 0.6);
+    return cv::Matx33d(s * std::cos(a), -s * std::sin(a), rng.uniform(0.0, size.width / 2.0), s * std::sin(a),
+                       s * std::cos(a), rng.uniform(0.0, size.height / 2.0), rng.uniform(-0.003, 0.003),
+                       rng.uniform(-0.003, 0.003), 1.0);
+}
+
+//! The greatest difference from the reference and how many values equal it.
+struct Agreement {
+    double largest = 0;
+    long values = 0, equal = 0;
+};
+
+//! TrilinearFilter::apply at every filtered pixel of `dst`.
+template <typename T, int CN>
+void compareWithReference(const cv::Mat& src, const cv::Matx33d& H, int interpolation, const cv::Mat& dst,
+                          Agreement& agreement) {
+    const mw::Mipmap pyramid(src);
+    const simd::Texture<T, CN> tex(pyramid, cv::BORDER_REPLICATE, cv::Scalar());
+    mw::WarpParams params;
+    params.filter = mw::FILTER_TRILINEAR;
+    const mw::FilterSetup setup(params, interpolation);
+    const simd::TrilinearFilter<T, CN> filter(tex, setup);
+    const mw::HomographyFootprints footprints(H, src.size(), cv::BORDER_REPLICATE);
+    std::vector<mw::Quad> quads(kDst.width);
+    std::vector<uchar> status(kDst.width);
+    for (int y = 0; y < kDst.height; ++y) {
+        footprints.row(y, cv::Range(0, kDst.width), quads.data(), status.data());
+        for (int x = 0; x < kDst.width; ++x) {
+            if (status[x] != mw::FOOTPRINT_FILTER) continue;
+            // Magnification under INTER_CUBIC is a step at lambda = 0 (the
+            // interpolation, then level 0's bilinear read), which the kernel's
+            // lambda, within 1e-5 of the quad's, may put on the other side.
+            if (interpolation != cv::INTER_LINEAR && std::abs(simd::lodJacobian(quads[x])) < 1e-4f) continue;
+            float value[CN];
+            filter.apply(quads[x], value);
+            for (int c = 0; c < CN; ++c) {
+                const double d = std::abs((double)dst.ptr<T>(y)[x * CN + c] - cv::saturate_cast<T>(value[c]));
+                agreement.largest = std::max(agreement.largest, d);
+                agreement.equal += d == 0;
+                ++agreement.values;
+            }
+        }
+    }
+}
+
+//! Every build against the reference and against the last build, SCALAR.
+template <typename T, int CN>
+void expectEveryBuildMatchesTheReference(double tolerance, double equalShare) {
+    const std::vector<mw::KernelBuild>& builds = mw::kernelBuilds();
+    const char* scalar = builds.back().name;
+    cv::RNG rng(17 + CN + 8 * (int)sizeof(T));
+    for (const mw::KernelBuild& build : builds) {
+        if (!build.supported) continue;
+        SCOPED_TRACE(build.name);
+        Agreement agreement;
+        for (const cv::Size size : {cv::Size(97, 61), cv::Size(256, 256)}) {
+            cv::Mat src(size, CV_MAKETYPE(cv::DataType<T>::depth, CN));
+            cv::randu(src, 0, std::is_same<T, uchar>::value ? 256 : 1);
+            for (int n = 0; n < 12; ++n) {
+                const cv::Matx33d H = randomHomography(rng, size);
+                for (const int interpolation : {cv::INTER_LINEAR, cv::INTER_CUBIC}) {
+                    const cv::Mat dst = warpOn(build.name, src, H, interpolation);
+                    compareWithReference<T, CN>(src, H, interpolation, dst, agreement);
+                    const cv::Mat base = warpOn(scalar, src, H, interpolation);
+                    ASSERT_EQ(0, std::memcmp(dst.data, base.data, dst.total() * dst.elemSize()))
+                        << "differs from " << scalar << ": matrix " << n << " interpolation " << interpolation;
+                }
+            }
+        }
+        EXPECT_LE(agreement.largest, tolerance) << "cn " << CN;
+        EXPECT_GT(agreement.values, 50000) << "cn " << CN;
+        EXPECT_GE((double)agreement.equal / agreement.values, equalShare)
+            << "cn " << CN << ": " << agreement.equal << " of " << agreement.values;
+    }
+}
+
+// 8-bit: at most one grey level, and 99% of the values to the bit (99.8% seen).
+TEST(TrilinearPaths, EightBitMatchesTheReferenceOnEveryBuild) {
+    expectEveryBuildMatchesTheReference<uchar, 1>(1, 0.99);
+    expectEveryBuildMatchesTheReference<uchar, 2>(1, 0.99);
+    expectEveryBuildMatchesTheReference<uchar, 3>(1, 0.99);
+    expectEveryBuildMatchesTheReference<uchar, 4>(1, 0.99);
+}
+
+// Float texels in [0, 1): within 1e-4 (1.3e-5 seen), half of them to the bit
+// (two thirds to four fifths seen).
+TEST(TrilinearPaths, FloatMatchesTheReferenceOnEveryBuild) {
+    expectEveryBuildMatchesTheReference<float, 1>(1e-4, 0.5);
+    expectEveryBuildMatchesTheReference<float, 2>(1e-4, 0.5);
+    expectEveryBuildMatchesTheReference<float, 3>(1e-4, 0.5);
+    expectEveryBuildMatchesTheReference<float, 4>(1e-4, 0.5);
+}
+
+} // namespace
