@@ -51,13 +51,14 @@ inline RowV log2Approx(RowV x) {
     return hn::Add(exponent, hn::Mul(p, t));
 }
 
-//! Round half to even of 0 <= x < 2^23, as cvtps2dq: adding and taking off
-//! 2^23 leaves float no fraction bits (Highway's scalar NearestInt rounds x +
-//! 1/2, which can round up once more).
+//! Round half to even of 0 <= x < 2^23, as cvtps2dq: x + 2^23 has no
+//! fraction bits left, and its mantissa is the integer. (Highway's
+//! NearestInt adds an overflow fix-up on x86 and, on SCALAR, rounds x + 1/2,
+//! which can round up once more.)
 inline RowVI roundNonNegative(RowV x) {
-    const RowD d;
-    const RowV big = hn::Set(d, 8388608.f);
-    return hn::ConvertTo(RowDI(), hn::Sub(hn::Add(x, big), big));
+    const RowDI di;
+    const RowV big = hn::Set(RowD(), 8388608.f);
+    return hn::Sub(hn::BitCast(di, hn::Add(x, big)), hn::BitCast(di, big));
 }
 
 //! The centres (in double) and the Jacobian rule's lambda (in float, from
