@@ -180,6 +180,11 @@ struct Matrix {
 };
 
 Matrix readMatrix(nb::handle obj) {
+    // The common case, a C-ordered float64 2-D array, as it is: asarray and
+    // ascontiguousarray would return it unchanged, at a microsecond each.
+    nb::ndarray<nb::ro, const double, nb::ndim<2>, nb::c_contig, nb::device::cpu> direct;
+    if (nb::try_cast(obj, direct, false))
+        return {nb::borrow(obj), cv::Mat((int)direct.shape(0), (int)direct.shape(1), CV_64F, (void *)direct.data())};
     nb::object a;
     try {
         a = numpy().attr("asarray")(obj);
@@ -261,8 +266,10 @@ cv::Scalar readScalar(nb::handle obj) {
     double v;
     if (obj.is_none()) return cv::Scalar();
     if (PyUnicode_Check(obj.ptr())) throw wrongType(obj);
-    const bool zeroDimensional = nb::hasattr(obj, "ndim") && nb::cast<int>(obj.attr("ndim")) == 0;
-    if (!PySequence_Check(obj.ptr()) || zeroDimensional) {
+    // A Python number skips the look-up of ndim (a failed one costs a raised AttributeError).
+    const bool number = PyLong_Check(obj.ptr()) || PyFloat_Check(obj.ptr());
+    const bool zeroDimensional = !number && nb::hasattr(obj, "ndim") && nb::cast<int>(obj.attr("ndim")) == 0;
+    if (number || !PySequence_Check(obj.ptr()) || zeroDimensional) {
         if (!nb::try_cast(obj, v)) throw wrongType(obj);
         return cv::Scalar(v);
     }
