@@ -33,6 +33,7 @@ WORKLOADS = {
          "times per warp",
     "d": "uniform 2x shrink per axis (3840x2160 to 1920x1080)",
     "e": "uniform 2x magnification",
+    "t": "the fixed cost of a call: an 8x8 texture to 4x4 (a 2x shrink), 1000 warps a call; times per warp",
 }
 #: issue 17's workloads, where its targets are checked.
 TARGET_WORKLOADS = ["a", "b", "c"]
@@ -41,6 +42,10 @@ MATRIX_WORKLOADS = ["a", "b", "d", "e"]
 THREADED = ["mw_gauss32", "mw_gauss16", "mw_trilinear"]
 AUGMENT_TEXTURE = 512  # bench/workloads.hpp's kAugmentTexture
 AUGMENT_CALLGRIND_WARPS = 20  # of (c)'s 200, under callgrind
+TINY_CALLGRIND_WARPS = 100  # of (t)'s 1000, under callgrind
+#: the methods timed on workload (t), the cost of a call beyond its pixels.
+TINY_METHODS = ["cv_linear", "cv_cubic", "cv_lanczos4", "mw_gauss32", "mw_gauss32_pre", "mw_trilinear",
+                "mw_trilinear_pre", "mw_ewa"]
 GAUSS = ["mw_gauss16", "mw_gauss32", "mw_gauss64"]
 MATRIX_METHODS = ["cv_linear", "cv_cubic", "cv_lanczos4"] + GAUSS + ["mw_trilinear"]
 #: the methods of issue 17's targets, timed on every target workload in one process per workload.
@@ -111,14 +116,27 @@ def verdict(ok):
 
 
 def cpu_model():
+    """The CPU as /proc/cpuinfo names it, with its family and model (a virtual machine may say only "AMD EPYC"),
+    AMD's core generation where known, and the widest vector extension it has."""
+    fields, flags = {}, set()
     try:
         with open("/proc/cpuinfo") as f:
             for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
+                key, _, value = line.partition(":")
+                key, value = key.strip(), value.strip()
+                if key == "processor" and fields:
+                    break
+                fields[key] = value
+                if key == "flags":
+                    flags = set(value.split())
     except OSError:
-        pass
-    return platform.processor()
+        return platform.processor()
+    name = fields.get("model name", platform.processor())
+    family, model = int(fields.get("cpu family", 0)), int(fields.get("model", 0))
+    zen = {23: "Zen 1/2", 25: "Zen 4" if "avx512f" in flags else "Zen 3", 26: "Zen 5"}.get(family)
+    isa = "AVX-512" if "avx512f" in flags else "AVX2" if "avx2" in flags else "SSE"
+    core = f"{zen}, " if zen and fields.get("vendor_id") == "AuthenticAMD" else ""
+    return f"{name} (family {family} model {model}: {core}{isa})"
 
 
 def callgrind_ir(exe, method, texture, pattern, workload="a", count=0):
@@ -212,9 +230,11 @@ def main():
                                  "8UC1,8UC3,8UC4,32FC1", "--threads", "1,2", "--reps", str(args.matrix_reps),
                                  "--methods", ",".join(MATRIX_METHODS)])
     pyramid = []
-    for texture, types in [(args.texture, "8UC1,8UC3,8UC4,32FC1"), (AUGMENT_TEXTURE, "8UC3")]:
+    for texture, types in [(args.texture, "8UC1,8UC3,8UC4,32FC1"), (AUGMENT_TEXTURE, "8UC3,32FC1")]:
         pyramid += run.json_lines([exe, "--texture", str(texture), "--pyramid", "--types", types, "--threads",
                                    "1,2", "--reps", str(args.reps if texture > AUGMENT_TEXTURE else 50)])
+    tiny = run.json_lines([exe, "--workloads", "t", "--types", "8UC3", "--threads", "1", "--reps",
+                           str(args.augment_reps), "--methods", ",".join(TINY_METHODS)])
     memory = []
     for method in ["mw_mipmap", "cv_buildPyramid", "cv_linear", "cv_lanczos4", "mw_gauss32", "mw_trilinear"]:
         memory += run.json_lines([exe, *common, "--memory", method, "--workloads", "a", "--types", "8UC3",
@@ -233,7 +253,7 @@ def main():
         except subprocess.CalledProcessError as e:
             python_error = (e.stderr or "").strip().splitlines()[-1:] or ["failed"]
 
-    profile, augment_profile = [], []
+    profile, augment_profile, tiny_profile = [], [], []
     if not args.no_callgrind and shutil.which("valgrind"):
         for method, pattern in [("cv_linear", "cv::warpPerspective*"), ("cv_cubic", "cv::warpPerspective*"),
                                 ("cv_lanczos4", "cv::warpPerspective*"),
@@ -247,6 +267,11 @@ def main():
             pattern = "cv::warpPerspective*" if method.startswith("cv") else "cv::mipwarp::warpPerspective*"
             ir, shown, top = callgrind_ir(exe, method, args.texture, pattern, "c", AUGMENT_CALLGRIND_WARPS)
             augment_profile.append((method, ir and ir / AUGMENT_CALLGRIND_WARPS, shown, top))
+        # Workload (t): what a call costs beyond its 16 pixels.
+        for method in ["cv_linear", "cv_cubic", "mw_gauss32", "mw_gauss32_pre", "mw_trilinear_pre"]:
+            pattern = "cv::warpPerspective*" if method.startswith("cv") else "cv::mipwarp::warpPerspective*"
+            ir, shown, top = callgrind_ir(exe, method, 8, pattern, "t", TINY_CALLGRIND_WARPS)
+            tiny_profile.append((method, ir and ir / TINY_CALLGRIND_WARPS, shown, top))
     peers = []
     if not args.no_python and os.path.isdir(args.quality_cache):
         try:
@@ -256,7 +281,8 @@ def main():
             print("bench_reference.py failed:", (e.stderr or "").strip()[-300:], file=sys.stderr)
     measured = dict(info=info, headline=headline, matrix=matrix, pyramid=pyramid, memory=memory,
                     python_rows=python_rows, python_error=python_error, profile=profile,
-                    augment_profile=augment_profile, peers=peers, commands=run.commands)
+                    augment_profile=augment_profile, tiny=tiny, tiny_profile=tiny_profile, peers=peers,
+                    commands=run.commands)
     os.makedirs(os.path.dirname(args.raw), exist_ok=True)
     with open(args.raw, "w") as f:
         json.dump(measured, f, indent=1)
@@ -324,7 +350,9 @@ def targets_table(headline, pyramid, python_rows):
         v["tri_lin_f"] = c1("mw_trilinear", wl, "32FC1") / c1("cv_linear", wl, "32FC1")
         v["ewa"] = cpu(ewa, method="mw_ewa", workload=wl) / cpu(ewa, method="mw_gauss32", workload=wl)
         tex = textures.get(wl)
-        v["pyramid"] = pyr.get((tex, "8UC3", 1, "mw_mipmap"), NAN) / pyr.get((tex, "8UC3", 1, "cv_buildPyramid"), NAN)
+        for ty in ["8UC3", "32FC1"]:
+            v["pyramid_" + ty] = (pyr.get((tex, ty, 1, "mw_mipmap"), NAN) /
+                                  pyr.get((tex, ty, 1, "cv_buildPyramid"), NAN))
         v["threads"] = min(t1(m, wl) / t1(m, wl, 2) for m in THREADED)
         py = one(python_rows, kind="python_warp", method="mw_gauss32", workload=wl, threads=1)
         v["python"] = py["cpu_ms"] / c1("mw_gauss32", wl) if py else NAN
@@ -337,8 +365,10 @@ def targets_table(headline, pyramid, python_rows):
             ("tri_lin", "TRILINEAR one-shot / INTER_LINEAR, 8UC3", "<= 1.3", lambda x: x <= 1.3),
             ("tri_lin_f", "TRILINEAR one-shot / INTER_LINEAR, 32FC1", "<= 2", lambda x: x <= 2),
             ("ewa", "EWA / default", "<= 2", lambda x: x <= 2),
-            ("pyramid", "Mipmap build / cv::buildPyramid (pyrDown chain), the workload's texture", "<= 0.5",
-             lambda x: x <= 0.5),
+            ("pyramid_8UC3", "Mipmap build / cv::buildPyramid (pyrDown chain), the workload's texture, 8UC3",
+             "<= 0.5", lambda x: x <= 0.5),
+            ("pyramid_32FC1", "Mipmap build / cv::buildPyramid (pyrDown chain), the workload's texture, 32FC1",
+             "<= 0.5", lambda x: x <= 0.5),
             ("threads", "2 threads' wall speed-up, the least of M=32, M=16, TRILINEAR", ">= 1.9",
              lambda x: x >= 1.9),
             ("python", "Python call / C++ call, M=32 (CPU, separate processes)", "within 5%",
@@ -348,7 +378,7 @@ def targets_table(headline, pyramid, python_rows):
 
 
 def write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, peers,
-                 commands, augment_profile=()):
+                 commands, augment_profile=(), tiny=(), tiny_profile=()):
     L = []
     w = L.append
     w("# Performance")
@@ -470,7 +500,8 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
     w("| texture | type | threads | Mipmap wall, ms | buildPyramid wall, ms | wall ratio | CPU ratio | "
       "levels above the source / source bytes |")
     w("|---|---|---|---|---|---|---|---|")
-    for tex, ty in [(args.texture, t) for t in ["8UC1", "8UC3", "8UC4", "32FC1"]] + [(AUGMENT_TEXTURE, "8UC3")]:
+    for tex, ty in [(args.texture, t) for t in ["8UC1", "8UC3", "8UC4", "32FC1"]] + [(AUGMENT_TEXTURE, t)
+                                                                                    for t in ["8UC3", "32FC1"]]:
         for n in (1, 2):
             a, b = pyr.get((tex, ty, n, "mw_mipmap"), NAN), pyr.get((tex, ty, n, "cv_buildPyramid"), NAN)
             ca, cb = pyr_cpu.get((tex, ty, n, "mw_mipmap"), NAN), pyr_cpu.get((tex, ty, n, "cv_buildPyramid"), NAN)
@@ -497,6 +528,7 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
     if python_rows:
         pinfo = one(python_rows, kind="python_info")
         over = one(python_rows, kind="python_call_overhead")
+        py = one(python_rows, kind="python_warp")
         w(f"`mipwarp.warpPerspective` beside `cv2.warpPerspective` (pip's cv2 {pinfo['cv2']}, its own OpenCV "
           "build, not the one mipwarp links), 8UC3, in one Python process per run (per warp on (c)); the C++ column is the "
           "C++ harness's run above. The destination array is filled in place and returned "
@@ -595,43 +627,62 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
                 w(f"| {n / AUGMENT_CALLGRIND_WARPS:,.0f} | {share} | `{name}` |")
             w("")
 
+    if tiny:
+        w("## The fixed cost of a call: workload (t)")
+        w("")
+        w("A 4x4 destination from an 8x8 8UC3 texture (a 2x shrink), 1000 warps per timed call, one thread; "
+          "times per warp in microseconds (CPU-time medians). `_pre` warps a Mipmap built beforehand, so the "
+          "difference is the pyramid of the one-shot call.")
+        w("")
+        w("| method | wall, us | CPU, us | / INTER_LINEAR | instructions per warp (callgrind) |")
+        w("|---|---|---|---|---|")
+        lin = cpu(tiny, method="cv_linear")
+        counted = {m: ir for m, ir, _, _ in tiny_profile if ir}
+        for m in TINY_METHODS:
+            r = one(tiny, method=m)
+            if r:
+                w(f"| {LABELS[m]} | {fmt(1e3 * r['median_ms'], 2)} | {fmt(1e3 * r['cpu_ms'], 2)} | "
+                  f"{fmt(r['cpu_ms'] / lin, 2)} | {f'{counted[m]:,.0f}' if m in counted else ''} |")
+        w("")
+        for m, ir, _, top in tiny_profile:
+            if m != "mw_gauss32" or not ir:
+                continue
+            w(f"Where {m} one-shot spends the instructions of a 4x4 warp (own instructions per function, per warp):")
+            w("")
+            w("| instructions per warp | share | function |")
+            w("|---|---|---|")
+            for n, share, name in top:
+                w(f"| {n / TINY_CALLGRIND_WARPS:,.0f} | {share} | `{name}` |")
+            w("")
+
     w("## What bounds the missed targets")
     w("")
     total = {m: ir for m, ir, _, _ in profile if ir}
     per_pixel = {m: ir / (1920 * 1080) for m, ir in total.items()}
     ipp = lambda m: f"{per_pixel[m]:.0f}" if m in per_pixel else "n/a"  # noqa: E731
-    w(f"- **FILTER_GAUSSIAN** executes {ipp('mw_gauss32_pre')} instructions per destination pixel against "
-      f"INTER_LANCZOS4's {ipp('cv_lanczos4')} and INTER_CUBIC's {ipp('cv_cubic')} (table above), from 3773 "
-      "before the block kernel. OpenCV reads a fixed 8 x 8 (LANCZOS4) or 4 x 4 (CUBIC) window with weights from "
-      "a table, vectorised across pixels. mipwarp reads every texel within one texel of the footprint quad, "
-      "weighted by the quad's cover of the texel's bilinear tent (the default's quality, docs/quality.md): on "
-      "workload (a) the footprints hold 1.8 to 17 level-0 texels and their boxes 23.7 texels on average, "
-      "5.8 rows of 1.3 groups of four. A group costs about 70 SSE2 instructions, most of them on the vector "
-      "units (four edge distances clamped, two slabs and their product, the mask; four RGB texels widened, "
-      "converted and multiplied into three partial sums), and the kernel is bound by those units' throughput: "
-      "taking four multiplies out of each group (a_e u once per footprint instead of once per row) took 5-9% "
-      "off the whole warp. Each footprint adds its level (exponent bits), four edges in one vector (a square "
-      "root and a division) and its bounds. This machine is a first-generation EPYC (Zen 1), whose vector units "
-      "are 128 bits wide: a 256-bit kernel holding two rows of four texels per vector (tried: 25% fewer "
-      "instructions) gained 6% here and was dropped, as was setting footprints up eight ahead of their scans "
-      "(no gain); on CPUs with 256-bit units such a kernel would about halve the groups' cost, behind a runtime "
-      "dispatch that the library does not have yet. A reach smaller "
-      "than the tent's would give back the quality it bought. At M = 16 the footprints of this workload stay "
-      "at level 0 but for the top rows (they hold at most 17 texels), so M = 16 reads almost what M = 32 reads: its groups alone take about 500 "
-      f"instructions per pixel against INTER_CUBIC's {ipp('cv_cubic')} in all, out of reach for a filter that "
-      "reads the whole footprint.")
+    w(f"- **FILTER_GAUSSIAN** executes {ipp('mw_gauss32_pre')} instructions per destination pixel of (a) against "
+      f"INTER_LANCZOS4's {ipp('cv_lanczos4')} and INTER_CUBIC's {ipp('cv_cubic')} (table above). OpenCV reads a "
+      "fixed 8 x 8 (LANCZOS4) or 4 x 4 (CUBIC) window with weights from a table, vectorised across pixels; "
+      "mipwarp reads every texel within one texel of the footprint quad, weighted by the quad's cover of the "
+      "texel's bilinear tent (the default's quality, docs/quality.md), in groups of four texels per 128-bit "
+      f"vector on the `{info.get('kernels', 'baseline')}` path. Where the instructions go is in the callgrind "
+      "tables above: the kernel's scan of the texel groups first, then the footprint's set-up (its four edges "
+      "in one vector, its level and bounds) and the row driver; the footprints' projection "
+      "(homography_footprints.cpp, three points a pixel, two shared with its neighbours) and the pyramid are a "
+      "few percent of a one-shot call of (c). At M = 16 the footprints of (a) stay at level 0 but for the top "
+      "rows, so M = 16 reads almost what M = 32 reads.")
     pyr_ms = pyr_cpu.get((args.texture, "8UC3", 1, "mw_mipmap"), NAN)
-    w(f"- **FILTER_TRILINEAR** one call costs {fmt(c1('mw_trilinear') / c1('cv_linear'), 2)}x INTER_LINEAR, "
+    w(f"- **FILTER_TRILINEAR** one call costs {fmt(c1('mw_trilinear') / c1('cv_linear'), 2)}x INTER_LINEAR on (a), "
       f"the warp alone {fmt(c1('mw_trilinear_pre') / c1('cv_linear'), 2)}x (a Mipmap built beforehand): the "
       f"row kernel (src/trilinear_rows.hpp, four pixels at a time) executes {ipp('mw_trilinear_pre')} "
-      f"instructions per pixel against INTER_LINEAR's {ipp('cv_linear')}, at about 2.3 per cycle, bound by the "
-      "vector units (a 1024x1024 texture takes the same time): the level and its two bilinear taps per level "
-      "from the analytic Jacobian, and eight fixed-point weights summed with integer dot products. What the one "
-      f"call adds is the pyramid ({fmt(pyr_ms)} ms, table below), most of it level 1 of the 4096x4096 8UC3 "
-      "texture through cv::resize's INTER_AREA at about 6 ms, where reading the source once takes about 4 ms; "
-      "a hand-written SSE2 2x2 average was no faster (6.3 ms). So the one-shot call is bound by building the "
-      "pyramid that makes the filter possible; with a Mipmap kept across calls (a texture mapped every frame) "
-      "the target holds.")
+      f"instructions per pixel against INTER_LINEAR's {ipp('cv_linear')}. What the one call adds is the pyramid "
+      f"({fmt(pyr_ms)} ms, table below), most of it level 1 of the {args.texture}x{args.texture} texture through "
+      "cv::resize's INTER_AREA, which reads the whole source once: with a Mipmap kept across calls (a texture "
+      "mapped every frame) only the warp is paid.")
+    w("- **The pyramid** reads its source once and writes a third of it; cv::buildPyramid reads and writes "
+      "as much (a pyrDown chain) with a 5x5 kernel instead of a 2x2 box. For 32FC1 at 4096^2 both are close to "
+      "the memory's speed, which bounds the ratio; levels of fewer than 256 integer elements skip cv::resize "
+      "(its fixed cost of about 2000 instructions a call exceeds theirs).")
     best = []
     for m in ["mw_gauss32", "mw_trilinear"]:
         cells = [(ms(matrix, method=m, workload=wl, type=ty, threads=1) /
