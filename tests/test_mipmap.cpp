@@ -66,6 +66,25 @@ TEST(Mipmap, EightBitLevelRoundsTheMeanInEveryChannelCount) {
     }
 }
 
+// Float levels in every channel count (cv::resize for 1, 3 and 4 channels,
+// mipwarp's loop for 2), wide enough for vector loops and their tails: every
+// texel with four equal children is their mean.
+TEST(Mipmap, FloatLevelIsTheMeanInEveryChannelCount) {
+    for (int cn = 1; cn <= 4; ++cn) {
+        const mw::Mipmap pyr(randomImage(cv::Size(75, 17), CV_32FC(cn)));
+        const cv::Mat &below = pyr.level(0), &level = pyr.level(1);
+        for (int y = 0; y < level.rows - 1; ++y)
+            for (int x = 0; x < level.cols - 1; ++x)
+                for (int c = 0; c < cn; ++c) {
+                    const auto at = [&](int r, int col) { return below.ptr<float>(r)[col * cn + c]; };
+                    const float mean = (at(2 * y, 2 * x) + at(2 * y, 2 * x + 1) + at(2 * y + 1, 2 * x) +
+                                        at(2 * y + 1, 2 * x + 1)) / 4;
+                    ASSERT_NEAR(level.ptr<float>(y)[x * cn + c], mean, 1e-6 * (1 + std::abs(mean)))
+                        << cn << " channels, texel " << x << ", " << y << " channel " << c;
+                }
+    }
+}
+
 // With exact area weights the single texel of the top level is the mean of
 // the whole image, whatever the size.
 TEST(Mipmap, TopLevelIsTheMeanAtOddSizes) {

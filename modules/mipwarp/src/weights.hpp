@@ -1,5 +1,6 @@
-// Weight profiles tabulated once per call, outside the pixel loops (the
-// paper's look-up table, Sec. 2.3, in place of exp per texel).
+// Weight profiles tabulated outside the pixel loops (the paper's look-up
+// table, Sec. 2.3, in place of exp per texel): once per process for the
+// default alpha and EWA, once per call for another alpha (filter_setup.hpp).
 #ifndef MIPWARP_WEIGHTS_HPP
 #define MIPWARP_WEIGHTS_HPP
 
