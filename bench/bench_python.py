@@ -89,11 +89,25 @@ def main():
     ap.add_argument("--reps", type=int, default=5)
     ap.add_argument("--methods", default="", help="a comma-separated subset of the methods; all by default")
     ap.add_argument("--warmup", type=int, default=1)
+    ap.add_argument("--once", type=int, default=0, metavar="N",
+                    help="for callgrind: each method once over the workload's first N matrices, without warm-up, "
+                         "checks or the call-overhead loop, printing nothing")
     args = ap.parse_args()
 
     out = subprocess.run([args.bench_exe, "--matrices", "--texture", str(args.texture), "--workloads",
                           args.workloads], check=True, capture_output=True, text=True).stdout
     matrices = [json.loads(line) for line in out.splitlines()]
+    if args.once:
+        for type_name in args.types.split(","):
+            for m in matrices:
+                src = texture(m["texture"], type_name)
+                dsize = tuple(m["dsize"])
+                dst = np.zeros((dsize[1], dsize[0]) + src.shape[2:], src.dtype)
+                Ms = [np.array(M, dtype=np.float64).reshape(3, 3) for M in m["M"][:args.once]]
+                named = methods(src, None, Ms, dsize, dst)
+                for name in [n for n in args.methods.split(",") if n]:
+                    named[name]()
+        return
     print(json.dumps({"kind": "python_info", "cv2": cv2.__version__, "numpy": np.__version__,
                       "mipwarp": mipwarp.__version__}), flush=True)
     chosen = [m for m in args.methods.split(",") if m]

@@ -302,17 +302,24 @@ void runWarps(const Options& o) {
     }
 }
 
-// The pyramid build against cv::buildPyramid to the same depth (down to 1x1).
+// The pyramid build against cv::buildPyramid to the same depth (down to 1x1)
+// and against one read of the source (cv::countNonZero of its bytes), the
+// bound of any pyramid.
 void runPyramid(const Options& o) {
+    volatile int sink = 0;
     for (const std::string& type : o.types) {
         const cv::Mat tex = bench::makeTexture(o.texture, parseType(type));
         const int depth = mw::Mipmap(tex).levels() - 1;
         std::vector<cv::Mat> cvLevels;
+        const cv::Mat bytes(tex.rows, tex.cols * (int)tex.elemSize(), CV_8UC1, tex.data, tex.step);
         for (const std::string& t : o.threads) {
             cv::setNumThreads(std::stoi(t));
             const std::vector<Method> methods = {
                 {"mw_mipmap", [&] { mw::Mipmap m(tex); }},
                 {"cv_buildPyramid", [&] { cv::buildPyramid(tex, cvLevels, depth); }},
+                // The source's bytes read once (a vectorised count), what any pyramid costs at
+                // least: level 1 reads all of it.
+                {"read_once", [&] { sink = sink + cv::countNonZero(bytes); }},
             };
             char cell[256];
             std::snprintf(cell, sizeof cell,
