@@ -28,12 +28,12 @@ TYPES = {"8UC1": (np.uint8, 1), "8UC3": (np.uint8, 3), "8UC4": (np.uint8, 4), "3
 
 
 def texture(n, type_name):
+    """bench::makeTexture's texture to the bit (cv::RNG(12345), uniform), so that both harnesses warp the same."""
     dtype, cn = TYPES[type_name]
-    rng = np.random.default_rng(12345)
-    shape = (n, n) if cn == 1 else (n, n, cn)
-    if dtype == np.uint8:
-        return rng.integers(0, 256, size=shape, dtype=np.uint8)
-    return rng.random(size=shape, dtype=np.float32)
+    out = np.empty((n, n) if cn == 1 else (n, n, cn), dtype)
+    cv2.setRNGSeed(12345)
+    cv2.randu(out, (0,) * cn, (256 if dtype == np.uint8 else 1.0,) * cn)
+    return out
 
 
 def methods(src, pyramid, Ms, dsize, dst):
@@ -98,6 +98,8 @@ def main():
                           args.workloads], check=True, capture_output=True, text=True).stdout
     matrices = [json.loads(line) for line in out.splitlines()]
     if args.once:
+        cv2.setNumThreads(int(args.threads.split(",")[0]))
+        mipwarp.setNumThreads(int(args.threads.split(",")[0]))
         for type_name in args.types.split(","):
             for m in matrices:
                 src = texture(m["texture"], type_name)

@@ -151,6 +151,22 @@ def callgrind_ir(exe, method, texture, pattern, workload="a", count=0):
     return total, shown, top_functions(out)
 
 
+def python_callgrind_ir(exe, workload, method, warps):
+    """Instructions that `warps` calls of `method` take through Python (the interpreter, the binding and the
+    library), as the difference between two runs of bench_python.py --once under callgrind, with and without
+    the method; and the two commands."""
+    def total(methods):
+        cmd = ["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", sys.executable,
+               os.path.join(HERE, "bench_python.py"), "--bench-exe", exe, "--texture", "4096", "--workloads",
+               workload, "--types", "8UC3", "--threads", "1", "--methods", methods, "--once", str(warps)]
+        log = subprocess.run(cmd, check=True, capture_output=True, text=True).stderr
+        ir = next(int(line.split(":")[-1].strip()) for line in log.splitlines() if "Collected :" in line)
+        return ir, " ".join(shlex.quote(display(c)) for c in cmd)
+
+    (with_ir, with_cmd), (without_ir, without_cmd) = total(method), total("")
+    return (with_ir - without_ir) / warps, [with_cmd, without_cmd]
+
+
 def top_functions(path, count=10):
     """The functions with the most instructions of their own, from callgrind_annotate: (Ir, share, name)."""
     text = subprocess.run(["callgrind_annotate", "--inclusive=no", path], check=True, capture_output=True,
@@ -253,7 +269,7 @@ def main():
         except subprocess.CalledProcessError as e:
             python_error = (e.stderr or "").strip().splitlines()[-1:] or ["failed"]
 
-    profile, augment_profile, tiny_profile = [], [], []
+    profile, augment_profile, tiny_profile, python_profile = [], [], [], []
     if not args.no_callgrind and shutil.which("valgrind"):
         for method, pattern in [("cv_linear", "cv::warpPerspective*"), ("cv_cubic", "cv::warpPerspective*"),
                                 ("cv_lanczos4", "cv::warpPerspective*"),
@@ -267,6 +283,14 @@ def main():
             pattern = "cv::warpPerspective*" if method.startswith("cv") else "cv::mipwarp::warpPerspective*"
             ir, shown, top = callgrind_ir(exe, method, args.texture, pattern, "c", AUGMENT_CALLGRIND_WARPS)
             augment_profile.append((method, ir and ir / AUGMENT_CALLGRIND_WARPS, shown, top))
+        # The Python call against the C++ one, M = 32 one-shot, in instructions per warp.
+        if not args.no_python:
+            for wl, warps in [("a", 1), ("b", 1), ("c", 5)]:
+                cxx, cxx_cmd, _ = callgrind_ir(exe, "mw_gauss32", args.texture, "cv::mipwarp::warpPerspective*",
+                                               wl, warps)
+                py, py_cmds = python_callgrind_ir(exe, wl, "mw_gauss32", warps)
+                python_profile.append(dict(workload=wl, warps=warps, cxx=cxx / warps, python=py,
+                                           commands=[cxx_cmd] + py_cmds))
         # Workload (t): what a call costs beyond its 16 pixels.
         for method in ["cv_linear", "cv_cubic", "mw_gauss32", "mw_gauss32_pre", "mw_trilinear_pre"]:
             pattern = "cv::warpPerspective*" if method.startswith("cv") else "cv::mipwarp::warpPerspective*"
@@ -281,8 +305,8 @@ def main():
             print("bench_reference.py failed:", (e.stderr or "").strip()[-300:], file=sys.stderr)
     measured = dict(info=info, headline=headline, matrix=matrix, pyramid=pyramid, memory=memory,
                     python_rows=python_rows, python_error=python_error, profile=profile,
-                    augment_profile=augment_profile, tiny=tiny, tiny_profile=tiny_profile, peers=peers,
-                    commands=run.commands)
+                    augment_profile=augment_profile, tiny=tiny, tiny_profile=tiny_profile,
+                    python_profile=python_profile, peers=peers, commands=run.commands)
     os.makedirs(os.path.dirname(args.raw), exist_ok=True)
     with open(args.raw, "w") as f:
         json.dump(measured, f, indent=1)
@@ -327,7 +351,7 @@ def write_readme_table(path, lines):
         f.write(text)
 
 
-def targets_table(headline, pyramid, python_rows):
+def targets_table(headline, pyramid, python_rows, python_profile=()):
     """Issue 17's targets on every target workload: CPU time ratios on one thread in one process (8UC3 but
     where named), the 2-thread wall speed-up, the pyramid against cv::buildPyramid (a pyrDown chain)."""
     c1 = lambda m, wl, ty="8UC3", n=1: cpu(headline, method=m, workload=wl, type=ty, threads=n)  # noqa: E731
@@ -356,6 +380,8 @@ def targets_table(headline, pyramid, python_rows):
         v["threads"] = min(t1(m, wl) / t1(m, wl, 2) for m in THREADED)
         py = one(python_rows, kind="python_warp", method="mw_gauss32", workload=wl, threads=1)
         v["python"] = py["cpu_ms"] / c1("mw_gauss32", wl) if py else NAN
+        counted = next((r for r in python_profile if r["workload"] == wl), None)
+        v["python_ir"] = counted["python"] / counted["cxx"] if counted else NAN
     L = ["| target | bound | " + " | ".join(f"({wl})" for wl in TARGET_WORKLOADS) + " |",
          "|---|---|" + "---|" * len(TARGET_WORKLOADS)]
     for key, label, bound, ok in [
@@ -372,13 +398,15 @@ def targets_table(headline, pyramid, python_rows):
             ("threads", "2 threads' wall speed-up, the least of M=32, M=16, TRILINEAR", ">= 1.9",
              lambda x: x >= 1.9),
             ("python", "Python call / C++ call, M=32 (CPU, separate processes)", "within 5%",
+             lambda x: abs(x - 1) <= 0.05),
+            ("python_ir", "Python call / C++ call, M=32 (callgrind instructions, one-shot)", "within 5%",
              lambda x: abs(x - 1) <= 0.05)]:
         L.append(row(label, bound, [per[wl][key] for wl in TARGET_WORKLOADS], ok))
     return L
 
 
 def write_report(args, info, headline, matrix, pyramid, memory, python_rows, python_error, profile, peers,
-                 commands, augment_profile=(), tiny=(), tiny_profile=()):
+                 commands, augment_profile=(), tiny=(), tiny_profile=(), python_profile=()):
     L = []
     w = L.append
     w("# Performance")
@@ -416,7 +444,7 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
       "often gets a fraction of a core); the speed-up is of wall time. Workload (c) is timed per warp over calls "
       "of its 200 warps.")
     w("")
-    L.extend(targets_table(headline, pyramid, python_rows))
+    L.extend(targets_table(headline, pyramid, python_rows, python_profile))
     w("")
     w("| workload | type | method | 1 thread wall, ms | CPU, ms | 2 threads wall, ms | / LINEAR | / CUBIC | "
       "/ LANCZOS4 |")
@@ -498,8 +526,8 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
       "down to 1x1.")
     w("")
     w("| texture | type | threads | Mipmap wall, ms | buildPyramid wall, ms | wall ratio | CPU ratio | "
-      "levels above the source / source bytes |")
-    w("|---|---|---|---|---|---|---|---|")
+      "source read once, CPU ms | Mipmap / read once, CPU | levels above the source / source bytes |")
+    w("|---|---|---|---|---|---|---|---|---|---|")
     for tex, ty in [(args.texture, t) for t in ["8UC1", "8UC3", "8UC4", "32FC1"]] + [(AUGMENT_TEXTURE, t)
                                                                                     for t in ["8UC3", "32FC1"]]:
         for n in (1, 2):
@@ -507,8 +535,9 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
             ca, cb = pyr_cpu.get((tex, ty, n, "mw_mipmap"), NAN), pyr_cpu.get((tex, ty, n, "cv_buildPyramid"), NAN)
             s = sizes.get(ty)
             frac = s["mipmap_extra_bytes"] / s["source_bytes"] if s else NAN
+            cr = pyr_cpu.get((tex, ty, n, "read_once"), NAN)
             w(f"| {tex}^2 | {ty} | {n} | {fmt(a, 2)} | {fmt(b, 2)} | {fmt(a / b, 2)} | {fmt(ca / cb, 2)} | "
-              f"{fmt(frac, 4)} |")
+              f"{fmt(cr, 2)} | {fmt(ca / cr, 2)} | {fmt(frac, 4)} |")
     w("")
 
     w("## Peak memory")
@@ -548,6 +577,18 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
     else:
         w(f"Not run ({' '.join(python_error) if python_error else 'disabled'}).")
     w("")
+
+    if python_profile:
+        w("Instructions per warp of M = 32 one-shot, 8UC3, one thread (callgrind): C++ inside "
+          "`cv::mipwarp::warpPerspective`, Python the difference between bench_python.py runs with and without "
+          "the warps (the interpreter, the binding and the library; the texture and the imports cancel out).")
+        w("")
+        w("| workload | warps | C++ instructions per warp | Python instructions per warp | Python / C++ |")
+        w("|---|---|---|---|---|")
+        for r in python_profile:
+            w(f"| ({r['workload']}) | {r['warps']} | {r['cxx']:,.0f} | {r['python']:,.0f} | "
+              f"{r['python'] / r['cxx']:.4f} |")
+        w("")
 
     w("## Against ImageMagick's EWA and OpenImageIO")
     w("")
@@ -679,9 +720,15 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
       f"({fmt(pyr_ms)} ms, table below), most of it level 1 of the {args.texture}x{args.texture} texture through "
       "cv::resize's INTER_AREA, which reads the whole source once: with a Mipmap kept across calls (a texture "
       "mapped every frame) only the warp is paid.")
-    w("- **The pyramid** reads its source once and writes a third of it; cv::buildPyramid reads and writes "
-      "as much (a pyrDown chain) with a 5x5 kernel instead of a 2x2 box. For 32FC1 at 4096^2 both are close to "
-      "the memory's speed, which bounds the ratio; levels of fewer than 256 integer elements skip cv::resize "
+    rd = pyr_cpu.get((args.texture, "32FC1", 1, "read_once"), NAN)
+    mf = pyr_cpu.get((args.texture, "32FC1", 1, "mw_mipmap"), NAN)
+    bf = pyr_cpu.get((args.texture, "32FC1", 1, "cv_buildPyramid"), NAN)
+    w(f"- **The pyramid in 32FC1 at {args.texture}^2** takes {fmt(mf)} ms against one read of the source's "
+      f"{fmt(rd)} ms (pyramid table), and buildPyramid {fmt(bf)} ms: the half of buildPyramid that the target "
+      f"asks is {fmt(bf / 2)} ms. Level 1 is cv::resize's exact 2x INTER_AREA at about 1.3 times the read "
+      "(memory-bound: a hand-written 4-lane loop, tried, took the same CPU time), then levels 2 and up read "
+      "level 1 again from memory. Only a build that makes the upper levels from bands of level 1 still in "
+      "cache would cut that second read; levels of fewer than 256 integer elements already skip cv::resize "
       "(its fixed cost of about 2000 instructions a call exceeds theirs).")
     best = []
     for m in ["mw_gauss32", "mw_trilinear"]:
@@ -708,8 +755,11 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
     w("")
     for c in commands:
         w(f"    {c}")
-    for _, _, c, _ in list(profile) + list(augment_profile):
+    for _, _, c, _ in list(profile) + list(augment_profile) + list(tiny_profile):
         w(f"    {c}")
+    for r in python_profile:
+        for c in r["commands"]:
+            w(f"    {c}")
     w("")
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
     with open(args.out, "w") as f:
