@@ -11,13 +11,36 @@ namespace cv {
 namespace mipwarp {
 namespace {
 
+// M inverted as cv::warpPerspective (cv::invert with DECOMP_LU) and
+// cv::warpAffine (its 2x2 inverse) invert it, to the bit. An exactly singular
+// M gives the zero matrix there: under a homography every pixel then lies at
+// infinity, under an affine map at the source's origin, as in cv2.
+Matx33d invertAsOpenCV(const Matx33d& m, bool affine) {
+    if (!affine) {
+        Matx33d inverse;
+        invert(m, inverse, DECOMP_LU);
+        return inverse;
+    }
+    double D = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
+    D = D != 0 ? 1. / D : 0;
+    const double a11 = m(1, 1) * D, a22 = m(0, 0) * D, a12 = m(0, 1) * -D, a21 = m(1, 0) * -D;
+    const double b1 = -a11 * m(0, 2) - a12 * m(1, 2), b2 = -a21 * m(0, 2) - a22 * m(1, 2);
+    return Matx33d(a11, a12, b1, a21, a22, b2, 0, 0, 1);
+}
+
 struct WarpCall {
-    Matx33d toSource;      //!< destination to source, as cv2 warps with it
-    Matx33d toDestination; //!< source to destination
-    bool affine;           //!< from warpAffine: toSource's last row is (0, 0, 1)
+    Matx33d M;       //!< as given, read into 3x3
+    bool inverseMap; //!< WARP_INVERSE_MAP: M maps destination to source
+    bool affine;     //!< from warpAffine: M's last row is (0, 0, 1)
     Size dsize;
     int interpolation;
     int borderMode; //!< without BORDER_ISOLATED
+
+    //! Destination to source, as cv2 warps with it.
+    Matx33d toSource() const { return inverseMap ? M : invertAsOpenCV(M, affine); }
+    //! Source to destination. Each inverts M only where asked: a call with
+    //! WARP_INVERSE_MAP seldom needs the inverse (cv::invert, 900 instructions).
+    Matx33d toDestination() const { return inverseMap ? invertAsOpenCV(M, affine) : M; }
 };
 
 // M as a 3x3 double matrix; `rows` is 3 for a homography and 2 for an affine map.
@@ -42,7 +65,7 @@ Matx33d readMatrix(InputArray M, int rows) {
 // misses the destination every pixel is in front, and where it crosses the
 // destination without a periodic border, the side that holds the whole source
 // (when the source lies on one side of the camera) is the front.
-double frontSign(const Matx33d& toSource, const Matx33d& toDestination, Size srcSize, Size dsize, int borderMode) {
+double frontSign(const WarpCall& call, const Matx33d& toSource, Size srcSize) {
     const auto frontCount = [](const Matx33d& H, Size size) {
         int front = 0;
         for (const Point2d p : {Point2d(-0.5, -0.5), Point2d(size.width - 0.5, -0.5), Point2d(-0.5, size.height - 0.5),
@@ -50,28 +73,12 @@ double frontSign(const Matx33d& toSource, const Matx33d& toDestination, Size src
             front += H(2, 0) * p.x + H(2, 1) * p.y + H(2, 2) > 0;
         return front;
     };
-    const int destination = frontCount(toSource, dsize);
+    const int destination = frontCount(toSource, call.dsize);
     if (destination == 0) return -1.0;
-    const bool periodic = borderMode == BORDER_WRAP || borderMode == BORDER_REFLECT || borderMode == BORDER_REFLECT_101;
-    if (destination < 4 && !periodic && frontCount(toDestination, srcSize) == 0) return -1.0;
+    const int mode = call.borderMode;
+    const bool periodic = mode == BORDER_WRAP || mode == BORDER_REFLECT || mode == BORDER_REFLECT_101;
+    if (destination < 4 && !periodic && frontCount(call.toDestination(), srcSize) == 0) return -1.0;
     return 1.0;
-}
-
-// M inverted as cv::warpPerspective (cv::invert with DECOMP_LU) and
-// cv::warpAffine (its 2x2 inverse) invert it, to the bit. An exactly singular
-// M gives the zero matrix there: under a homography every pixel then lies at
-// infinity, under an affine map at the source's origin, as in cv2.
-Matx33d invertAsOpenCV(const Matx33d& m, bool affine) {
-    if (!affine) {
-        Matx33d inverse;
-        invert(m, inverse, DECOMP_LU);
-        return inverse;
-    }
-    double D = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
-    D = D != 0 ? 1. / D : 0;
-    const double a11 = m(1, 1) * D, a22 = m(0, 0) * D, a12 = m(0, 1) * -D, a21 = m(1, 0) * -D;
-    const double b1 = -a11 * m(0, 2) - a12 * m(1, 2), b2 = -a21 * m(0, 2) - a22 * m(1, 2);
-    return Matx33d(a11, a12, b1, a21, a22, b2, 0, 0, 1);
 }
 
 WarpCall prepare(Size srcSize, InputArray M, int matrixRows, Size dsize, int flags, int borderMode,
@@ -85,10 +92,8 @@ WarpCall prepare(Size srcSize, InputArray M, int matrixRows, Size dsize, int fla
     call.dsize = dsize.empty() ? srcSize : dsize;
     call.interpolation = interpolationOf(flags);
     call.affine = matrixRows == 2;
-    const Matx33d m = readMatrix(M, matrixRows);
-    const Matx33d inverse = invertAsOpenCV(m, call.affine);
-    call.toSource = (flags & WARP_INVERSE_MAP) ? m : inverse;
-    call.toDestination = (flags & WARP_INVERSE_MAP) ? inverse : m;
+    call.inverseMap = (flags & WARP_INVERSE_MAP) != 0;
+    call.M = readMatrix(M, matrixRows);
     return call;
 }
 
@@ -99,16 +104,16 @@ template <class Source>
 void warp(const Source& src, OutputArray dst, InputArray M, int matrixRows, Size dsize, int flags, int borderMode,
           const Scalar& borderValue, const WarpParams& params) {
     const WarpCall call = prepare(levelZero(src).size(), M, matrixRows, dsize, flags, borderMode, params);
+    const Matx33d toSource = call.toSource();
     if (call.interpolation == INTER_NEAREST) {
         const Mat& image = levelZero(src);
-        const auto points = call.affine ? affinePoints(call.toSource, image.type())
-                                        : perspectivePoints(call.toSource, image.type(), call.dsize);
+        const auto points = call.affine ? affinePoints(toSource, image.type())
+                                        : perspectivePoints(toSource, image.type(), call.dsize);
         return renderNearest(image, *points, dst, call.dsize, call.borderMode, borderValue);
     }
     const Size srcSize = levelZero(src).size();
-    const Matx33d toSource =
-        call.toSource * frontSign(call.toSource, call.toDestination, srcSize, call.dsize, call.borderMode);
-    const HomographyFootprints footprints(toSource, srcSize, call.borderMode);
+    const Matx33d front = toSource * frontSign(call, toSource, srcSize);
+    const HomographyFootprints footprints(front, srcSize, call.borderMode);
     renderWarp(pyramidOf(src), footprints, dst, call.dsize, call.interpolation, call.borderMode, borderValue, params);
 }
 
