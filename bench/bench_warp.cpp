@@ -293,9 +293,10 @@ void runWarps(const Options& o) {
                 char cell[320];
                 std::snprintf(cell, sizeof cell,
                               "\"kind\": \"warp\", \"workload\": \"%s\", \"type\": \"%s\", \"threads\": %s, "
-                              "\"texture\": %d, \"dst\": [%d, %d], \"scale_lo\": %.2f, \"scale_hi\": %.2f",
+                              "\"texture\": %d, \"dst\": [%d, %d], \"scale_lo\": %.2f, \"scale_hi\": %.2f, "
+                              "\"kernels\": \"%s\"",
                               name.c_str(), type.c_str(), t.c_str(), w.texture, w.dst.width, w.dst.height,
-                              range.first, range.second);
+                              range.first, range.second, kernelPath());
                 measure(methods, o.warmup, o.reps, cell, (int)w.H.size());
             }
         }

@@ -151,6 +151,14 @@ def callgrind_ir(exe, method, texture, pattern, workload="a", count=0):
     return total, shown, top_functions(out)
 
 
+def valgrind_kernels(exe):
+    """The kernels' path that the CPU valgrind emulates runs (it reports no AVX-512): one warp of (t) under it."""
+    out = subprocess.run(["valgrind", "--tool=none", exe, "--workloads", "t", "--count", "1", "--reps", "1",
+                          "--warmup", "0", "--threads", "1", "--methods", "cv_linear"], check=True,
+                         capture_output=True, text=True).stdout
+    return next(json.loads(line)["kernels"] for line in out.splitlines() if line.startswith("{"))
+
+
 def python_callgrind_ir(exe, workload, method, warps):
     """Instructions that `warps` calls of `method` take through Python (the interpreter, the binding and the
     library), as the difference between two runs of bench_python.py --once under callgrind, with and without
@@ -271,6 +279,7 @@ def main():
 
     profile, augment_profile, tiny_profile, python_profile = [], [], [], []
     if not args.no_callgrind and shutil.which("valgrind"):
+        info["callgrind_kernels"] = valgrind_kernels(exe)
         for method, pattern in [("cv_linear", "cv::warpPerspective*"), ("cv_cubic", "cv::warpPerspective*"),
                                 ("cv_lanczos4", "cv::warpPerspective*"),
                                 ("mw_gauss16_pre", "cv::mipwarp::renderWarp*"),
@@ -624,7 +633,9 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
         w("## Instruction counts (callgrind)")
         w("")
         w("Instructions executed inside the warp call (`--toggle-collect`), workload (a), 8UC3, one thread, the "
-          "Mipmap built beforehand for mipwarp; stable where the times are not.")
+          "Mipmap built beforehand for mipwarp; stable where the times are not. Under valgrind the kernels run "
+          f"the `{info.get('callgrind_kernels', 'baseline')}` path (the CPU it emulates has no AVX-512), so "
+          "every instruction count on this page is of that path.")
         w("")
         w("| method | instructions | per destination pixel | / INTER_LINEAR |")
         w("|---|---|---|---|")
