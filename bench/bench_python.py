@@ -28,12 +28,12 @@ TYPES = {"8UC1": (np.uint8, 1), "8UC3": (np.uint8, 3), "8UC4": (np.uint8, 4), "3
 
 
 def texture(n, type_name):
+    """bench::makeTexture's texture to the bit (cv::RNG(12345), uniform), so that both harnesses warp the same."""
     dtype, cn = TYPES[type_name]
-    rng = np.random.default_rng(12345)
-    shape = (n, n) if cn == 1 else (n, n, cn)
-    if dtype == np.uint8:
-        return rng.integers(0, 256, size=shape, dtype=np.uint8)
-    return rng.random(size=shape, dtype=np.float32)
+    out = np.empty((n, n) if cn == 1 else (n, n, cn), dtype)
+    cv2.setRNGSeed(12345)
+    cv2.randu(out, (0,) * cn, (256 if dtype == np.uint8 else 1.0,) * cn)
+    return out
 
 
 def methods(src, pyramid, Ms, dsize, dst):
@@ -89,11 +89,27 @@ def main():
     ap.add_argument("--reps", type=int, default=5)
     ap.add_argument("--methods", default="", help="a comma-separated subset of the methods; all by default")
     ap.add_argument("--warmup", type=int, default=1)
+    ap.add_argument("--once", type=int, default=0, metavar="N",
+                    help="for callgrind: each method once over the workload's first N matrices, without warm-up, "
+                         "checks or the call-overhead loop, printing nothing")
     args = ap.parse_args()
 
     out = subprocess.run([args.bench_exe, "--matrices", "--texture", str(args.texture), "--workloads",
                           args.workloads], check=True, capture_output=True, text=True).stdout
     matrices = [json.loads(line) for line in out.splitlines()]
+    if args.once:
+        cv2.setNumThreads(int(args.threads.split(",")[0]))
+        mipwarp.setNumThreads(int(args.threads.split(",")[0]))
+        for type_name in args.types.split(","):
+            for m in matrices:
+                src = texture(m["texture"], type_name)
+                dsize = tuple(m["dsize"])
+                dst = np.zeros((dsize[1], dsize[0]) + src.shape[2:], src.dtype)
+                Ms = [np.array(M, dtype=np.float64).reshape(3, 3) for M in m["M"][:args.once]]
+                named = methods(src, None, Ms, dsize, dst)
+                for name in [n for n in args.methods.split(",") if n]:
+                    named[name]()
+        return
     print(json.dumps({"kind": "python_info", "cv2": cv2.__version__, "numpy": np.__version__,
                       "mipwarp": mipwarp.__version__}), flush=True)
     chosen = [m for m in args.methods.split(",") if m]
