@@ -23,6 +23,6 @@ fi
 # the Python suite's verdict (docs/reliability.md).
 python_packages=(
   nanobind scikit-build-core numpy opencv-python-headless OpenImageIO
-  pytest matplotlib tqdm hypothesis==6.173.3 dask distributed auditwheel patchelf ziglang
+  pytest matplotlib numba tqdm hypothesis==6.173.3 dask distributed auditwheel patchelf ziglang
 )
 python3 -m pip install -q --disable-pip-version-check "${python_packages[@]}"
