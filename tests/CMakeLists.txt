@@ -7,10 +7,11 @@ add_executable(mipwarp_test
   test_remap.cpp
   test_reliability.cpp
   test_fast_paths.cpp
+  test_smooth.cpp
   test_cv2_parity.cpp
 )
 target_link_libraries(mipwarp_test PRIVATE mipwarp GTest::gtest_main)
-# test_fast_paths.cpp compares internal vector kernels with their scalar references.
+# test_fast_paths.cpp and test_smooth.cpp compare internal vector kernels with their scalar references.
 target_include_directories(mipwarp_test PRIVATE ${PROJECT_SOURCE_DIR}/modules/mipwarp/src)
 target_link_libraries(mipwarp_test PRIVATE glm::glm)
 target_compile_options(mipwarp_test PRIVATE -Wall -Wextra)

@@ -99,18 +99,6 @@ TEST(TrilinearFilter, PowerOfTwoShrinkReadsThePyramidLevel) {
     }
 }
 
-TEST(EwaFilter, PowerOfTwoShrinkIsCloseToTheAreaMean) {
-    cv::Mat src(128, 128, CV_32FC1);
-    for (int y = 0; y < src.rows; ++y)
-        for (int x = 0; x < src.cols; ++x) src.at<float>(y, x) = (float)(0.5 + 0.4 * std::sin(x * 0.07 + y * 0.03));
-    mw::WarpParams p;
-    p.filter = mw::FILTER_EWA;
-    cv::Mat dst, area;
-    mw::warpPerspective(src, dst, shrinkBy(4), src.size() / 4, cv::INTER_LINEAR, cv::BORDER_REFLECT, cv::Scalar(), p);
-    cv::resize(src, area, src.size() / 4, 0, 0, cv::INTER_AREA);
-    EXPECT_LE(maxDiff(dst, area), 0.03); // its radius-1 Gaussian is wider than the box
-}
-
 // Under magnification each filter hands over to the interpolation flag and
 // matches cv::warpPerspective (whose coordinates are quantised to 1/32 pixel).
 TEST(Magnification, MatchesCvWarpPerspectiveForEachInterpolation) {

@@ -16,19 +16,15 @@ private:
 
 public:
     const WeightTable& distanceWeights; //!< Eq. 3 for FILTER_GAUSSIAN
-    const WeightTable& ewaWeights;      //!< for FILTER_EWA
 
-    // The tables of the default alpha and of EWA are built once per process
-    // (immutable, thread-safe statics): their 514 calls of exp were a fifth of
-    // the fixed cost of a call (callgrind, a 4x4 warp).
+    // The table of the default alpha is built once per process (an
+    // immutable, thread-safe static): its 257 calls of exp and those of the
+    // former EWA table were a fifth of the fixed cost of a call (callgrind, a
+    // 4x4 warp).
     FilterSetup(const WarpParams& p, int interp)
-        : params(p), interpolation(interp), distanceWeights(distanceTable(p.alpha, custom_)),
-          ewaWeights(ewaTable()) {}
+        : params(p), interpolation(interp), distanceWeights(distanceTable(p.alpha, custom_)) {}
     FilterSetup(const FilterSetup&) = delete;
     FilterSetup& operator=(const FilterSetup&) = delete;
-
-    //! Heckbert's and pbrt's EWA Gaussian exp(-2 r^2) over a pixel of radius 1.
-    static constexpr float kEwaAlpha = 2.0f;
 
 private:
     static const WeightTable& distanceTable(float alpha, WeightTable& custom) {
@@ -37,10 +33,6 @@ private:
         if (alpha == kDefault) return byDefault;
         custom = WeightTable::exponential(alpha);
         return custom;
-    }
-    static const WeightTable& ewaTable() {
-        static const WeightTable table = WeightTable::gaussianOfSquaredRadius(kEwaAlpha);
-        return table;
     }
 };
 

@@ -19,14 +19,6 @@ public:
         for (int i = 0; i <= kSize; ++i) t.w_[i] = std::exp(-a * (float)i / kSize);
         return t;
     }
-    //! Heckbert's EWA Gaussian over the squared radius r2 = Q / F, shifted to
-    //! reach zero on the ellipse's edge: exp(-a r2) - exp(-a).
-    static WeightTable gaussianOfSquaredRadius(float a) {
-        WeightTable t;
-        for (int i = 0; i <= kSize; ++i) t.w_[i] = std::exp(-a * (float)i / kSize) - std::exp(-a);
-        return t;
-    }
-
     //! True for a constant 1, exp(-0 d): weights need no distance.
     bool flat() const { return w_[0] == 1.0f && w_[kSize] == 1.0f; }
 
