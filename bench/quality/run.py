@@ -6,9 +6,16 @@ writes table.md (PSNR and SNR per scene and method, time per call, for the box
 and the smooth reference), montage.png (one crop of every method, as the
 paper's Figure 5) and psnr_vs_time.png. References and the outputs of the
 external tools (ImageMagick takes minutes on the plane scenes) are cached under
---cache, keyed by the scene's content.
+--cache, keyed by the scene's content. --scenes and --methods restrict a run
+(for iterating; the files written then hold only those).
+
+    python bench/quality/run.py --check-reference
+
+measures the smooth reference's quadrature error instead: each scene's top,
+middle and bottom rows at the default spacing against half of it.
 """
 import argparse
+import dataclasses
 import hashlib
 import json
 import os
@@ -45,14 +52,19 @@ METHODS = [
     ("mipwarp GAUSSIAN M=16", methods.ours(texels=16), False),
     ("mipwarp GAUSSIAN M=32 (default)", methods.ours(), False),
     ("mipwarp GAUSSIAN M=64", methods.ours(texels=64), False),
-    ("mipwarp EWA", methods.ours(filter=mipwarp.FILTER_EWA), False),
+    ("mipwarp EWA (smooth mode)", methods.ours(filter=mipwarp.FILTER_EWA), False),
     ("ImageMagick EWA", methods.imagemagick, True),
     ("OIIO aniso", methods.oiio, True),
 ]
 DEFAULT = "mipwarp GAUSSIAN M=32 (default)"
+SMOOTH = "mipwarp EWA (smooth mode)"
+# Each reference's own mode: the default for the box, FILTER_EWA for the smooth pixel.
+OURS = {"box": DEFAULT, "smooth": SMOOTH}
 PEERS = ("ImageMagick EWA", "OIIO aniso")
-MONTAGE = ["reference (box)", "cv2 INTER_LINEAR", "cv2 INTER_LANCZOS4", "mipwarp TRILINEAR",
-           "mipwarp GAUSSIAN paper M=32", DEFAULT, "mipwarp EWA", "ImageMagick EWA", "OIIO aniso"]
+# (label, reference the PSNR under it is against)
+MONTAGE = [("reference (box)", "box"), ("cv2 INTER_LINEAR", "box"), ("mipwarp TRILINEAR", "box"),
+           ("mipwarp GAUSSIAN paper M=32", "box"), (DEFAULT, "box"), ("reference (smooth)", "smooth"),
+           (SMOOTH, "smooth"), ("ImageMagick EWA", "smooth"), ("OIIO aniso", "smooth")]
 MONTAGE_SCENE = "text_plane"
 
 
@@ -90,16 +102,17 @@ def slug(label):
     return "".join(c if c.isalnum() else "_" for c in label)
 
 
-def evaluate(scene_list, cache, samples):
+def evaluate(scene_list, method_list, cache, samples):
     """results[scene][method] = dict(image, seconds, psnr/snr per reference)."""
     results = {}
     for scene in scene_list:
         key = scene_key(scene)
-        refs = {kind: cached(cache, f"ref_{kind}_S{samples}_{key}",
-                             lambda: (reference.render(scene, kind, samples), 0.0))[0]
-                for kind in ("box", "smooth")}
+        refs = {"box": cached(cache, f"ref_box_S{samples}_{key}",
+                              lambda: (reference.render(scene, "box", samples), 0.0))[0],
+                "smooth": cached(cache, f"ref_smooth_q{reference.SPACING:g}_{key}",
+                                 lambda: (reference.render(scene, "smooth"), 0.0))[0]}
         row = {f"reference ({kind})": {"image": ref, "seconds": float("nan")} for kind, ref in refs.items()}
-        for label, run, is_cached in METHODS:
+        for label, run, is_cached in method_list:
             compute = lambda: run(scene, cache)  # noqa: E731
             image, seconds = cached(cache, f"{slug(label)}_{key}", compute) if is_cached else compute()
             entry = {"image": image, "seconds": seconds}
@@ -113,35 +126,40 @@ def evaluate(scene_list, cache, samples):
     return results
 
 
-def table(scene_list, results, metric):
+def table(scene_list, method_list, results, metric):
     names = [s.name for s in scene_list]
     lines = ["| method | " + " | ".join(names) + " | ms per call (mean) |",
              "|---" * (len(names) + 2) + "|"]
-    for label, _, _ in METHODS:
+    for label, _, _ in method_list:
         cells = []
         for n in names:
             value = results[n][label][metric]
-            best = max(results[n][m][metric] for m, _, _ in METHODS)
+            best = max(results[n][m][metric] for m, _, _ in method_list)
             cells.append(f"**{value:.2f}**" if value == best else f"{value:.2f}")
         ms = np.mean([results[n][label]["seconds"] for n in names]) * 1e3
         lines.append(f"| {label} | " + " | ".join(cells) + f" | {ms:.1f} |")
     return "\n".join(lines)
 
 
-def goal_lines(scene_list, results, kind):
-    """Where the default stands against the best peer on each scene."""
-    out = []
+def summary(scene_list, results):
+    """Each reference's own mode against the best peer, both references side by side
+    (the README's table): the default under the box, FILTER_EWA under the smooth one;
+    under magnification the peer is cv2's INTER_LINEAR."""
+    head = ["scene"]
+    for kind in ("box", "smooth"):
+        head += [f"{kind}: {OURS[kind].replace('mipwarp ', '')}", f"{kind}: best peer", "margin"]
+    lines = ["| " + " | ".join(head) + " |", "|---" * len(head) + "|"]
     for s in scene_list:
         r = results[s.name]
-        ours = r[DEFAULT][f"psnr_{kind}"]
-        if s.minifies:
-            peer = max(PEERS, key=lambda p: r[p][f"psnr_{kind}"])
-            out.append(f"- {s.name}: default {ours:.2f} dB, best peer ({peer}) {r[peer][f'psnr_{kind}']:.2f} dB, "
-                       f"margin {ours - r[peer][f'psnr_{kind}']:+.2f} dB")
-        else:
-            lin = r["cv2 INTER_LINEAR"][f"psnr_{kind}"]
-            out.append(f"- {s.name}: default {ours:.2f} dB, cv2 INTER_LINEAR {lin:.2f} dB, margin {ours - lin:+.2f} dB")
-    return "\n".join(out)
+        cells = [s.title]
+        for kind in ("box", "smooth"):
+            metric = f"psnr_{kind}"
+            peer = max(PEERS, key=lambda p: r[p][metric]) if s.minifies else "cv2 INTER_LINEAR"
+            peer_name = {"ImageMagick EWA": "IM", "OIIO aniso": "OIIO"}.get(peer, peer)
+            ours = r[OURS[kind]][metric]
+            cells += [f"{ours:.2f}", f"{r[peer][metric]:.2f} ({peer_name})", f"{ours - r[peer][metric]:+.2f}"]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
 
 
 def sweep(scene_list, results):
@@ -166,22 +184,26 @@ def sweep(scene_list, results):
     return "\n".join(lines)
 
 
-def write_table(path, scene_list, results, samples, sweep_table):
+def write_table(path, scene_list, method_list, results, samples, sweep_table):
     parts = ["# Quality table", "",
-             f"Generated by `python bench/quality/run.py`. References: {samples}x{samples} jittered stratified "
-             "samples per pixel of the bilinear level-0 texture. PSNR with peak 1 (images in [0, 1]); SNR is "
+             "Generated by `python bench/quality/run.py`. References of the bilinear level-0 texture: the box by "
+             f"{samples}x{samples} jittered stratified samples per pixel, the smooth one by quadrature, samples at "
+             f"most {reference.SPACING:g} texel apart. PSNR with peak 1 (images in [0, 1]); SNR is "
              "10 log10(sum ref^2 / sum err^2). Times: best of 3 calls on this machine (2 cores), pyramid build "
              "included; ImageMagick's includes its PNG I/O and OIIO's is one Python call per pixel.", ""]
+    has = {label for label, _, _ in method_list}
+    if {DEFAULT, SMOOTH, "cv2 INTER_LINEAR", *PEERS} <= has:
+        parts += ["## Each reference's mode against the best peer, PSNR (dB)", "", summary(scene_list, results), ""]
     for kind, what in (("box", "box reference (the pixel's unit square)"),
                        ("smooth", "smooth reference (Gaussian exp(-2 r^2) over the disc of radius 1 px)")):
-        parts += [f"## PSNR (dB), {what}", "", table(scene_list, results, f"psnr_{kind}"), "",
-                  "Default against the best peer:", "", goal_lines(scene_list, results, kind), ""]
+        parts += [f"## PSNR (dB), {what}", "", table(scene_list, method_list, results, f"psnr_{kind}"), ""]
     planes = [s for s in scene_list if s.name.endswith("_plane")]
     if planes:
         parts += ["## SNR (dB) on the plane scenes, box reference (the paper's Table 1 measure)", "",
-                  table(planes, results, "snr_box"), ""]
-    parts += ["## FILTER_GAUSSIAN settings: mean PSNR over the scenes (the defaults are chosen here)", "",
-              sweep_table, ""]
+                  table(planes, method_list, results, "snr_box"), ""]
+    if sweep_table:
+        parts += ["## FILTER_GAUSSIAN settings: mean PSNR over the scenes (the defaults are chosen here)", "",
+                  sweep_table, ""]
     with open(path, "w") as f:
         f.write("\n".join(parts))
 
@@ -194,14 +216,15 @@ def montage(path, scene, results):
     cols = 3
     rows = (len(MONTAGE) + cols - 1) // cols
     fig, axes = plt.subplots(rows, cols, figsize=(cols * 3.2, rows * 2.6))
-    for ax, label in zip(axes.flat, MONTAGE + [None] * (rows * cols - len(MONTAGE))):
+    for ax, shown in zip(axes.flat, MONTAGE + [None] * (rows * cols - len(MONTAGE))):
         ax.axis("off")
-        if label is None:
+        if shown is None or shown[0] not in results[scene.name]:
             continue
+        label, kind = shown
         entry = results[scene.name][label]
         crop = np.clip(entry["image"][y:y + h, x:x + w], 0, 1)
         ax.imshow(cv2.resize(crop, (w * 2, h * 2), interpolation=cv2.INTER_NEAREST), cmap="gray", vmin=0, vmax=1)
-        sub = "" if label.startswith("reference") else f"\n{entry['psnr_box']:.2f} dB"
+        sub = "" if label.startswith("reference") else f"\n{entry[f'psnr_{kind}']:.2f} dB against the {kind} reference"
         ax.set_title(label + sub, fontsize=8)
     fig.suptitle(f"{scene.title}: destination crop x={x}..{x + w}, y={y}..{y + h} (2x nearest zoom)", fontsize=9)
     fig.tight_layout()
@@ -211,14 +234,14 @@ def montage(path, scene, results):
     cv2.imwrite(path, cv2.cvtColor(cv2.imread(path), cv2.COLOR_BGR2GRAY), [cv2.IMWRITE_PNG_COMPRESSION, 9])
 
 
-def plot(path, scene_list, results):
+def plot(path, scene_list, method_list, results):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     mini = [s.name for s in scene_list if s.minifies]
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
     for ax, kind in zip(axes, ("box", "smooth")):
-        for label, _, _ in METHODS:
+        for label, _, _ in method_list:
             t = np.mean([results[n][label]["seconds"] for n in mini]) * 1e3
             p = np.mean([results[n][label][f"psnr_{kind}"] for n in mini])
             ax.scatter(t, p, s=18)
@@ -232,21 +255,45 @@ def plot(path, scene_list, results):
     plt.close(fig)
 
 
+def check_reference(scene_list):
+    """The smooth reference's quadrature at reference.SPACING against half of it,
+    on four rows at the top, middle and bottom of each scene (the top rows of the
+    planes hold the longest footprints)."""
+    for s in scene_list:
+        w, h = s.dsize
+        diffs = []
+        for y0 in (0, h // 2, h - 4):
+            strip = dataclasses.replace(s, M=np.array([[1, 0, 0], [0, 1, -y0], [0, 0, 1.0]]) @ s.M, dsize=(w, 4))
+            coarse = reference.render(strip, "smooth").astype(np.float64)
+            diffs.append(coarse - reference.render(strip, "smooth", spacing=reference.SPACING / 2))
+        d = np.concatenate(diffs)
+        print(f"{s.name:14s} spacing {reference.SPACING:g} against {reference.SPACING / 2:g}: "
+              f"PSNR {psnr(np.zeros_like(d), d):.2f} dB, max |difference| {np.abs(d).max():.2e}", flush=True)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", default="docs/quality", help="directory for table.md, montage.png, psnr_vs_time.png")
     parser.add_argument("--cache", default=".cache/quality", help="references and external tools' outputs")
     parser.add_argument("--samples", type=int, default=32, help="S: S x S samples per reference pixel (>= 32)")
     parser.add_argument("--scenes", nargs="*", help="only these scenes (default: all)")
+    parser.add_argument("--methods", nargs="*", help="only the methods whose label contains one of these "
+                        "(default: all, and the FILTER_GAUSSIAN sweep)")
+    parser.add_argument("--check-reference", action="store_true", help="measure the smooth reference's "
+                        "quadrature error and exit")
     args = parser.parse_args()
+    scene_list = [s for s in scenes.make_scenes() if not args.scenes or s.name in args.scenes]
+    if args.check_reference:
+        return check_reference(scene_list)
     os.makedirs(args.out, exist_ok=True)
     os.makedirs(args.cache, exist_ok=True)
-    scene_list = [s for s in scenes.make_scenes() if not args.scenes or s.name in args.scenes]
-    results = evaluate(scene_list, args.cache, args.samples)
-    write_table(os.path.join(args.out, "table.md"), scene_list, results, args.samples, sweep(scene_list, results))
+    method_list = [m for m in METHODS if not args.methods or any(part in m[0] for part in args.methods)]
+    results = evaluate(scene_list, method_list, args.cache, args.samples)
+    sweep_table = None if args.methods else sweep(scene_list, results)
+    write_table(os.path.join(args.out, "table.md"), scene_list, method_list, results, args.samples, sweep_table)
     shown = next((s for s in scene_list if s.name == MONTAGE_SCENE), scene_list[0])
     montage(os.path.join(args.out, "montage.png"), shown, results)
-    plot(os.path.join(args.out, "psnr_vs_time.png"), scene_list, results)
+    plot(os.path.join(args.out, "psnr_vs_time.png"), scene_list, method_list, results)
 
 
 if __name__ == "__main__":
