@@ -298,7 +298,7 @@ Keyword keyword(const char *name, const char *doc) {
 // Adding a member to WarpParams means adding one line here.
 #define MIPWARP_KEYWORD(member, doc) keyword<&mw::WarpParams::member>(#member, doc)
 const Keyword kKeywords[] = {
-    MIPWARP_KEYWORD(filter, "FILTER_GAUSSIAN (the paper), FILTER_TRILINEAR or FILTER_EWA (the quality reference)"),
+    MIPWARP_KEYWORD(filter, "FILTER_GAUSSIAN (the paper; the pixel as a box), FILTER_TRILINEAR or FILTER_EWA (the smooth mode: the pixel as a Gaussian of radius 1 px)"),
     MIPWARP_KEYWORD(texels, "texels read per output pixel at the chosen pyramid level (the paper's M), in [1, 1024]"),
     // WarpParams::alpha's own text, word for word.
     MIPWARP_KEYWORD(alpha, "the paper's a in W = exp(-a d), in [0, 32]; 0, the best against the pixel's box, "

@@ -47,3 +47,22 @@ def test_closer_to_the_area_average_than_cv2(keywords):
     # Measured: cv2 0.38; Gaussian 0.075, trilinear 0.037, EWA 0.077.
     assert theirs > 0.3
     assert ours < 0.3 * theirs
+
+
+def test_smooth_mode_keeps_a_constant_and_a_ramp():
+    """FILTER_EWA weighs one level symmetrically about the pixel's centre and
+    normalises: a constant stays exactly constant, and on a 4x shrink, where
+    the centre lies on the level's grid, a ramp stays the ramp, sampled."""
+    constant = np.full((96, 128, 3), 77, np.uint8)
+    rotate = cv2.getRotationMatrix2D((64, 48), 30, 0.3)
+    out = mipwarp.warpAffine(constant, rotate, (40, 30), borderMode=cv2.BORDER_REPLICATE, filter=mipwarp.FILTER_EWA)
+    assert np.array_equal(out, np.full_like(out, 77))
+
+    y, x = np.mgrid[0:256, 0:256]
+    ramp = (0.001 * x + 0.0023 * y + 0.1).astype(np.float32)
+    shrink = np.float64([[0.25, 0, -0.375], [0, 0.25, -0.375], [0, 0, 1]])
+    out = mipwarp.warpPerspective(ramp, shrink, (64, 64), borderMode=cv2.BORDER_REFLECT, filter=mipwarp.FILTER_EWA)
+    yy, xx = np.mgrid[0:64, 0:64]
+    expected = 0.001 * (4 * xx + 1.5) + 0.0023 * (4 * yy + 1.5) + 0.1
+    inner = (slice(9, -9), slice(9, -9))  # away from the border, which the ellipse reaches
+    assert np.abs(out[inner] - expected[inner]).max() < 2e-6

@@ -57,6 +57,7 @@ struct LevelEllipse {
     R a, b, c;     //!< S_k
     R det;         //!< det S_k > 0: the widening keeps it so
     R qa;          //!< Q along a row: a_Q (du - mid)^2 + qMin, a_Q = c / det
+    R invC;        //!< 1 / c: Q's least value on row dv is dv^2 / c
     R slope;       //!< the row span's centre moves by b / c per row
     R widthScale;  //!< the row's half width is sqrt(c - dv^2) sqrt(det) / c
     int i0, i1, j0, j1; //!< the texels of the ellipse's bounding box
@@ -67,8 +68,9 @@ struct LevelEllipse {
         a = e.xx * s2 + widening, b = e.xy * s2, c = e.yy * s2 + widening;
         det = a * c - b * b;
         qa = c / det;
-        slope = b / c;
-        widthScale = std::sqrt(det) / c;
+        invC = R(1) / c;
+        slope = b * invC;
+        widthScale = std::sqrt(det) * invC;
         const R halfW = std::sqrt(a), halfH = std::sqrt(c);
         i0 = (int)std::ceil(cx - halfW), i1 = (int)std::floor(cx + halfW);
         j0 = (int)std::ceil(cy - halfH), j1 = (int)std::floor(cy + halfH);
@@ -80,7 +82,7 @@ struct LevelEllipse {
         const R dv = (R)j - cy, rest = c - dv * dv;
         EllipseRow<R> r;
         r.mid = cx + slope * dv;
-        r.qMin = dv * dv / c;
+        r.qMin = dv * dv * invC;
         if (!(rest >= 0)) {
             r.i0 = 0, r.i1 = -1;
             return r;

@@ -51,7 +51,7 @@ namespace mipwarp {
 enum FootprintFilter {
     FILTER_GAUSSIAN  = 0, //!< the paper: quad footprint, weights exp(-alpha d), texel budget `texels`
     FILTER_TRILINEAR = 1, //!< classic MIPmap: bilinear on the two levels around log2 of the Jacobian's longer axis
-    FILTER_EWA       = 2  //!< Heckbert's elliptical weighted average with the unit-texel clamp: the quality reference
+    FILTER_EWA       = 2  //!< the smooth mode: Heckbert's elliptical weighted average of the pixel's Gaussian exp(-2 r^2) over a disc of radius 1 px, widened by the bilinear tent, on one level holding at most 4 `texels` texels (docs/quality.md: pick it for a renderer's smooth pixel, the default for the pixel's box)
 };
 
 //! How FILTER_GAUSSIAN chooses its pyramid level (WarpParams::lod).
@@ -68,7 +68,7 @@ recommended filter.
 struct CV_EXPORTS_W_SIMPLE WarpParams {
     CV_WRAP WarpParams() {}
     CV_PROP_RW int   filter = FILTER_GAUSSIAN; ///< a FootprintFilter
-    CV_PROP_RW int   texels = 32;              ///< the paper's M: texels read per pixel at the chosen level, in [1, 1024]
+    CV_PROP_RW int   texels = 32;              ///< the paper's M: texels read per pixel at the chosen level, in [1, 1024] (FILTER_EWA: 4 M per disc of radius 1 px)
     CV_PROP_RW float alpha  = 0.0f;            ///< the paper's a in W = exp(-a d), in [0, 32]; 0, the best against the pixel's box, leaves the footprint's own weights
     CV_PROP_RW int   lod    = LOD_AREA;        ///< a LevelOfDetail, used by FILTER_GAUSSIAN
 };
