@@ -9,10 +9,11 @@ add_executable(mipwarp_test
   test_fast_paths.cpp
   test_kernel_paths.cpp
   test_trilinear_paths.cpp
+  test_smooth.cpp
   test_cv2_parity.cpp
 )
 target_link_libraries(mipwarp_test PRIVATE mipwarp GTest::gtest_main)
-# test_fast_paths.cpp compares internal vector kernels with their scalar references,
+# test_fast_paths.cpp and test_smooth.cpp compare internal vector kernels with their scalar references,
 # test_kernel_paths.cpp every build of them (kernel_builds.hpp) with the scalar one.
 target_include_directories(mipwarp_test PRIVATE ${PROJECT_SOURCE_DIR}/modules/mipwarp/src)
 target_link_libraries(mipwarp_test PRIVATE glm::glm)
