@@ -148,6 +148,7 @@ TEST(FastPaths, CoverageRowWeightsMatchTheReferenceKernel) {
 // against the general row scan on the same footprints: the same texels and
 // weights, summed in another order, so equal to float rounding.
 #include "filter_gaussian.hpp"
+#include "random_footprints.hpp"
 
 namespace {
 
@@ -165,16 +166,7 @@ void expectBlocksMatchRows(float alpha) {
     const simd::GaussianFilter<T, CN> filter(tex, setup);
     cv::RNG rng(11);
     for (int n = 0; n < 4000; ++n) {
-        // Footprints from a fraction of a texel to a few levels up, all over
-        // the texture, so that some straddle its edges and take the row scan.
-        const float scale = std::exp2(rng.uniform(-1.f, 5.f));
-        const glm::vec2 centre(rng.uniform(0.f, 130.f), rng.uniform(0.f, 96.f));
-        const glm::mat2 J(scale * rng.uniform(-1.f, 1.f), scale * rng.uniform(-1.f, 1.f),
-                          scale * rng.uniform(-1.f, 1.f), scale * rng.uniform(-1.f, 1.f));
-        mw::Quad q;
-        q.centre = centre;
-        const glm::vec2 corners[4] = {{-0.5f, -0.5f}, {0.5f, -0.5f}, {0.5f, 0.5f}, {-0.5f, 0.5f}};
-        for (int i = 0; i < 4; ++i) q.p[i] = centre + J * corners[i] * (1.0f + rng.uniform(-0.2f, 0.2f));
+        const mw::Quad q = mipwarp_test::randomFootprint(rng, 0.2f);
         float blocks[CN], rows[CN];
         filter.apply(q, blocks);
         filter.applyByRows(q, rows);

@@ -1,5 +1,6 @@
 // FILTER_EWA, the smooth mode: analytic facts of its kernel (a symmetric
 // weighting of one level, normalised), and its block kernel against its row scan.
+#include "random_footprints.hpp"
 #include "test_util.hpp"
 
 #include "filter_ewa.hpp"
@@ -119,14 +120,7 @@ void expectSmoothBlocksMatchRows() {
     const simd::EwaFilter<T, CN> filter(tex, setup);
     cv::RNG rng(13);
     for (int n = 0; n < 4000; ++n) {
-        const float scale = std::exp2(rng.uniform(-1.f, 5.f));
-        const glm::vec2 centre(rng.uniform(0.f, 130.f), rng.uniform(0.f, 96.f));
-        const glm::mat2 J(scale * rng.uniform(-1.f, 1.f), scale * rng.uniform(-1.f, 1.f),
-                          scale * rng.uniform(-1.f, 1.f), scale * rng.uniform(-1.f, 1.f));
-        mw::Quad q;
-        q.centre = centre;
-        const glm::vec2 corners[4] = {{-0.5f, -0.5f}, {0.5f, -0.5f}, {0.5f, 0.5f}, {-0.5f, 0.5f}};
-        for (int i = 0; i < 4; ++i) q.p[i] = centre + J * corners[i];
+        const mw::Quad q = randomFootprint(rng, 0.0f);
         float blocks[CN], rows[CN];
         filter.apply(q, blocks);
         filter.applyByRows(q, rows);
