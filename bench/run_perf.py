@@ -340,11 +340,25 @@ def readme_table(headline, profile):
         label = LABELS[m].replace("cv::warpPerspective", "`cv::warpPerspective`").replace(
             "FILTER_", "`FILTER_").replace(" M=", "` M=")
         label = label if label.count("`") % 2 == 0 else label + "`"
+        if wall(m) != wall(m):
+            continue  # not measured in this run (--quick leaves M=64 out)
         counted = per_pixel(m) or per_pixel(m + "_pre")
+        speed = wall(m) / wall(m, 2)
         L.append(f"| {label} | {fmt(wall(m))} | {fmt(cpu1(m) / cpu1('cv_linear'), 2)} | "
                  f"{fmt(cpu1(m) / cpu1('cv_cubic'), 2)} | {fmt(cpu1(m) / cpu1('cv_lanczos4'), 2)} | "
-                 f"{fmt(wall(m, 2))} | {fmt(wall(m) / wall(m, 2), 2)}x | {counted} |")
+                 f"{fmt(wall(m, 2))} | {fmt(speed, 2) + 'x' if speed == speed else 'n/a'} | {counted} |")
     return L
+
+
+def write_spending(w, top, heading, unit, per, spec):
+    """A method's callgrind functions as a table: instructions per `unit` (the count over `per`), share, name."""
+    w(heading)
+    w("")
+    w(f"| instructions per {unit} | share | function |")
+    w("|---|---|---|")
+    for n, share, name in top:
+        w(f"| {format(n / per, spec)} | {share} | `{name}` |")
+    w("")
 
 
 def write_readme_table(path, lines):
@@ -644,16 +658,10 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
             w(f"| {m} | {ir:,} | {ir / (1920 * 1080):.0f} | {ir / lin:.1f} |" if ir and lin else f"| {m} | n/a | | |")
         w("")
         for m, ir, _, top in profile:
-            if not m.startswith("mw") or not ir:
-                continue
-            w(f"Where {m} spends its instructions (own instructions per function; inlined code counts where its "
-              "source line is, so a header's share is the code inlined from it):")
-            w("")
-            w("| instructions per pixel | share | function |")
-            w("|---|---|---|")
-            for n, share, name in top:
-                w(f"| {n / (1920 * 1080):.0f} | {share} | `{name}` |")
-            w("")
+            if m.startswith("mw") and ir:
+                write_spending(w, top, f"Where {m} spends its instructions (own instructions per function; inlined "
+                               "code counts where its source line is, so a header's share is the code inlined "
+                               "from it):", "pixel", 1920 * 1080, ".0f")
 
     if augment_profile:
         w("## Instruction counts of workload (c), one-shot")
@@ -669,15 +677,9 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
             w(f"| {m} | {ir:,.0f} | {ir / 224 ** 2:.0f} | {ir / lin:.2f} |" if ir and lin else f"| {m} | n/a | | |")
         w("")
         for m, ir, _, top in augment_profile:
-            if m not in ("mw_gauss32", "mw_trilinear") or not ir:
-                continue
-            w(f"Where {m} spends its instructions on (c) (own instructions per function, per warp):")
-            w("")
-            w("| instructions per warp | share | function |")
-            w("|---|---|---|")
-            for n, share, name in top:
-                w(f"| {n / AUGMENT_CALLGRIND_WARPS:,.0f} | {share} | `{name}` |")
-            w("")
+            if m in ("mw_gauss32", "mw_trilinear") and ir:
+                write_spending(w, top, f"Where {m} spends its instructions on (c) (own instructions per function, "
+                               "per warp):", "warp", AUGMENT_CALLGRIND_WARPS, ",.0f")
 
     if tiny:
         w("## The fixed cost of a call: workload (t)")
@@ -726,7 +728,7 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
     pyr_ms = pyr_cpu.get((args.texture, "8UC3", 1, "mw_mipmap"), NAN)
     w(f"- **FILTER_TRILINEAR** one call costs {fmt(c1('mw_trilinear') / c1('cv_linear'), 2)}x INTER_LINEAR on (a), "
       f"the warp alone {fmt(c1('mw_trilinear_pre') / c1('cv_linear'), 2)}x (a Mipmap built beforehand): the "
-      f"row kernel (src/trilinear_rows.hpp, four pixels at a time) executes {ipp('mw_trilinear_pre')} "
+      f"row kernel (src/trilinear_rows.hpp, a vector's width of pixels at a time) executes {ipp('mw_trilinear_pre')} "
       f"instructions per pixel against INTER_LINEAR's {ipp('cv_linear')}. What the one call adds is the pyramid "
       f"({fmt(pyr_ms)} ms, table below), most of it level 1 of the {args.texture}x{args.texture} texture through "
       "cv::resize's INTER_AREA, which reads the whole source once: with a Mipmap kept across calls (a texture "
