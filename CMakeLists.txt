@@ -20,6 +20,9 @@ their symbols hidden, their licences installed (see .ci/release-wheel.sh)" OFF)
 find_package(OpenCV 4 QUIET COMPONENTS core imgproc)
 find_package(glm QUIET)
 find_path(HWY_INCLUDE_DIR hwy/highway.h) # Google Highway, headers only
+# Headers only needs Highway's debug checks off: in a debug or sanitizer build
+# HWY_DASSERT calls hwy::Abort, which lives in libhwy (not in the wheel).
+add_compile_definitions(HWY_IS_DEBUG_BUILD=0)
 set(missing "")
 if(NOT OpenCV_FOUND)
   string(APPEND missing "\n  OpenCV 4 (core, imgproc) with its development files: apt-get install libopencv-dev \
