@@ -27,17 +27,22 @@ bool floatKernels(int type) {
 int floatBlock() { return checkHardwareSupport(CV_CPU_AVX2) ? 16 : 8; }
 
 //! cvRound as x86 computes it: to nearest, ties to even; INT_MIN for NaN and
-//! for what int cannot hold.
+//! for what int cannot hold (cvtsd2si's own answer there).
 inline int roundToInt(double v) {
+#if defined(__x86_64__) || defined(_M_X64)
+    return cvRound(v);
+#else
     const double r = std::nearbyint(v);
     return r >= -2147483648.0 && r < 2147483648.0 ? (int)r : INT_MIN;
+#endif
 }
 
 //! The float kernels' rounding: the point clamped to the floats that int
-//! holds, NaN to the top (as cv2 5.1 does), then rounded.
+//! holds, NaN to the top (as cv2 5.1 does), then rounded half to even
+//! (cvRound of a float in int's range is exactly that).
 inline int roundClamped(float v) {
     constexpr float kLow = -2147483648.0f, kHigh = 2147483520.0f; // the largest float below 2^31
-    return (int)std::nearbyint(v >= kLow ? std::min(v, kHigh) : std::isnan(v) ? kHigh : kLow);
+    return cvRound(v >= kLow ? std::min(v, kHigh) : std::isnan(v) ? kHigh : kLow);
 }
 
 //! The 16-bit point of the double-precision kernels.
@@ -48,26 +53,22 @@ inline int toShort(int v) { return std::min(std::max(v, (int)SHRT_MIN), (int)SHR
 //! the scalar tail's in plain float arithmetic, left to right.
 class FloatKernelPoints : public NearestPoints {
 public:
-    FloatKernelPoints(const Matx33d& toSource, bool perspective) : perspective_(perspective), block_(floatBlock()) {
+    FloatKernelPoints(const Matx33d& toSource, bool perspective)
+        : perspective_(perspective), block_(floatBlock()), hardwareFma_(checkHardwareSupport(CV_CPU_FMA3)) {
         for (int i = 0; i < 9; ++i) m_[i] = (float)toSource.val[i];
     }
 
     void row(int y, int width, int* ix, int* iy) const override {
-        const float* M = m_;
         const int vectorEnd = width - width % block_;
-        const float mx = y * M[1] + M[2], my = y * M[4] + M[5], mw = y * M[7] + M[8];
-        for (int x = 0; x < width; ++x) {
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+        if (hardwareFma_) fusedPoints(y, vectorEnd, ix, iy);
+        else
+#endif
+            blockPoints(y, vectorEnd, ix, iy, [](float a, float b, float c) { return std::fma(a, b, c); });
+        const float* M = m_;
+        for (int x = vectorEnd; x < width; ++x) {
             float sx, sy;
-            if (x < vectorEnd) {
-                const float fx = (float)x;
-                sx = std::fma(M[0], fx, mx);
-                sy = std::fma(M[3], fx, my);
-                if (perspective_) {
-                    const float w = std::fma(M[6], fx, mw);
-                    sx /= w;
-                    sy /= w;
-                }
-            } else if (perspective_) {
+            if (perspective_) {
                 const float w = x * M[6] + y * M[7] + M[8];
                 sx = (x * M[0] + y * M[1] + M[2]) / w;
                 sy = (x * M[3] + y * M[4] + M[5]) / w;
@@ -81,9 +82,38 @@ public:
     }
 
 private:
+    //! The vector blocks' points of pixels [0, end) of row y, fma(a, b, c)
+    //! the fused multiply-add.
+    template <class Fma>
+    CV_ALWAYS_INLINE void blockPoints(int y, int end, int* ix, int* iy, Fma&& fma) const {
+        const float* M = m_;
+        const float mx = y * M[1] + M[2], my = y * M[4] + M[5], mw = y * M[7] + M[8];
+        for (int x = 0; x < end; ++x) {
+            const float fx = (float)x;
+            float sx = fma(M[0], fx, mx), sy = fma(M[3], fx, my);
+            if (perspective_) {
+                const float w = fma(M[6], fx, mw);
+                sx /= w;
+                sy /= w;
+            }
+            ix[x] = roundClamped(sx);
+            iy[x] = roundClamped(sy);
+        }
+    }
+
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+    //! blockPoints with the CPU's own fused multiply-add (cv2's AVX2 kernels
+    //! have it): the same roundings as std::fma, which is a library call on
+    //! the baseline x86-64 this file is compiled for.
+    __attribute__((target("fma"))) void fusedPoints(int y, int end, int* ix, int* iy) const {
+        blockPoints(y, end, ix, iy, [](float a, float b, float c) { return __builtin_fmaf(a, b, c); });
+    }
+#endif
+
     float m_[9];
     bool perspective_;
     int block_;
+    bool hardwareFma_;
 };
 
 //! warpPerspective in double: blocks of up to 32 x 32 pixels, each block's
