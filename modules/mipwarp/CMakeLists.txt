@@ -13,6 +13,7 @@ add_library(mipwarp
   src/remap_footprints.cpp
   src/nearest.cpp
   src/nearest_points.cpp
+  src/opencv_interpolation.cpp
   src/render.cpp
   src/warp_kernels.cpp
 )

@@ -10,6 +10,10 @@ namespace mipwarp {
 struct FilterSetup {
     WarpParams params;
     int interpolation; //!< INTER_LINEAR, INTER_CUBIC or INTER_LANCZOS4
+    //! Destination pixels that already hold OpenCV's interpolation
+    //! (opencv_interpolation.hpp): those whose footprint holds at most a
+    //! texel are left as they are.
+    Rect interpolated;
 
 private:
     WeightTable custom_; //!< Eq. 3's table for an alpha other than the default, built for this call only

@@ -37,6 +37,9 @@ public:
     virtual ProjectiveRun projectiveRun(int /*y*/, Range xs) const {
         return ProjectiveRun{Range(xs.start, xs.start), glm::dmat3(1.0)};
     }
+    //! The pixels of xs on row y whose footprints hold at most one texel
+    //! for certain, known without projecting them; an empty run where not known.
+    virtual Range atMostOneTexel(int /*y*/, Range xs) const { return Range(xs.start, xs.start); }
 };
 
 } // namespace mipwarp

@@ -3,6 +3,7 @@
 #ifndef MIPWARP_HOMOGRAPHY_FOOTPRINTS_HPP
 #define MIPWARP_HOMOGRAPHY_FOOTPRINTS_HPP
 
+#include "footprint_areas.hpp"
 #include "footprint_classifier.hpp"
 
 #include <glm/gtc/type_ptr.hpp>
@@ -15,11 +16,13 @@ public:
     //! `toSource` (the entry's matrix, row-major) maps destination to source
     //! with w > 0 in front of the camera.
     HomographyFootprints(const Matx33d& toSource, Size srcSize, int borderMode)
-        : H_(glm::transpose(glm::make_mat3(toSource.val))), classifier_(srcSize, borderMode) {}
+        : H_(glm::transpose(glm::make_mat3(toSource.val))), areas_(H_), classifier_(srcSize, borderMode) {}
 
     void row(int y, Range xs, Quad_<float>* quads, uchar* status) const override { rows(y, xs, quads, status); }
     void row(int y, Range xs, Quad_<double>* quads, uchar* status) const override { rows(y, xs, quads, status); }
     ProjectiveRun projectiveRun(int y, Range xs) const override { return ProjectiveRun{interior(y, xs), H_}; }
+    Range atMostOneTexel(int y, Range xs) const override { return areas_.atMostOneTexel(y, xs); }
+    const FootprintAreas& areas() const { return areas_; }
 
 private:
     template <typename R>
@@ -31,6 +34,7 @@ private:
     glm::dvec3 project(double X, double Y) const { return H_ * glm::dvec3(X, Y, 1.0); }
 
     glm::dmat3 H_;
+    FootprintAreas areas_;
     FootprintClassifier classifier_;
 };
 

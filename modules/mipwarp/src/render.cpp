@@ -40,16 +40,25 @@ void runGroups(RunWarp runWarp, const Mipmap& pyramid, const FootprintSource& fo
 } // namespace
 
 void renderWarp(const Mipmap& pyramid, const FootprintSource& footprints, OutputArray _dst, Size dsize,
-                int interpolation, int borderMode, const Scalar& borderValue, const WarpParams& params) {
-    const FilterSetup setup(params, interpolation);
+                int interpolation, int borderMode, const Scalar& borderValue, const WarpParams& params,
+                const OpenCVInterpolation* first) {
+    FilterSetup setup(params, interpolation);
+    if (first) setup.interpolated = first->region();
     const RunWarp runWarp = chooseKernels().runWarp;
     createDestination(_dst, dsize, pyramid.type());
     Mat dst = _dst.getMat();
     renderApartFrom(pyramid.level(0), dst, borderMode, [&](Mat& target) {
+        if (first) first->render(pyramid.level(0), target);
         if (target.channels() > 4)
             return runGroups(runWarp, pyramid, footprints, target, borderMode, borderValue, setup);
         runWarp(pyramid, footprints, target, borderMode, borderValue, setup);
     });
+}
+
+void renderByOpenCV(const Mat& src, const OpenCVInterpolation& warp, OutputArray _dst, Size dsize, int borderMode) {
+    createDestination(_dst, dsize, src.type());
+    Mat dst = _dst.getMat();
+    renderApartFrom(src, dst, borderMode, [&](Mat& target) { warp.render(src, target); });
 }
 
 } // namespace mipwarp

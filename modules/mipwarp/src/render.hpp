@@ -4,6 +4,7 @@
 #define MIPWARP_RENDER_HPP
 
 #include "footprint_source.hpp"
+#include "opencv_interpolation.hpp"
 
 namespace cv {
 namespace mipwarp {
@@ -18,8 +19,15 @@ inline Mipmap pyramidOf(const Mat& src) { return Mipmap(src); }
 //! Creates `dst` of size `dsize` and the pyramid's type and fills it from
 //! `pyramid` through `footprints`. A `dst` that shares memory with the source
 //! (level 0) is rendered aside and copied, so dst may be src itself.
+//! `first`, where given, renders its region with OpenCV's warp before the
+//! filter, which then leaves that region's magnified pixels as they are.
 void renderWarp(const Mipmap& pyramid, const FootprintSource& footprints, OutputArray dst, Size dsize,
-                int interpolation, int borderMode, const Scalar& borderValue, const WarpParams& params);
+                int interpolation, int borderMode, const Scalar& borderValue, const WarpParams& params,
+                const OpenCVInterpolation* first = nullptr);
+
+//! The whole call by OpenCV's warp (OpenCVInterpolation::whole), with
+//! renderWarp's rules for the destination.
+void renderByOpenCV(const Mat& src, const OpenCVInterpolation& warp, OutputArray dst, Size dsize, int borderMode);
 
 } // namespace mipwarp
 } // namespace cv

@@ -98,7 +98,8 @@ WarpCall prepare(Size srcSize, InputArray M, int matrixRows, Size dsize, int fla
 }
 
 // INTER_NEAREST copies the pixels cv2 picks; the other flags filter the
-// footprints on the pyramid (built here from an image, only for them).
+// footprints on the pyramid (built here from an image, only for them),
+// where OpenCV's own warp has not already interpolated every pixel.
 // `matrixRows` is 3 for warpPerspective and 2 for warpAffine.
 template <class Source>
 void warp(const Source& src, OutputArray dst, InputArray M, int matrixRows, Size dsize, int flags, int borderMode,
@@ -111,10 +112,14 @@ void warp(const Source& src, OutputArray dst, InputArray M, int matrixRows, Size
                                         : perspectivePoints(toSource, image.type(), call.dsize);
         return renderNearest(image, *points, dst, call.dsize, call.borderMode, borderValue);
     }
-    const Size srcSize = levelZero(src).size();
-    const Matx33d front = toSource * frontSign(call, toSource, srcSize);
-    const HomographyFootprints footprints(front, srcSize, call.borderMode);
-    renderWarp(pyramidOf(src), footprints, dst, call.dsize, call.interpolation, call.borderMode, borderValue, params);
+    const Mat& image = levelZero(src);
+    const Matx33d front = toSource * frontSign(call, toSource, image.size());
+    const HomographyFootprints footprints(front, image.size(), call.borderMode);
+    const OpenCVInterpolation byOpenCV(toSource, call.affine, footprints.areas(), call.dsize, image.size(),
+                                       image.type(), call.interpolation, call.borderMode, borderValue, params.filter);
+    if (byOpenCV.whole()) return renderByOpenCV(image, byOpenCV, dst, call.dsize, call.borderMode);
+    renderWarp(pyramidOf(src), footprints, dst, call.dsize, call.interpolation, call.borderMode, borderValue, params,
+               byOpenCV.region().empty() ? nullptr : &byOpenCV);
 }
 
 } // namespace

@@ -40,47 +40,70 @@ public:
     void operator()(const Range& rows) const override {
         std::vector<Quad_<R>> quads(dst_.cols);
         std::vector<uchar> status(dst_.cols);
+        const Rect& interpolated = setup_.interpolated;
         for (int y = rows.start; y < rows.end; ++y) {
             T* out = dst_.ptr<T>(y);
-            const Range run = filter_.shadeRun(footprints_, y, Range(0, dst_.cols), out);
-            shadePixels(y, Range(0, run.start), quads.data(), status.data(), out);
-            shadePixels(y, Range(run.end, dst_.cols), quads.data(), status.data(), out);
+            // OpenCV's interpolation already fills the pixels that hold at
+            // most a texel in closed form; the rest, in the region, may too.
+            const Range kept = y >= interpolated.y && y < interpolated.y + interpolated.height
+                                   ? Range(interpolated.x, interpolated.x + interpolated.width)
+                                   : Range(0, 0);
+            const Range magnified = footprints_.atMostOneTexel(y, kept);
+            const Range row = kept.empty() ? Range(0, dst_.cols) : Range(0, magnified.start);
+            shadeRow(y, row, kept, quads.data(), status.data(), out);
+            if (!kept.empty()) shadeRow(y, Range(magnified.end, dst_.cols), kept, quads.data(), status.data(), out);
         }
     }
 
 private:
-    void shadePixels(int y, Range xs, Quad_<R>* quads, uchar* status, T* out) const {
+    //! Pixels xs of row y: the filter's row kernel where it offers one, the rest one by one.
+    void shadeRow(int y, Range xs, Range kept, Quad_<R>* quads, uchar* status, T* out) const {
+        const Range run = filter_.shadeRun(footprints_, y, xs, out);
+        shadePixels(y, Range(xs.start, run.start), kept, quads, status, out);
+        shadePixels(y, Range(run.end, xs.end), kept, quads, status, out);
+    }
+
+    //! `kept`: the pixels of the row that hold OpenCV's interpolation, left
+    //! as they are where their footprints hold at most a texel.
+    void shadePixels(int y, Range xs, Range kept, Quad_<R>* quads, uchar* status, T* out) const {
         if (xs.empty()) return;
         footprints_.row(y, xs, quads, status);
         for (int x = xs.start; x < xs.end; ++x) {
             if (status[x] == FOOTPRINT_SKIP) continue;
             WT value[CN];
-            shade(quads[x], status[x], value);
+            if (!shade(quads[x], status[x], x >= kept.start && x < kept.end, value)) continue;
             for (int c = 0; c < CN; ++c) out[x * CN + c] = saturate_cast<T>(value[c]);
         }
     }
 
-    void shade(const Quad_<R>& q, uchar status, WT* value) const {
+    //! The pixel's value from its footprint; false where it is to stay as it
+    //! is (`interpolated`: it holds OpenCV's interpolation, which a footprint
+    //! of at most a texel keeps).
+    bool shade(const Quad_<R>& q, uchar status, bool interpolated, WT* value) const {
         if (status != FOOTPRINT_FILTER) {
             const WT* fill = status == FOOTPRINT_BORDER ? tex_.borderValue() : tex_.mean();
             for (int c = 0; c < CN; ++c) value[c] = fill[c];
-            return;
+            return true;
         }
-        if (!Filter<T, CN>::kHandover) return filter_.apply(q, value);
+        if (!Filter<T, CN>::kHandover) return filter_.apply(q, value), true;
         // The hand-over (docs/quality.md): interpolation up to a footprint of
         // one texel, the filter from a side of kHandoverEnd texels, linear in
         // the side between.
         constexpr R kHandoverEnd = R(1.25);
         const R area = quadArea(q);
-        if (!(area > 1.0f)) return interpolate(tex_, setup_.interpolation, q.centre.x, q.centre.y, value);
+        if (!(area > 1.0f)) {
+            if (interpolated) return false;
+            return interpolate(tex_, setup_.interpolation, q.centre.x, q.centre.y, value), true;
+        }
         filter_.apply(q, value);
         if (area < kHandoverEnd * kHandoverEnd) {
             const R side = std::sqrt(area);
-            WT interpolated[CN];
-            interpolate(tex_, setup_.interpolation, q.centre.x, q.centre.y, interpolated);
+            WT plain[CN];
+            interpolate(tex_, setup_.interpolation, q.centre.x, q.centre.y, plain);
             const WT t = (WT)((side - 1.0f) / (kHandoverEnd - 1.0f));
-            for (int c = 0; c < CN; ++c) value[c] = interpolated[c] + t * (value[c] - interpolated[c]);
+            for (int c = 0; c < CN; ++c) value[c] = plain[c] + t * (value[c] - plain[c]);
         }
+        return true;
     }
 
     const Texture<T, CN>& tex_;
