@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -363,6 +364,39 @@ Output outputFor(nb::handle dst, const Image &source, cv::Size size, int borderM
 
 enum class Transform { Perspective, Affine };
 
+//! The caller's cv2, where it can be imported and MIPWARP_CV2 is not 0: a
+//! call whose result is OpenCV's own warp (mw::returnsOpenCVWarp) is cv2's
+//! call itself, cv2's pixels at cv2's cost (its IPP and SIMD kernels
+//! included), not the OpenCV build linked here. Imported once, with the GIL
+//! held; the reference is kept for the life of the process (a static
+//! nb::object would be released after the interpreter).
+PyObject *userCv2() {
+    static PyObject *cv2 = [] () -> PyObject * {
+        const char *use = std::getenv("MIPWARP_CV2");
+        if (use && std::string(use) == "0") return nullptr;
+        PyObject *module = PyImport_ImportModule("cv2");
+        if (!module) PyErr_Clear();
+        return module;
+    }();
+    return cv2;
+}
+
+//! cv2's own `function` on the call's arguments, or an invalid object where
+//! cv2 is not there or raises (mipwarp then warps, and reports, itself).
+nb::object warpByCv2(const char *function, nb::handle src, const Matrix &matrix, cv::Size dsize, nb::handle dst,
+                     int flags, int borderMode, const cv::Scalar &borderValue) {
+    PyObject *cv2 = userCv2();
+    if (!cv2) return nb::object();
+    try {
+        return nb::borrow(cv2).attr(function)(src, matrix.array, nb::make_tuple(dsize.width, dsize.height), dst, flags,
+                                              borderMode,
+                                              nb::make_tuple(borderValue[0], borderValue[1], borderValue[2],
+                                                             borderValue[3]));
+    } catch (nb::python_error &) {
+        return nb::object();
+    }
+}
+
 template <Transform transform>
 nb::object warp(nb::handle src, nb::handle M, nb::handle dsizeArg, nb::handle dst, nb::handle flagsArg,
                 nb::handle borderModeArg, nb::handle borderValueArg, const nb::kwargs &kwargs) {
@@ -378,7 +412,12 @@ nb::object warp(nb::handle src, nb::handle M, nb::handle dsizeArg, nb::handle ds
     const mw::WarpParams params = readParams(kwargs, function);
 
     const Image &source = pyramid ? pyramid->source : image;
-    Output out = outputFor(dst, source, dsize == cv::Size() ? source.mat.size() : dsize, borderMode);
+    const cv::Size size = dsize.empty() ? source.mat.size() : dsize;
+    if (!pyramid && mw::returnsOpenCVWarp(source.mat.size(), source.mat.type(), matrix.mat, dsize, flags, borderMode,
+                                          params, transform == Transform::Affine))
+        if (nb::object result = warpByCv2(function, src, matrix, size, dst, flags, borderMode, borderValue))
+            return result;
+    Output out = outputFor(dst, source, size, borderMode);
 
     {
         nb::gil_scoped_release release;

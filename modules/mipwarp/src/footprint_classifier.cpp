@@ -67,5 +67,14 @@ bool FootprintClassifier::interiorBox(double margin, glm::dvec2& lo, glm::dvec2&
     return lo.x < hi.x && lo.y < hi.y && hi_.x - lo_.x < kFar && hi_.y - lo_.y < kFar;
 }
 
+bool FootprintClassifier::outsideDecides(uchar& status, double& reach, bool& cornersCount, glm::dvec2& lo,
+                                         glm::dvec2& hi) const {
+    lo = lo_, hi = hi_;
+    cornersCount = mode_ == BORDER_CONSTANT;
+    status = cornersCount ? FOOTPRINT_BORDER : FOOTPRINT_SKIP;
+    reach = cornersCount ? kKernelReach : 1e-6; // a centre strictly outside, whatever its rounding
+    return mode_ == BORDER_CONSTANT || mode_ == BORDER_TRANSPARENT;
+}
+
 } // namespace mipwarp
 } // namespace cv

@@ -31,6 +31,13 @@ public:
     //! where no such box exists (a source too small, or too large to bound).
     bool interiorBox(double margin, glm::dvec2& lo, glm::dvec2& hi) const;
 
+    //! Where the border alone decides a footprint beyond the source: under
+    //! BORDER_CONSTANT one whose corners lie more than `reach` texels beyond
+    //! a side of the source is FOOTPRINT_BORDER, under BORDER_TRANSPARENT one
+    //! whose centre does is FOOTPRINT_SKIP (`cornersCount` false). False for
+    //! the modes that extend the source. `lo`, `hi`: the source's extent.
+    bool outsideDecides(uchar& status, double& reach, bool& cornersCount, glm::dvec2& lo, glm::dvec2& hi) const;
+
 private:
     int mode_;
     FootprintStatus unbounded_; //!< the status of a footprint without bounds

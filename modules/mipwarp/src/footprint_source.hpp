@@ -25,6 +25,13 @@ struct ProjectiveRun {
     glm::dmat3 toSource;  //!< destination to source
 };
 
+//! Pixels of a row that may read the source: those outside `xs` all have the
+//! status `outside` (FOOTPRINT_BORDER or FOOTPRINT_SKIP).
+struct SourceRun {
+    Range xs;
+    uchar outside;
+};
+
 //! Footprints of the destination pixels, one row at a time; thread-safe.
 class FootprintSource {
 public:
@@ -37,6 +44,9 @@ public:
     virtual ProjectiveRun projectiveRun(int /*y*/, Range xs) const {
         return ProjectiveRun{Range(xs.start, xs.start), glm::dmat3(1.0)};
     }
+    //! The SourceRun of `xs` on row y, known without projecting a footprint;
+    //! all of xs where not known.
+    virtual SourceRun nearSource(int /*y*/, Range xs) const { return SourceRun{xs, FOOTPRINT_FILTER}; }
     //! The pixels of xs on row y whose footprints hold at most one texel
     //! for certain, known without projecting them; an empty run where not known.
     virtual Range atMostOneTexel(int /*y*/, Range xs) const { return Range(xs.start, xs.start); }

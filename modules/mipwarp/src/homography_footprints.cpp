@@ -62,6 +62,40 @@ Range HomographyFootprints::interior(int y, Range xs) const {
     return run;
 }
 
+SourceRun HomographyFootprints::nearSource(int y, Range xs) const {
+    SourceRun run{xs, FOOTPRINT_FILTER};
+    glm::dvec2 lo, hi;
+    double reach;
+    bool corners;
+    if (xs.empty() || !classifier_.outsideDecides(run.outside, reach, corners, lo, hi)) return run;
+    // Each of the pixel's points (its corners, or its centre) at
+    // p = (x + s, y + t), |s|, |t| <= e; h(p) = h0 + x dx + t dy.
+    const double e = corners ? 0.5 : 0.0;
+    const glm::dvec3 dx = H_[0], dy = H_[1], h0 = project(0.0, y);
+    // The least of a0 + ax (x + s) + ay t over pixel x's points.
+    const auto lowest = [e](double a0, double ax, double ay, double x) {
+        return a0 + ax * x - e * (std::abs(ax) + std::abs(ay));
+    };
+    // In front (w > 0) at every point of the row's pixels, or nothing is known.
+    if (!(lowest(h0.z, dx.z, dy.z, xs.start) > 0 && lowest(h0.z, dx.z, dy.z, xs.end - 1) > 0)) return run;
+    // Beyond the side u < b (sign +1) or u > b (sign -1) at every point:
+    // sign (b w - u) > 0 there; the pixels that may not be lie on a half-line.
+    double first = xs.start, last = xs.end - 1;
+    for (int axis = 0; axis < 2; ++axis)
+        for (const double sign : {1.0, -1.0}) {
+            const double b = sign > 0 ? lo[axis] - reach : hi[axis] + reach;
+            const double a0 = sign * (b * h0.z - h0[axis]), ax = sign * (b * dx.z - dx[axis]),
+                         ay = sign * (b * dy.z - dy[axis]);
+            // lowest(x) > 0 means beyond: the pixels that may not keep ax x <= rest.
+            const double rest = -lowest(a0, ax, ay, 0.0);
+            if (ax > 0) last = std::min(last, std::floor(rest / ax));
+            else if (ax < 0) first = std::max(first, std::ceil(rest / ax));
+            else if (rest < 0) last = -HUGE_VAL;
+        }
+    run.xs = first <= last ? Range((int)first, (int)last + 1) : Range(xs.start, xs.start);
+    return run;
+}
+
 template <typename R>
 void HomographyFootprints::rows(int y, Range xs, Quad_<R>* quads, uchar* status) const {
     const glm::dvec3 dx = H_[0];

@@ -22,6 +22,7 @@ public:
     void row(int y, Range xs, Quad_<double>* quads, uchar* status) const override { rows(y, xs, quads, status); }
     ProjectiveRun projectiveRun(int y, Range xs) const override { return ProjectiveRun{interior(y, xs), H_}; }
     Range atMostOneTexel(int y, Range xs) const override { return areas_.atMostOneTexel(y, xs); }
+    SourceRun nearSource(int y, Range xs) const override;
     const FootprintAreas& areas() const { return areas_; }
 
 private:

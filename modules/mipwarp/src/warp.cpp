@@ -97,6 +97,18 @@ WarpCall prepare(Size srcSize, InputArray M, int matrixRows, Size dsize, int fla
     return call;
 }
 
+// The part of the call that OpenCV's own warp takes (opencv_interpolation.hpp).
+OpenCVInterpolation openCVPart(const WarpCall& call, const Matx33d& toSource, const HomographyFootprints& footprints,
+                               Size srcSize, int srcType, const Scalar& borderValue, const WarpParams& params) {
+    return OpenCVInterpolation(toSource, call.affine, footprints.areas(), call.dsize, srcSize, srcType,
+                               call.interpolation, call.borderMode, borderValue, params.filter);
+}
+
+//! The footprints of the call, w > 0 in front of the camera.
+HomographyFootprints footprintsOf(const WarpCall& call, const Matx33d& toSource, Size srcSize) {
+    return HomographyFootprints(toSource * frontSign(call, toSource, srcSize), srcSize, call.borderMode);
+}
+
 // INTER_NEAREST copies the pixels cv2 picks; the other flags filter the
 // footprints on the pyramid (built here from an image, only for them),
 // where OpenCV's own warp has not already interpolated every pixel.
@@ -113,16 +125,24 @@ void warp(const Source& src, OutputArray dst, InputArray M, int matrixRows, Size
         return renderNearest(image, *points, dst, call.dsize, call.borderMode, borderValue);
     }
     const Mat& image = levelZero(src);
-    const Matx33d front = toSource * frontSign(call, toSource, image.size());
-    const HomographyFootprints footprints(front, image.size(), call.borderMode);
-    const OpenCVInterpolation byOpenCV(toSource, call.affine, footprints.areas(), call.dsize, image.size(),
-                                       image.type(), call.interpolation, call.borderMode, borderValue, params.filter);
+    const HomographyFootprints footprints = footprintsOf(call, toSource, image.size());
+    const OpenCVInterpolation byOpenCV = openCVPart(call, toSource, footprints, image.size(), image.type(), borderValue,
+                                                    params);
     if (byOpenCV.whole()) return renderByOpenCV(image, byOpenCV, dst, call.dsize, call.borderMode);
     renderWarp(pyramidOf(src), footprints, dst, call.dsize, call.interpolation, call.borderMode, borderValue, params,
                byOpenCV.region().empty() ? nullptr : &byOpenCV);
 }
 
 } // namespace
+
+bool returnsOpenCVWarp(Size srcSize, int srcType, InputArray M, Size dsize, int flags, int borderMode,
+                       const WarpParams& params, bool affine) {
+    const WarpCall call = prepare(srcSize, M, affine ? 2 : 3, dsize, flags, borderMode, params);
+    if (call.interpolation == INTER_NEAREST) return true;
+    const Matx33d toSource = call.toSource();
+    const HomographyFootprints footprints = footprintsOf(call, toSource, srcSize);
+    return openCVPart(call, toSource, footprints, srcSize, srcType, Scalar(), params).whole();
+}
 
 void warpPerspective(InputArray src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
                      const Scalar& borderValue, const WarpParams& params) {

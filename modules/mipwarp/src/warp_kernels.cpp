@@ -43,19 +43,36 @@ public:
         const Rect& interpolated = setup_.interpolated;
         for (int y = rows.start; y < rows.end; ++y) {
             T* out = dst_.ptr<T>(y);
+            // Pixels that only take the border, found in closed form, filled.
+            const SourceRun near = footprints_.nearSource(y, Range(0, dst_.cols));
+            fill(Range(0, near.xs.start), near.outside, out);
+            fill(Range(near.xs.end, dst_.cols), near.outside, out);
             // OpenCV's interpolation already fills the pixels that hold at
             // most a texel in closed form; the rest, in the region, may too.
             const Range kept = y >= interpolated.y && y < interpolated.y + interpolated.height
-                                   ? Range(interpolated.x, interpolated.x + interpolated.width)
+                                   ? Range(std::max(interpolated.x, near.xs.start),
+                                           std::min(interpolated.x + interpolated.width, near.xs.end))
                                    : Range(0, 0);
+            if (kept.empty()) {
+                shadeRow(y, near.xs, kept, quads.data(), status.data(), out);
+                continue;
+            }
             const Range magnified = footprints_.atMostOneTexel(y, kept);
-            const Range row = kept.empty() ? Range(0, dst_.cols) : Range(0, magnified.start);
-            shadeRow(y, row, kept, quads.data(), status.data(), out);
-            if (!kept.empty()) shadeRow(y, Range(magnified.end, dst_.cols), kept, quads.data(), status.data(), out);
+            shadeRow(y, Range(near.xs.start, magnified.start), kept, quads.data(), status.data(), out);
+            shadeRow(y, Range(magnified.end, near.xs.end), kept, quads.data(), status.data(), out);
         }
     }
 
 private:
+    //! Pixels xs of a row that all have status `outside`: the border value, or left as they are.
+    void fill(Range xs, uchar outside, T* out) const {
+        if (outside != FOOTPRINT_BORDER) return;
+        T border[CN];
+        for (int c = 0; c < CN; ++c) border[c] = saturate_cast<T>(tex_.borderValue()[c]);
+        for (int x = xs.start; x < xs.end; ++x)
+            for (int c = 0; c < CN; ++c) out[x * CN + c] = border[c];
+    }
+
     //! Pixels xs of row y: the filter's row kernel where it offers one, the rest one by one.
     void shadeRow(int y, Range xs, Range kept, Quad_<R>* quads, uchar* status, T* out) const {
         const Range run = filter_.shadeRun(footprints_, y, xs, out);

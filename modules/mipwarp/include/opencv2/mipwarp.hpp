@@ -180,6 +180,24 @@ CV_EXPORTS void warpAffine(const Mipmap& src, OutputArray dst, InputArray M, Siz
                            const Scalar& borderValue = Scalar(),
                            const WarpParams& params = WarpParams());
 
+/** @brief Whether warpPerspective (or, with `affine`, warpAffine) with these
+arguments filters no footprint and returns OpenCV's own warp of the source.
+
+True for INTER_NEAREST, which is cv2's copy, and where every pixel's footprint
+holds at most a texel, \f$|\det H| / w^3 \le 1\f$ over the destination, for
+the types whose interpolation OpenCV computes as mipwarp promises it (CV_8U,
+CV_16U and CV_16S, not under BORDER_TRANSPARENT). There the warp is
+cv::warpPerspective or cv::warpAffine itself, and a caller that holds another
+build of OpenCV (Python's cv2) may call its own. Throws as the warp would on
+an invalid argument.
+@param srcSize, srcType the source's size and type.
+@param M, dsize, flags, borderMode, params as in warpPerspective.
+@param affine `M` is warpAffine's 2x3 matrix.
+*/
+CV_EXPORTS bool returnsOpenCVWarp(Size srcSize, int srcType, InputArray M, Size dsize, int flags = INTER_LINEAR,
+                                  int borderMode = BORDER_CONSTANT, const WarpParams& params = WarpParams(),
+                                  bool affine = false);
+
 /** @brief Applies a generic geometrical transformation with footprint filtering.
 
 Same arguments and conventions as cv::remap, \f$dst(x, y) = src(map_x(x, y), map_y(x, y))\f$,

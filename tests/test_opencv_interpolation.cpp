@@ -1,0 +1,146 @@
+// Where no footprint is filtered the warp is OpenCV's own: to the bit the
+// linked cv::warpPerspective / cv::warpAffine wherever every footprint holds
+// at most a texel, and returnsOpenCVWarp says so in closed form.
+#include "test_util.hpp"
+
+using namespace mipwarp_test;
+namespace mw = cv::mipwarp;
+
+namespace {
+
+//! Turns by `degrees` and scales by `scale` about the centre of a `size` image (source to destination).
+cv::Matx33d turned(cv::Size size, double degrees, double scale) {
+    const cv::Mat m = cv::getRotationMatrix2D(cv::Point2f((size.width - 1) / 2.f, (size.height - 1) / 2.f), degrees, scale);
+    return cv::Matx33d(m.at<double>(0, 0), m.at<double>(0, 1), m.at<double>(0, 2), m.at<double>(1, 0),
+                       m.at<double>(1, 1), m.at<double>(1, 2), 0, 0, 1);
+}
+
+cv::Mat rows2(const cv::Matx33d& m) { return cv::Mat(m).rowRange(0, 2).clone(); }
+
+//! The footprint area of destination pixel (x, y) under destination-to-source H: its quad's.
+double footprintArea(const cv::Matx33d& H, int x, int y) {
+    cv::Point2d p[4];
+    const double X[4] = {x - 0.5, x + 0.5, x + 0.5, x - 0.5}, Y[4] = {y - 0.5, y - 0.5, y + 0.5, y + 0.5};
+    for (int i = 0; i < 4; ++i) {
+        const cv::Vec3d h = H * cv::Vec3d(X[i], Y[i], 1);
+        p[i] = cv::Point2d(h[0] / h[2], h[1] / h[2]);
+    }
+    const cv::Point2d a = p[2] - p[0], b = p[3] - p[1];
+    return 0.5 * std::abs(a.x * b.y - a.y * b.x);
+}
+
+const int kFlags[] = {cv::INTER_LINEAR, cv::INTER_CUBIC, cv::INTER_LANCZOS4};
+const int kBorders[] = {cv::BORDER_CONSTANT, cv::BORDER_REPLICATE, cv::BORDER_REFLECT, cv::BORDER_REFLECT_101,
+                        cv::BORDER_WRAP};
+
+} // namespace
+
+TEST(OpenCVInterpolation, MagnifyingCallsAreOpenCVsWarpToTheBit) {
+    const cv::Size size(37, 29);
+    for (const int type : {CV_8UC1, CV_8UC3, CV_16UC4, CV_16SC2, CV_8UC(6)})
+        for (const int flags : kFlags) {
+            if (CV_MAT_CN(type) > 4 && flags != cv::INTER_LINEAR) continue; // OpenCV refuses them
+            const cv::Mat src = randomImage(size, type, 7);
+            for (const int border : kBorders) {
+                // A turn at 1:1, a 2.3x magnification, a mild perspective that magnifies everywhere.
+                const cv::Matx33d M[] = {turned(size, 33, 1.0), turned(size, -71, 2.3),
+                                         cv::Matx33d(1.6, 0.1, 3, -0.05, 1.5, 2, 0.002, 0.001, 1)};
+                for (const cv::Matx33d& m : M) {
+                    for (const bool affine : {true, false}) {
+                        if (affine && (m(2, 0) != 0 || m(2, 1) != 0)) continue;
+                        cv::Mat ours, theirs;
+                        const cv::Scalar value(3, 100, 250, 7);
+                        if (affine) {
+                            mw::warpAffine(src, ours, rows2(m), size, flags, border, value);
+                            cv::warpAffine(src, theirs, rows2(m), size, flags, border, value);
+                        } else {
+                            mw::warpPerspective(src, ours, m, size, flags, border, value);
+                            cv::warpPerspective(src, theirs, m, size, flags, border, value);
+                        }
+                        EXPECT_TRUE(mw::returnsOpenCVWarp(size, type, affine ? rows2(m) : cv::Mat(m), size, flags,
+                                                          border, mw::WarpParams(), affine));
+                        EXPECT_EQ(maxDiff(ours, theirs), 0) << "type " << type << " flags " << flags << " border "
+                                                            << border << " affine " << affine << " M " << m;
+                    }
+                }
+            }
+        }
+}
+
+TEST(OpenCVInterpolation, ReturnsOpenCVWarpOnlyWhereNothingIsFiltered) {
+    const cv::Size size(64, 48);
+    const auto says = [&](int type, const cv::Matx33d& M, int flags, int border = cv::BORDER_REPLICATE,
+                          int filter = mw::FILTER_GAUSSIAN) {
+        return mw::returnsOpenCVWarp(size, type, cv::Mat(M), size, flags, border, withFilter(filter), false);
+    };
+    const cv::Matx33d turn = turned(size, 20, 1.0), shrink = turned(size, 20, 0.95);
+    EXPECT_TRUE(says(CV_8UC3, turn, cv::INTER_LINEAR));
+    EXPECT_FALSE(says(CV_8UC3, shrink, cv::INTER_LINEAR)); // the hand-over band filters
+    EXPECT_TRUE(says(CV_32FC1, shrink, cv::INTER_NEAREST)); // nearest is cv2's copy in every case
+    EXPECT_FALSE(says(CV_32FC1, turn, cv::INTER_LINEAR));   // OpenCV 4.6 moves float constants by an ulp
+    EXPECT_FALSE(says(CV_64FC1, turn, cv::INTER_LINEAR));
+    EXPECT_FALSE(says(CV_8UC3, turn, cv::INTER_LINEAR, cv::BORDER_TRANSPARENT));
+    EXPECT_FALSE(says(CV_8UC(5), turn, cv::INTER_CUBIC)); // OpenCV refuses cubic beyond 4 channels
+    EXPECT_TRUE(says(CV_8UC(5), turn, cv::INTER_LINEAR));
+    // FILTER_TRILINEAR decides by its Jacobian, and under affine maps only.
+    EXPECT_TRUE(mw::returnsOpenCVWarp(size, CV_8UC1, rows2(turn), size, cv::INTER_LINEAR, cv::BORDER_REPLICATE,
+                                      withFilter(mw::FILTER_TRILINEAR), true));
+    EXPECT_FALSE(says(CV_8UC1, turn, cv::INTER_LINEAR, cv::BORDER_REPLICATE, mw::FILTER_TRILINEAR));
+    // A ground plane: near rows magnified, far rows shrunk.
+    EXPECT_FALSE(says(CV_8UC1, groundPlane(size, 10, 15, 50), cv::INTER_LINEAR));
+    // Periodic borders: only where OpenCV's short coordinates reach every point.
+    const cv::Matx33d far = cv::Matx33d(1, 0, 40000, 0, 1, 0, 0, 0, 1) * turn;
+    EXPECT_TRUE(says(CV_8UC1, far, cv::INTER_LINEAR, cv::BORDER_CONSTANT));
+    EXPECT_FALSE(says(CV_8UC1, far, cv::INTER_LINEAR, cv::BORDER_WRAP));
+}
+
+TEST(OpenCVInterpolation, PartlyMagnifyingHomographyIsOpenCVsWhereMagnifiedAndFilteredElsewhere) {
+    // The destination's top row takes the source's 96 columns, its bottom
+    // row 25: footprints from 7.4 texels down to 0.13.
+    const cv::Size srcSize(96, 96), dsize(80, 60);
+    const std::vector<cv::Point2f> srcQuad = {{0, 0}, {95, 0}, {60, 95}, {35, 95}};
+    const std::vector<cv::Point2f> dstQuad = {{0, 0}, {79, 0}, {79, 59}, {0, 59}};
+    const cv::Matx33d toSource(cv::getPerspectiveTransform(dstQuad, srcQuad));
+    const cv::Mat src = randomImage(srcSize, CV_8UC3, 3);
+    cv::Mat srcFloat;
+    src.convertTo(srcFloat, CV_32F);
+    int magnified = 0, filtered = 0;
+    for (const int flags : kFlags) {
+        cv::Mat ours, theirs, floatPath;
+        const int inverse = flags | cv::WARP_INVERSE_MAP;
+        mw::warpPerspective(src, ours, toSource, dsize, inverse, cv::BORDER_REFLECT_101);
+        cv::warpPerspective(src, theirs, toSource, dsize, inverse, cv::BORDER_REFLECT_101);
+        mw::warpPerspective(srcFloat, floatPath, toSource, dsize, inverse, cv::BORDER_REFLECT_101); // no OpenCV part
+        floatPath.convertTo(floatPath, CV_8U);
+        for (int y = 0; y < dsize.height; ++y)
+            for (int x = 0; x < dsize.width; ++x) {
+                const double area = footprintArea(toSource, x, y);
+                const cv::Vec3b o = ours.at<cv::Vec3b>(y, x);
+                if (area <= 0.999) {
+                    ++magnified;
+                    ASSERT_EQ(o, theirs.at<cv::Vec3b>(y, x)) << "magnified pixel " << x << "," << y;
+                } else if (area > 1.001) {
+                    ++filtered;
+                    ASSERT_LE(cv::norm(cv::Vec3d(o) - cv::Vec3d(floatPath.at<cv::Vec3b>(y, x)), cv::NORM_INF), 1)
+                        << "filtered pixel " << x << "," << y;
+                }
+            }
+    }
+    EXPECT_EQ(magnified, 3 * 3200);
+    EXPECT_EQ(filtered, 3 * 1600);
+}
+
+TEST(OpenCVInterpolation, WholeCallLeavesADestinationThatSharesTheSource) {
+    const cv::Mat src = randomImage(cv::Size(40, 30), CV_8UC3, 5);
+    const cv::Matx33d turn = turned(src.size(), 90, 1.0);
+    cv::Mat expected, inPlace = src.clone();
+    cv::warpPerspective(src, expected, turn, src.size());
+    mw::warpPerspective(inPlace, inPlace, turn, src.size());
+    EXPECT_EQ(maxDiff(inPlace, expected), 0);
+    // A destination that overlaps the source without being it.
+    cv::Mat big(60, 40, CV_8UC3);
+    src.copyTo(big.rowRange(0, 30));
+    cv::Mat overlapping = big.rowRange(10, 40);
+    mw::warpPerspective(big.rowRange(0, 30), overlapping, turn, src.size());
+    EXPECT_EQ(maxDiff(overlapping, expected), 0);
+}
