@@ -1,13 +1,9 @@
-// Sums of texels read straight from a level's rows in vector registers: the
-// interior taps of a reconstruction (InteriorSum, OpenCV's 128-bit
-// intrinsics) and the Gaussian's blocks of texels in groups as wide as the
-// build's vectors (BlockSum, Highway), each doing the scalar sum's
-// arithmetic per channel.
+// Sums of texels read straight from a level's rows in vector registers
+// (Highway's ops): the interior taps of a reconstruction (InteriorSum, a
+// texel's channels in four lanes) and the Gaussian's blocks of texels in
+// groups as wide as the build's vectors (BlockSum), each doing the scalar
+// sum's arithmetic per channel.
 #include "level_access.hpp"
-
-#include <opencv2/core/hal/intrin.hpp>
-
-#include <cstring>
 
 #if defined(MIPWARP_BLOCK_SUMS_HPP) == defined(HWY_TARGET_TOGGLE)
 #ifdef MIPWARP_BLOCK_SUMS_HPP
@@ -18,20 +14,29 @@
 
 MIPWARP_SIMD_BEGIN
 
-//! Four 8-bit texels, or one 8-bit texel of 3 or 4 channels, as floats.
-//! Through an aligned word: v_load_expand_q reads its 4 bytes as an int, which
-//! a texel of 3 bytes may not be aligned for (undefined behaviour that UBSan
-//! reports). A texel of 3 channels reads into the next one (kReadMargin).
-inline v_float32x4 loadFourBytes(const uchar* p) {
-    alignas(int) uchar word[4];
-    std::memcpy(word, p, 4);
-    return v_cvt_f32(v_reinterpret_as_s32(v_load_expand_q(word)));
+namespace hn = ::hwy::HWY_NAMESPACE;
+
+//! Four floats in one vector: a texel's channels (InteriorSum) or a quad's
+//! four edges (EdgeCoverage::build), each lane a chain of its own, so that
+//! wider vectors would hold nothing more. Every build but SCALAR has them;
+//! SCALAR's vectors have one lane, and there the code takes its scalar form,
+//! the same arithmetic lane by lane.
+using FourD = hn::CappedTag<float, 4>;
+using FourV = hn::Vec<FourD>;
+
+//! Lanes(d) 8-bit values at p, as floats. Highway loads fewer than 16 bytes
+//! through a copy, which needs no alignment (a 3-channel texel has none).
+template <class D>
+HWY_INLINE hn::Vec<D> loadBytes(D d, const uchar* p) {
+    const hn::Rebind<int32_t, D> di;
+    return hn::ConvertTo(d, hn::PromoteTo(di, hn::LoadU(hn::Rebind<uint8_t, D>(), p)));
 }
 
 //! A weighted sum of texels inside the image (Texture::readable), in texel
 //! order and channel by channel, so that any channel count does the same
 //! arithmetic per channel; relative to the accumulator's reference.
-template <typename T, int CN, bool kWide = std::is_same<T, uchar>::value && (CN == 3 || CN == 4)>
+template <typename T, int CN,
+          bool kWide = HWY_TARGET != HWY_SCALAR && std::is_same<T, uchar>::value && (CN == 3 || CN == 4)>
 struct InteriorSum {
     using WT = WorkType<T>;
     const WT* ref;
@@ -49,29 +54,31 @@ struct InteriorSum {
     }
 };
 
-//! 8-bit texels of 3 or 4 channels, all channels of a texel in one vector:
-//! lane c does the scalar sum's arithmetic for channel c in the same order
-//! (mul then add, no fused multiply-add), so the sum is the same to the bit.
+//! 8-bit texels of 3 or 4 channels, all channels of a texel in one vector of
+//! four (FourD): lane c does the scalar sum's arithmetic for channel c in the
+//! same order (mul then add, no fused multiply-add), so the sum is the same
+//! to the bit. Four lanes on every build: each channel is one chain of
+//! additions in tap order, which more lanes could only reorder. A texel of 3
+//! channels reads into the next one (kReadMargin).
 template <int CN>
 struct InteriorSum<uchar, CN, true> {
-    v_float32x4 sum = v_setzero_f32();
+    FourV sum = hn::Zero(FourD());
     float weight = 0;
 
     static_assert(!kRelativeSums<uchar>, "8-bit sums are plain");
     explicit InteriorSum(const Accumulator<uchar, CN>&) {}
     void add(const uchar* texel, float w) {
-        sum = sum + v_setall_f32(w) * loadFourBytes(texel);
+        const FourD d;
+        sum = hn::Add(sum, hn::Mul(hn::Set(d, w), loadBytes(d, texel)));
         weight += w;
     }
     void addTo(Accumulator<uchar, CN>& acc) const {
         float lanes[4];
-        v_store(lanes, sum);
+        hn::StoreU(sum, FourD(), lanes);
         for (int c = 0; c < CN; ++c) acc.sum[c] += lanes[c];
         acc.weight += weight;
     }
 };
-
-namespace hn = ::hwy::HWY_NAMESPACE;
 
 //! The block kernels' vectors of floats, as wide as the build's registers up
 //! to 8 lanes: 4 on SSE4, 8 on AVX2 and AVX3, 1 on SCALAR. A group is that
@@ -89,12 +96,6 @@ inline float sumOfLanes(BlockV v) {
     float sum = l[0];
     for (int t = 1; t < kBlockLanes; ++t) sum += l[t];
     return sum;
-}
-
-//! kBlockLanes 8-bit values at p, as floats.
-HWY_INLINE BlockV loadBytes(const uchar* p) {
-    const hn::Rebind<int32_t, BlockD> di;
-    return hn::ConvertTo(BlockD(), hn::PromoteTo(di, hn::LoadU(hn::Rebind<uint8_t, BlockD>(), p)));
 }
 
 //! The weighted sum of a block of texels inside the image, taken in groups of
@@ -176,7 +177,7 @@ struct BlockSum<uchar, CN> {
         for (int v = 0; v < CN; ++v) {
             const BlockV spreadW = CN == 1 ? w : hn::TableLookupLanes(w, spread[v]);
             // Fused where the build has FMA (docs/performance_kernels.md).
-            part[v] = hn::MulAdd(spreadW, loadBytes(texels + v * kBlockLanes), part[v]);
+            part[v] = hn::MulAdd(spreadW, loadBytes(BlockD(), texels + v * kBlockLanes), part[v]);
         }
     }
     void addTo(Accumulator<uchar, CN>& acc) const {

@@ -5,8 +5,6 @@
 #include "quad_measures.hpp"
 #include "weights.hpp"
 
-#include <opencv2/core/hal/intrin.hpp>
-
 #if defined(MIPWARP_EDGE_FUNCTIONS_HPP) == defined(HWY_TARGET_TOGGLE)
 #ifdef MIPWARP_EDGE_FUNCTIONS_HPP
 #undef MIPWARP_EDGE_FUNCTIONS_HPP
@@ -85,43 +83,49 @@ struct EdgeCoverage {
 
     //! False for a quad too thin to have a centre away from its edges. Edge i
     //! runs from corner i to corner i + 1; in float the four edges are the
-    //! four lanes of a vector.
+    //! four lanes of a vector (FourD), on SCALAR four turns of the loop, the
+    //! same operations.
     bool build(const Quad_<R>& q) {
-        if constexpr (!std::is_same<R, float>::value) {
-            for (int i = 0; i < 4; ++i) {
-                const Vec2<R> p = q.p[i], e = q.p[(i + 1) & 3] - p;
-                const R len2 = e.x * e.x + e.y * e.y, len = std::sqrt(len2);
-                const R atCentre = e.x * (q.centre.y - p.y) - e.y * (q.centre.x - p.x);
-                if (!(std::abs(atCentre) > R(1e-6) * len2)) return false;
-                const R s = (atCentre > 0 ? R(1) : R(-1)) / len;
-                a[i] = R(0) - s * e.y;
-                b[i] = s * e.x;
-                c[i] = s * (e.y * p.x - e.x * p.y);
-                invCentre[i] = len / std::abs(atCentre);
-            }
-            return true;
-        } else {
-            return buildFourLanes(q);
+#if HWY_TARGET != HWY_SCALAR
+        if constexpr (std::is_same<R, float>::value) return buildFourLanes(q);
+#endif
+        for (int i = 0; i < 4; ++i) {
+            const Vec2<R> p = q.p[i], e = q.p[(i + 1) & 3] - p;
+            const R len2 = e.x * e.x + e.y * e.y, len = std::sqrt(len2);
+            const R atCentre = e.x * (q.centre.y - p.y) - e.y * (q.centre.x - p.x);
+            if (!(std::abs(atCentre) > R(1e-6) * len2)) return false;
+            const R s = (atCentre > 0 ? R(1) : R(-1)) / len;
+            a[i] = R(0) - s * e.y;
+            b[i] = s * e.x;
+            c[i] = s * (e.y * p.x - e.x * p.y);
+            invCentre[i] = len / std::abs(atCentre);
         }
+        return true;
     }
 
+#if HWY_TARGET != HWY_SCALAR
     //! build() in float, the four edges at once.
     bool buildFourLanes(const Quad& q) {
         static_assert(sizeof(Quad::p) == 8 * sizeof(float), "corners are packed (x, y) pairs");
-        v_float32x4 px, py;
-        v_load_deinterleave(&q.p[0].x, px, py);
-        const v_float32x4 ex = v_extract<1>(px, px) - px, ey = v_extract<1>(py, py) - py;
-        const v_float32x4 len2 = ex * ex + ey * ey, len = v_sqrt(len2);
-        const v_float32x4 atCentre = ex * (v_setall_f32(q.centre.y) - py) - ey * (v_setall_f32(q.centre.x) - px);
-        const v_float32x4 absCentre = v_abs(atCentre);
-        if (!v_check_all(absCentre > v_setall_f32(1e-6f) * len2)) return false;
-        const v_float32x4 s = v_select(atCentre > v_setzero_f32(), v_setall_f32(1.0f), v_setall_f32(-1.0f)) / len;
-        v_store(a, v_setzero_f32() - s * ey);
-        v_store(b, s * ex);
-        v_store(c, s * (ey * px - ex * py));
-        v_store(invCentre, len / absCentre);
+        const FourD d;
+        FourV px, py;
+        hn::LoadInterleaved2(d, &q.p[0].x, px, py);
+        // Corner i + 1 in lane i: the corners rotated down by one lane.
+        const FourV ex = hn::Sub(hn::CombineShiftRightBytes<sizeof(float)>(d, px, px), px);
+        const FourV ey = hn::Sub(hn::CombineShiftRightBytes<sizeof(float)>(d, py, py), py);
+        const FourV len2 = hn::Add(hn::Mul(ex, ex), hn::Mul(ey, ey)), len = hn::Sqrt(len2);
+        const FourV atCentre = hn::Sub(hn::Mul(ex, hn::Sub(hn::Set(d, q.centre.y), py)),
+                                       hn::Mul(ey, hn::Sub(hn::Set(d, q.centre.x), px)));
+        const FourV absCentre = hn::Abs(atCentre);
+        if (!hn::AllTrue(d, hn::Gt(absCentre, hn::Mul(hn::Set(d, 1e-6f), len2)))) return false;
+        const FourV s = hn::Div(hn::IfThenElse(hn::Gt(atCentre, hn::Zero(d)), hn::Set(d, 1.0f), hn::Set(d, -1.0f)), len);
+        hn::StoreU(hn::Sub(hn::Zero(d), hn::Mul(s, ey)), d, a);
+        hn::StoreU(hn::Mul(s, ex), d, b);
+        hn::StoreU(hn::Mul(s, hn::Sub(hn::Mul(ey, px), hn::Mul(ex, py))), d, c);
+        hn::StoreU(hn::Div(len, absCentre), d, invCentre);
         return true;
     }
+#endif
 
     void span(R v, R& lo, R& hi) const { edgeSpan(*this, v, lo, hi); }
 

@@ -20,17 +20,28 @@ MIPWARP_SIMD_BEGIN
 
 //! The texels within `reach` of box b, columns [i0, i1] and rows [j0, j1]:
 //! the ceiling of the low ends and the floor of the high ones, as -ceil(-x);
-//! in float in one vector.
+//! in float in one vector of four (FourD), but on SCALAR. The classifier
+//! keeps a filtered box within kFar texels of the source
+//! (footprint_classifier.cpp), far inside int's range, where Highway's
+//! conversion and the scalar cast agree.
 template <typename R>
 inline void texelBounds(const Box_<R>& b, R reach, int& i0, int& i1, int& j0, int& j1) {
-    if constexpr (!std::is_same<R, float>::value) {
-        i0 = (int)std::ceil(b.lo.x - reach), j0 = (int)std::ceil(b.lo.y - reach);
-        i1 = (int)std::floor(b.hi.x + reach), j1 = (int)std::floor(b.hi.y + reach);
-    } else {
+#if HWY_TARGET != HWY_SCALAR
+    if constexpr (std::is_same<R, float>::value) {
+        static_assert(sizeof(Box) == 4 * sizeof(float), "lo and hi are packed (x, y) pairs");
+        const FourD d;
+        const FourV corners = hn::LoadU(d, &b.lo.x), r = hn::Set(d, reach);
+        // (lo.x - reach, lo.y - reach, -(hi.x + reach), -(hi.y + reach))
+        const FourV ends = hn::ConcatUpperLower(d, hn::Neg(hn::Add(corners, r)), hn::Sub(corners, r));
+        const hn::RebindToSigned<FourD> di;
         int bounds[4];
-        v_store(bounds, v_ceil(v_float32x4(b.lo.x - reach, b.lo.y - reach, -(b.hi.x + reach), -(b.hi.y + reach))));
+        hn::StoreU(hn::ConvertTo(di, hn::Ceil(ends)), di, bounds);
         i0 = bounds[0], j0 = bounds[1], i1 = -bounds[2], j1 = -bounds[3];
+        return;
     }
+#endif
+    i0 = (int)std::ceil(b.lo.x - reach), j0 = (int)std::ceil(b.lo.y - reach);
+    i1 = (int)std::floor(b.hi.x + reach), j1 = (int)std::floor(b.hi.y + reach);
 }
 
 template <typename T, int CN>

@@ -9,8 +9,6 @@
 // (tests/test_trilinear_paths.cpp; docs/derivations.md).
 #include "level_access.hpp"
 
-#include <opencv2/core/hal/intrin.hpp>
-
 #include <cmath>
 #include <cstring>
 
@@ -293,8 +291,7 @@ private:
     //! shades it instead.
     static bool shadePixel(const uchar* const* data, const ptrdiff_t* steps, int k, const Chunk& c, int i, T* pixel) {
         if constexpr (kByteTexels) {
-            const v_int32x4 fine = taps8(data[k], steps[k], c.fine, i);
-            store8(fine + taps8(data[k + 1], steps[k + 1], c.coarse, i), pixel);
+            store8(taps8(data[k], steps[k], c.fine, i), taps8(data[k + 1], steps[k + 1], c.coarse, i), pixel);
             return true;
         } else {
             float fine[CN], coarse[CN];
@@ -324,46 +321,83 @@ private:
         }
     }
 
-    //! The two texels (ix, iy) and (ix + 1, iy) at p, in the low 8 bytes, and
-    //! the two below them, in the high 8. Up to two channels the pairs' bytes
-    //! are read alone; three and four read 8 bytes, which stay in the row
-    //! where ix + 2 < cols_k.
-    static v_uint8x16 square(const uchar* p, ptrdiff_t step) {
-        if constexpr (CN <= 2) {
-            unsigned top = 0, bottom = 0;
-            std::memcpy(&top, p, 2 * CN);
-            std::memcpy(&bottom, p + step, 2 * CN);
-            return v_reinterpret_as_u8(v_uint32x4(top, 0, bottom, 0));
+#if HWY_TARGET != HWY_SCALAR
+    using Bytes = hn::Full128<uint8_t>;
+    using Sums = hn::Full128<int32_t>;
+    //! 8-bit taps' sums, channel c in lane c.
+    using TapSums = hn::Vec<Sums>;
+
+    //! One row's two texels (ix, iy) and (ix + 1, iy) at p, in 8 bytes. Up
+    //! to two channels the pair's bytes are read alone; three and four read
+    //! 8 bytes, which stay in the row where ix + 2 < cols_k.
+    static hn::Vec<hn::Full64<uint8_t>> pair(const uchar* p) {
+        const hn::Full64<uint8_t> d;
+        if constexpr (CN > 2) {
+            return hn::LoadU(d, p);
         } else {
-            return v_load_halves(p, p + step);
+            uint64_t bytes = 0;
+            std::memcpy(&bytes, p, 2 * CN);
+            return hn::BitCast(d, hn::Set(hn::Full64<uint64_t>(), bytes));
         }
     }
 
     //! 8-bit texels: the weighted sum of pixel i's taps on the level at
     //! `data`, channel c in lane c: integers, so that every channel count adds
-    //! them alike. Each row's second texel shifted under its first and zipped
-    //! with it gives the pairs (t0 c0, t1 c0, t0 c1, t1 c1, ...) that
-    //! v_dotprod weighs. One pixel's channels fill a 128-bit vector, the
+    //! them alike. The row pairs side by side, each row's second texel
+    //! shifted under its first and interleaved with it, give the pairs (t0
+    //! c0, t1 c0, t0 c1, t1 c1, ...) that a widening multiply-add of 16-bit
+    //! pairs weighs (pmaddwd). One pixel's channels fill a 128-bit vector, the
     //! same on every build.
-    static v_int32x4 taps8(const uchar* data, ptrdiff_t step, const Taps& t, int i) {
-        const v_uint8x16 both = square(data + (ptrdiff_t)t.row[i] * step + t.column[i], step);
-        const v_uint8x16 second = v_reinterpret_as_u8(v_shr<8 * CN>(v_reinterpret_as_u64(both)));
-        v_uint8x16 top, bottom;
-        v_zip(both, second, top, bottom);
-        const v_int16x8 wTop = v_reinterpret_as_s16(v_setall_s32(t.first[i]));
-        const v_int16x8 wBottom = v_reinterpret_as_s16(v_setall_s32(t.second[i]));
-        return v_dotprod(v_reinterpret_as_s16(v_expand_low(top)), wTop) +
-               v_dotprod(v_reinterpret_as_s16(v_expand_low(bottom)), wBottom);
+    static TapSums taps8(const uchar* data, ptrdiff_t step, const Taps& t, int i) {
+        const Bytes d8;
+        const hn::Full128<int16_t> d16;
+        const Sums d32;
+        const uchar* p = data + (ptrdiff_t)t.row[i] * step + t.column[i];
+        const auto both = hn::Combine(d8, pair(p + step), pair(p));
+        const auto second = hn::BitCast(d8, hn::ShiftRight<8 * CN>(hn::BitCast(hn::Full128<uint64_t>(), both)));
+        const auto top = hn::PromoteTo(d16, hn::LowerHalf(hn::InterleaveLower(d8, both, second)));
+        const auto bottom = hn::PromoteTo(d16, hn::LowerHalf(hn::InterleaveUpper(d8, both, second)));
+        TapSums odd = hn::Zero(d32);
+        TapSums sum = hn::ReorderWidenMulAccumulate(d32, top, hn::BitCast(d16, hn::Set(d32, t.first[i])), hn::Zero(d32), odd);
+        sum = hn::ReorderWidenMulAccumulate(d32, bottom, hn::BitCast(d16, hn::Set(d32, t.second[i])), sum, odd);
+        return hn::RearrangeToOddPlusEven(sum, odd);
     }
 
-    //! The sum rounded to texels and saturated, into the pixel (and, for
-    //! three channels, the byte after it).
-    static void store8(const v_int32x4& sum, uchar* pixel) {
+    //! The two levels' sums added, rounded to texels and saturated (through
+    //! int16, as packs then packus), into the pixel (and, for three channels,
+    //! the byte after it).
+    static void store8(TapSums fine, TapSums coarse, uchar* pixel) {
         constexpr int kBits = TapWeights<uchar>::kBits;
-        const v_int32x4 rounded = v_shr<kBits>(sum + v_setall_s32(1 << (kBits - 1)));
-        const unsigned word = v_reinterpret_as_u32(v_pack_u(v_pack(rounded, rounded), v_setzero_s16())).get0();
+        const Sums d32;
+        const TapSums rounded = hn::ShiftRight<kBits>(hn::Add(hn::Add(fine, coarse), hn::Set(d32, 1 << (kBits - 1))));
+        const uint32_t word =
+            hn::GetLane(hn::BitCast(hn::Full32<uint32_t>(), hn::DemoteTo(hn::Full32<uint8_t>(), rounded)));
         std::memcpy(pixel, &word, CN == 3 ? 4 : CN);
     }
+#else
+    //! SCALAR's vectors have one lane: the same integer taps a channel at a
+    //! time, channel c in sums[c].
+    struct TapSums {
+        int sums[CN];
+    };
+
+    static TapSums taps8(const uchar* data, ptrdiff_t step, const Taps& t, int i) {
+        const uchar* top = data + (ptrdiff_t)t.row[i] * step + t.column[i];
+        const uchar* bottom = top + step;
+        const int w00 = t.first[i] & 0xffff, w01 = t.first[i] >> 16;
+        const int w10 = t.second[i] & 0xffff, w11 = t.second[i] >> 16;
+        TapSums s;
+        for (int c = 0; c < CN; ++c)
+            s.sums[c] = top[c] * w00 + top[CN + c] * w01 + bottom[c] * w10 + bottom[CN + c] * w11;
+        return s;
+    }
+
+    static void store8(const TapSums& fine, const TapSums& coarse, uchar* pixel) {
+        constexpr int kBits = TapWeights<uchar>::kBits;
+        for (int c = 0; c < CN; ++c)
+            pixel[c] = (uchar)std::min(std::max((fine.sums[c] + coarse.sums[c] + (1 << (kBits - 1))) >> kBits, 0), 255);
+    }
+#endif
 
     const Texture<T, CN>& tex_;
     bool linear_; //!< magnification is INTER_LINEAR, which the kernel reads itself
