@@ -291,7 +291,7 @@ private:
     //! shades it instead.
     static bool shadePixel(const uchar* const* data, const ptrdiff_t* steps, int k, const Chunk& c, int i, T* pixel) {
         if constexpr (kByteTexels) {
-            store8(taps8(data[k], steps[k], c.fine, i), taps8(data[k + 1], steps[k + 1], c.coarse, i), pixel);
+            store8(taps8(data, steps, k, c, i), pixel);
             return true;
         } else {
             float fine[CN], coarse[CN];
@@ -322,7 +322,6 @@ private:
     }
 
 #if HWY_TARGET != HWY_SCALAR
-    using Bytes = hn::Full128<uint8_t>;
     using Sums = hn::Full128<int32_t>;
     //! 8-bit taps' sums, channel c in lane c.
     using TapSums = hn::Vec<Sums>;
@@ -341,35 +340,64 @@ private:
         }
     }
 
-    //! 8-bit texels: the weighted sum of pixel i's taps on the level at
-    //! `data`, channel c in lane c: integers, so that every channel count adds
-    //! them alike. The row pairs side by side, each row's second texel
-    //! shifted under its first and interleaved with it, give the pairs (t0
-    //! c0, t1 c0, t0 c1, t1 c1, ...) that a widening multiply-add of 16-bit
-    //! pairs weighs (pmaddwd). One pixel's channels fill a 128-bit vector, the
-    //! same on every build.
-    static TapSums taps8(const uchar* data, ptrdiff_t step, const Taps& t, int i) {
-        const Bytes d8;
-        const hn::Full128<int16_t> d16;
-        const Sums d32;
+    //! Pixel i's four taps on the level at `data`: the top row's pair in the
+    //! low 8 bytes, the bottom row's in the high 8.
+    static hn::Vec<hn::Full128<uint8_t>> square(const uchar* data, ptrdiff_t step, const Taps& t, int i) {
         const uchar* p = data + (ptrdiff_t)t.row[i] * step + t.column[i];
-        const auto both = hn::Combine(d8, pair(p + step), pair(p));
-        const auto second = hn::BitCast(d8, hn::ShiftRight<8 * CN>(hn::BitCast(hn::Full128<uint64_t>(), both)));
-        const auto top = hn::PromoteTo(d16, hn::LowerHalf(hn::InterleaveLower(d8, both, second)));
-        const auto bottom = hn::PromoteTo(d16, hn::LowerHalf(hn::InterleaveUpper(d8, both, second)));
-        TapSums odd = hn::Zero(d32);
-        TapSums sum = hn::ReorderWidenMulAccumulate(d32, top, hn::BitCast(d16, hn::Set(d32, t.first[i])), hn::Zero(d32), odd);
-        sum = hn::ReorderWidenMulAccumulate(d32, bottom, hn::BitCast(d16, hn::Set(d32, t.second[i])), sum, odd);
+        return hn::Combine(hn::Full128<uint8_t>(), pair(p + step), pair(p));
+    }
+
+    //! The weighted sums of the squares in each 128-bit block of `squares`,
+    //! channel c in lane c of the block, with the TapWeights pairs `first`
+    //! (top row) and `second` (bottom row) spread over the block. Each row's
+    //! second texel shifted under its first and interleaved with it gives the
+    //! pairs (t0 c0, t1 c0, t0 c1, t1 c1, ...), widened to 16 bits, that a
+    //! widening multiply-add of pairs weighs (pmaddwd).
+    template <class D8>
+    static hn::Vec<hn::Repartition<int32_t, D8>> weighSquares(D8 d8, hn::Vec<D8> squares,
+                                                               hn::Vec<hn::Repartition<int32_t, D8>> first,
+                                                               hn::Vec<hn::Repartition<int32_t, D8>> second) {
+        const hn::Repartition<int16_t, D8> d16;
+        const hn::Repartition<int32_t, D8> d32;
+        const auto shifted = hn::BitCast(d8, hn::ShiftRight<8 * CN>(hn::BitCast(hn::Repartition<uint64_t, D8>(), squares)));
+        const auto top = hn::BitCast(d16, hn::ZipLower(hn::InterleaveLower(d8, squares, shifted), hn::Zero(d8)));
+        const auto bottom = hn::BitCast(d16, hn::ZipLower(hn::InterleaveUpper(d8, squares, shifted), hn::Zero(d8)));
+        auto odd = hn::Zero(d32);
+        auto sum = hn::ReorderWidenMulAccumulate(d32, top, hn::BitCast(d16, first), hn::Zero(d32), odd);
+        sum = hn::ReorderWidenMulAccumulate(d32, bottom, hn::BitCast(d16, second), sum, odd);
         return hn::RearrangeToOddPlusEven(sum, odd);
     }
 
-    //! The two levels' sums added, rounded to texels and saturated (through
-    //! int16, as packs then packus), into the pixel (and, for three channels,
-    //! the byte after it).
-    static void store8(TapSums fine, TapSums coarse, uchar* pixel) {
-        constexpr int kBits = TapWeights<uchar>::kBits;
+    //! 8-bit texels: the weighted sum of pixel i's taps on levels k and k + 1,
+    //! channel c in lane c: integers, so that every channel count and every
+    //! build adds them alike, in any order. With 256-bit vectors (AVX2, AVX3)
+    //! the two levels' squares are the two blocks of one vector; otherwise one
+    //! level at a time.
+    static TapSums taps8(const uchar* const* data, const ptrdiff_t* steps, int k, const Chunk& c, int i) {
         const Sums d32;
-        const TapSums rounded = hn::ShiftRight<kBits>(hn::Add(hn::Add(fine, coarse), hn::Set(d32, 1 << (kBits - 1))));
+#if HWY_CAP_GE256
+        const hn::Full256<uint8_t> d8;
+        const hn::Full256<int32_t> d32x2;
+        const auto squares = hn::Combine(d8, square(data[k + 1], steps[k + 1], c.coarse, i),
+                                         square(data[k], steps[k], c.fine, i));
+        const auto sums = weighSquares(d8, squares,
+                                       hn::Combine(d32x2, hn::Set(d32, c.coarse.first[i]), hn::Set(d32, c.fine.first[i])),
+                                       hn::Combine(d32x2, hn::Set(d32, c.coarse.second[i]), hn::Set(d32, c.fine.second[i])));
+        return hn::Add(hn::LowerHalf(d32, sums), hn::UpperHalf(d32, sums));
+#else
+        const hn::Full128<uint8_t> d8;
+        const auto level = [&](int kk, const Taps& t) {
+            return weighSquares(d8, square(data[kk], steps[kk], t, i), hn::Set(d32, t.first[i]), hn::Set(d32, t.second[i]));
+        };
+        return hn::Add(level(k, c.fine), level(k + 1, c.coarse));
+#endif
+    }
+
+    //! The sum rounded to texels and saturated (through int16, as packs then
+    //! packus), into the pixel (and, for three channels, the byte after it).
+    static void store8(TapSums sum, uchar* pixel) {
+        constexpr int kBits = TapWeights<uchar>::kBits;
+        const TapSums rounded = hn::ShiftRight<kBits>(hn::Add(sum, hn::Set(Sums(), 1 << (kBits - 1))));
         const uint32_t word =
             hn::GetLane(hn::BitCast(hn::Full32<uint32_t>(), hn::DemoteTo(hn::Full32<uint8_t>(), rounded)));
         std::memcpy(pixel, &word, CN == 3 ? 4 : CN);
@@ -378,24 +406,27 @@ private:
     //! SCALAR's vectors have one lane: the same integer taps a channel at a
     //! time, channel c in sums[c].
     struct TapSums {
-        int sums[CN];
+        int sums[CN] = {};
     };
 
-    static TapSums taps8(const uchar* data, ptrdiff_t step, const Taps& t, int i) {
-        const uchar* top = data + (ptrdiff_t)t.row[i] * step + t.column[i];
-        const uchar* bottom = top + step;
-        const int w00 = t.first[i] & 0xffff, w01 = t.first[i] >> 16;
-        const int w10 = t.second[i] & 0xffff, w11 = t.second[i] >> 16;
+    static TapSums taps8(const uchar* const* data, const ptrdiff_t* steps, int k, const Chunk& c, int i) {
         TapSums s;
-        for (int c = 0; c < CN; ++c)
-            s.sums[c] = top[c] * w00 + top[CN + c] * w01 + bottom[c] * w10 + bottom[CN + c] * w11;
+        for (int level = 0; level < 2; ++level) {
+            const Taps& t = level == 0 ? c.fine : c.coarse;
+            const uchar* top = data[k + level] + (ptrdiff_t)t.row[i] * steps[k + level] + t.column[i];
+            const uchar* bottom = top + steps[k + level];
+            const int w00 = t.first[i] & 0xffff, w01 = t.first[i] >> 16;
+            const int w10 = t.second[i] & 0xffff, w11 = t.second[i] >> 16;
+            for (int ch = 0; ch < CN; ++ch)
+                s.sums[ch] += top[ch] * w00 + top[CN + ch] * w01 + bottom[ch] * w10 + bottom[CN + ch] * w11;
+        }
         return s;
     }
 
-    static void store8(const TapSums& fine, const TapSums& coarse, uchar* pixel) {
+    static void store8(const TapSums& sum, uchar* pixel) {
         constexpr int kBits = TapWeights<uchar>::kBits;
-        for (int c = 0; c < CN; ++c)
-            pixel[c] = (uchar)std::min(std::max((fine.sums[c] + coarse.sums[c] + (1 << (kBits - 1))) >> kBits, 0), 255);
+        for (int ch = 0; ch < CN; ++ch)
+            pixel[ch] = (uchar)std::min(std::max((sum.sums[ch] + (1 << (kBits - 1))) >> kBits, 0), 255);
     }
 #endif
 
