@@ -728,7 +728,7 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
     pyr_ms = pyr_cpu.get((args.texture, "8UC3", 1, "mw_mipmap"), NAN)
     w(f"- **FILTER_TRILINEAR** one call costs {fmt(c1('mw_trilinear') / c1('cv_linear'), 2)}x INTER_LINEAR on (a), "
       f"the warp alone {fmt(c1('mw_trilinear_pre') / c1('cv_linear'), 2)}x (a Mipmap built beforehand): the "
-      f"row kernel (src/trilinear_rows.hpp, a vector's width of pixels at a time) executes {ipp('mw_trilinear_pre')} "
+      f"row kernel (src/trilinear_rows-inl.h, a vector's width of pixels at a time) executes {ipp('mw_trilinear_pre')} "
       f"instructions per pixel against INTER_LINEAR's {ipp('cv_linear')}. What the one call adds is the pyramid "
       f"({fmt(pyr_ms)} ms, table below), most of it level 1 of the {args.texture}x{args.texture} texture through "
       "cv::resize's INTER_AREA, which reads the whole source once: with a Mipmap kept across calls (a texture "

@@ -52,7 +52,7 @@ cv::Matx33d scaleAbout(double s, double c) { return cv::Matx33d(s, 0, c * (1 - s
 // in every depth, border mode, interpolation, channel count and filter, under
 // magnification, a 1:1 rotation and minification (where the footprint is
 // filtered: the mean of a constant is the constant). Exactly: the sums are
-// taken relative to a texel of the image (weighted_sum.hpp), so no rounding of the
+// taken relative to a texel of the image (weighted_sum-inl.h), so no rounding of the
 // weights can move a constant, in any precision.
 TEST(Cv2Parity, ConstantImageStaysExactlyConstant) {
     const cv::Size srcSize(23, 19), dsize(21, 17);

@@ -105,7 +105,7 @@ TEST(FastPaths, ChannelsWarpAsSingleChannelImages) {
 
 // The vector row kernel of FILTER_GAUSSIAN's tent cover against the reference
 // kernel, texel by texel, on random quads: the same weights to the bit.
-#include "edge_functions.hpp"
+#include "edge_functions-inl.h"
 
 namespace {
 
@@ -147,7 +147,7 @@ TEST(FastPaths, CoverageRowWeightsMatchTheReferenceKernel) {
 // FILTER_GAUSSIAN's block kernel, taken by footprints inside their level,
 // against the general row scan on the same footprints: the same texels and
 // weights, summed in another order, so equal to float rounding.
-#include "filter_gaussian.hpp"
+#include "filter_gaussian-inl.h"
 #include "random_footprints.hpp"
 
 namespace {

@@ -148,7 +148,7 @@ TEST(GaussianFilter, PaperLevelOfDetailFollowsEquationOne) {
         cv::Mat means(interior.size(), CV_32FC1);
         for (int y = 0; y < means.rows; ++y)
             for (int x = 0; x < means.cols; ++x) {
-                const auto range = [&](int d) { // the footprint's edges in level-k coordinates (level_of_detail.hpp toLevel)
+                const auto range = [&](int d) { // the footprint's edges in level-k coordinates (level_of_detail-inl.h toLevel)
                     return cv::Vec2d((s * (d - 0.5) + t + 0.5) * scale - 0.5, (s * (d + 0.5) + t + 0.5) * scale - 0.5);
                 };
                 const cv::Vec2d u = range(interior.x + x), v = range(interior.y + y);

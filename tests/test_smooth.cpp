@@ -3,7 +3,7 @@
 #include "random_footprints.hpp"
 #include "test_util.hpp"
 
-#include "filter_ewa.hpp"
+#include "filter_ewa-inl.h"
 
 #include <gtest/gtest.h>
 
@@ -29,7 +29,7 @@ const cv::Matx33d kMinifying[] = {
 } // namespace
 
 // A normalised sum of weights that are all positive, relative to a texel of
-// the constant (weighted_sum.hpp): the constant itself, to the bit, in every depth.
+// the constant (weighted_sum-inl.h): the constant itself, to the bit, in every depth.
 TEST(SmoothMode, ConstantStaysConstantExactly) {
     for (const int type : {CV_8UC3, CV_16UC1, CV_32FC1, CV_32FC4, CV_64FC1}) {
         const cv::Scalar value(0.37 * (CV_MAT_DEPTH(type) == CV_8U ? 255 : CV_MAT_DEPTH(type) == CV_16U ? 65535 : 1));

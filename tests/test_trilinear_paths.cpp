@@ -1,4 +1,4 @@
-// FILTER_TRILINEAR's row kernel (trilinear_rows.hpp) on every build this CPU
+// FILTER_TRILINEAR's row kernel (trilinear_rows-inl.h) on every build this CPU
 // runs (kernelBuilds(), forced one by one with MIPWARP_KERNELS), against the
 // quad-based filter it stands in for, TrilinearFilter::apply, compiled here
 // as the scalar reference, pixel by pixel on random homographies. Not to the
@@ -11,7 +11,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/mipwarp.hpp>
 
-#include "filter_trilinear.hpp"
+#include "filter_trilinear-inl.h"
 #include "homography_footprints.hpp"
 #include "kernel_builds.hpp"
 

@@ -52,7 +52,7 @@ CONSTANT_WARPS = [
 def test_constant_image_stays_exactly_constant(dtype, channels):
     # Every border mode x interpolation x warp x filter, the border value (and
     # what BORDER_TRANSPARENT leaves) equal to the constant: exactly it, as cv2
-    # keeps it (the sums are relative to a texel, weighted_sum.hpp).
+    # keeps it (the sums are relative to a texel, weighted_sum-inl.h).
     value = ODD_VALUES[dtype]
     src = np.full((19, 23) if channels == 1 else (19, 23, channels), value, dtype)
     for border in BORDERS:

@@ -5,17 +5,20 @@
 // one-definition rule). Highway is used for its headers alone: the build is
 // picked by chooseKernels (docs/architecture.md), so no libhwy is linked.
 //
-// A per-build header guards itself so that it opens once per build, and puts
-// its code between MIPWARP_SIMD_BEGIN and MIPWARP_SIMD_END:
-//   #if defined(MIPWARP_X_HPP) == defined(HWY_TARGET_TOGGLE)
-//   #ifdef MIPWARP_X_HPP
-//   #undef MIPWARP_X_HPP
+// A per-build header is named x-inl.h, as Highway's own are, so that a
+// reader sees that it is compiled once per build; it guards itself so that
+// it opens once per build, and puts its code between MIPWARP_SIMD_BEGIN and
+// MIPWARP_SIMD_END:
+//   #if defined(MIPWARP_X_INL_H) == defined(HWY_TARGET_TOGGLE)
+//   #ifdef MIPWARP_X_INL_H
+//   #undef MIPWARP_X_INL_H
 //   #else
-//   #define MIPWARP_X_HPP
+//   #define MIPWARP_X_INL_H
 //   #endif
 //   MIPWARP_SIMD_BEGIN ... MIPWARP_SIMD_END
 //   #endif
-// What it includes from outside that part (OpenCV, GLM, the common headers)
+// Its vectors are Highway's ops alone. What it includes from outside that
+// part (OpenCV, GLM, the common .hpp headers, other -inl.h headers)
 // it includes before the guard.
 
 // Once per build: Highway's ops for the target being compiled.

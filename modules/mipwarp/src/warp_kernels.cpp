@@ -16,9 +16,9 @@
 
 #include "kernel_builds.hpp"
 
-#include "filter_ewa.hpp"
-#include "filter_gaussian.hpp"
-#include "filter_trilinear.hpp"
+#include "filter_ewa-inl.h"
+#include "filter_gaussian-inl.h"
+#include "filter_trilinear-inl.h"
 
 #include <vector>
 

@@ -1,13 +1,13 @@
 // The smooth pixel's footprint (FILTER_EWA): the disc of radius 1 px that the
 // Jacobian maps to an ellipse of level-0 texels, the level it is read at, and
 // its rows on that level (docs/quality.md, "The smooth mode").
-#include "level_of_detail.hpp"
+#include "level_of_detail-inl.h"
 
-#if defined(MIPWARP_PIXEL_ELLIPSE_HPP) == defined(HWY_TARGET_TOGGLE)
-#ifdef MIPWARP_PIXEL_ELLIPSE_HPP
-#undef MIPWARP_PIXEL_ELLIPSE_HPP
+#if defined(MIPWARP_PIXEL_ELLIPSE_INL_H) == defined(HWY_TARGET_TOGGLE)
+#ifdef MIPWARP_PIXEL_ELLIPSE_INL_H
+#undef MIPWARP_PIXEL_ELLIPSE_INL_H
 #else
-#define MIPWARP_PIXEL_ELLIPSE_HPP
+#define MIPWARP_PIXEL_ELLIPSE_INL_H
 #endif
 
 MIPWARP_SIMD_BEGIN
@@ -95,7 +95,7 @@ struct LevelEllipse {
 //! exp(-2 q) for q in [0, 1] to a relative 2.6e-4: the least-squares
 //! Chebyshev fit of degree 5, so that the weights vectorise without a table
 //! (the normalised sum makes the scale irrelevant, the shape is the kernel's).
-//! Multiplies and adds apart, as every sum of the kernels (block_sums.hpp).
+//! Multiplies and adds apart, as every sum of the kernels (block_sums-inl.h).
 constexpr float kExpMinus2[6] = {0.99996044f, -1.99829232f, 1.98225763f, -1.25815047f, 0.51146427f, -0.1019382f};
 
 template <typename R>

@@ -2,18 +2,18 @@
 // or the area rule), texels weighted by Eq. 3 through the edge functions of
 // Eqs. 4-5 and normalised (Eq. 2); small footprints inside the level in
 // blocks of texels, as many to a group as the build's vectors hold.
-#include "block_sums.hpp"
-#include "edge_functions.hpp"
+#include "block_sums-inl.h"
+#include "edge_functions-inl.h"
 #include "filter_setup.hpp"
 #include "footprint_source.hpp"
-#include "level_of_detail.hpp"
-#include "reconstruction.hpp"
+#include "level_of_detail-inl.h"
+#include "reconstruction-inl.h"
 
-#if defined(MIPWARP_FILTER_GAUSSIAN_HPP) == defined(HWY_TARGET_TOGGLE)
-#ifdef MIPWARP_FILTER_GAUSSIAN_HPP
-#undef MIPWARP_FILTER_GAUSSIAN_HPP
+#if defined(MIPWARP_FILTER_GAUSSIAN_INL_H) == defined(HWY_TARGET_TOGGLE)
+#ifdef MIPWARP_FILTER_GAUSSIAN_INL_H
+#undef MIPWARP_FILTER_GAUSSIAN_INL_H
 #else
-#define MIPWARP_FILTER_GAUSSIAN_HPP
+#define MIPWARP_FILTER_GAUSSIAN_INL_H
 #endif
 
 MIPWARP_SIMD_BEGIN

@@ -2,15 +2,15 @@
 // any level, row scans, and the test that a block may be read straight from
 // the rows.
 #include "border.hpp"
-#include "weighted_sum.hpp"
+#include "weighted_sum-inl.h"
 
 #include <vector>
 
-#if defined(MIPWARP_LEVEL_ACCESS_HPP) == defined(HWY_TARGET_TOGGLE)
-#ifdef MIPWARP_LEVEL_ACCESS_HPP
-#undef MIPWARP_LEVEL_ACCESS_HPP
+#if defined(MIPWARP_LEVEL_ACCESS_INL_H) == defined(HWY_TARGET_TOGGLE)
+#ifdef MIPWARP_LEVEL_ACCESS_INL_H
+#undef MIPWARP_LEVEL_ACCESS_INL_H
 #else
-#define MIPWARP_LEVEL_ACCESS_HPP
+#define MIPWARP_LEVEL_ACCESS_INL_H
 #endif
 
 MIPWARP_SIMD_BEGIN

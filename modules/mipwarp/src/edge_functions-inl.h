@@ -1,15 +1,15 @@
 // The edge functions of Eqs. 4-5 that weigh FILTER_GAUSSIAN's texels: the
 // paper's inside test and distance (EdgeRatios, LOD_PAPER) and the quad's
 // cover of each texel's bilinear tent (EdgeCoverage, LOD_AREA; docs/quality.md).
-#include "block_sums.hpp"
-#include "quad_measures.hpp"
+#include "block_sums-inl.h"
+#include "quad_measures-inl.h"
 #include "weights.hpp"
 
-#if defined(MIPWARP_EDGE_FUNCTIONS_HPP) == defined(HWY_TARGET_TOGGLE)
-#ifdef MIPWARP_EDGE_FUNCTIONS_HPP
-#undef MIPWARP_EDGE_FUNCTIONS_HPP
+#if defined(MIPWARP_EDGE_FUNCTIONS_INL_H) == defined(HWY_TARGET_TOGGLE)
+#ifdef MIPWARP_EDGE_FUNCTIONS_INL_H
+#undef MIPWARP_EDGE_FUNCTIONS_INL_H
 #else
-#define MIPWARP_EDGE_FUNCTIONS_HPP
+#define MIPWARP_EDGE_FUNCTIONS_INL_H
 #endif
 
 MIPWARP_SIMD_BEGIN

@@ -1,17 +1,17 @@
 // FILTER_TRILINEAR, the classic MIPmap (Williams 1983) the paper compares
 // against: bilinear reads on the two levels around the Jacobian rule's
-// lambda, blended. sample() is the reference of its row kernel (trilinear_rows.hpp).
+// lambda, blended. sample() is the reference of its row kernel (trilinear_rows-inl.h).
 #include "filter_setup.hpp"
 #include "footprint_source.hpp"
-#include "level_of_detail.hpp"
-#include "reconstruction.hpp"
-#include "trilinear_rows.hpp"
+#include "level_of_detail-inl.h"
+#include "reconstruction-inl.h"
+#include "trilinear_rows-inl.h"
 
-#if defined(MIPWARP_FILTER_TRILINEAR_HPP) == defined(HWY_TARGET_TOGGLE)
-#ifdef MIPWARP_FILTER_TRILINEAR_HPP
-#undef MIPWARP_FILTER_TRILINEAR_HPP
+#if defined(MIPWARP_FILTER_TRILINEAR_INL_H) == defined(HWY_TARGET_TOGGLE)
+#ifdef MIPWARP_FILTER_TRILINEAR_INL_H
+#undef MIPWARP_FILTER_TRILINEAR_INL_H
 #else
-#define MIPWARP_FILTER_TRILINEAR_HPP
+#define MIPWARP_FILTER_TRILINEAR_INL_H
 #endif
 
 MIPWARP_SIMD_BEGIN

@@ -7,16 +7,16 @@
 // 8-bit images, in float as lerps for float images. It differs from
 // TrilinearFilter::sample by far less than a grey level
 // (tests/test_trilinear_paths.cpp; docs/derivations.md).
-#include "level_access.hpp"
+#include "level_access-inl.h"
 
 #include <cmath>
 #include <cstring>
 
-#if defined(MIPWARP_TRILINEAR_ROWS_HPP) == defined(HWY_TARGET_TOGGLE)
-#ifdef MIPWARP_TRILINEAR_ROWS_HPP
-#undef MIPWARP_TRILINEAR_ROWS_HPP
+#if defined(MIPWARP_TRILINEAR_ROWS_INL_H) == defined(HWY_TARGET_TOGGLE)
+#ifdef MIPWARP_TRILINEAR_ROWS_INL_H
+#undef MIPWARP_TRILINEAR_ROWS_INL_H
 #else
-#define MIPWARP_TRILINEAR_ROWS_HPP
+#define MIPWARP_TRILINEAR_ROWS_INL_H
 #endif
 
 MIPWARP_SIMD_BEGIN

@@ -3,11 +3,11 @@
 #include "simd_build.hpp"
 #include "work_type.hpp"
 
-#if defined(MIPWARP_WEIGHTED_SUM_HPP) == defined(HWY_TARGET_TOGGLE)
-#ifdef MIPWARP_WEIGHTED_SUM_HPP
-#undef MIPWARP_WEIGHTED_SUM_HPP
+#if defined(MIPWARP_WEIGHTED_SUM_INL_H) == defined(HWY_TARGET_TOGGLE)
+#ifdef MIPWARP_WEIGHTED_SUM_INL_H
+#undef MIPWARP_WEIGHTED_SUM_INL_H
 #else
-#define MIPWARP_WEIGHTED_SUM_HPP
+#define MIPWARP_WEIGHTED_SUM_INL_H
 #endif
 
 MIPWARP_SIMD_BEGIN

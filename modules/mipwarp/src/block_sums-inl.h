@@ -3,13 +3,13 @@
 // texel's channels in four lanes) and the Gaussian's blocks of texels in
 // groups as wide as the build's vectors (BlockSum), each doing the scalar
 // sum's arithmetic per channel.
-#include "level_access.hpp"
+#include "level_access-inl.h"
 
-#if defined(MIPWARP_BLOCK_SUMS_HPP) == defined(HWY_TARGET_TOGGLE)
-#ifdef MIPWARP_BLOCK_SUMS_HPP
-#undef MIPWARP_BLOCK_SUMS_HPP
+#if defined(MIPWARP_BLOCK_SUMS_INL_H) == defined(HWY_TARGET_TOGGLE)
+#ifdef MIPWARP_BLOCK_SUMS_INL_H
+#undef MIPWARP_BLOCK_SUMS_INL_H
 #else
-#define MIPWARP_BLOCK_SUMS_HPP
+#define MIPWARP_BLOCK_SUMS_INL_H
 #endif
 
 MIPWARP_SIMD_BEGIN

@@ -1,15 +1,15 @@
 // Point reconstruction on a level: bilinear (the footprint filters' fallback
 // and FILTER_TRILINEAR's reads) and OpenCV's INTER_LINEAR, INTER_CUBIC and
 // INTER_LANCZOS4 kernels for magnification, as cv::remap weighs them.
-#include "block_sums.hpp"
+#include "block_sums-inl.h"
 
 #include <limits>
 
-#if defined(MIPWARP_RECONSTRUCTION_HPP) == defined(HWY_TARGET_TOGGLE)
-#ifdef MIPWARP_RECONSTRUCTION_HPP
-#undef MIPWARP_RECONSTRUCTION_HPP
+#if defined(MIPWARP_RECONSTRUCTION_INL_H) == defined(HWY_TARGET_TOGGLE)
+#ifdef MIPWARP_RECONSTRUCTION_INL_H
+#undef MIPWARP_RECONSTRUCTION_INL_H
 #else
-#define MIPWARP_RECONSTRUCTION_HPP
+#define MIPWARP_RECONSTRUCTION_INL_H
 #endif
 
 MIPWARP_SIMD_BEGIN

@@ -1,16 +1,16 @@
 // Level of detail: which pyramid level a footprint is read at (Eq. 1, the
 // area rule, the Jacobian rule), where a level-0 point lies on level k, and
 // the blend between two levels.
-#include "quad_measures.hpp"
+#include "quad_measures-inl.h"
 
 #include <cstdint>
 #include <cstring>
 
-#if defined(MIPWARP_LEVEL_OF_DETAIL_HPP) == defined(HWY_TARGET_TOGGLE)
-#ifdef MIPWARP_LEVEL_OF_DETAIL_HPP
-#undef MIPWARP_LEVEL_OF_DETAIL_HPP
+#if defined(MIPWARP_LEVEL_OF_DETAIL_INL_H) == defined(HWY_TARGET_TOGGLE)
+#ifdef MIPWARP_LEVEL_OF_DETAIL_INL_H
+#undef MIPWARP_LEVEL_OF_DETAIL_INL_H
 #else
-#define MIPWARP_LEVEL_OF_DETAIL_HPP
+#define MIPWARP_LEVEL_OF_DETAIL_INL_H
 #endif
 
 MIPWARP_SIMD_BEGIN

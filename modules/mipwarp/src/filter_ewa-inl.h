@@ -4,23 +4,23 @@
 // by the bilinear tent's variance, cut at its edge and read on one level, the
 // finest where it holds at most 4 M texels (docs/quality.md, "The smooth
 // mode"); ellipses inside the level in groups of texels as wide as the
-// build's vectors (block_sums.hpp).
-#include "block_sums.hpp"
+// build's vectors (block_sums-inl.h).
+#include "block_sums-inl.h"
 #include "filter_setup.hpp"
 #include "footprint_source.hpp"
-#include "pixel_ellipse.hpp"
-#include "reconstruction.hpp"
+#include "pixel_ellipse-inl.h"
+#include "reconstruction-inl.h"
 
-#if defined(MIPWARP_FILTER_EWA_HPP) == defined(HWY_TARGET_TOGGLE)
-#ifdef MIPWARP_FILTER_EWA_HPP
-#undef MIPWARP_FILTER_EWA_HPP
+#if defined(MIPWARP_FILTER_EWA_INL_H) == defined(HWY_TARGET_TOGGLE)
+#ifdef MIPWARP_FILTER_EWA_INL_H
+#undef MIPWARP_FILTER_EWA_INL_H
 #else
-#define MIPWARP_FILTER_EWA_HPP
+#define MIPWARP_FILTER_EWA_INL_H
 #endif
 
 MIPWARP_SIMD_BEGIN
 
-//! expMinus2 (pixel_ellipse.hpp) in every lane, the same multiplies and adds.
+//! expMinus2 (pixel_ellipse-inl.h) in every lane, the same multiplies and adds.
 inline BlockV expMinus2(BlockV q) {
     const BlockD d;
     BlockV p = hn::Set(d, kExpMinus2[5]);
