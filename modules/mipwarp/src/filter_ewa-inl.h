@@ -7,6 +7,7 @@
 // build's vectors (block_sums-inl.h).
 #include "block_sums-inl.h"
 #include "filter_setup.hpp"
+#include "filters-inl.h"
 #include "footprint_source.hpp"
 #include "pixel_ellipse-inl.h"
 #include "reconstruction-inl.h"
@@ -29,10 +30,8 @@ inline BlockV expMinus2(BlockV q) {
 }
 
 template <typename T, int CN>
-class EwaFilter {
+class Filters<T, CN>::EwaFilter {
 public:
-    using WT = WorkType<T>;
-    using R = WT; //!< the geometry's precision
     //! Magnified pixels are the flags' interpolation, as cv2's (WarpRows).
     static constexpr bool kHandover = true;
     //! Added to the ellipse's matrix, in texels^2 of its level: the bilinear

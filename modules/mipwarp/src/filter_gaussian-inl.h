@@ -5,6 +5,7 @@
 #include "block_sums-inl.h"
 #include "edge_functions-inl.h"
 #include "filter_setup.hpp"
+#include "filters-inl.h"
 #include "footprint_source.hpp"
 #include "level_of_detail-inl.h"
 #include "reconstruction-inl.h"
@@ -45,10 +46,8 @@ inline void texelBounds(const Box_<R>& b, R reach, int& i0, int& i1, int& j0, in
 }
 
 template <typename T, int CN>
-class GaussianFilter {
+class Filters<T, CN>::GaussianFilter {
 public:
-    using WT = WorkType<T>;
-    using R = WT; //!< the geometry's precision
     //! Below a texel per pixel the driver hands over to interpolation, so that
     //! a 1:1 warp reproduces the source (the tent cover would blur it).
     static constexpr bool kHandover = true;

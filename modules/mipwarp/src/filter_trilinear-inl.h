@@ -2,6 +2,7 @@
 // against: bilinear reads on the two levels around the Jacobian rule's
 // lambda, blended. sample() is the reference of its row kernel (trilinear_rows-inl.h).
 #include "filter_setup.hpp"
+#include "filters-inl.h"
 #include "footprint_source.hpp"
 #include "level_of_detail-inl.h"
 #include "reconstruction-inl.h"
@@ -17,10 +18,8 @@
 MIPWARP_SIMD_BEGIN
 
 template <typename T, int CN>
-class TrilinearFilter {
+class Filters<T, CN>::TrilinearFilter {
 public:
-    using WT = WorkType<T>;
-    using R = WT; //!< the geometry's precision
     //! lambda <= 0 is magnification, which the filter itself hands to interpolation.
     static constexpr bool kHandover = false;
 
