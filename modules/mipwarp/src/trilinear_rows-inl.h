@@ -7,18 +7,16 @@
 // 8-bit images, in float as lerps for float images. It differs from
 // TrilinearFilter::sample by far less than a grey level
 // (tests/test_trilinear_paths.cpp; docs/derivations.md).
-#include "level_access.hpp"
-
-#include <opencv2/core/hal/intrin.hpp>
+#include "level_access-inl.h"
 
 #include <cmath>
 #include <cstring>
 
-#if defined(MIPWARP_TRILINEAR_ROWS_HPP) == defined(HWY_TARGET_TOGGLE)
-#ifdef MIPWARP_TRILINEAR_ROWS_HPP
-#undef MIPWARP_TRILINEAR_ROWS_HPP
+#if defined(MIPWARP_TRILINEAR_ROWS_INL_H) == defined(HWY_TARGET_TOGGLE)
+#ifdef MIPWARP_TRILINEAR_ROWS_INL_H
+#undef MIPWARP_TRILINEAR_ROWS_INL_H
 #else
-#define MIPWARP_TRILINEAR_ROWS_HPP
+#define MIPWARP_TRILINEAR_ROWS_INL_H
 #endif
 
 MIPWARP_SIMD_BEGIN
@@ -293,8 +291,7 @@ private:
     //! shades it instead.
     static bool shadePixel(const uchar* const* data, const ptrdiff_t* steps, int k, const Chunk& c, int i, T* pixel) {
         if constexpr (kByteTexels) {
-            const v_int32x4 fine = taps8(data[k], steps[k], c.fine, i);
-            store8(fine + taps8(data[k + 1], steps[k + 1], c.coarse, i), pixel);
+            store8(taps8(data, steps, k, c, i), pixel);
             return true;
         } else {
             float fine[CN], coarse[CN];
@@ -324,46 +321,114 @@ private:
         }
     }
 
-    //! The two texels (ix, iy) and (ix + 1, iy) at p, in the low 8 bytes, and
-    //! the two below them, in the high 8. Up to two channels the pairs' bytes
-    //! are read alone; three and four read 8 bytes, which stay in the row
-    //! where ix + 2 < cols_k.
-    static v_uint8x16 square(const uchar* p, ptrdiff_t step) {
-        if constexpr (CN <= 2) {
-            unsigned top = 0, bottom = 0;
-            std::memcpy(&top, p, 2 * CN);
-            std::memcpy(&bottom, p + step, 2 * CN);
-            return v_reinterpret_as_u8(v_uint32x4(top, 0, bottom, 0));
+#if HWY_TARGET != HWY_SCALAR
+    using Sums = hn::Full128<int32_t>;
+    //! 8-bit taps' sums, channel c in lane c.
+    using TapSums = hn::Vec<Sums>;
+
+    //! One row's two texels (ix, iy) and (ix + 1, iy) at p, in 8 bytes. Up
+    //! to two channels the pair's bytes are read alone; three and four read
+    //! 8 bytes, which stay in the row where ix + 2 < cols_k.
+    static hn::Vec<hn::Full64<uint8_t>> pair(const uchar* p) {
+        const hn::Full64<uint8_t> d;
+        if constexpr (CN > 2) {
+            return hn::LoadU(d, p);
         } else {
-            return v_load_halves(p, p + step);
+            uint64_t bytes = 0;
+            std::memcpy(&bytes, p, 2 * CN);
+            return hn::BitCast(d, hn::Set(hn::Full64<uint64_t>(), bytes));
         }
     }
 
-    //! 8-bit texels: the weighted sum of pixel i's taps on the level at
-    //! `data`, channel c in lane c: integers, so that every channel count adds
-    //! them alike. Each row's second texel shifted under its first and zipped
-    //! with it gives the pairs (t0 c0, t1 c0, t0 c1, t1 c1, ...) that
-    //! v_dotprod weighs. One pixel's channels fill a 128-bit vector, the
-    //! same on every build.
-    static v_int32x4 taps8(const uchar* data, ptrdiff_t step, const Taps& t, int i) {
-        const v_uint8x16 both = square(data + (ptrdiff_t)t.row[i] * step + t.column[i], step);
-        const v_uint8x16 second = v_reinterpret_as_u8(v_shr<8 * CN>(v_reinterpret_as_u64(both)));
-        v_uint8x16 top, bottom;
-        v_zip(both, second, top, bottom);
-        const v_int16x8 wTop = v_reinterpret_as_s16(v_setall_s32(t.first[i]));
-        const v_int16x8 wBottom = v_reinterpret_as_s16(v_setall_s32(t.second[i]));
-        return v_dotprod(v_reinterpret_as_s16(v_expand_low(top)), wTop) +
-               v_dotprod(v_reinterpret_as_s16(v_expand_low(bottom)), wBottom);
+    //! Pixel i's four taps on the level at `data`: the top row's pair in the
+    //! low 8 bytes, the bottom row's in the high 8.
+    static hn::Vec<hn::Full128<uint8_t>> square(const uchar* data, ptrdiff_t step, const Taps& t, int i) {
+        const uchar* p = data + (ptrdiff_t)t.row[i] * step + t.column[i];
+        return hn::Combine(hn::Full128<uint8_t>(), pair(p + step), pair(p));
     }
 
-    //! The sum rounded to texels and saturated, into the pixel (and, for
-    //! three channels, the byte after it).
-    static void store8(const v_int32x4& sum, uchar* pixel) {
+    //! The weighted sums of the squares in each 128-bit block of `squares`,
+    //! channel c in lane c of the block, with the TapWeights pairs `first`
+    //! (top row) and `second` (bottom row) spread over the block. Each row's
+    //! second texel shifted under its first and interleaved with it gives the
+    //! pairs (t0 c0, t1 c0, t0 c1, t1 c1, ...), widened to 16 bits, that a
+    //! widening multiply-add of pairs weighs (pmaddwd).
+    template <class D8>
+    static hn::Vec<hn::Repartition<int32_t, D8>> weighSquares(D8 d8, hn::Vec<D8> squares,
+                                                               hn::Vec<hn::Repartition<int32_t, D8>> first,
+                                                               hn::Vec<hn::Repartition<int32_t, D8>> second) {
+        const hn::Repartition<int16_t, D8> d16;
+        const hn::Repartition<int32_t, D8> d32;
+        const auto shifted = hn::BitCast(d8, hn::ShiftRight<8 * CN>(hn::BitCast(hn::Repartition<uint64_t, D8>(), squares)));
+        const auto top = hn::BitCast(d16, hn::ZipLower(hn::InterleaveLower(d8, squares, shifted), hn::Zero(d8)));
+        const auto bottom = hn::BitCast(d16, hn::ZipLower(hn::InterleaveUpper(d8, squares, shifted), hn::Zero(d8)));
+        auto odd = hn::Zero(d32);
+        auto sum = hn::ReorderWidenMulAccumulate(d32, top, hn::BitCast(d16, first), hn::Zero(d32), odd);
+        sum = hn::ReorderWidenMulAccumulate(d32, bottom, hn::BitCast(d16, second), sum, odd);
+        return hn::RearrangeToOddPlusEven(sum, odd);
+    }
+
+    //! 8-bit texels: the weighted sum of pixel i's taps on levels k and k + 1,
+    //! channel c in lane c: integers, so that every channel count and every
+    //! build adds them alike, in any order. With 256-bit vectors (AVX2, AVX3)
+    //! the two levels' squares are the two blocks of one vector; otherwise one
+    //! level at a time.
+    static TapSums taps8(const uchar* const* data, const ptrdiff_t* steps, int k, const Chunk& c, int i) {
+        const Sums d32;
+#if HWY_CAP_GE256
+        const hn::Full256<uint8_t> d8;
+        const hn::Full256<int32_t> d32x2;
+        const auto squares = hn::Combine(d8, square(data[k + 1], steps[k + 1], c.coarse, i),
+                                         square(data[k], steps[k], c.fine, i));
+        const auto sums = weighSquares(d8, squares,
+                                       hn::Combine(d32x2, hn::Set(d32, c.coarse.first[i]), hn::Set(d32, c.fine.first[i])),
+                                       hn::Combine(d32x2, hn::Set(d32, c.coarse.second[i]), hn::Set(d32, c.fine.second[i])));
+        return hn::Add(hn::LowerHalf(d32, sums), hn::UpperHalf(d32, sums));
+#else
+        const hn::Full128<uint8_t> d8;
+        const auto level = [&](int kk, const Taps& t) {
+            return weighSquares(d8, square(data[kk], steps[kk], t, i), hn::Set(d32, t.first[i]), hn::Set(d32, t.second[i]));
+        };
+        return hn::Add(level(k, c.fine), level(k + 1, c.coarse));
+#endif
+    }
+
+    //! The sum rounded to texels and saturated (through int16, as packs then
+    //! packus), into the pixel (and, for three channels, the byte after it).
+    static void store8(TapSums sum, uchar* pixel) {
         constexpr int kBits = TapWeights<uchar>::kBits;
-        const v_int32x4 rounded = v_shr<kBits>(sum + v_setall_s32(1 << (kBits - 1)));
-        const unsigned word = v_reinterpret_as_u32(v_pack_u(v_pack(rounded, rounded), v_setzero_s16())).get0();
+        const TapSums rounded = hn::ShiftRight<kBits>(hn::Add(sum, hn::Set(Sums(), 1 << (kBits - 1))));
+        const uint32_t word =
+            hn::GetLane(hn::BitCast(hn::Full32<uint32_t>(), hn::DemoteTo(hn::Full32<uint8_t>(), rounded)));
         std::memcpy(pixel, &word, CN == 3 ? 4 : CN);
     }
+#else
+    //! SCALAR's vectors have one lane: the same integer taps a channel at a
+    //! time, channel c in sums[c].
+    struct TapSums {
+        int sums[CN] = {};
+    };
+
+    static TapSums taps8(const uchar* const* data, const ptrdiff_t* steps, int k, const Chunk& c, int i) {
+        TapSums s;
+        for (int level = 0; level < 2; ++level) {
+            const Taps& t = level == 0 ? c.fine : c.coarse;
+            const uchar* top = data[k + level] + (ptrdiff_t)t.row[i] * steps[k + level] + t.column[i];
+            const uchar* bottom = top + steps[k + level];
+            const int w00 = t.first[i] & 0xffff, w01 = t.first[i] >> 16;
+            const int w10 = t.second[i] & 0xffff, w11 = t.second[i] >> 16;
+            for (int ch = 0; ch < CN; ++ch)
+                s.sums[ch] += top[ch] * w00 + top[CN + ch] * w01 + bottom[ch] * w10 + bottom[CN + ch] * w11;
+        }
+        return s;
+    }
+
+    static void store8(const TapSums& sum, uchar* pixel) {
+        constexpr int kBits = TapWeights<uchar>::kBits;
+        for (int ch = 0; ch < CN; ++ch)
+            pixel[ch] = (uchar)std::min(std::max((sum.sums[ch] + (1 << (kBits - 1))) >> kBits, 0), 255);
+    }
+#endif
 
     const Texture<T, CN>& tex_;
     bool linear_; //!< magnification is INTER_LINEAR, which the kernel reads itself
