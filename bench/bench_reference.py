@@ -5,11 +5,12 @@
 The scenes, the references and the peers' outputs and times are the quality
 harness's (bench/quality/, which caches them under --cache when it runs:
 ImageMagick takes about a minute a scene). This times mipwarp on the same
-scenes and outputs (best of 3 calls with the pyramid built each call, as the
-harness times it, on one thread) and prints, per scene, each method's time and PSNR against
+scenes and outputs (as the harness times it: one thread, medians of --repeats
+rounds of calls, the pyramid built each call) and prints, per scene, each method's time and PSNR against
 the harness's box reference, one JSON object per line, for run_perf.py.
 """
 import argparse
+import functools
 import json
 import os
 import sys
@@ -42,6 +43,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cache", default=".cache/quality", help="the quality harness's cache")
     ap.add_argument("--samples", type=int, default=32, help="the references' samples per axis, as the harness ran")
+    ap.add_argument("--repeats", type=int, default=11, help="rounds of calls whose median times each method")
     args = ap.parse_args()
     # One thread, as ImageMagick gets under MAGICK_THREAD_LIMIT=1 (see run_perf.py's page).
     mipwarp.setNumThreads(1)
@@ -51,9 +53,11 @@ def main():
         if ref is None:
             print(json.dumps({"kind": "reference_missing", "scene": scene.name}), flush=True)
             continue
-        for label, params in OURS.items():
-            image, seconds = methods.ours(**params)(scene, args.cache)
-            print(json.dumps({"kind": "reference", "scene": scene.name, "method": label, "ms": 1e3 * seconds,
+        calls = {label: functools.partial(methods.ours(**params), scene) for label, params in OURS.items()}
+        images = {label: call() for label, call in calls.items()}
+        times = methods.median_times(calls, args.repeats)
+        for label, image in images.items():
+            print(json.dumps({"kind": "reference", "scene": scene.name, "method": label, "ms": 1e3 * times[label],
                               "psnr": run.psnr(ref, image)}), flush=True)
         for label in PEERS:
             image, seconds = load(args.cache, f"{run.slug(label)}_{key}")

@@ -1,6 +1,11 @@
-"""The methods under test. Each is a function (scene, workdir) -> (image, seconds):
-a float32 destination image and the time of one call (the best of a few, for the
-in-process methods; see `notes` for what the external ones include)."""
+"""The methods under test.
+
+In-process methods (cv2's warps and recipes, mipwarp) are functions scene ->
+image, a float32 destination image, timed by `median_times` (one call of each
+in turn, repeated, medians). External tools are functions (scene, workdir) ->
+(image, seconds), timed by themselves (see each one's notes for what the time
+includes).
+"""
 import os
 import subprocess
 import time
@@ -12,7 +17,7 @@ import mipwarp
 
 
 def best_time(call, repeats=3):
-    """The call's result and its best wall time over `repeats` runs."""
+    """The call's result and its best wall time over `repeats` runs (the external tools)."""
     best, out = float("inf"), None
     for _ in range(repeats):
         t0 = time.perf_counter()
@@ -21,19 +26,83 @@ def best_time(call, repeats=3):
     return out, best
 
 
+def median_times(calls, repeats):
+    """Median wall time of each zero-argument call in `calls` (label -> call), in
+    one process: each round calls every one once, starting one further along
+    each round, so that a slow spell of a shared machine falls on all alike."""
+    labels = list(calls)
+    seconds = {label: [] for label in labels}
+    for r in range(repeats):
+        for i in range(len(labels)):
+            label = labels[(r + i) % len(labels)]
+            t0 = time.perf_counter()
+            calls[label]()
+            seconds[label].append(time.perf_counter() - t0)
+    return {label: float(np.median(s)) for label, s in seconds.items()}
+
+
 def opencv(interpolation):
-    def run(scene, workdir):
-        return best_time(lambda: cv2.warpPerspective(scene.texture, scene.M, scene.dsize, flags=interpolation,
-                                                     borderMode=scene.border, borderValue=0))
+    def run(scene):
+        return cv2.warpPerspective(scene.texture, scene.M, scene.dsize, flags=interpolation,
+                                   borderMode=scene.border, borderValue=0)
     return run
 
 
 def ours(**params):
-    def run(scene, workdir):
-        return best_time(lambda: mipwarp.warpPerspective(scene.texture, scene.M, scene.dsize,
-                                                         flags=cv2.INTER_LINEAR, borderMode=scene.border,
-                                                         borderValue=0, **params))
+    def run(scene):
+        return mipwarp.warpPerspective(scene.texture, scene.M, scene.dsize, flags=cv2.INTER_LINEAR,
+                                       borderMode=scene.border, borderValue=0, **params)
     return run
+
+
+def supersample(k):
+    """cv2's antialiasing recipe: warpPerspective(INTER_LINEAR) at k times the
+    destination's size, then resize(INTER_AREA) back. Destination pixel x
+    covers the large image's pixels kx .. kx + k - 1, centred at kx + (k - 1) / 2,
+    so the matrix is composed with that scale."""
+    scale = np.array([[k, 0, (k - 1) / 2], [0, k, (k - 1) / 2], [0, 0, 1.0]])
+
+    def run(scene):
+        w, h = scene.dsize
+        big = cv2.warpPerspective(scene.texture, scale @ scene.M, (k * w, k * h), flags=cv2.INTER_LINEAR,
+                                  borderMode=scene.border, borderValue=0)
+        return cv2.resize(big, (w, h), interpolation=cv2.INTER_AREA)
+    return run
+
+
+def median_scale(M, dsize, step=8):
+    """The median footprint scale of a warp: sqrt |det J| (the side of a square
+    footprint of the same area, in source texels per destination pixel) of the
+    destination -> source map, at the centres of every step-th destination
+    pixel in x and y (a grid of the whole destination; a sparse one costs little
+    and moves the median by nothing that changes a pyramid level)."""
+    w, h = dsize
+    H = np.linalg.inv(M)
+    ys, xs = np.mgrid[0:h:step, 0:w:step].astype(np.float64)
+    c = H[2, 0] * xs + H[2, 1] * ys + H[2, 2]
+    # det J of (x, y) -> (u, v) for a homography is det H / c^3.
+    return float(np.median(np.sqrt(np.abs(np.linalg.det(H) / c ** 3))))
+
+
+def pyramid_levels(M, dsize):
+    """L = floor(log2) of the median footprint scale, at least 0: the coarsest
+    pyramid level at which the median pixel still covers a texel."""
+    # The guard keeps an exact 4x shrink (log2 = 1.9999999999999998) at level 2.
+    return max(0, int(np.floor(np.log2(median_scale(M, dsize)) + 1e-9)))
+
+
+def pyramid_linear(scene):
+    """cv2's other recipe: pyrDown to level pyramid_levels(M), then
+    warpPerspective(INTER_LINEAR) from that level. pyrDown's pixel i is centred
+    on its input's pixel 2i, so level L's coordinates are the source's over 2^L
+    and the matrix is M diag(2^L, 2^L, 1)."""
+    levels = pyramid_levels(scene.M, scene.dsize)
+    image = scene.texture
+    for _ in range(levels):
+        image = cv2.pyrDown(image)
+    to_level = np.diag([2.0 ** levels, 2.0 ** levels, 1.0])
+    return cv2.warpPerspective(image, scene.M @ to_level, scene.dsize, flags=cv2.INTER_LINEAR,
+                               borderMode=scene.border, borderValue=0)
 
 
 def _write16(path, image):
