@@ -12,11 +12,9 @@ mipwarp.setNumThreads(1)) in this process, interleaved: each round seeds the
 transform alike for both, then calls one and the other, cv2 first on even
 rounds and mipwarp first on odd ones. Printed per transform: the median time
 of the whole call, mipwarp's over cv2's, the issue's target for that ratio
-(issue 25), the ratio of the 90th percentiles (which a slow path taken by a
-minority of the draws moves where the median does not), the median time of
-the warps alone and their ratio, and the largest difference between the two
-outputs' pixels. Both backends must be handed the same matrices in every
-round (the run stops otherwise).
+(issue 25), the median time of the warps alone and their ratio, and the
+largest difference between the two outputs' pixels. Both backends must be
+handed the same matrices in every round (the run stops otherwise).
 """
 import argparse
 import platform
@@ -117,16 +115,15 @@ def main():
     print(f"albumentations {A.__version__}, cv2 {cv2.__version__}, mipwarp {mipwarp.__version__} "
           f"({mipwarp.__file__}); {cpu()}; one thread; {args.size}x{args.size} RGB uint8, "
           f"medians of {args.repeats} interleaved rounds\n")
-    print("| transform | cv2 ms | mipwarp ms | ratio | target | met | p90 ratio | warps alone: cv2 ms "
+    print("| transform | cv2 ms | mipwarp ms | ratio | target | met | warps alone: cv2 ms "
           "| mipwarp ms | ratio | max \\|difference\\| |")
-    print("|---" * 11 + "|")
+    print("|---" * 10 + "|")
     for label, transform, target in TRANSFORMS:
         total, warps, largest = measure(transform, image, args.repeats, args.warmup)
         cv, mw = (np.median(total[b]) for b in BACKENDS)
         cv_warps, mw_warps = (np.median(warps[b]) for b in BACKENDS)
-        p90 = np.percentile(total["mipwarp"], 90) / np.percentile(total["cv2"], 90)
         print(f"| `{label}` | {cv * 1e3:.3f} | {mw * 1e3:.3f} | {mw / cv:.2f}x | <= {target:g}x | "
-              f"{'yes' if mw / cv <= target else 'no'} | {p90:.2f}x | {cv_warps * 1e3:.3f} | {mw_warps * 1e3:.3f} | "
+              f"{'yes' if mw / cv <= target else 'no'} | {cv_warps * 1e3:.3f} | {mw_warps * 1e3:.3f} | "
               f"{mw_warps / cv_warps:.2f}x | {largest} |", flush=True)
 
 
