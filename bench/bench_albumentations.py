@@ -10,7 +10,9 @@ module at each call, so setting the module's attributes swaps them (the idea
 of tests/clients/mipwarp_cv2.py). Both run on one thread (cv2.setNumThreads(1),
 mipwarp.setNumThreads(1)) in this process, interleaved: each round seeds the
 transform alike for both, then calls one and the other, cv2 first on even
-rounds and mipwarp first on odd ones. Printed per transform: the median time
+rounds and mipwarp first on odd ones. Times are the process's CPU time
+(time.process_time), which the waits for a core on a shared machine do not
+inflate, as they do the wall time. Printed per transform: the median time
 of the whole call, mipwarp's over cv2's, the issue's target for that ratio
 (issue 25), the median time of the warps alone and their ratio, and the
 largest difference between the two outputs' pixels. Both backends must be
@@ -53,11 +55,11 @@ class Clock:
     def timed(self, function):
         def call(src, M, *args, **kwargs):
             self.matrices.append(np.array(M, np.float64))
-            t0 = time.perf_counter()
+            t0 = time.process_time()
             try:
                 return function(src, M, *args, **kwargs)
             finally:
-                self.seconds += time.perf_counter() - t0
+                self.seconds += time.process_time() - t0
         return call
 
 
@@ -80,9 +82,9 @@ def measure(transform, image, repeats, warmup):
             use(backend, clock)
             transform.set_random_seed(r)
             clock.reset()
-            t0 = time.perf_counter()
+            t0 = time.process_time()
             outputs[backend] = transform(image=image)["image"]
-            elapsed = time.perf_counter() - t0
+            elapsed = time.process_time() - t0
             matrices[backend] = clock.matrices
             if r >= warmup:
                 total[backend].append(elapsed)

@@ -27,17 +27,21 @@ def best_time(call, repeats=3):
 
 
 def median_times(calls, repeats):
-    """Median wall time of each zero-argument call in `calls` (label -> call), in
-    one process: each round calls every one once, starting one further along
-    each round, so that a slow spell of a shared machine falls on all alike."""
+    """Median time of each zero-argument call in `calls` (label -> call), in one
+    process: each round calls every one once, starting one further along each
+    round, so that a slow spell of a shared machine falls on all alike. The
+    time is the process's CPU time (time.process_time, every thread's), which
+    on one thread is the call's wall time on an idle machine; the wall time on
+    a loaded one adds the time the process waits for a core, more for the
+    calls long enough to be preempted (3x on a 2-core machine at load 14)."""
     labels = list(calls)
     seconds = {label: [] for label in labels}
     for r in range(repeats):
         for i in range(len(labels)):
             label = labels[(r + i) % len(labels)]
-            t0 = time.perf_counter()
+            t0 = time.process_time()
             calls[label]()
-            seconds[label].append(time.perf_counter() - t0)
+            seconds[label].append(time.process_time() - t0)
     return {label: float(np.median(s)) for label, s in seconds.items()}
 
 
