@@ -618,8 +618,9 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
     rows = by(peers, kind="reference")
     if rows:
         w("On the quality harness's scenes (bench/quality/, see docs/quality.md): the same outputs, PSNR in dB "
-          "against its box reference, times in ms. mipwarp's are the best of 3 calls with the pyramid built in "
-          "each, through Python, as the harness takes them, on one thread; the peers' come from the harness's "
+          "against its box reference, times in ms. mipwarp's are medians of the CPU time of 11 rounds of calls "
+          "with the pyramid built in each, through Python, as the harness takes them, on one thread; the "
+          "peers' (wall times) come from the harness's "
           "cache: ImageMagick's (`convert -distort Perspective`, its EWA; fill the cache with "
           "`MAGICK_THREAD_LIMIT=1 python3 bench/quality/run.py` for one thread alike) includes its process start "
           "and PNG I/O, "
