@@ -364,34 +364,57 @@ Output outputFor(nb::handle dst, const Image &source, cv::Size size, int borderM
 
 enum class Transform { Perspective, Affine };
 
-//! The caller's cv2, where it can be imported and MIPWARP_CV2 is not 0: a
-//! call whose result is OpenCV's own warp (mw::returnsOpenCVWarp) is cv2's
-//! call itself, cv2's pixels at cv2's cost (its IPP and SIMD kernels
-//! included), not the OpenCV build linked here. Imported once, with the GIL
-//! held; the reference is kept for the life of the process (a static
-//! nb::object would be released after the interpreter).
-PyObject *userCv2() {
-    static PyObject *cv2 = [] () -> PyObject * {
+//! cv2's own warpPerspective and warpAffine, taken when mipwarp is imported
+//! (where cv2 can be imported and MIPWARP_CV2 is not 0): a call whose result
+//! is OpenCV's own warp (mw::returnsOpenCVWarp) is cv2's call itself, cv2's
+//! pixels at cv2's cost (its IPP and SIMD kernels included), not the OpenCV
+//! build linked here. Only cv2's compiled functions are taken, never one that
+//! a client put in their place (one that calls mipwarp would call itself).
+//! The references are kept for the life of the process (a static nb::object
+//! would be released after the interpreter).
+struct Cv2Warps {
+    PyObject *perspective = nullptr, *affine = nullptr;
+
+    static Cv2Warps load() {
+        Cv2Warps warps;
         const char *use = std::getenv("MIPWARP_CV2");
-        if (use && std::string(use) == "0") return nullptr;
-        PyObject *module = PyImport_ImportModule("cv2");
-        if (!module) PyErr_Clear();
-        return module;
-    }();
-    return cv2;
+        if (use && std::string(use) == "0") return warps;
+        PyObject *cv2 = PyImport_ImportModule("cv2");
+        if (!cv2) {
+            PyErr_Clear();
+            return warps;
+        }
+        warps.perspective = compiled(cv2, "warpPerspective");
+        warps.affine = compiled(cv2, "warpAffine");
+        Py_DECREF(cv2);
+        return warps;
+    }
+
+    static PyObject *compiled(PyObject *cv2, const char *name) {
+        PyObject *f = PyObject_GetAttrString(cv2, name);
+        if (f && PyCFunction_Check(f)) return f;
+        Py_XDECREF(f);
+        PyErr_Clear();
+        return nullptr;
+    }
+};
+
+Cv2Warps &cv2Warps() {
+    static Cv2Warps warps;
+    return warps;
 }
 
-//! cv2's own `function` on the call's arguments, or an invalid object where
-//! cv2 is not there or raises (mipwarp then warps, and reports, itself).
-nb::object warpByCv2(const char *function, nb::handle src, const Matrix &matrix, cv::Size dsize, nb::handle dst,
-                     int flags, int borderMode, const cv::Scalar &borderValue) {
-    PyObject *cv2 = userCv2();
-    if (!cv2) return nb::object();
+//! cv2's own warp on the call's arguments, or an invalid object where cv2 is
+//! not there or raises (mipwarp then warps, and reports, itself).
+template <Transform transform>
+nb::object warpByCv2(nb::handle src, const Matrix &matrix, cv::Size dsize, nb::handle dst, int flags, int borderMode,
+                     const cv::Scalar &borderValue) {
+    PyObject *function = transform == Transform::Perspective ? cv2Warps().perspective : cv2Warps().affine;
+    if (!function) return nb::object();
     try {
-        return nb::borrow(cv2).attr(function)(src, matrix.array, nb::make_tuple(dsize.width, dsize.height), dst, flags,
-                                              borderMode,
-                                              nb::make_tuple(borderValue[0], borderValue[1], borderValue[2],
-                                                             borderValue[3]));
+        return nb::borrow(function)(src, matrix.array, nb::make_tuple(dsize.width, dsize.height), dst, flags,
+                                    borderMode,
+                                    nb::make_tuple(borderValue[0], borderValue[1], borderValue[2], borderValue[3]));
     } catch (nb::python_error &) {
         return nb::object();
     }
@@ -415,7 +438,7 @@ nb::object warp(nb::handle src, nb::handle M, nb::handle dsizeArg, nb::handle ds
     const cv::Size size = dsize.empty() ? source.mat.size() : dsize;
     if (!pyramid && mw::returnsOpenCVWarp(source.mat.size(), source.mat.type(), matrix.mat, dsize, flags, borderMode,
                                           params, transform == Transform::Affine))
-        if (nb::object result = warpByCv2(function, src, matrix, size, dst, flags, borderMode, borderValue))
+        if (nb::object result = warpByCv2<transform>(src, matrix, size, dst, flags, borderMode, borderValue))
             return result;
     Output out = outputFor(dst, source, size, borderMode);
 
@@ -572,6 +595,7 @@ const std::pair<const char *, int> kConstants[] = {
 
 NB_MODULE(_mipwarp, m) {
     m.doc() = "The compiled core of mipwarp; import mipwarp instead.";
+    cv2Warps() = Cv2Warps::load(); // before any client can put mipwarp's warps in cv2's place
 
     // Type problems are caught above, before the core runs; what the core
     // rejects is a value (flags, border, M not finite, an option out of range).

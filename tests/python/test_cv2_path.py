@@ -83,3 +83,18 @@ def test_without_cv2_the_own_build_agrees_within_the_grid():
     env = dict(os.environ, MIPWARP_CV2="0")
     result = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True)
     assert int(result.stdout) <= 1
+
+
+def test_a_client_that_puts_mipwarp_in_cv2s_place_gets_cv2s_pixels():
+    # albumentations under tests/clients: cv2.warpAffine is mipwarp's; the
+    # call that mipwarp hands to cv2 goes to cv2's own compiled function.
+    script = (
+        "import cv2, numpy as np, mipwarp\n"
+        "native = cv2.warpAffine\n"
+        "cv2.warpAffine = mipwarp.warpAffine\n"
+        "src = np.add.outer(np.arange(40.0), np.arange(48.0)).astype(np.uint8)\n"
+        "M = cv2.getRotationMatrix2D((23.5, 19.5), 33, 1.0)\n"
+        "print(np.array_equal(cv2.warpAffine(src, M, (48, 40)), native(src, M, (48, 40))))\n"
+    )
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True, timeout=60)
+    assert result.stdout.strip() == "True"
