@@ -18,8 +18,6 @@ their symbols hidden, their licences installed (see .ci/release-wheel.sh)" OFF)
 
 # What is missing, in one message that says how to install it.
 find_package(OpenCV 4 QUIET COMPONENTS core imgproc)
-find_package(glm QUIET)
-find_path(HWY_INCLUDE_DIR hwy/highway.h) # Google Highway, headers only
 # Headers only needs Highway's debug checks off: in a debug or sanitizer build
 # HWY_DASSERT calls hwy::Abort, which lives in libhwy (not in the wheel).
 add_compile_definitions(HWY_IS_DEBUG_BUILD=0)
@@ -28,12 +26,7 @@ if(NOT OpenCV_FOUND)
   string(APPEND missing "\n  OpenCV 4 (core, imgproc) with its development files: apt-get install libopencv-dev \
 (Debian, Ubuntu), or -DOpenCV_DIR=<the folder holding OpenCVConfig.cmake>")
 endif()
-if(NOT glm_FOUND)
-  string(APPEND missing "\n  GLM: apt-get install libglm-dev (Debian, Ubuntu), or -Dglm_DIR=<the folder holding glmConfig.cmake>")
-endif()
-if(NOT HWY_INCLUDE_DIR)
-  string(APPEND missing "\n  Google Highway's headers: apt-get install libhwy-dev (Debian, Ubuntu), or -DHWY_INCLUDE_DIR=<the folder holding hwy/highway.h>")
-endif()
+include(modules/mipwarp/cmake/mipwarpDependencies.cmake) # GLM and Highway
 if(missing)
   message(FATAL_ERROR "mipwarp cannot be built without:${missing}\n"
     "(For Python alone, a wheel that needs no system OpenCV: bash .ci/release-wheel.sh)")

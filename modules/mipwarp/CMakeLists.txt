@@ -1,4 +1,31 @@
-# The core library: OpenCV (core, imgproc) and GLM, nothing else.
+# The core library: OpenCV (core, imgproc), GLM and Highway (headers only), nothing else.
+# Two builds from the same sources: on its own (the top-level CMakeLists.txt,
+# find_package(mipwarp), the nanobind package), or as an OpenCV extra module,
+# opencv_mipwarp with cv2.mipwarp, when OpenCV's CMake runs this file
+# (-DOPENCV_EXTRA_MODULES_PATH=<checkout>/modules/mipwarp, README "Inside OpenCV").
+
+# No build contracts a multiply and an add into one FMA unless its code says
+# so: every build then does the arithmetic its source states (the scalar
+# references' order), whichever instruction set compiles it. cv2's
+# INTER_NEAREST points are plain float arithmetic: a contracted multiply-add
+# (-march with FMA) would move its ties.
+set_source_files_properties(src/warp_kernels.cpp src/nearest_points.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+
+if(DEFINED OPENCV_INITIAL_PASS) # inside OpenCV's build (cmake/OpenCVModule.cmake runs this file twice)
+  set(missing "")
+  include(${CMAKE_CURRENT_LIST_DIR}/cmake/mipwarpDependencies.cmake)
+  if(missing)
+    message(FATAL_ERROR "OpenCV's extra module mipwarp cannot be built without:${missing}")
+  endif()
+  # src/*.cpp are its sources; include/opencv2/mipwarp.hpp and misc/python/python_mipwarp.hpp
+  # (the calls taking a Mipmap) are what cv2's generator wraps.
+  ocv_define_module(mipwarp opencv_core opencv_imgproc WRAP python) # OpenCV's first pass returns here
+  mipwarp_use_dependencies(${the_module})
+  # OpenCV 4 compiles its modules as C++11; mipwarp's sources (not its header) need C++17.
+  set_target_properties(${the_module} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+  return()
+endif()
+
 # src/ by room (docs/architecture.md): entry points and validation, the
 # pyramid, the footprint sources, INTER_NEAREST, the dispatcher (render.cpp),
 # and the kernels' build (warp_kernels.cpp, compiled once per instruction set).
@@ -20,19 +47,9 @@ add_library(mipwarp::mipwarp ALIAS mipwarp)
 target_include_directories(mipwarp PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(mipwarp PUBLIC opencv_core opencv_imgproc PRIVATE $<BUILD_INTERFACE:glm::glm>) # header-only: nothing to export
+target_link_libraries(mipwarp PUBLIC opencv_core opencv_imgproc)
+mipwarp_use_dependencies(mipwarp) # GLM and Highway (cmake/mipwarpDependencies.cmake)
 target_compile_options(mipwarp PRIVATE -Wall -Wextra)
-# Google Highway, headers only (src/simd_build.hpp): foreach_target.h
-# re-includes warp_kernels.cpp by its name from src/, once per instruction set.
-target_include_directories(mipwarp PRIVATE ${HWY_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/src)
-# No build contracts a multiply and an add into one FMA unless its code says
-# so: every build then does the arithmetic its source states (the scalar
-# references' order), whichever instruction set compiles it.
-set_source_files_properties(src/warp_kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-# cv2's INTER_NEAREST points are plain float arithmetic: a contracted
-# multiply-add (-march with FMA) would move its ties.
-set_source_files_properties(src/nearest_points.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS mipwarp EXPORT mipwarpTargets
@@ -41,6 +58,9 @@ install(TARGETS mipwarp EXPORT mipwarpTargets
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES include/opencv2/mipwarp.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/opencv2)
 install(EXPORT mipwarpTargets NAMESPACE mipwarp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mipwarp)
+# The build tree is a package too: -Dmipwarp_DIR=<build>/modules/mipwarp finds
+# this folder's mipwarpConfig.cmake, and it the targets exported here.
+export(EXPORT mipwarpTargets NAMESPACE mipwarp:: FILE ${CMAKE_CURRENT_BINARY_DIR}/mipwarpTargets.cmake)
 configure_package_config_file(cmake/mipwarpConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/mipwarpConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mipwarp)

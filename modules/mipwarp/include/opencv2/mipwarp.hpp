@@ -88,6 +88,14 @@ public:
     CV_CN_MAX channels.
     */
     CV_WRAP explicit Mipmap(InputArray src);
+    /** @brief The number of levels, the source included. */
+    CV_WRAP int levels() const;
+    /** @brief Level i, 0 being the source. */
+    CV_WRAP const Mat& level(int i) const;
+    /** @brief The size of level 0. */
+    CV_WRAP Size size() const;
+    /** @brief The type of every level. */
+    CV_WRAP int type() const;
     /** @brief Wraps a pyramid built elsewhere, such as the MIP levels of a `.tx` file made by maketx.
 
     The levels are shared, not copied, and their texels are taken as they are
@@ -98,12 +106,13 @@ public:
     every next level has size ((w + 1) / 2, (h + 1) / 2) of the one before and
     the same type, and the last one is 1x1. Pyramids that round odd sizes down
     (maketx for sizes that are not powers of two) do not fit and are rejected.
+
+    In cv2.mipwarp (mipwarp built inside OpenCV) it is cv2.mipwarp.Mipmap_fromLevels,
+    cv2's name for a static method: misc/python/python_mipwarp.hpp.
     */
-    CV_WRAP static Mipmap fromLevels(const std::vector<Mat>& levels);
-    CV_WRAP int levels() const;               //!< number of levels, the source included
-    CV_WRAP const Mat& level(int i) const;    //!< level i, 0 being the source
-    CV_WRAP Size size() const;                //!< size of level 0
-    CV_WRAP int type() const;                 //!< type of every level
+    // Declared last: cv2's generator, which does not wrap it, would give its
+    // documentation to the next member it wraps.
+    static Mipmap fromLevels(const std::vector<Mat>& levels);
 private:
     Mipmap() = default;
     std::vector<Mat> levels_;
@@ -117,7 +126,8 @@ WARP_INVERSE_MAP, in which case M itself maps destination to source.
 
 @param src input image: CV_8U, CV_16U, CV_16S, CV_32F or CV_64F, 1 to
 CV_CN_MAX channels (filtered in groups of at most 4, each channel as if alone);
-may be a ROI.
+may be a ROI. With INTER_NEAREST also CV_8S or CV_32S (label maps, which cv2
+warps with INTER_NEAREST only).
 @param dst output image of size `dsize` and the type of `src`; may be `src` itself.
 @param M 3x3 CV_32F or CV_64F transformation matrix of finite numbers. It is
 inverted as cv::warpPerspective inverts it (cv::invert, DECOMP_LU), so a
@@ -196,7 +206,7 @@ cv::remap. A pixel whose map entry is NaN is treated as one that maps to
 infinity (see warpPerspective). INTER_NEAREST is cv::remap's, to the bit.
 
 @param src input image: CV_8U, CV_16U, CV_16S, CV_32F or CV_64F, 1 to CV_CN_MAX
-channels; may be a ROI.
+channels; may be a ROI. With INTER_NEAREST also CV_8S or CV_32S (label maps).
 @param dst output image of the size of the maps and the type of `src`; may be
 `src` itself, but not one of the maps.
 @param map1 the x coordinates (CV_32FC1), the (x, y) points (CV_32FC2), or the
