@@ -25,10 +25,10 @@ for step in "${steps[@]}"; do
     export ASAN_OPTIONS=allocator_may_return_null=1:detect_leaks=1:abort_on_error=1
     export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
     configure_and_build "$dir" "-fsanitize=address,undefined -fno-sanitize-recover=undefined"
-    # InstalledPackage builds a consumer project against the installed static
-    # library without the sanitizer runtimes, so it cannot link here; it checks
-    # the install rules, which the plain build's ctest covers.
-    ctest --test-dir "$dir" --output-on-failure -j "$jobs" -E '^InstalledPackage\.'
+    # Consumer.* build a project against the installed (or the build tree's)
+    # static library without the sanitizer runtimes, so they cannot link here;
+    # they check the package rules, which the plain build's ctest covers.
+    ctest --test-dir "$dir" --output-on-failure -j "$jobs" -E '^Consumer\.'
     ;;
   tsan)
     dir="$root/build-tsan"

@@ -21,12 +21,16 @@ target_compile_options(mipwarp_test PRIVATE -Wall -Wextra)
 include(GoogleTest)
 gtest_discover_tests(mipwarp_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
-# find_package(mipwarp) from another project: install into a scratch prefix,
-# then configure, build and run tests/consumer against it.
-add_test(NAME InstalledPackage.FindPackageAndLink
-  COMMAND ${CMAKE_COMMAND}
-    -DBUILD_DIR=${PROJECT_BINARY_DIR}
-    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.cmake)
-set_tests_properties(InstalledPackage.FindPackageAndLink PROPERTIES TIMEOUT 300)
+# find_package(mipwarp) from another project (tests/consumer), as the README
+# says: from an install into a scratch prefix, and from this build tree.
+foreach(from install build-tree)
+  string(MAKE_C_IDENTIFIER ${from} name)
+  add_test(NAME Consumer.FindPackageAndLink.${name}
+    COMMAND ${CMAKE_COMMAND}
+      -DFROM=${from}
+      -DBUILD_DIR=${PROJECT_BINARY_DIR}
+      -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-${from}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_consumer.cmake)
+  set_tests_properties(Consumer.FindPackageAndLink.${name} PROPERTIES TIMEOUT 300)
+endforeach()

@@ -1,4 +1,4 @@
-# A project of someone else's that uses an installed mipwarp.
+# A project of someone else's that uses mipwarp: find_package(mipwarp), link mipwarp::mipwarp.
 cmake_minimum_required(VERSION 3.18)
 project(mipwarp_consumer CXX)
 set(CMAKE_CXX_STANDARD 17)

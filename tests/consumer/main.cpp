@@ -1,4 +1,4 @@
-// Links against an installed mipwarp and warps one image.
+// Links against a mipwarp found by find_package (installed, or its build tree) and warps one image.
 #include <opencv2/mipwarp.hpp>
 
 int main() {
