@@ -25,14 +25,17 @@ namespace {
 
 // ---------------------------------------------------------------- images
 
-//! The numpy dtypes mipwarp works in, with their OpenCV depths.
+//! The numpy dtypes mipwarp works in, with their OpenCV depths: the five it
+//! filters, and int8 and int32 label maps, which (as in cv2) only
+//! INTER_NEAREST warps. int64 is read as int32 (readImage).
 const std::pair<nb::dlpack::dtype, int> kDepths[] = {
-    {nb::dtype<uint8_t>(), CV_8U},
-    {nb::dtype<uint16_t>(), CV_16U},
-    {nb::dtype<int16_t>(), CV_16S},
-    {nb::dtype<float>(), CV_32F},
-    {nb::dtype<double>(), CV_64F},
+    {nb::dtype<uint8_t>(), CV_8U}, {nb::dtype<uint16_t>(), CV_16U}, {nb::dtype<int16_t>(), CV_16S},
+    {nb::dtype<float>(), CV_32F},  {nb::dtype<double>(), CV_64F},   {nb::dtype<int8_t>(), CV_8S},
+    {nb::dtype<int32_t>(), CV_32S},
 };
+const char *const kFilteredDtypes = "uint8, uint16, int16, float32 or float64";
+
+bool isLabelDepth(int depth) { return depth == CV_8S || depth == CV_32S; }
 
 int depthOf(nb::dlpack::dtype dtype) {
     for (const auto &[d, depth] : kDepths)
@@ -90,8 +93,8 @@ Array readArray(nb::handle obj, const char *name, int &depth, int &cn) {
     if (!nb::try_cast(obj, a) && nb::try_cast(obj, readable)) // only when Array must be writable
         throw nb::value_error(("mipwarp: " + std::string(name) + " must be a writable array").c_str());
     if (!a.is_valid() || (depth = depthOf(a.dtype())) < 0)
-        throw nb::type_error(("mipwarp: " + std::string(name) +
-                              " must be a numpy array of dtype uint8, uint16, int16, float32 or float64, got " +
+        throw nb::type_error(("mipwarp: " + std::string(name) + " must be a numpy array of dtype " + kFilteredDtypes +
+                              " (or, with INTER_NEAREST, an int8, int32 or int64 label map), got " +
                               describe(obj)).c_str());
     if (a.ndim() != 2 && a.ndim() != 3)
         throw nb::value_error(("mipwarp: " + std::string(name) + " must be shaped (h, w) or (h, w, c), got " +
@@ -107,7 +110,22 @@ Array readArray(nb::handle obj, const char *name, int &depth, int &cn) {
     return a;
 }
 
+//! An int64 array as int32, as cv2 reads it, but only where no label changes:
+//! cv2 4 wraps values outside int32 around silently.
+nb::object int32Labels(nb::handle obj, const char *name) {
+    if (nb::cast<size_t>(obj.attr("size")) == 0) return obj.attr("astype")(numpy().attr("int32"));
+    const nb::object limits = numpy().attr("iinfo")(numpy().attr("int32"));
+    const nb::object low = obj.attr("min")(), high = obj.attr("max")();
+    if (low < limits.attr("min") || high > limits.attr("max"))
+        throw nb::value_error(("mipwarp: " + std::string(name) + " of dtype int64 is warped as int32, as cv2 warps "
+                               "it, but holds labels outside int32's range: " + text(low) + " to " + text(high))
+                                  .c_str());
+    return obj.attr("astype")(numpy().attr("int32"));
+}
+
 Image readImage(nb::handle obj, const char *name = "src") {
+    if (nb::hasattr(obj, "dtype") && obj.attr("dtype").equal(numpy().attr("int64")))
+        return readImage(int32Labels(obj, name), name);
     int depth, cn;
     auto a = readArray<nb::ndarray<nb::ro, nb::device::cpu>>(obj, name, depth, cn);
     if (!rowsOfPixels(a, cn)) return readImage(numpy().attr("ascontiguousarray")(obj), name);
@@ -137,6 +155,21 @@ nb::object ownedArray(cv::Mat mat) {
 
 // ---------------------------------------------------------------- the pyramid
 
+//! A level of a Mipmap: the caller's array where it is read-only, else a copy
+//! of it. The upper levels are computed from level 0 once, so writing into a
+//! shared level 0 afterwards would mix a new level 0 with old upper levels; a
+//! read-only array (a memory map opened for reading, a.setflags(write=False))
+//! is the caller's promise not to change it, and is shared.
+Image readLevel(nb::handle obj, const char *name) {
+    const std::string dtype = nb::hasattr(obj, "dtype") ? text(obj.attr("dtype")) : "";
+    if (dtype == "int8" || dtype == "int32" || dtype == "int64")
+        throw nb::type_error(("mipwarp: Mipmap: " + std::string(name) + " must be a numpy array of dtype " + kFilteredDtypes +
+                              " (a pyramid filters; a label map warps with INTER_NEAREST from the array itself), "
+                              "got " + describe(obj)).c_str());
+    nb::ndarray<nb::device::cpu> writable;
+    return readImage(nb::try_cast(obj, writable) ? numpy().attr("array")(obj) : nb::borrow(obj), name);
+}
+
 //! mipwarp.Mipmap: the C++ pyramid and the arrays its levels share (level 0
 //! alone, unless the levels were given).
 struct Pyramid {
@@ -145,6 +178,24 @@ struct Pyramid {
     mw::Mipmap mipmap;
 
     explicit Pyramid(Image image) : source(std::move(image)), mipmap(build(source.mat)) {}
+
+    //! Level i as a read-only array that keeps its pixels alive by itself: a
+    //! copy of the level's cv::Mat header (the pyramid's memory is reference
+    //! counted) and, for a level taken from the caller, the caller's array. Not
+    //! by the Mipmap: a Mipmap made of another one's levels held it through them
+    //! and nanobind found the other one alive at exit ("leaked 1 instances",
+    //! tests/python/test_mipmap_ownership.py).
+    nb::object levelArray(int i) const {
+        struct Pixels {
+            cv::Mat mat;
+            nb::ndarray<nb::ro, nb::device::cpu> array;
+        };
+        const cv::Mat &level = mipmap.level(i); // checks i
+        const Image *taken = i == 0 ? &source : (size_t)i < given.size() ? &given[i] : nullptr;
+        auto *kept = new Pixels{level, taken ? taken->array : nb::ndarray<nb::ro, nb::device::cpu>()};
+        nb::capsule owner(kept, [](void *p) noexcept { delete static_cast<Pixels *>(p); });
+        return toArray<nb::ro>(kept->mat, source.hasChannelAxis, owner);
+    }
 
     static mw::Mipmap build(const cv::Mat &src) {
         nb::gil_scoped_release release;
@@ -160,7 +211,7 @@ struct Pyramid {
         std::vector<Image> images;
         std::vector<cv::Mat> mats;
         for (size_t i = 0, n = nb::len(levels); i < n; ++i) {
-            images.push_back(readImage(levels[i], ("levels[" + std::to_string(i) + "]").c_str()));
+            images.push_back(readLevel(levels[i], ("levels[" + std::to_string(i) + "]").c_str()));
             mats.push_back(images.back().mat);
         }
         return Pyramid(std::move(images), mw::Mipmap::fromLevels(mats));
@@ -287,32 +338,47 @@ cv::Scalar readScalar(nb::handle obj) {
 //! A member of WarpParams as a keyword-only argument of the warp functions.
 struct Keyword {
     const char *name;
-    const char *type; //!< its Python type, for the signature
+    const char *type; //!< its Python type, for the signature: float, int, or the enum of its constants
     const char *doc;
     bool (*set)(mw::WarpParams &, nb::handle); //!< false if the value has the wrong type
-    nb::object (*get)(const mw::WarpParams &);
+    nb::object (*get)(const mw::WarpParams &); //!< as a float, an int or a member of its enum
 };
 
-template <auto Member>
-Keyword keyword(const char *name, const char *doc) {
-    using T = std::remove_reference_t<decltype(std::declval<mw::WarpParams &>().*Member)>;
-    constexpr const char *type = std::is_floating_point_v<T> ? "float" : "int";
+//! The keyword of WarpParams::*Member; `Enum` is the type of its constants
+//! where they have one (the member itself is an int, as in the C++ API).
+template <auto Member, class Enum = void>
+Keyword keyword(const char *name, const char *type, const char *doc) {
     return {name, type, doc,
             [](mw::WarpParams &p, nb::handle v) { return nb::try_cast(v, p.*Member); },
-            [](const mw::WarpParams &p) { return nb::cast(p.*Member); }};
+            [](const mw::WarpParams &p) {
+                if constexpr (std::is_void_v<Enum>) return nb::cast(p.*Member);
+                else return nb::cast(static_cast<Enum>(p.*Member));
+            }};
 }
 
 // Adding a member to WarpParams means adding one line here.
-#define MIPWARP_KEYWORD(member, doc) keyword<&mw::WarpParams::member>(#member, doc)
 const Keyword kKeywords[] = {
-    MIPWARP_KEYWORD(filter, "FILTER_GAUSSIAN (the paper; the pixel as a box), FILTER_TRILINEAR or FILTER_EWA (the smooth mode: the pixel as a Gaussian of radius 1 px)"),
-    MIPWARP_KEYWORD(texels, "texels read per output pixel at the chosen pyramid level (the paper's M), in [1, 1024]"),
+    keyword<&mw::WarpParams::filter, mw::FootprintFilter>(
+        "filter", "FootprintFilter",
+        "FILTER_GAUSSIAN (the paper; the pixel as a box), FILTER_TRILINEAR or FILTER_EWA (the smooth mode: the "
+        "pixel as a Gaussian of radius 1 px)"),
+    keyword<&mw::WarpParams::texels>(
+        "texels", "int", "texels read per output pixel at the chosen pyramid level (the paper's M), in [1, 1024]"),
     // WarpParams::alpha's own text, word for word.
-    MIPWARP_KEYWORD(alpha, "the paper's a in W = exp(-a d), in [0, 32]; 0, the best against the pixel's box, "
-                           "leaves the footprint's own weights"),
-    MIPWARP_KEYWORD(lod, "how FILTER_GAUSSIAN picks its level: LOD_AREA (the default) or LOD_PAPER (Eq. 1 exactly)"),
+    keyword<&mw::WarpParams::alpha>("alpha", "float",
+                                    "the paper's a in W = exp(-a d), in [0, 32]; 0, the best against the pixel's "
+                                    "box, leaves the footprint's own weights"),
+    keyword<&mw::WarpParams::lod, mw::LevelOfDetail>(
+        "lod", "LevelOfDetail",
+        "how FILTER_GAUSSIAN picks its level: LOD_AREA (the default) or LOD_PAPER (Eq. 1 exactly)"),
 };
-#undef MIPWARP_KEYWORD
+
+//! A default as Python source: an enum's member by its qualified name, else its repr.
+std::string sourceOf(nb::handle value) {
+    if (nb::hasattr(value, "name") && nb::hasattr(value, "value"))
+        return text(nb::type_name(value.type())) + "." + text(value.attr("name"));
+    return nb::repr(value).c_str();
+}
 
 mw::WarpParams readParams(const nb::kwargs &kwargs, const char *function) {
     mw::WarpParams params;
@@ -361,6 +427,31 @@ Output outputFor(nb::handle dst, const Image &source, cv::Size size, int borderM
     return {};
 }
 
+//! cv2 warps a label map (int8, int32, int64 read as int32) with INTER_NEAREST
+//! only, and so does mipwarp, saying why.
+void checkLabels(const Image &image, nb::handle src, int interpolation) {
+    const int i = interpolation & cv::INTER_MAX;
+    if (isLabelDepth(image.mat.depth()) && i != cv::INTER_NEAREST && i != cv::INTER_NEAREST_EXACT)
+        throw nb::type_error(("mipwarp: src of dtype " + text(src.attr("dtype")) +
+                              " warps only with INTER_NEAREST, as in cv2 (a label map); the other flags filter, "
+                              "which needs " + kFilteredDtypes).c_str());
+}
+
+//! Runs a warp with the GIL released. An allocation that fails inside it (the
+//! destination, or the rows of a destination too wide to filter) names dsize:
+//! std::bad_alloc alone would not say which argument asked for the memory.
+template <class Run>
+void runWarp(cv::Size size, Run &&run) {
+    try {
+        nb::gil_scoped_release release;
+        run();
+    } catch (const std::bad_alloc &) {
+        throw cv::Exception(cv::Error::StsNoMem, cv::format("dsize %dx%d: out of memory for the destination and the "
+                                                            "warp's buffers", size.width, size.height),
+                            "", "", 0);
+    }
+}
+
 enum class Transform { Perspective, Affine };
 
 template <Transform transform>
@@ -377,11 +468,12 @@ nb::object warp(nb::handle src, nb::handle M, nb::handle dsizeArg, nb::handle ds
     const cv::Scalar borderValue = readScalar(borderValueArg);
     const mw::WarpParams params = readParams(kwargs, function);
 
-    const Image &source = pyramid ? pyramid->source : image;
-    Output out = outputFor(dst, source, dsize == cv::Size() ? source.mat.size() : dsize, borderMode);
+    if (!pyramid) checkLabels(image, src, flags);
 
-    {
-        nb::gil_scoped_release release;
+    const Image &source = pyramid ? pyramid->source : image;
+    const cv::Size size = dsize == cv::Size() ? source.mat.size() : dsize;
+    Output out = outputFor(dst, source, size, borderMode);
+    runWarp(size, [&] {
         const auto run = [&](const auto &from) {
             if constexpr (transform == Transform::Perspective)
                 mw::warpPerspective(from, out.mat, matrix.mat, dsize, flags, borderMode, borderValue, params);
@@ -390,9 +482,17 @@ nb::object warp(nb::handle src, nb::handle M, nb::handle dsizeArg, nb::handle ds
         };
         if (pyramid) run(pyramid->mipmap);
         else run(source.mat);
-    }
+    });
     return out.intoDst ? nb::borrow(dst) : ownedArray(std::move(out.mat));
 }
+
+// The array types of the signatures (and so of the stub), by what each argument accepts.
+const std::string kFilteredTypes = "numpy.uint8 | numpy.uint16 | numpy.int16 | numpy.float32 | numpy.float64";
+const std::string kLevel = "numpy.typing.NDArray[" + kFilteredTypes + "]";
+const std::string kImage = "numpy.typing.NDArray[" + kFilteredTypes + " | numpy.int8 | numpy.int32 | numpy.int64]";
+const std::string kMap = "numpy.typing.NDArray[numpy.float32 | numpy.int16 | numpy.uint16]";
+const std::string kResult = "numpy.typing.NDArray[typing.Any]";
+const std::string kBorderValue = "float | collections.abc.Sequence[float] | None";
 
 //! The signature shown by help() and written to the stub: `head` (the
 //! positional arguments) and the keyword-only filter options from kKeywords.
@@ -400,16 +500,15 @@ std::string signature(const std::string &head) {
     std::string s = head + ", *";
     const mw::WarpParams defaults;
     for (const Keyword &k : kKeywords)
-        s += std::string(", ") + k.name + ": " + k.type + " = " + nb::repr(k.get(defaults)).c_str();
-    return s + ") -> numpy.ndarray";
+        s += std::string(", ") + k.name + ": " + k.type + " = " + sourceOf(k.get(defaults));
+    return s + ") -> " + kResult;
 }
 
 std::string warpSignature(const char *function) {
-    return signature(std::string("def ") + function +
-                     "(src: numpy.ndarray | Mipmap, M: numpy.typing.ArrayLike, dsize: tuple[int, int] | None, "
-                     "dst: numpy.ndarray | None = None, flags: int | None = INTER_LINEAR, "
-                     "borderMode: int | None = BORDER_CONSTANT, "
-                     "borderValue: float | collections.abc.Sequence[float] | None = 0");
+    return signature(std::string("def ") + function + "(src: " + kImage + " | Mipmap, M: numpy.typing.ArrayLike, " +
+                     "dsize: tuple[int, int] | None, dst: " + kResult + " | None = None, " +
+                     "flags: int | None = INTER_LINEAR, borderMode: int | None = BORDER_CONSTANT, " +
+                     "borderValue: " + kBorderValue + " = 0");
 }
 
 //! The end of every warp's docstring: the filter options and what it returns.
@@ -474,18 +573,19 @@ nb::object remap(nb::handle src, nb::handle map1Arg, nb::handle map2Arg, nb::han
     const cv::Scalar borderValue = readScalar(borderValueArg);
     const mw::WarpParams params = readParams(kwargs, "remap");
 
+    if (!pyramid) checkLabels(image, src, interpolation);
+
     const Image &source = pyramid ? pyramid->source : image;
     Output out = outputFor(dst, source, map1.mat.size(), borderMode);
     // The maps are read while dst is written.
     for (nb::handle map : {map1Arg, map2Arg})
         if (out.intoDst && !map.is_none() && nb::cast<bool>(numpy().attr("may_share_memory")(dst, map)))
             throw nb::value_error("mipwarp: dst must not share memory with map1 or map2");
-    {
-        nb::gil_scoped_release release;
+    runWarp(map1.mat.size(), [&] {
         if (pyramid)
             mw::remap(pyramid->mipmap, out.mat, map1.mat, map2.mat, interpolation, borderMode, borderValue, params);
         else mw::remap(source.mat, out.mat, map1.mat, map2.mat, interpolation, borderMode, borderValue, params);
-    }
+    });
     return out.intoDst ? nb::borrow(dst) : ownedArray(std::move(out.mat));
 }
 
@@ -523,11 +623,27 @@ const std::pair<const char *, int> kConstants[] = {
     MIPWARP_CONSTANT(cv, BORDER_REFLECT),      MIPWARP_CONSTANT(cv, BORDER_WRAP),
     MIPWARP_CONSTANT(cv, BORDER_REFLECT_101),  MIPWARP_CONSTANT(cv, BORDER_REFLECT101),
     MIPWARP_CONSTANT(cv, BORDER_DEFAULT),      MIPWARP_CONSTANT(cv, BORDER_TRANSPARENT),
-    MIPWARP_CONSTANT(mw, FILTER_GAUSSIAN),     MIPWARP_CONSTANT(mw, FILTER_TRILINEAR),
-    MIPWARP_CONSTANT(mw, FILTER_EWA),          MIPWARP_CONSTANT(mw, LOD_PAPER),
-    MIPWARP_CONSTANT(mw, LOD_AREA),
 };
 #undef MIPWARP_CONSTANT
+
+//! The core's message in Python words: its first line, the filter options named
+//! as the keywords they are here (the C++ API's params.texels is texels=), and
+//! the value CV_Check reports on its last line ("'p.texels' is 0"), as numpy
+//! and cv2's Python-side checks say what they got. The C++ message spans
+//! "<what>:", the expression, "where" and the value, each line quoted with "> ".
+std::string pythonMessage(const std::string &err) {
+    std::vector<std::string> lines;
+    std::istringstream in(err);
+    for (std::string line; std::getline(in, line);) lines.push_back(line.substr(line.rfind("> ", 0) == 0 ? 2 : 0));
+    if (lines.empty()) return err;
+    std::string first = lines.front();
+    if (lines.size() > 1 && !first.empty() && first.back() == ':') first.pop_back();
+    if (first.rfind("params.", 0) == 0) first.erase(0, 7);
+    const std::string &last = lines.back();
+    const size_t is = last.find("' is ");
+    if (lines.size() > 1 && is != std::string::npos) first += ", got " + last.substr(is + 5);
+    return first;
+}
 
 } // namespace
 
@@ -535,41 +651,56 @@ NB_MODULE(_mipwarp, m) {
     m.doc() = "The compiled core of mipwarp; import mipwarp instead.";
 
     // Type problems are caught above, before the core runs; what the core
-    // rejects is a value (flags, border, M not finite, an option out of range).
+    // rejects is a value (flags, border, M not finite, an option out of range),
+    // or a label map's depth under a filtering interpolation (a dtype).
     nb::register_exception_translator([](const std::exception_ptr &p, void *) {
         try {
             std::rethrow_exception(p);
         } catch (const cv::Exception &e) {
-            // CV_Check's multi-line message quotes every line with "> ".
-            std::string message = "mipwarp: ";
-            std::istringstream lines(e.err);
-            for (std::string line, separator; std::getline(lines, line); separator = "\n")
-                message += separator + line.substr(line.rfind("> ", 0) == 0 ? 2 : 0);
-            PyErr_SetString(e.code == cv::Error::StsNoMem ? PyExc_MemoryError : PyExc_ValueError, message.c_str());
+            const std::string message = "mipwarp: " + pythonMessage(e.err);
+            PyErr_SetString(e.code == cv::Error::StsNoMem  ? PyExc_MemoryError
+                            : e.code == cv::Error::BadDepth ? PyExc_TypeError
+                                                            : PyExc_ValueError,
+                            message.c_str());
         }
     });
 
     for (const auto &[name, value] : kConstants) m.attr(name) = value;
+    // The filter options' constants as enums of their own (int subclasses, so
+    // that an int works as well), exported to the module as cv2 exports its own.
+    nb::enum_<mw::FootprintFilter>(m, "FootprintFilter", nb::is_arithmetic(),
+                                   "How each output pixel is filtered over its footprint (the filter keyword).")
+        .value("FILTER_GAUSSIAN", mw::FILTER_GAUSSIAN, "the paper: quad footprint, weights exp(-alpha d)")
+        .value("FILTER_TRILINEAR", mw::FILTER_TRILINEAR, "classic MIPmap: bilinear on the two levels around the footprint")
+        .value("FILTER_EWA", mw::FILTER_EWA, "the smooth mode: elliptical weighted average of the pixel's Gaussian")
+        .export_values();
+    nb::enum_<mw::LevelOfDetail>(m, "LevelOfDetail", nb::is_arithmetic(),
+                                 "How FILTER_GAUSSIAN chooses its pyramid level (the lod keyword).")
+        .value("LOD_PAPER", mw::LOD_PAPER, "the paper exactly: Eq. 1 and the texels whose centres lie inside the quad")
+        .value("LOD_AREA", mw::LOD_AREA, "the finest level whose quad covers at most texels texels, by its area")
+        .export_values();
 
     nb::class_<Pyramid>(m, "Mipmap", R"(A MIPmap pyramid of an image: build it once, warp it many times.
 
-Level 0 is the source array itself (shared, not copied: do not modify it while
-the Mipmap is in use); level i+1 halves level i, rounding up, down to 1x1.
+Level 0 is a copy of the source array, or the array itself where it is
+read-only (a.setflags(write=False), a memory map opened for reading): the upper
+levels are made from it once, so a level 0 that changed later would not match
+them. Level i+1 halves level i, rounding up, down to 1x1.
 A Mipmap is immutable and may be shared by any number of threads.)")
         .def(
-            "__init__", [](Pyramid *self, nb::handle src) { new (self) Pyramid(readImage(src)); }, "src"_a,
-            nb::sig("def __init__(self, src: numpy.ndarray) -> None"),
+            "__init__", [](Pyramid *self, nb::handle src) { new (self) Pyramid(readLevel(src, "src")); }, "src"_a,
+            nb::sig(("def __init__(self, src: " + kLevel + ") -> None").c_str()),
             "Builds the pyramid of src, a (h, w) or (h, w, c) array (c = 1..512) of dtype uint8, uint16, int16, "
             "float32 or float64. The work runs with the GIL released.")
         .def_static("fromLevels", &Pyramid::fromLevels, "levels"_a,
-                    nb::sig("def fromLevels(levels: collections.abc.Sequence[numpy.ndarray]) -> Mipmap"),
+                    nb::sig(("def fromLevels(levels: collections.abc.Sequence[" + kLevel + "]) -> Mipmap").c_str()),
                     R"(Wraps a pyramid made elsewhere, such as the MIP levels of a .tx file made by maketx.
 
 levels: level 0 first, each an array as Mipmap(src) takes; every next level
     is ((w + 1) // 2, (h + 1) // 2) of the one before, of the same dtype and
     channels, and the last one is 1x1 (maketx rounds odd sizes down: such a
-    pyramid is rejected). The arrays are shared, not copied (do not modify them
-    while the Mipmap is in use), and their texels are used as they are.
+    pyramid is rejected). Each level is copied, or shared where the array is
+    read-only, as in Mipmap(src); its texels are used as they are.
 Raises TypeError for an argument that is not a sequence of arrays of a
 supported dtype, ValueError for levels whose sizes or types do not fit.)")
         .def_prop_ro(
@@ -577,10 +708,8 @@ supported dtype, ValueError for levels whose sizes or types do not fit.)")
             "The number of levels, the source included.")
         .def(
             "level",
-            [](const Pyramid &p, int i) {
-                return toArray<nb::ro>(p.mipmap.level(i), p.source.hasChannelAxis, nb::find(p));
-            },
-            "i"_a, nb::sig("def level(self, i: int) -> numpy.ndarray"),
+            [](const Pyramid &p, int i) { return p.levelArray(i); },
+            "i"_a, nb::sig(("def level(self, i: int) -> " + kResult).c_str()),
             "Level i (0 being the source) as a read-only array of the source's dtype and channel layout, "
             "sharing the pyramid's memory.");
 
@@ -592,10 +721,9 @@ supported dtype, ValueError for levels whose sizes or types do not fit.)")
     m.def("remap", &remap, "src"_a.none(), "map1"_a.none(), "map2"_a.none(), "interpolation"_a.none(),
           "dst"_a.none() = nb::none(), "borderMode"_a.none() = (int)cv::BORDER_CONSTANT, "borderValue"_a.none() = 0,
           "kwargs"_a,
-          nb::sig(signature("def remap(src: numpy.ndarray | Mipmap, map1: numpy.ndarray, map2: numpy.ndarray | None, "
-                            "interpolation: int | None, dst: numpy.ndarray | None = None, "
-                            "borderMode: int | None = BORDER_CONSTANT, "
-                            "borderValue: float | collections.abc.Sequence[float] | None = 0")
+          nb::sig(signature("def remap(src: " + kImage + " | Mipmap, map1: " + kMap + ", map2: " + kMap +
+                            " | None, interpolation: int | None, dst: " + kResult + " | None = None, " +
+                            "borderMode: int | None = BORDER_CONSTANT, borderValue: " + kBorderValue + " = 0")
                       .c_str()),
           (kRemapDoc + kBorderDoc + optionsDoc()).c_str());
 

@@ -58,14 +58,14 @@ def warp(*args, **kwargs):
     ((SRC, H, (30, 20)), {"borderValue": (None,)}, TypeError, "borderValue"),
     ((SRC, H, (30, 20)), {"borderValue": (1, 2, 3, 4, 5)}, ValueError, "up to 4 numbers"),
     # filter options
-    ((SRC, H, (30, 20)), {"filter": 3}, ValueError, "params.filter"),
-    ((SRC, H, (30, 20)), {"texels": 0}, ValueError, "params.texels must be in [1, 1024]"),
-    ((SRC, H, (30, 20)), {"texels": 2000}, ValueError, "params.texels"),
+    ((SRC, H, (30, 20)), {"filter": 3}, ValueError, "filter must be FILTER_GAUSSIAN, FILTER_TRILINEAR or FILTER_EWA, got 3"),
+    ((SRC, H, (30, 20)), {"texels": 0}, ValueError, "texels must be in [1, 1024], got 0"),
+    ((SRC, H, (30, 20)), {"texels": 2000}, ValueError, "texels must be in [1, 1024], got 2000"),
     ((SRC, H, (30, 20)), {"texels": 8.5}, TypeError, "texels must be of type int"),
-    ((SRC, H, (30, 20)), {"alpha": -1.0}, ValueError, "params.alpha"),
-    ((SRC, H, (30, 20)), {"alpha": float("nan")}, ValueError, "params.alpha"),
+    ((SRC, H, (30, 20)), {"alpha": -1.0}, ValueError, "alpha must be a finite number in [0, 32], got -1"),
+    ((SRC, H, (30, 20)), {"alpha": float("nan")}, ValueError, "alpha must be a finite number in [0, 32], got nan"),
     ((SRC, H, (30, 20)), {"alpha": "2"}, TypeError, "alpha must be of type float"),
-    ((SRC, H, (30, 20)), {"lod": 2}, ValueError, "params.lod"),
+    ((SRC, H, (30, 20)), {"lod": 2}, ValueError, "lod must be LOD_PAPER or LOD_AREA, got 2"),
     ((SRC, H, (30, 20)), {"texel": 8}, TypeError, "unexpected keyword argument 'texel'"),
     ((SRC, H, (30, 20), None, 1, 0, 0, 0), {}, TypeError, "incompatible function arguments"),
 ])
@@ -115,3 +115,23 @@ def test_bad_mipmap_levels(levels, error, words):
     with pytest.raises(error) as raised:
         mipwarp.Mipmap.fromLevels(levels)
     assert words in str(raised.value)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"texels": 0}, "mipwarp: texels must be in [1, 1024], got 0"),
+    ({"alpha": 40.0}, "mipwarp: alpha must be a finite number in [0, 32], got 40"),
+    ({"filter": 9}, "mipwarp: filter must be FILTER_GAUSSIAN, FILTER_TRILINEAR or FILTER_EWA, got 9"),
+    ({"borderMode": 77}, "mipwarp: borderMode must be BORDER_CONSTANT, BORDER_REPLICATE, BORDER_REFLECT, "
+                         "BORDER_REFLECT_101, BORDER_WRAP or BORDER_TRANSPARENT, optionally | BORDER_ISOLATED, got 77"),
+])
+def test_a_rejected_value_is_one_line_naming_the_keyword(kwargs, message):
+    """As numpy and cv2's Python-side checks say it: the keyword and the value, not the C++ check's expression."""
+    with pytest.raises(ValueError) as raised:
+        warp(SRC, H, (30, 20), **kwargs)
+    assert str(raised.value) == message
+
+
+def test_a_destination_too_large_names_dsize():
+    for dsize in [(10**9, 1), (100000, 100000)]:
+        with pytest.raises(MemoryError, match=f"dsize {dsize[0]}x{dsize[1]}: "):
+            warp(SRC, H, dsize)

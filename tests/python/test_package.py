@@ -9,7 +9,8 @@ import pytest
 
 import mipwarp
 
-API = ["warpPerspective", "warpAffine", "remap", "Mipmap", "setNumThreads", "getNumThreads"]
+API = ["warpPerspective", "warpAffine", "remap", "Mipmap", "setNumThreads", "getNumThreads",
+       "FootprintFilter", "LevelOfDetail"]  # the last two: the filter= and lod= constants' enums
 MIPMAP_API = ["__init__", "fromLevels", "level", "levels"]
 # Every warp: its positional arguments, cv2's names in cv2's order.
 POSITIONAL = {"warpPerspective": ["src", "M", "dsize", "dst", "flags", "borderMode", "borderValue"],

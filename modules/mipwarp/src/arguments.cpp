@@ -7,10 +7,16 @@
 namespace cv {
 namespace mipwarp {
 
-void checkSource(InputArray src, const char* name) {
+void checkSource(InputArray src, const char* name, int flags) {
     if (src.empty()) CV_Error(Error::StsBadArg, format("%s is empty", name));
     const int depth = src.depth(), cn = src.channels();
-    if (depth != CV_8U && depth != CV_16U && depth != CV_16S && depth != CV_32F && depth != CV_64F)
+    const bool labels = depth == CV_8S || depth == CV_32S;
+    if (labels && flags >= 0 && interpolationOf(flags) != INTER_NEAREST)
+        CV_Error(Error::BadDepth, format("%s depth %s warps only with INTER_NEAREST, as in cv2 (a label map); the "
+                                         "other interpolations need CV_8U, CV_16U, CV_16S, CV_32F or CV_64F",
+                                         name, depthToString(depth)));
+    if (!(labels && flags >= 0) && depth != CV_8U && depth != CV_16U && depth != CV_16S && depth != CV_32F &&
+        depth != CV_64F)
         CV_Error(Error::BadDepth, format("%s depth must be CV_8U, CV_16U, CV_16S, CV_32F or CV_64F, got %s", name,
                                          depthToString(depth)));
     if (cn < 1 || cn > CV_CN_MAX)

@@ -9,11 +9,13 @@ namespace cv {
 namespace mipwarp {
 
 //! Throws unless src is a non-empty 2-D CV_8U/16U/16S/32F/64F image of 1 to
-//! CV_CN_MAX channels; the messages call it `name`.
-void checkSource(InputArray src, const char* name = "src");
-//! checkSource(src), then src as a Mat.
-inline Mat checkedSource(InputArray src) {
-    checkSource(src);
+//! CV_CN_MAX channels, or, for a warp whose `flags` are INTER_NEAREST, a CV_8S
+//! or CV_32S one too (a label map: cv2 copies those, and filters none); a
+//! negative `flags` is a pyramid's source. The messages call it `name`.
+void checkSource(InputArray src, const char* name = "src", int flags = -1);
+//! checkSource(src) for a warp under `flags`, then src as a Mat.
+inline Mat checkedSource(InputArray src, int flags) {
+    checkSource(src, "src", flags);
     return src.getMat();
 }
 //! The interpolation part of `flags`, as INTER_NEAREST, INTER_LINEAR,

@@ -80,7 +80,7 @@ void remap(const Mipmap& src, OutputArray dst, InputArray map1, InputArray map2,
 
 void remap(InputArray src, OutputArray dst, InputArray map1, InputArray map2, int interpolation, int borderMode,
            const Scalar& borderValue, const WarpParams& params) {
-    render(checkedSource(src), dst, prepare(dst, map1, map2, interpolation, borderMode, params), borderValue, params);
+    render(checkedSource(src, interpolation), dst, prepare(dst, map1, map2, interpolation, borderMode, params), borderValue, params);
 }
 
 } // namespace mipwarp

@@ -121,12 +121,12 @@ void warp(const Source& src, OutputArray dst, InputArray M, int matrixRows, Size
 
 void warpPerspective(InputArray src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
                      const Scalar& borderValue, const WarpParams& params) {
-    warp(checkedSource(src), dst, M, 3, dsize, flags, borderMode, borderValue, params);
+    warp(checkedSource(src, flags), dst, M, 3, dsize, flags, borderMode, borderValue, params);
 }
 
 void warpAffine(InputArray src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
                 const Scalar& borderValue, const WarpParams& params) {
-    warp(checkedSource(src), dst, M, 2, dsize, flags, borderMode, borderValue, params);
+    warp(checkedSource(src, flags), dst, M, 2, dsize, flags, borderMode, borderValue, params);
 }
 
 void warpPerspective(const Mipmap& src, OutputArray dst, InputArray M, Size dsize, int flags, int borderMode,
