@@ -66,11 +66,13 @@ Every member has a default; a default-constructed WarpParams gives the
 recommended filter.
 */
 struct CV_EXPORTS_W_SIMPLE WarpParams {
-    CV_WRAP WarpParams() {}
-    CV_PROP_RW int   filter = FILTER_GAUSSIAN; ///< a FootprintFilter
-    CV_PROP_RW int   texels = 32;              ///< the paper's M: texels read per pixel at the chosen level, in [1, 1024] (FILTER_EWA: 4 M per disc of radius 1 px)
-    CV_PROP_RW float alpha  = 0.0f;            ///< the paper's a in W = exp(-a d), in [0, 32]; 0, the best against the pixel's box, leaves the footprint's own weights
-    CV_PROP_RW int   lod    = LOD_AREA;        ///< a LevelOfDetail, used by FILTER_GAUSSIAN
+    // The defaults in the constructor rather than beside the members: OpenCV
+    // 4.6's binding generator (cv2.mipwarp) cannot read a member's initializer.
+    CV_WRAP WarpParams() : filter(FILTER_GAUSSIAN), texels(32), alpha(0.0f), lod(LOD_AREA) {}
+    CV_PROP_RW int   filter; ///< a FootprintFilter; FILTER_GAUSSIAN by default
+    CV_PROP_RW int   texels; ///< the paper's M: texels read per pixel at the chosen level, in [1, 1024], 32 by default (FILTER_EWA: 4 M per disc of radius 1 px)
+    CV_PROP_RW float alpha;  ///< the paper's a in W = exp(-a d), in [0, 32]; 0 by default, the best against the pixel's box, leaves the footprint's own weights
+    CV_PROP_RW int   lod;    ///< a LevelOfDetail, used by FILTER_GAUSSIAN; LOD_AREA by default
 };
 
 /** @brief A MIPmap pyramid of a source image: build it once, warp it many times.
