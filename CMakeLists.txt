@@ -16,8 +16,13 @@ option(MIPWARP_BUILD_FUZZ    "Build the libFuzzer target (clang; see .ci/fuzz.sh
 option(MIPWARP_PORTABLE_WHEEL "Link the Python extension for a release wheel: a static OpenCV and libstdc++ inside, \
 their symbols hidden, their licences installed (see .ci/release-wheel.sh)" OFF)
 
-# What is missing, in one message that says how to install it.
-find_package(OpenCV 4 QUIET COMPONENTS core imgproc)
+# What is missing, in one message that says how to install it, or which
+# option leaves out the part that needs it.
+set(opencv_parts core imgproc)
+if(MIPWARP_BUILD_SAMPLES)
+  list(APPEND opencv_parts calib3d imgcodecs) # samples/fisheye
+endif()
+find_package(OpenCV 4 QUIET COMPONENTS ${opencv_parts})
 find_package(glm QUIET)
 find_path(HWY_INCLUDE_DIR hwy/highway.h) # Google Highway, headers only
 # Headers only needs Highway's debug checks off: in a debug or sanitizer build
@@ -25,8 +30,10 @@ find_path(HWY_INCLUDE_DIR hwy/highway.h) # Google Highway, headers only
 add_compile_definitions(HWY_IS_DEBUG_BUILD=0)
 set(missing "")
 if(NOT OpenCV_FOUND)
-  string(APPEND missing "\n  OpenCV 4 (core, imgproc) with its development files: apt-get install libopencv-dev \
-(Debian, Ubuntu), or -DOpenCV_DIR=<the folder holding OpenCVConfig.cmake>")
+  string(REPLACE ";" ", " parts "${opencv_parts}")
+  string(APPEND missing "\n  OpenCV 4 (${parts}) with its development files: apt-get install libopencv-dev \
+(Debian, Ubuntu), or -DOpenCV_DIR=<the folder holding OpenCVConfig.cmake>; calib3d and imgcodecs only for \
+the samples (-DMIPWARP_BUILD_SAMPLES=OFF)")
 endif()
 if(NOT glm_FOUND)
   string(APPEND missing "\n  GLM: apt-get install libglm-dev (Debian, Ubuntu), or -Dglm_DIR=<the folder holding glmConfig.cmake>")
@@ -34,9 +41,24 @@ endif()
 if(NOT HWY_INCLUDE_DIR)
   string(APPEND missing "\n  Google Highway's headers: apt-get install libhwy-dev (Debian, Ubuntu), or -DHWY_INCLUDE_DIR=<the folder holding hwy/highway.h>")
 endif()
+if(MIPWARP_BUILD_SAMPLES)
+  find_package(OpenImageIO QUIET)
+  if(NOT OpenImageIO_FOUND)
+    string(APPEND missing "\n  OpenImageIO, for the sample tools: apt-get install libopenimageio-dev (Debian, Ubuntu), \
+or -DOpenImageIO_DIR=<the folder holding OpenImageIOConfig.cmake>, or -DMIPWARP_BUILD_SAMPLES=OFF")
+  endif()
+endif()
+if(MIPWARP_BUILD_TESTS)
+  find_package(GTest QUIET)
+  if(NOT GTest_FOUND)
+    string(APPEND missing "\n  GoogleTest, for the C++ tests: apt-get install libgtest-dev (Debian, Ubuntu), \
+or -DGTest_ROOT=<its install prefix>, or -DMIPWARP_BUILD_TESTS=OFF")
+  endif()
+endif()
 if(missing)
   message(FATAL_ERROR "mipwarp cannot be built without:${missing}\n"
-    "(For Python alone, a wheel that needs no system OpenCV: bash .ci/release-wheel.sh)")
+    "Google Benchmark is optional: bench/ builds mipwarp_micro where libbenchmark-dev is found.\n"
+    "For Python alone, a wheel that needs no system OpenCV: bash .ci/release-wheel.sh")
 endif()
 
 add_subdirectory(modules/mipwarp)
@@ -49,7 +71,11 @@ if(MIPWARP_BUILD_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 if(MIPWARP_BUILD_SAMPLES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/samples/CMakeLists.txt)
+  add_subdirectory(modules/mipwarp_io) # the OpenImageIO bridge of the sample tools
   add_subdirectory(samples)
+  if(MIPWARP_BUILD_TESTS)
+    add_subdirectory(tests/tools) # runs the sample tools
+  endif()
 endif()
 if(MIPWARP_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)

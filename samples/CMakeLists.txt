@@ -1,6 +1,6 @@
 # The sample tools: mipwarp_rectify and mipwarp_plane, reading and writing
-# through the OpenImageIO bridge.
-add_subdirectory(${PROJECT_SOURCE_DIR}/modules/mipwarp_io ${PROJECT_BINARY_DIR}/modules/mipwarp_io)
+# through the OpenImageIO bridge (modules/mipwarp_io, added before this folder
+# by the top-level CMakeLists.txt, which adds their tests, tests/tools, after it).
 
 add_library(mipwarp_tools STATIC tools.cpp)
 target_include_directories(mipwarp_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -14,8 +14,5 @@ foreach(tool rectify plane)
   target_compile_options(mipwarp_${tool} PRIVATE -Wall -Wextra)
   install(TARGETS mipwarp_${tool} RUNTIME DESTINATION bin)
 endforeach()
-if(MIPWARP_BUILD_TESTS)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/tools ${PROJECT_BINARY_DIR}/tests/tools)
-endif()
 
 add_subdirectory(fisheye)

@@ -1,6 +1,7 @@
 # Tests of the OpenImageIO bridge and the sample tools: the tools run as
 # programs on small files and their outputs are checked against the library
-# called directly. Added from samples/CMakeLists.txt, since they need the tools.
+# called directly. Added by the top-level CMakeLists.txt after samples/,
+# whose tools they run.
 find_package(GTest REQUIRED)
 find_program(MIPWARP_MAKETX maketx PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(MIPWARP_MAKETX maketx)
