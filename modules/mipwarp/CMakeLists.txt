@@ -1,9 +1,12 @@
-# The core library: OpenCV (core, imgproc) and GLM, nothing else.
+# The core library: it links OpenCV (core, imgproc) and nothing else; GLM and
+# Google Highway are headers read at build time, neither exported.
 # src/ by room (docs/architecture.md): entry points and validation, the
-# pyramid, the footprint sources, INTER_NEAREST, the dispatcher (render.cpp),
-# and the kernels' build (warp_kernels.cpp, compiled once per instruction set).
+# destination, the pyramid, the footprint sources, INTER_NEAREST, the
+# dispatcher (render.cpp), and the kernels' builds (warp_kernels.cpp,
+# compiled once per instruction set).
 add_library(mipwarp
   src/arguments.cpp
+  src/destination.cpp
   src/warp.cpp
   src/remap.cpp
   src/mipmap.cpp

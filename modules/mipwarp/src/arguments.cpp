@@ -2,7 +2,7 @@
 // says what is wrong. The kernels below trust what passes them.
 #include "arguments.hpp"
 
-#include <limits>
+#include <cmath>
 
 namespace cv {
 namespace mipwarp {
@@ -50,21 +50,6 @@ int borderModeOf(int borderMode) {
              "borderMode must be BORDER_CONSTANT, BORDER_REPLICATE, BORDER_REFLECT, BORDER_REFLECT_101, "
              "BORDER_WRAP or BORDER_TRANSPARENT, optionally | BORDER_ISOLATED");
     return mode;
-}
-
-void createDestination(OutputArray dst, Size dsize, int type) {
-    // OpenCV's own byte count wraps around for such sizes instead of failing.
-    const double bytes = (double)dsize.width * dsize.height * CV_ELEM_SIZE(type);
-    if (bytes >= (double)std::numeric_limits<size_t>::max() / 2)
-        CV_Error(Error::StsNoMem, format("dsize %dx%d: the destination's %.3g bytes do not fit in memory",
-                                         dsize.width, dsize.height, bytes));
-    try {
-        dst.create(dsize, type);
-    } catch (const cv::Exception& e) {
-        if (e.code != Error::StsNoMem) throw;
-        CV_Error(Error::StsNoMem, format("dsize %dx%d: cannot allocate the destination's %.3g bytes",
-                                         dsize.width, dsize.height, bytes));
-    }
 }
 
 } // namespace mipwarp

@@ -1,5 +1,5 @@
-// Argument checks shared by the entry points (warpPerspective, warpAffine and
-// remap), and the destination they fill.
+// Argument checks shared by the entry points (warpPerspective, warpAffine,
+// remap and the Mipmap constructors); the kernels below trust what passes them.
 #ifndef MIPWARP_ARGUMENTS_HPP
 #define MIPWARP_ARGUMENTS_HPP
 
@@ -24,20 +24,6 @@ void checkParams(const WarpParams& params);
 //! The border mode without BORDER_ISOLATED (a warp never reads outside the
 //! source, ROI or not); throws unless the rest is one that mipwarp supports.
 int borderModeOf(int borderMode);
-//! dst.create(dsize, type), throwing a message that names dsize where the
-//! destination's bytes overflow size_t or cannot be allocated.
-void createDestination(OutputArray dst, Size dsize, int type);
-//! Calls render(target) with dst as the target, or, where dst shares memory
-//! with src (dst may be src itself), with a scratch image that is copied into
-//! dst after; under BORDER_TRANSPARENT the scratch starts as dst's copy.
-template <class Render>
-void renderApartFrom(const Mat& src, Mat& dst, int borderMode, Render&& render) {
-    if (!(dst.datastart < src.dataend && src.datastart < dst.dataend)) return render(dst);
-    Mat aside = borderMode == BORDER_TRANSPARENT ? dst.clone() : Mat(dst.size(), dst.type());
-    render(aside);
-    aside.copyTo(dst);
-}
-
 } // namespace mipwarp
 } // namespace cv
 

@@ -2,8 +2,8 @@
 // point (nearest_points.cpp), or what the border mode puts there.
 #include "nearest.hpp"
 
-#include "arguments.hpp"
 #include "border.hpp"
+#include "destination.hpp"
 
 #include <cstring>
 #include <vector>

@@ -3,8 +3,8 @@
 // once per call.
 #include "render.hpp"
 
-#include "arguments.hpp"
 #include "channels.hpp"
+#include "destination.hpp"
 #include "filter_setup.hpp"
 #include "kernel_builds.hpp"
 

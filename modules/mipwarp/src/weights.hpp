@@ -1,6 +1,8 @@
-// Weight profiles tabulated outside the pixel loops (the paper's look-up
-// table, Sec. 2.3, in place of exp per texel): once per process for the
-// default alpha and EWA, once per call for another alpha (filter_setup.hpp).
+// FILTER_GAUSSIAN's distance weights tabulated outside the pixel loops (the
+// paper's look-up table, Sec. 2.3, in place of exp per texel): once per
+// process for the default alpha, once per call for another (filter_setup.hpp).
+// FILTER_EWA needs no table: its Gaussian is a polynomial (pixel_ellipse.hpp's
+// expMinus2).
 #ifndef MIPWARP_WEIGHTS_HPP
 #define MIPWARP_WEIGHTS_HPP
 
