@@ -13,8 +13,9 @@ add_executable(mipwarp_test
   test_cv2_parity.cpp
 )
 target_link_libraries(mipwarp_test PRIVATE mipwarp GTest::gtest_main)
-# test_fast_paths.cpp and test_smooth.cpp compare internal vector kernels with their scalar references,
-# test_kernel_paths.cpp every build of them (kernel_builds.hpp) with the scalar one.
+# The tests reach the kernels only through the library's own builds (kernel_builds.hpp: each build's
+# runWarp and its probes), never by compiling the per-build headers again; the other internal headers
+# they include (the footprint sources, quad.hpp, weights.hpp, filter_setup.hpp) are compiled once.
 target_include_directories(mipwarp_test PRIVATE ${PROJECT_SOURCE_DIR}/modules/mipwarp/src)
 target_link_libraries(mipwarp_test PRIVATE glm::glm)
 target_compile_options(mipwarp_test PRIVATE -Wall -Wextra)

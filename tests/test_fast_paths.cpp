@@ -104,80 +104,91 @@ TEST(FastPaths, ChannelsWarpAsSingleChannelImages) {
 } // namespace
 
 // The vector row kernel of FILTER_GAUSSIAN's tent cover against the reference
-// kernel, texel by texel, on random quads: the same weights to the bit.
-#include "edge_functions.hpp"
+// kernel, texel by texel, on random quads, on every build this CPU runs
+// (through its probes: kernel_builds.hpp): the same weights to the bit where
+// the build does not fuse multiply-adds, within their roundings where it does.
+#include "kernel_builds.hpp"
+#include "weights.hpp"
+
+#include <iostream>
+#include <vector>
 
 namespace {
 
-//! The kernels' build these tests run (the only one: simd_build.hpp).
-namespace simd = cv::mipwarp::MIPWARP_SIMD;
-
 TEST(FastPaths, CoverageRowWeightsMatchTheReferenceKernel) {
-    cv::RNG rng(5);
-    const mw::WeightTable profiles[] = {mw::WeightTable::exponential(0.0f), mw::WeightTable::exponential(2.0f)};
-    int rows = 0;
-    for (int n = 0; n < 3000; ++n) {
-        // A parallelogram under a little perspective: J maps the pixel's square.
-        const glm::vec2 centre(rng.uniform(-40.f, 40.f), rng.uniform(-40.f, 40.f));
-        const glm::mat2 J(rng.uniform(-9.f, 9.f), rng.uniform(-9.f, 9.f), rng.uniform(-9.f, 9.f),
-                          rng.uniform(-9.f, 9.f));
-        mw::Quad q;
-        q.centre = centre;
-        const glm::vec2 corners[4] = {{-0.5f, -0.5f}, {0.5f, -0.5f}, {0.5f, 0.5f}, {-0.5f, 0.5f}};
-        for (int i = 0; i < 4; ++i)
-            q.p[i] = centre + J * corners[i] * (1.0f + rng.uniform(-0.2f, 0.2f));
-        simd::EdgeCoverage<float> edges;
-        if (!edges.build(q)) continue;
-        for (const auto& profile : profiles)
-            for (int stride = 1; stride <= 3; ++stride) {
-                const int count = rng.uniform(1, 40), u0 = cvFloor(centre.x) - rng.uniform(0, 20);
-                const float v = (float)(cvFloor(centre.y) + rng.uniform(-6, 7));
-                float fast[64], reference[64]; // room for count rounded up to any build's vector
-                edges.weightRow(v, u0, stride, count, profile, fast);
-                simd::weightRowOneByOne(edges, v, u0, stride, count, profile, reference);
-                for (int t = 0; t < count; ++t) ASSERT_EQ(fast[t], reference[t]) << "quad " << n << " texel " << t;
-                ++rows;
-            }
+    for (const mw::KernelBuild& build : mw::kernelBuilds()) {
+        if (!build.supported) continue;
+        SCOPED_TRACE(build.name);
+        // A fused multiply-add rounds once where slab() rounds twice: a few
+        // float ulps of the weights (in [0, 1]; measured: 1.2e-7 on AVX2 and AVX3).
+        const float tolerance = build.probes->fusesMultiplyAdd ? 1e-6f : 0.0f;
+        cv::RNG rng(5);
+        const mw::WeightTable profiles[] = {mw::WeightTable::exponential(0.0f), mw::WeightTable::exponential(2.0f)};
+        int rows = 0;
+        float largest = 0;
+        for (int n = 0; n < 3000; ++n) {
+            // A parallelogram under a little perspective: J maps the pixel's square.
+            const glm::vec2 centre(rng.uniform(-40.f, 40.f), rng.uniform(-40.f, 40.f));
+            const glm::mat2 J(rng.uniform(-9.f, 9.f), rng.uniform(-9.f, 9.f), rng.uniform(-9.f, 9.f),
+                              rng.uniform(-9.f, 9.f));
+            mw::Quad q;
+            q.centre = centre;
+            const glm::vec2 corners[4] = {{-0.5f, -0.5f}, {0.5f, -0.5f}, {0.5f, 0.5f}, {-0.5f, 0.5f}};
+            for (int i = 0; i < 4; ++i)
+                q.p[i] = centre + J * corners[i] * (1.0f + rng.uniform(-0.2f, 0.2f));
+            for (const auto& profile : profiles)
+                for (int stride = 1; stride <= 3; ++stride) {
+                    const int count = rng.uniform(1, 40), u0 = cvFloor(centre.x) - rng.uniform(0, 20);
+                    const float v = (float)(cvFloor(centre.y) + rng.uniform(-6, 7));
+                    float fast[64], reference[64]; // room for count rounded up to any build's vector
+                    if (!build.probes->coverageRow(q, v, u0, stride, count, profile, fast, reference)) continue;
+                    for (int t = 0; t < count; ++t) {
+                        ASSERT_NEAR(fast[t], reference[t], tolerance) << "quad " << n << " texel " << t;
+                        largest = std::max(largest, std::abs(fast[t] - reference[t]));
+                    }
+                    ++rows;
+                }
+        }
+        EXPECT_GT(rows, 10000);
+        std::cout << build.name << ": " << rows << " rows, largest difference " << largest << "\n";
     }
-    EXPECT_GT(rows, 10000);
 }
 
 } // namespace
 
 // FILTER_GAUSSIAN's block kernel, taken by footprints inside their level,
-// against the general row scan on the same footprints: the same texels and
-// weights, summed in another order, so equal to float rounding.
-#include "filter_gaussian.hpp"
+// against the general row scan on the same footprints, on every build this
+// CPU runs: the same texels and weights, summed in another order, so equal to
+// float rounding.
+#include "filter_setup.hpp"
 #include "random_footprints.hpp"
 
 namespace {
-
-namespace simd = cv::mipwarp::MIPWARP_SIMD;
 
 template <typename T, int CN>
 void expectBlocksMatchRows(float alpha) {
     cv::Mat src(97, 131, CV_MAKETYPE(cv::DataType<T>::depth, CN));
     cv::randu(src, 0, 255);
     const mw::Mipmap pyramid(src);
-    const simd::Texture<T, CN> tex(pyramid, cv::BORDER_REPLICATE, cv::Scalar());
     mw::WarpParams params;
     params.alpha = alpha;
     const mw::FilterSetup setup(params, cv::INTER_LINEAR);
-    const simd::GaussianFilter<T, CN> filter(tex, setup);
     cv::RNG rng(11);
-    for (int n = 0; n < 4000; ++n) {
-        const mw::Quad q = mipwarp_test::randomFootprint(rng, 0.2f);
-        float blocks[CN], rows[CN];
-        filter.apply(q, blocks);
-        filter.applyByRows(q, rows);
+    std::vector<mw::Quad> footprints(4000);
+    for (mw::Quad& q : footprints) q = mipwarp_test::randomFootprint(rng, 0.2f);
+    std::vector<float> blocks(footprints.size() * CN), rows(footprints.size() * CN);
+    for (const mw::KernelBuild& build : mw::kernelBuilds()) {
+        if (!build.supported) continue;
+        build.probes->blocksAndRows(pyramid, setup, footprints.data(), (int)footprints.size(), blocks.data(),
+                                    rows.data());
         // Reordering a float sum of n terms moves it by at most about n eps:
         // n is under the texel budget, 4M + 8 maxSide + 9 = 393 at M = 32, so
         // 393 * 6e-8 = 2.4e-5 of full scale (measured: 5e-7).
-        for (int c = 0; c < CN; ++c)
-            ASSERT_NEAR(blocks[c], rows[c], 3e-5f * 255) << "footprint " << n << " channel " << c << " alpha " << alpha;
+        for (size_t i = 0; i < blocks.size(); ++i)
+            ASSERT_NEAR(blocks[i], rows[i], 3e-5f * 255)
+                << build.name << " footprint " << i / CN << " channel " << i % CN << " alpha " << alpha;
     }
 }
-
 TEST(FastPaths, GaussianBlocksMatchTheRowScan) {
     for (const float alpha : {0.0f, 2.0f}) {
         expectBlocksMatchRows<uchar, 1>(alpha);

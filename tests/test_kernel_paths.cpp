@@ -8,6 +8,7 @@
 #include "kernel_builds.hpp"
 
 #include <cstdlib>
+#include <iterator>
 #include <string>
 
 namespace mw = cv::mipwarp;
@@ -35,6 +36,36 @@ private:
 };
 
 const mw::KernelBuild& scalarBuild() { return mw::kernelBuilds().back(); }
+
+//! How many builds this CPU runs, the fallback included.
+int supportedBuilds() {
+    int n = 0;
+    for (const mw::KernelBuild& b : mw::kernelBuilds()) n += b.supported;
+    return n;
+}
+
+TEST(KernelPaths, TheFallbackIsScalarUnderEveryCompiler) {
+    // Highway's SCALAR, not EMU128 (warp_kernels.cpp): the build the golden
+    // record and the tests take as the reference.
+#if defined(__x86_64__) || defined(_M_X64)
+    EXPECT_STREQ(scalarBuild().name, "SCALAR");
+#endif
+    EXPECT_FALSE(scalarBuild().probes->fusesMultiplyAdd);
+}
+
+TEST(KernelPaths, AnUnknownBuildNameIsAnErrorThatListsTheBuilds) {
+    const ForcedKernels forced("AVX9");
+    const cv::Mat src(16, 16, CV_8UC1, cv::Scalar(7));
+    cv::Mat dst;
+    try {
+        mw::warpPerspective(src, dst, cv::Matx33d::eye(), src.size());
+        FAIL() << "MIPWARP_KERNELS=AVX9 gave no error";
+    } catch (const cv::Exception& e) {
+        EXPECT_NE(e.err.find("MIPWARP_KERNELS=AVX9"), std::string::npos) << e.err;
+        for (const mw::KernelBuild& b : mw::kernelBuilds())
+            EXPECT_NE(e.err.find(b.name), std::string::npos) << b.name << " not in: " << e.err;
+    }
+}
 
 TEST(KernelPaths, EachSupportedBuildCanBeForced) {
     ASSERT_TRUE(scalarBuild().supported) << "the last build runs on any CPU";
@@ -97,6 +128,11 @@ TEST(KernelPaths, EveryBuildMatchesTheScalarBuildWithinTheReorderingBound) {
                     }
     }
     std::cout << "compared " << compared << " warps against the " << scalarBuild().name << " build\n";
+    // Every build but the fallback, on every warp: none compared where this
+    // CPU runs more than the fallback is a broken test, not a pass.
+    const int warps = (int)(std::size(types) * std::size(kFilters) * 2 * 2 * maps.size());
+    EXPECT_EQ(compared, (supportedBuilds() - 1) * warps);
+    if (supportedBuilds() == 1) GTEST_SKIP() << "this CPU runs only the fallback build: nothing to compare";
 }
 
 } // namespace

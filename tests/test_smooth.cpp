@@ -3,9 +3,12 @@
 #include "random_footprints.hpp"
 #include "test_util.hpp"
 
-#include "filter_ewa.hpp"
+#include "filter_setup.hpp"
+#include "kernel_builds.hpp"
 
 #include <gtest/gtest.h>
+
+#include <vector>
 
 namespace mw = cv::mipwarp;
 using namespace mipwarp_test;
@@ -105,28 +108,27 @@ TEST(SmoothMode, PowerOfTwoShrinkIsCloseToTheAreaMean) {
 
 namespace {
 
-namespace simd = cv::mipwarp::MIPWARP_SIMD;
-
 // The block kernel, taken by ellipses inside their level, against the row
-// scan on the same footprints: the same texels and weights, summed in
-// another order, so equal to float rounding.
+// scan on the same footprints, on every build this CPU runs: the same texels
+// and weights, summed in another order, so equal to float rounding.
 template <typename T, int CN>
 void expectSmoothBlocksMatchRows() {
     cv::Mat src(97, 131, CV_MAKETYPE(cv::DataType<T>::depth, CN));
     cv::randu(src, 0, 255);
     const mw::Mipmap pyramid(src);
-    const simd::Texture<T, CN> tex(pyramid, cv::BORDER_REPLICATE, cv::Scalar());
     const mw::FilterSetup setup(smooth(), cv::INTER_LINEAR);
-    const simd::EwaFilter<T, CN> filter(tex, setup);
     cv::RNG rng(13);
-    for (int n = 0; n < 4000; ++n) {
-        const mw::Quad q = randomFootprint(rng, 0.0f);
-        float blocks[CN], rows[CN];
-        filter.apply(q, blocks);
-        filter.applyByRows(q, rows);
+    std::vector<mw::Quad> footprints(4000);
+    for (mw::Quad& q : footprints) q = randomFootprint(rng, 0.0f);
+    std::vector<float> blocks(footprints.size() * CN), rows(footprints.size() * CN);
+    for (const mw::KernelBuild& build : mw::kernelBuilds()) {
+        if (!build.supported) continue;
+        build.probes->blocksAndRows(pyramid, setup, footprints.data(), (int)footprints.size(), blocks.data(),
+                                    rows.data());
         // Reordering a float sum of at most the budget's ~130 terms: 130 * 6e-8
         // of full scale.
-        for (int c = 0; c < CN; ++c) ASSERT_NEAR(blocks[c], rows[c], 1e-5f * 255) << "footprint " << n << " channel " << c;
+        for (size_t i = 0; i < blocks.size(); ++i)
+            ASSERT_NEAR(blocks[i], rows[i], 1e-5f * 255) << build.name << " footprint " << i / CN << " channel " << i % CN;
     }
 }
 

@@ -1,7 +1,8 @@
 // FILTER_TRILINEAR's row kernel (trilinear_rows.hpp) on every build this CPU
 // runs (kernelBuilds(), forced one by one with MIPWARP_KERNELS), against the
-// quad-based filter it stands in for, TrilinearFilter::apply, compiled here
-// as the scalar reference, pixel by pixel on random homographies. Not to the
+// quad-based filter it stands in for, TrilinearFilter::apply, the fallback
+// build's (its probe: kernel_builds.hpp) as the scalar reference, pixel by
+// pixel on random homographies. Not to the
 // bit: the kernel's lambda comes from the analytic Jacobian (the quad's
 // corners give its central differences) and a polynomial log2; for 8-bit
 // images its eight weights, blend included, are rounded to 1/16384 and summed
@@ -11,7 +12,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/mipwarp.hpp>
 
-#include "filter_trilinear.hpp"
+#include "filter_setup.hpp"
 #include "homography_footprints.hpp"
 #include "kernel_builds.hpp"
 
@@ -22,8 +23,6 @@
 namespace mw = cv::mipwarp;
 
 namespace {
-
-namespace simd = cv::mipwarp::MIPWARP_SIMD;
 
 const cv::Size kDst(120, 90);
 
@@ -58,26 +57,31 @@ template <typename T, int CN>
 void compareWithReference(const cv::Mat& src, const cv::Matx33d& H, int interpolation, const cv::Mat& dst,
                           Agreement& agreement) {
     const mw::Mipmap pyramid(src);
-    const simd::Texture<T, CN> tex(pyramid, cv::BORDER_REPLICATE, cv::Scalar());
     mw::WarpParams params;
     params.filter = mw::FILTER_TRILINEAR;
     const mw::FilterSetup setup(params, interpolation);
-    const simd::TrilinearFilter<T, CN> filter(tex, setup);
+    const mw::KernelProbes& reference = *mw::kernelBuilds().back().probes;
     const mw::HomographyFootprints footprints(H, src.size(), cv::BORDER_REPLICATE);
-    std::vector<mw::Quad> quads(kDst.width);
+    std::vector<mw::Quad> quads(kDst.width), filtered;
     std::vector<uchar> status(kDst.width);
+    std::vector<int> xs;
+    std::vector<float> values, lambdas;
     for (int y = 0; y < kDst.height; ++y) {
         footprints.row(y, cv::Range(0, kDst.width), quads.data(), status.data());
-        for (int x = 0; x < kDst.width; ++x) {
-            if (status[x] != mw::FOOTPRINT_FILTER) continue;
+        filtered.clear();
+        xs.clear();
+        for (int x = 0; x < kDst.width; ++x)
+            if (status[x] == mw::FOOTPRINT_FILTER) filtered.push_back(quads[x]), xs.push_back(x);
+        values.resize(filtered.size() * CN);
+        lambdas.resize(filtered.size());
+        reference.trilinear(pyramid, setup, filtered.data(), (int)filtered.size(), values.data(), lambdas.data());
+        for (size_t i = 0; i < xs.size(); ++i) {
             // Magnification under INTER_CUBIC is a step at lambda = 0 (the
             // interpolation, then level 0's bilinear read), which the kernel's
             // lambda, within 1e-5 of the quad's, may put on the other side.
-            if (interpolation != cv::INTER_LINEAR && std::abs(simd::lodJacobian(quads[x])) < 1e-4f) continue;
-            float value[CN];
-            filter.apply(quads[x], value);
+            if (interpolation != cv::INTER_LINEAR && std::abs(lambdas[i]) < 1e-4f) continue;
             for (int c = 0; c < CN; ++c) {
-                const double d = std::abs((double)dst.ptr<T>(y)[x * CN + c] - cv::saturate_cast<T>(value[c]));
+                const double d = std::abs((double)dst.ptr<T>(y)[xs[i] * CN + c] - cv::saturate_cast<T>(values[i * CN + c]));
                 agreement.largest = std::max(agreement.largest, d);
                 agreement.equal += d == 0;
                 ++agreement.values;

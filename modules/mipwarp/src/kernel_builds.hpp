@@ -4,6 +4,7 @@
 #define MIPWARP_KERNEL_BUILDS_HPP
 
 #include "precomp.hpp"
+#include "quad.hpp"
 
 #include <vector>
 
@@ -11,25 +12,53 @@ namespace cv {
 namespace mipwarp {
 
 class FootprintSource;
+class WeightTable;
 struct FilterSetup;
 
 //! Fills `dst` (of the pyramid's type, 1 to 4 channels) through `footprints`.
 using RunWarp = void (*)(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst, int borderMode,
                          const Scalar& borderValue, const FilterSetup& setup);
 
-struct KernelBuild {
-    const char* name; //!< Highway's name of its instruction set: EMU128, SSE4, AVX2, AVX3
-    RunWarp runWarp;
-    bool supported; //!< this CPU runs it, as cv::checkHardwareSupport says (OPENCV_CPU_DISABLE turns it off)
+//! Test-only entries into one build's kernels: the vector kernels beside the
+//! scalar references they must reproduce, so that the tests hold the
+//! library's own compiled code, never a second compilation of its headers.
+//! Pyramids of depth CV_8U, CV_16U or CV_32F, 1 to 4 channels, read under
+//! BORDER_REPLICATE; each footprint's result is CN floats.
+struct KernelProbes {
+    bool fusesMultiplyAdd; //!< hn::MulAdd rounds once (FMA) on this build: HWY_NATIVE_FMA
+
+    //! FILTER_GAUSSIAN's tent-cover weights of the quad at the n texels u0,
+    //! u0 + stride, ... of row v, by the vector kernel (EdgeCoverage::weightRow)
+    //! into `fast` and one by one (weightRowOneByOne) into `reference`, each
+    //! with room for n rounded up to 64; false where the quad has no coverage.
+    bool (*coverageRow)(const Quad& q, float v, int u0, int stride, int n, const WeightTable& profile, float* fast,
+                        float* reference);
+    //! The block kernel (apply) and the row scan (applyByRows) of
+    //! setup.params.filter, FILTER_GAUSSIAN or FILTER_EWA, on each footprint.
+    void (*blocksAndRows)(const Mipmap& pyramid, const FilterSetup& setup, const Quad* footprints, int count,
+                          float* blocks, float* rows);
+    //! TrilinearFilter::apply, the quad-based reference that FILTER_TRILINEAR's
+    //! row kernel stands in for, and the footprint's level (lodJacobian).
+    void (*trilinear)(const Mipmap& pyramid, const FilterSetup& setup, const Quad* footprints, int count,
+                      float* values, float* lambdas);
 };
 
-//! Every build compiled in, best first, the last one (EMU128) run by any CPU:
+struct KernelBuild {
+    const char* name; //!< Highway's name of its target: SCALAR (the fallback), SSE4, AVX2, AVX3
+    RunWarp runWarp;
+    bool supported; //!< this CPU runs it, as cv::checkHardwareSupport says (OPENCV_CPU_DISABLE turns it off)
+    const KernelProbes* probes; //!< for the tests
+};
+
+//! Every build Highway compiled (HWY_TARGETS), best first, the last one the
+//! fallback that any CPU of the compiler's baseline runs (SCALAR on x86-64):
 //! the tests run each one this CPU supports.
 const std::vector<KernelBuild>& kernelBuilds();
 
 //! The best build this CPU supports, chosen once per call; where the
 //! environment variable MIPWARP_KERNELS names a build (MIPWARP_KERNELS=SSE4,
-//! for tests and benchmarks), the best one from it down.
+//! for tests and benchmarks), the best one from it down. Throws, listing the
+//! builds, where it names none.
 KernelBuild chooseKernels();
 
 } // namespace mipwarp

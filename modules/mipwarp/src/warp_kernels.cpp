@@ -3,12 +3,22 @@
 // filter (a filter's row kernel where it offers one, then per pixel its
 // status, the hand-over between interpolation and footprint filtering, and
 // the saturating store), instantiated for every type, channel count and
-// filter; and, once, chooseKernels, which picks the build.
+// filter, and the tests' probes into the kernels; and, once, the table of the
+// builds and chooseKernels, which picks one.
 
-// The builds: EMU128 (the compiler's baseline, any x86-64), SSE4, AVX2 and
-// AVX3 (AVX-512 F/BW/DQ/VL); SSSE3 would be SSE4's twin.
+// The builds: what Highway compiles (HWY_TARGETS), less SSSE3 (SSE4's twin)
+// and AVX3_DL; on x86-64 SCALAR, SSE4, AVX2 and AVX3 (AVX-512 F/BW/DQ/VL).
+// The SVE targets wait for their CPU check (kTargetChecks below).
 #ifndef HWY_DISABLED_TARGETS
-#define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_AVX3_DL)
+#define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_AVX3_DL | HWY_SVE | HWY_SVE2 | HWY_SVE_256 | HWY_SVE2_128)
+#endif
+// One fallback under every compiler: HWY_SCALAR, one lane. Highway 1.0.3
+// makes it the fallback under GCC before 12.3 (Debian 12's 12.2), whose
+// EMU128 is miscompiled (GCC bug 106322), and EMU128 under clang (.ci/fuzz.sh);
+// SCALAR under both keeps one reference build, the one the golden record and
+// the tests' oracles name, where EMU128 under GCC 12.2 is no choice.
+#ifndef HWY_BROKEN_EMU128
+#define HWY_BROKEN_EMU128 1
 #endif
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "warp_kernels.cpp"
@@ -20,6 +30,9 @@
 #include "filter_gaussian.hpp"
 #include "filter_trilinear.hpp"
 
+#include <algorithm>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 MIPWARP_SIMD_BEGIN
@@ -110,14 +123,24 @@ void runTyped(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst
     }
 }
 
-template <typename T>
-void runDepth(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst, int borderMode,
-              const Scalar& borderValue, const FilterSetup& setup) {
-    switch (dst.channels()) {
-    case 1: return runTyped<T, 1>(pyramid, footprints, dst, borderMode, borderValue, setup);
-    case 2: return runTyped<T, 2>(pyramid, footprints, dst, borderMode, borderValue, setup);
-    case 3: return runTyped<T, 3>(pyramid, footprints, dst, borderMode, borderValue, setup);
-    default: return runTyped<T, 4>(pyramid, footprints, dst, borderMode, borderValue, setup);
+//! f(T(), std::integral_constant<int, CN>()) for the depth T and the channel
+//! count CN (1 to 4) of `type`.
+template <class F>
+void withType(int type, F&& f) {
+    const auto withChannels = [&](auto t) {
+        switch (CV_MAT_CN(type)) {
+        case 1: return f(t, std::integral_constant<int, 1>());
+        case 2: return f(t, std::integral_constant<int, 2>());
+        case 3: return f(t, std::integral_constant<int, 3>());
+        default: return f(t, std::integral_constant<int, 4>());
+        }
+    };
+    switch (CV_MAT_DEPTH(type)) {
+    case CV_8U: return withChannels(uchar());
+    case CV_16U: return withChannels(ushort());
+    case CV_16S: return withChannels(short());
+    case CV_32F: return withChannels(float());
+    default: return withChannels(double());
     }
 }
 
@@ -126,62 +149,151 @@ void runDepth(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst
 //! This build's RunWarp: one dispatch on depth, channels and filter per call.
 void runWarp(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst, int borderMode,
              const Scalar& borderValue, const FilterSetup& setup) {
-    switch (dst.depth()) {
-    case CV_8U: return runDepth<uchar>(pyramid, footprints, dst, borderMode, borderValue, setup);
-    case CV_16U: return runDepth<ushort>(pyramid, footprints, dst, borderMode, borderValue, setup);
-    case CV_16S: return runDepth<short>(pyramid, footprints, dst, borderMode, borderValue, setup);
-    case CV_32F: return runDepth<float>(pyramid, footprints, dst, borderMode, borderValue, setup);
-    default: return runDepth<double>(pyramid, footprints, dst, borderMode, borderValue, setup);
-    }
+    withType(dst.type(), [&](auto t, auto cn) {
+        runTyped<decltype(t), decltype(cn)::value>(pyramid, footprints, dst, borderMode, borderValue, setup);
+    });
 }
+
+// The tests' probes (kernel_builds.hpp's KernelProbes).
+namespace {
+
+bool probeCoverageRow(const Quad& q, float v, int u0, int stride, int n, const WeightTable& profile, float* fast,
+                      float* reference) {
+    EdgeCoverage<float> edges;
+    if (!edges.build(q)) return false;
+    edges.weightRow(v, u0, stride, n, profile, fast);
+    weightRowOneByOne(edges, v, u0, stride, n, profile, reference);
+    return true;
+}
+
+//! f(texture, T(), std::integral_constant<int, CN>()) for the pyramid's
+//! Texture<T, CN> under BORDER_REPLICATE, where its work type is float.
+template <class F>
+void withFloatTexture(const Mipmap& pyramid, F&& f) {
+    const int depth = CV_MAT_DEPTH(pyramid.type());
+    CV_CheckDepth(depth, depth == CV_8U || depth == CV_16U || depth == CV_32F, "the probes take 8U, 16U or 32F");
+    withType(pyramid.type(), [&](auto t, auto cn) {
+        using T = decltype(t);
+        if constexpr (std::is_same<WorkType<T>, float>::value)
+            f(Texture<T, decltype(cn)::value>(pyramid, BORDER_REPLICATE, Scalar()), t, cn);
+    });
+}
+
+void probeBlocksAndRows(const Mipmap& pyramid, const FilterSetup& setup, const Quad* footprints, int count,
+                        float* blocks, float* rows) {
+    withFloatTexture(pyramid, [&](const auto& tex, auto t, auto cn) {
+        using T = decltype(t);
+        constexpr int CN = decltype(cn)::value;
+        const auto run = [&](const auto& filter) {
+            for (int i = 0; i < count; ++i) {
+                filter.apply(footprints[i], blocks + i * CN);
+                filter.applyByRows(footprints[i], rows + i * CN);
+            }
+        };
+        if (setup.params.filter == FILTER_EWA) run(EwaFilter<T, CN>(tex, setup));
+        else run(GaussianFilter<T, CN>(tex, setup));
+    });
+}
+
+void probeTrilinear(const Mipmap& pyramid, const FilterSetup& setup, const Quad* footprints, int count,
+                    float* values, float* lambdas) {
+    withFloatTexture(pyramid, [&](const auto& tex, auto t, auto cn) {
+        constexpr int CN = decltype(cn)::value;
+        const TrilinearFilter<decltype(t), CN> filter(tex, setup);
+        for (int i = 0; i < count; ++i) {
+            filter.apply(footprints[i], values + i * CN);
+            lambdas[i] = lodJacobian(footprints[i]);
+        }
+    });
+}
+
+} // namespace
+
+const KernelProbes kProbes = {HWY_NATIVE_FMA != 0, &probeCoverageRow, &probeBlocksAndRows, &probeTrilinear};
 
 MIPWARP_SIMD_END
 
 #if HWY_ONCE
-// Compiled once, after every build.
+// Compiled once, after every build: the table of the builds, derived from
+// Highway's dispatch list, so that no target it compiles goes unlisted.
 #include <cstdlib>
 
 namespace cv {
 namespace mipwarp {
 namespace {
 
-//! Whether this CPU runs Highway target `target`, as OpenCV sees it, so that
-//! OPENCV_CPU_DISABLE turns builds off. Each build may use what its target
-//! compiles for (hwy/ops/set_macros-inl.h): SSE4 also SSSE3 and SSE4.2, AVX2
-//! also FMA and F16C (and BMI1/2, which every AVX2 CPU has), AVX3 AVX-512
-//! F/BW/DQ/VL, which OpenCV's Skylake-X group holds.
-bool runsTarget(int64_t target) {
-    const auto has = [](std::initializer_list<int> features) {
-        for (const int f : features)
-            if (!checkHardwareSupport(f)) return false;
-        return true;
-    };
-    const bool sse4 = has({CV_CPU_SSSE3, CV_CPU_SSE4_1, CV_CPU_SSE4_2});
-    const bool avx2 = sse4 && has({CV_CPU_AVX, CV_CPU_AVX2, CV_CPU_FMA3, CV_CPU_FP16});
-    switch (target) {
-    case HWY_AVX3: return avx2 && has({CV_CPU_AVX512_SKX});
-    case HWY_AVX2: return avx2;
-    case HWY_SSE4: return sse4;
-    default: return target == HWY_STATIC_TARGET;
-    }
+static_assert(!(HWY_TARGETS & HWY_EMU128), "the fallback is HWY_SCALAR under every compiler (HWY_BROKEN_EMU128)");
+
+//! What OpenCV must report for a target's build to run, so that
+//! OPENCV_CPU_DISABLE turns builds off: each may use what its target compiles
+//! for (hwy/ops/set_macros-inl.h): SSE4 also SSSE3 and SSE4.2, AVX2 also AVX,
+//! FMA and F16C (and BMI1/2, which every AVX2 CPU has), AVX3 AVX-512
+//! F/BW/DQ/VL, which OpenCV's Skylake-X group holds. The only per-target code:
+//! a target without a check here fails to compile (kEveryTargetChecked).
+struct TargetCheck {
+    int64_t target;
+    int features[8]; //!< CV_CPU_*, 0 past the last
+};
+constexpr TargetCheck kTargetChecks[] = {
+    {HWY_AVX3,
+     {CV_CPU_SSSE3, CV_CPU_SSE4_1, CV_CPU_SSE4_2, CV_CPU_AVX, CV_CPU_AVX2, CV_CPU_FMA3, CV_CPU_FP16,
+      CV_CPU_AVX512_SKX}},
+    {HWY_AVX2, {CV_CPU_SSSE3, CV_CPU_SSE4_1, CV_CPU_SSE4_2, CV_CPU_AVX, CV_CPU_AVX2, CV_CPU_FMA3, CV_CPU_FP16}},
+    {HWY_SSE4, {CV_CPU_SSSE3, CV_CPU_SSE4_1, CV_CPU_SSE4_2}},
+};
+
+//! The check of `target`; none for the static target, which any CPU of the
+//! compiler's baseline runs (SCALAR on x86-64, NEON on aarch64).
+constexpr const TargetCheck* checkOf(int64_t target) {
+    for (const TargetCheck& c : kTargetChecks)
+        if (c.target == target) return &c;
+    return nullptr;
 }
 
-//! The builds compiled in, best first.
+// Each compiled build's entries, as Highway's own dispatch tables hold them
+// (hwy/targets.h): entry i for target bit HWY_HIGHEST_TARGET_BIT + 1 -
+// HWY_MAX_DYNAMIC_TARGETS + i, best first, nullptr where not compiled, then
+// the fallback (SCALAR, or the static target again where no SCALAR is compiled).
+constexpr RunWarp kRunWarps[] = {HWY_CHOOSE_TARGET_LIST(runWarp), HWY_CHOOSE_FALLBACK(runWarp)};
+constexpr const KernelProbes* kProbeTable[] = {HWY_CHOOSE_TARGET_LIST(kProbes), HWY_CHOOSE_FALLBACK(kProbes)};
+constexpr int kListed = HWY_MAX_DYNAMIC_TARGETS;
+constexpr int64_t kFallback = HWY_TARGETS & HWY_SCALAR; //!< 0 where the static target is in the list
+
+constexpr int64_t targetOf(int i) {
+    return i < kListed ? 1LL << (HWY_HIGHEST_TARGET_BIT + 1 - kListed + i) : kFallback;
+}
+
+constexpr bool listed(int i) { return (i < kListed || kFallback) && kRunWarps[i] != nullptr; }
+
+constexpr int64_t listedTargets() {
+    int64_t targets = 0;
+    for (int i = 0; i <= kListed; ++i)
+        if (listed(i)) targets |= targetOf(i);
+    return targets;
+}
+static_assert(listedTargets() == HWY_TARGETS, "a target Highway compiles that the table of builds misses");
+
+constexpr bool everyTargetChecked() {
+    for (int i = 0; i <= kListed; ++i)
+        if (listed(i) && targetOf(i) != HWY_STATIC_TARGET && !checkOf(targetOf(i))) return false;
+    return true;
+}
+static_assert(everyTargetChecked(),
+              "a compiled target without its CPU check: add it to kTargetChecks, or to HWY_DISABLED_TARGETS");
+
+bool runsTarget(int64_t target) {
+    if (target == HWY_STATIC_TARGET) return true;
+    for (const int f : checkOf(target)->features)
+        if (f && !checkHardwareSupport(f)) return false;
+    return true;
+}
+
 std::vector<KernelBuild> compiledBuilds() {
     std::vector<KernelBuild> builds;
-    const auto add = [&](int64_t target, RunWarp runWarp) {
-        builds.push_back(KernelBuild{hwy::TargetName(target), runWarp, runsTarget(target)});
-    };
-#if HWY_TARGETS & HWY_AVX3
-    add(HWY_AVX3, &N_AVX3::runWarp);
-#endif
-#if HWY_TARGETS & HWY_AVX2
-    add(HWY_AVX2, &N_AVX2::runWarp);
-#endif
-#if HWY_TARGETS & HWY_SSE4
-    add(HWY_SSE4, &N_SSE4::runWarp);
-#endif
-    add(HWY_STATIC_TARGET, &HWY_STATIC_DISPATCH(runWarp));
+    for (int i = 0; i <= kListed; ++i)
+        if (listed(i))
+            builds.push_back(
+                KernelBuild{hwy::TargetName(targetOf(i)), kRunWarps[i], runsTarget(targetOf(i)), kProbeTable[i]});
     return builds;
 }
 
@@ -195,13 +307,22 @@ const std::vector<KernelBuild>& kernelBuilds() {
 KernelBuild chooseKernels() {
     const std::vector<KernelBuild>& builds = kernelBuilds();
     // MIPWARP_KERNELS=<name> (tests, benchmarks): that build or, where the
-    // CPU does not run it, the best below it.
+    // CPU does not run it, the best below it; a name of no build is an error,
+    // not a silent fallback.
     const char* cap = std::getenv("MIPWARP_KERNELS");
-    bool allowed = !cap || !*cap;
-    for (const KernelBuild& b : builds) {
-        allowed = allowed || toUpperCase(cap) == b.name;
-        if (allowed && b.supported) return b;
+    auto from = builds.begin();
+    if (cap && *cap) {
+        const std::string name = toUpperCase(cap);
+        from = std::find_if(builds.begin(), builds.end(), [&](const KernelBuild& b) { return name == b.name; });
+        if (from == builds.end()) {
+            std::string names;
+            for (const KernelBuild& b : builds) names += std::string(names.empty() ? "" : ", ") + b.name;
+            CV_Error(Error::StsBadArg,
+                     format("MIPWARP_KERNELS=%s names no build of the kernels; the builds: %s", cap, names.c_str()));
+        }
     }
+    for (auto b = from; b != builds.end(); ++b)
+        if (b->supported) return *b;
     return builds.back();
 }
 
