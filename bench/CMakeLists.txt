@@ -8,10 +8,18 @@ target_compile_options(mipwarp_bench PRIVATE -Wall -Wextra)
 
 # mipwarp_golden hashes a fixed corpus of warps against bench/golden/hashes.txt:
 # the proof that a refactoring changed no output (docs/architecture.md).
-add_executable(mipwarp_golden golden.cpp)
+add_executable(mipwarp_golden golden.cpp golden_record.cpp)
 target_link_libraries(mipwarp_golden PRIVATE mipwarp)
 target_include_directories(mipwarp_golden PRIVATE ${PROJECT_SOURCE_DIR}/modules/mipwarp/src)
 target_compile_options(mipwarp_golden PRIVATE -Wall -Wextra)
+# The no-change check in the test suite: every build this CPU runs against
+# the record, the builds it lacks said and skipped (the whole check on a CPU
+# without AVX2, whose OpenCV rounds some sums otherwise: golden.cpp).
+if(MIPWARP_BUILD_TESTS)
+  add_test(NAME Golden.EveryBuildThisCpuRunsMatchesTheRecord
+    COMMAND mipwarp_golden --check ${CMAKE_CURRENT_SOURCE_DIR}/golden/hashes.txt)
+  set_tests_properties(Golden.EveryBuildThisCpuRunsMatchesTheRecord PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+endif()
 
 # mipwarp_micro: Google Benchmark's timings of per-call costs, the pyramid and
 # workload (c), for quick before/after checks; built where libbenchmark-dev is.

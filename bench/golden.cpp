@@ -1,37 +1,40 @@
 // mipwarp_golden: a fixed corpus of warps, each output hashed, compared with
-// (or written to) a committed hash file, so that a refactoring proves it
-// changed no bit of any output.
+// (or written to) a committed record, so that a refactoring proves it changed
+// no bit of any output.
 //
 //   mipwarp_golden --check bench/golden/hashes.txt   exit 1 and name every case that differs
 //   mipwarp_golden --write bench/golden/hashes.txt   record this machine's paths' hashes
-//   mipwarp_golden --list                             every case and its hash, to stdout
+//   mipwarp_golden --list                             every case and its hash on every path, to stdout
 //
-// Each line is "<path> <case> <hash>". The path names the code that computed
-// the case (the kernels' build, or INTER_NEAREST's cv2 block width, which
-// follows the CPU): --check compares the lines of the paths this machine runs
-// and says which it skipped; --write replaces those lines and keeps the
-// others. A kernel build that may reorder float sums (a wider one) records
-// hashes of its own under its own path.
+// A path names the code that computed a case: the kernels' build
+// (kernels-<build>), or INTER_NEAREST's cv2 block width, which follows the
+// CPU (nearest8, nearest16). Each run takes every kernels' build this CPU runs
+// (or the one MIPWARP_KERNELS picks) and the CPU's nearest path: --check
+// compares those and says which recorded paths it skipped; --write replaces
+// their hashes and keeps the other paths'. A build that may reorder float sums
+// (a wider one) records its own hashes where they differ from the reference
+// build's (golden_record.hpp).
 #include <opencv2/mipwarp.hpp>
 
 #include <opencv2/core/utility.hpp>
 
-#include "kernel_builds.hpp" // the kernels' build this CPU runs
+#include "golden_record.hpp"
+#include "kernel_builds.hpp" // the kernels' builds this CPU runs
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <limits>
-#include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
 namespace mw = cv::mipwarp;
+using mipwarp_golden::GoldenRecord;
 
 namespace {
 
@@ -368,27 +371,143 @@ void addDegenerate(Corpus& corpus) {
             }
 }
 
-//! The path a case runs on: INTER_NEAREST follows cv2's block width, which
-//! follows the CPU; every other case the kernels' build.
-std::string pathOf(const std::string& name) {
-    if (name.find("/nearest") != std::string::npos)
-        return cv::checkHardwareSupport(CV_CPU_AVX2) ? "nearest16" : "nearest8";
-    return std::string("kernels-") + mw::chooseKernels().name;
+//! Whether INTER_NEAREST computes the case: its path follows cv2's block
+//! width, which follows the CPU, whatever the kernels' build.
+bool isNearest(const std::string& name) { return name.find("/nearest") != std::string::npos; }
+
+std::string nearestPath() { return cv::checkHardwareSupport(CV_CPU_AVX2) ? "nearest16" : "nearest8"; }
+
+std::string kernelsPath(const char* build) { return std::string("kernels-") + build; }
+
+//! Sets MIPWARP_KERNELS for its lifetime, and puts back what was there.
+class ForcedKernels {
+public:
+    explicit ForcedKernels(const char* name) {
+        const char* old = std::getenv("MIPWARP_KERNELS");
+        hadOld_ = old != nullptr;
+        if (hadOld_) old_ = old;
+        setenv("MIPWARP_KERNELS", name, 1);
+    }
+    ~ForcedKernels() {
+        if (hadOld_) setenv("MIPWARP_KERNELS", old_.c_str(), 1);
+        else unsetenv("MIPWARP_KERNELS");
+    }
+
+private:
+    bool hadOld_;
+    std::string old_;
+};
+
+//! The kernels' builds to run: the one MIPWARP_KERNELS picks where it is
+//! set, else every build this CPU runs; the lines of those skipped are said.
+std::vector<const char*> buildsToRun() {
+    const char* forced = std::getenv("MIPWARP_KERNELS");
+    if (forced && *forced) return {mw::chooseKernels().name};
+    std::vector<const char*> builds;
+    for (const mw::KernelBuild& b : mw::kernelBuilds())
+        if (b.supported) builds.push_back(b.name);
+    return builds;
 }
 
-std::map<std::string, std::string> readFile(const std::string& file, std::vector<std::string>& order) {
-    std::map<std::string, std::string> lines;
-    std::ifstream in(file);
-    for (std::string line; std::getline(in, line);) {
-        if (line.empty() || line[0] == '#') continue;
-        std::istringstream fields(line);
-        std::string path, name, hash;
-        fields >> path >> name >> hash;
-        const std::string key = path + " " + name;
-        if (!lines.count(key)) order.push_back(key);
-        lines[key] = hash;
+std::string hexOf(const cv::Mat& m) {
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", (unsigned long long)hashOf(m));
+    return hex;
+}
+
+using Hashes = std::map<std::string, std::string>; //!< case -> hash
+
+//! Every case's hash on every path this run takes, the kernels' builds best
+//! first, then INTER_NEAREST's path.
+std::vector<std::pair<std::string, Hashes>> computeAll(const Corpus& corpus) {
+    std::vector<std::pair<std::string, Hashes>> computed;
+    for (const char* build : buildsToRun()) {
+        const ForcedKernels forced(build);
+        computed.emplace_back(kernelsPath(build), Hashes());
+        for (const auto& c : corpus.cases)
+            if (!isNearest(c.first)) computed.back().second[c.first] = hexOf(c.second());
     }
-    return lines;
+    computed.emplace_back(nearestPath(), Hashes());
+    for (const auto& c : corpus.cases)
+        if (isNearest(c.first)) computed.back().second[c.first] = hexOf(c.second());
+    return computed;
+}
+
+bool ran(const std::vector<std::pair<std::string, Hashes>>& computed, const std::string& path) {
+    return std::any_of(computed.begin(), computed.end(), [&](const auto& p) { return p.first == path; });
+}
+
+//! The recorded paths that compute case `name`, its reference path first:
+//! for the filters the fallback build (the one any CPU runs).
+std::vector<std::string> pathsOf(const std::string& name, const GoldenRecord& record) {
+    const bool nearest = isNearest(name);
+    std::vector<std::string> paths;
+    for (const std::string& p : record.paths())
+        if ((p.rfind("nearest", 0) == 0) == nearest) paths.push_back(p);
+    const auto it = std::find(paths.begin(), paths.end(), kernelsPath(mw::kernelBuilds().back().name));
+    if (it != paths.end()) std::rotate(paths.begin(), it, it + 1);
+    return paths;
+}
+
+//! The hashes hold on CPUs with AVX2, where OpenCV's own kernels (the
+//! pyramid's cv::resize, the sources' conversions) take their AVX2 code:
+//! without it (OPENCV_CPU_DISABLE=AVX2 shows) some float sums round otherwise.
+constexpr int kRecordedOn = CV_CPU_AVX2;
+constexpr int kSkipped = 77; //!< the exit status that ctest reads as a skipped test (bench/CMakeLists.txt)
+
+int list(const Corpus& corpus) {
+    for (const auto& path : computeAll(corpus))
+        for (const auto& c : corpus.cases)
+            if (path.second.count(c.first)) std::cout << path.first << " " << c.first << " " << path.second.at(c.first) << "\n";
+    return 0;
+}
+
+int write(const Corpus& corpus, const std::string& file) {
+    if (!cv::checkHardwareSupport(kRecordedOn)) {
+        std::fprintf(stderr, "mipwarp_golden: record on a CPU with AVX2 (OpenCV's own kernels round otherwise)\n");
+        return 2;
+    }
+    GoldenRecord record = GoldenRecord::read(file);
+    const auto computed = computeAll(corpus);
+    for (const auto& path : computed) record.record(path.first, path.second);
+    std::vector<std::pair<std::string, std::vector<std::string>>> cases;
+    for (const auto& c : corpus.cases) cases.emplace_back(c.first, pathsOf(c.first, record));
+    record.write(file, cases);
+    for (const std::string& p : record.paths())
+        std::printf("%s %s\n", ran(computed, p) ? "recorded" : "kept (not run here)", p.c_str());
+    std::printf("wrote %zu cases to %s\n", cases.size(), file.c_str());
+    return 0;
+}
+
+int check(const Corpus& corpus, const std::string& file) {
+    if (!cv::checkHardwareSupport(kRecordedOn)) {
+        std::printf("skipped: the record holds the hashes of CPUs with AVX2, whose OpenCV kernels round otherwise\n");
+        return kSkipped;
+    }
+    const GoldenRecord record = GoldenRecord::read(file);
+    const auto computed = computeAll(corpus);
+    int differ = 0, missing = 0, same = 0;
+    for (const auto& path : computed) {
+        if (!record.records(path.first)) {
+            ++missing;
+            std::printf("not recorded: path %s (record it with --write on this machine)\n", path.first.c_str());
+            continue;
+        }
+        for (const auto& c : corpus.cases) {
+            const auto it = path.second.find(c.first);
+            if (it == path.second.end()) continue;
+            const std::string expected = record.hash(path.first, c.first);
+            if (expected.empty()) ++missing, std::printf("not recorded: %s %s\n", path.first.c_str(), c.first.c_str());
+            else if (expected != it->second) ++differ, std::printf("differs: %s %s\n", path.first.c_str(), c.first.c_str());
+            else ++same;
+        }
+    }
+    for (const std::string& p : record.paths())
+        std::printf("%s path %s\n", ran(computed, p) ? "checked" : "skipped (this CPU or MIPWARP_KERNELS does not run it)",
+                    p.c_str());
+    std::printf("%d case hashes on %zu paths: %d same, %d differ, %d not recorded\n", same + differ + missing,
+                computed.size(), same, differ, missing);
+    return differ || missing ? 1 : 0;
 }
 
 } // namespace
@@ -405,44 +524,11 @@ int main(int argc, char** argv) {
     addOverloads(corpus);
     addRemaps(corpus);
     addDegenerate(corpus);
-
-    std::map<std::string, std::string> computed; // "path name" -> hash
-    std::vector<std::string> order;
-    for (const auto& c : corpus.cases) {
-        char hex[17];
-        std::snprintf(hex, sizeof hex, "%016llx", (unsigned long long)hashOf(c.second()));
-        const std::string key = pathOf(c.first) + " " + c.first;
-        order.push_back(key);
-        computed[key] = hex;
+    try {
+        if (mode == "--list") return list(corpus);
+        return mode == "--write" ? write(corpus, file) : check(corpus, file);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "mipwarp_golden: %s\n", e.what());
+        return 2;
     }
-    if (mode == "--list") {
-        for (const auto& key : order) std::cout << key << " " << computed[key] << "\n";
-        return 0;
-    }
-    std::vector<std::string> recordedOrder;
-    std::map<std::string, std::string> recorded = readFile(file, recordedOrder);
-    if (mode == "--write") {
-        std::map<std::string, bool> ours;
-        for (const auto& key : order) ours[key.substr(0, key.find(' '))] = true;
-        std::ofstream out(file);
-        out << "# mipwarp_golden hashes: <path> <case> <hash>; regenerate with mipwarp_golden --write\n";
-        for (const auto& key : recordedOrder) // other paths' lines, kept
-            if (!ours.count(key.substr(0, key.find(' ')))) out << key << " " << recorded[key] << "\n";
-        for (const auto& key : order) out << key << " " << computed[key] << "\n";
-        std::printf("wrote %zu hashes to %s\n", order.size(), file.c_str());
-        return 0;
-    }
-    int differ = 0, missing = 0;
-    std::map<std::string, int> skipped;
-    for (const auto& key : order) {
-        const auto it = recorded.find(key);
-        if (it == recorded.end()) ++missing, std::printf("not recorded: %s\n", key.c_str());
-        else if (it->second != computed[key]) ++differ, std::printf("differs: %s\n", key.c_str());
-    }
-    for (const auto& key : recordedOrder)
-        if (!computed.count(key)) ++skipped[key.substr(0, key.find(' '))];
-    for (const auto& s : skipped) std::printf("skipped %d cases of path %s (not this machine's)\n", s.second, s.first.c_str());
-    std::printf("%zu cases: %zu same, %d differ, %d not recorded\n", order.size(), order.size() - differ - missing,
-                differ, missing);
-    return differ || missing ? 1 : 0;
 }
