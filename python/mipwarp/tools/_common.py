@@ -176,6 +176,19 @@ def format_matrix(M: np.ndarray) -> str:
     return "\n".join("  [" + " ".join(f"{v:14.8g}" for v in row) + "]" for row in M)
 
 
+def print_summary(role: str, path: str, source: np.ndarray, fmt: str, levels: int, output: str,
+                  result: np.ndarray, out_fmt: str, detail: str, M: np.ndarray, times: str) -> None:
+    """What a warping tool prints when done: the source (its `role`, "input" or
+    "texture"), the output, the tool's own `detail` line, the homography and
+    the times."""
+    h, w, ch = source.shape
+    print(f"{role:<7} {path}: {w}x{h}, {ch} channels, {fmt}, {levels} MIP levels in the file\n"
+          f"output  {output}: {result.shape[1]}x{result.shape[0]}, {out_fmt}\n"
+          f"{detail}\n"
+          f"homography ({role} to output pixels):\n{format_matrix(M)}\n"
+          f"time    {times}")
+
+
 def run_tool(prog: str, body: Callable[[], int]) -> int:
     """Runs a tool's body: a ToolError, a ValueError from mipwarp or an OSError
     becomes "prog: error: message" on one line of stderr and exit code 1."""
@@ -184,3 +197,10 @@ def run_tool(prog: str, body: Callable[[], int]) -> int:
     except (ToolError, ValueError, OSError) as e:
         print(f"{prog}: error: {' '.join(str(e).split())}", file=sys.stderr)
         return 1
+
+
+def tool_main(prog: str, tool: Callable[[list[str] | None], int]) -> Callable[..., int]:
+    """The console entry point `main(argv=None)` of a tool: `tool(argv)` under run_tool."""
+    def main(argv: list[str] | None = None) -> int:
+        return run_tool(prog, lambda: tool(argv))
+    return main

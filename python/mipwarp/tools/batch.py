@@ -275,8 +275,7 @@ def batch(argv: list[str] | None) -> int:
         return _report(groups, _dask(groups, options, client), a.quiet)
 
 
-def main(argv: list[str] | None = None) -> int:
-    return c.run_tool("mipwarp-batch", lambda: batch(argv))
+main = c.tool_main("mipwarp-batch", batch)
 
 
 if __name__ == "__main__":

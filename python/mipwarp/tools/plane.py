@@ -120,16 +120,13 @@ def plane(argv: list[str] | None) -> int:
     out_fmt = c.DEPTHS[a.depth] or fmt
     write_image(a.output, result, out_fmt)
 
-    print(f"texture {a.texture}: {tw}x{th}, {ch} channels, {fmt}, {levels} MIP levels in the file\n"
-          f"output  {a.output}: {result.shape[1]}x{result.shape[0]}, {out_fmt}\n"
-          f"camera  height {a.height:g}, pitch {a.pitch:g}, yaw {a.yaw:g}, fov {a.fov:g}\n"
-          f"homography (texture to output pixels):\n{c.format_matrix(M)}\n"
-          f"time    {', '.join(times)}")
+    c.print_summary("texture", a.texture, source, fmt, levels, a.output, result, out_fmt,
+                    f"camera  height {a.height:g}, pitch {a.pitch:g}, yaw {a.yaw:g}, fov {a.fov:g}", M,
+                    ", ".join(times))
     return 0
 
 
-def main(argv: list[str] | None = None) -> int:
-    return c.run_tool("mipwarp-plane", lambda: plane(argv))
+main = c.tool_main("mipwarp-plane", plane)
 
 
 if __name__ == "__main__":

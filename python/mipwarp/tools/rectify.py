@@ -60,18 +60,14 @@ def rectify(argv: list[str] | None) -> int:
     write_image(a.output, result, out_fmt)
     written = time.perf_counter()
 
-    h, w, ch = source.shape
-    print(f"input   {a.input}: {w}x{h}, {ch} channels, {fmt}, {levels} MIP levels in the file\n"
-          f"output  {a.output}: {size[0]}x{size[1]}, {out_fmt}\n"
-          f"filter  {a.filter} (texels {a.texels})\n"
-          f"homography (input to output pixels):\n{c.format_matrix(M)}\n"
-          f"time    read and pyramid {1e3 * (read - start):.1f} ms, warp {1e3 * (warped - read):.1f} ms, "
-          f"write {1e3 * (written - warped):.1f} ms")
+    c.print_summary("input", a.input, source, fmt, levels, a.output, result, out_fmt,
+                    f"filter  {a.filter} (texels {a.texels})", M,
+                    f"read and pyramid {1e3 * (read - start):.1f} ms, warp {1e3 * (warped - read):.1f} ms, "
+                    f"write {1e3 * (written - warped):.1f} ms")
     return 0
 
 
-def main(argv: list[str] | None = None) -> int:
-    return c.run_tool("mipwarp-rectify", lambda: rectify(argv))
+main = c.tool_main("mipwarp-rectify", rectify)
 
 
 if __name__ == "__main__":
