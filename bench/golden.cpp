@@ -379,25 +379,6 @@ std::string nearestPath() { return cv::checkHardwareSupport(CV_CPU_AVX2) ? "near
 
 std::string kernelsPath(const char* build) { return std::string("kernels-") + build; }
 
-//! Sets MIPWARP_KERNELS for its lifetime, and puts back what was there.
-class ForcedKernels {
-public:
-    explicit ForcedKernels(const char* name) {
-        const char* old = std::getenv("MIPWARP_KERNELS");
-        hadOld_ = old != nullptr;
-        if (hadOld_) old_ = old;
-        setenv("MIPWARP_KERNELS", name, 1);
-    }
-    ~ForcedKernels() {
-        if (hadOld_) setenv("MIPWARP_KERNELS", old_.c_str(), 1);
-        else unsetenv("MIPWARP_KERNELS");
-    }
-
-private:
-    bool hadOld_;
-    std::string old_;
-};
-
 //! The kernels' builds to run: the one MIPWARP_KERNELS picks where it is
 //! set, else every build this CPU runs; the lines of those skipped are said.
 std::vector<const char*> buildsToRun() {
@@ -422,7 +403,7 @@ using Hashes = std::map<std::string, std::string>; //!< case -> hash
 std::vector<std::pair<std::string, Hashes>> computeAll(const Corpus& corpus) {
     std::vector<std::pair<std::string, Hashes>> computed;
     for (const char* build : buildsToRun()) {
-        const ForcedKernels forced(build);
+        const mw::ForcedKernels forced(build);
         computed.emplace_back(kernelsPath(build), Hashes());
         for (const auto& c : corpus.cases)
             if (!isNearest(c.first)) computed.back().second[c.first] = hexOf(c.second());

@@ -160,7 +160,6 @@ TEST(FastPaths, CoverageRowWeightsMatchTheReferenceKernel) {
 // against the general row scan on the same footprints, on every build this
 // CPU runs: the same texels and weights, summed in another order, so equal to
 // float rounding.
-#include "filter_setup.hpp"
 #include "random_footprints.hpp"
 
 namespace {
@@ -174,21 +173,14 @@ void expectBlocksMatchRows(float alpha) {
     params.alpha = alpha;
     const mw::FilterSetup setup(params, cv::INTER_LINEAR);
     cv::RNG rng(11);
-    std::vector<mw::Quad> footprints(4000);
-    for (mw::Quad& q : footprints) q = mipwarp_test::randomFootprint(rng, 0.2f);
-    std::vector<float> blocks(footprints.size() * CN), rows(footprints.size() * CN);
-    for (const mw::KernelBuild& build : mw::kernelBuilds()) {
-        if (!build.supported) continue;
-        build.probes->blocksAndRows(pyramid, setup, footprints.data(), (int)footprints.size(), blocks.data(),
-                                    rows.data());
-        // Reordering a float sum of n terms moves it by at most about n eps:
-        // n is under the texel budget, 4M + 8 maxSide + 9 = 393 at M = 32, so
-        // 393 * 6e-8 = 2.4e-5 of full scale (measured: 5e-7).
-        for (size_t i = 0; i < blocks.size(); ++i)
-            ASSERT_NEAR(blocks[i], rows[i], 3e-5f * 255)
-                << build.name << " footprint " << i / CN << " channel " << i % CN << " alpha " << alpha;
-    }
+    // Reordering a float sum of n terms moves it by at most about n eps:
+    // n is under the texel budget, 4M + 8 maxSide + 9 = 393 at M = 32, so
+    // 393 * 6e-8 = 2.4e-5 of full scale (measured: 5e-7).
+    const std::vector<mw::Quad> footprints = mipwarp_test::randomFootprints(rng, 4000, 0.2f);
+    for (const auto& build : mipwarp_test::blocksAgainstRows(pyramid, setup, footprints))
+        EXPECT_LE(build.second, 3e-5f * 255) << build.first << " CN " << CN << " alpha " << alpha;
 }
+
 TEST(FastPaths, GaussianBlocksMatchTheRowScan) {
     for (const float alpha : {0.0f, 2.0f}) {
         expectBlocksMatchRows<uchar, 1>(alpha);

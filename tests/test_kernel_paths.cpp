@@ -16,25 +16,6 @@ using namespace mipwarp_test;
 
 namespace {
 
-//! Sets MIPWARP_KERNELS for its lifetime, and puts back what was there.
-class ForcedKernels {
-public:
-    explicit ForcedKernels(const std::string& name) {
-        const char* old = std::getenv("MIPWARP_KERNELS");
-        hadOld_ = old != nullptr;
-        if (hadOld_) old_ = old;
-        setenv("MIPWARP_KERNELS", name.c_str(), 1);
-    }
-    ~ForcedKernels() {
-        if (hadOld_) setenv("MIPWARP_KERNELS", old_.c_str(), 1);
-        else unsetenv("MIPWARP_KERNELS");
-    }
-
-private:
-    bool hadOld_;
-    std::string old_;
-};
-
 const mw::KernelBuild& scalarBuild() { return mw::kernelBuilds().back(); }
 
 //! How many builds this CPU runs, the fallback included.
@@ -54,7 +35,7 @@ TEST(KernelPaths, TheFallbackIsScalarUnderEveryCompiler) {
 }
 
 TEST(KernelPaths, AnUnknownBuildNameIsAnErrorThatListsTheBuilds) {
-    const ForcedKernels forced("AVX9");
+    const mw::ForcedKernels forced("AVX9");
     const cv::Mat src(16, 16, CV_8UC1, cv::Scalar(7));
     cv::Mat dst;
     try {
@@ -71,7 +52,7 @@ TEST(KernelPaths, EachSupportedBuildCanBeForced) {
     ASSERT_TRUE(scalarBuild().supported) << "the last build runs on any CPU";
     for (const mw::KernelBuild& b : mw::kernelBuilds()) {
         if (!b.supported) continue;
-        const ForcedKernels forced(b.name);
+        const mw::ForcedKernels forced(b.name);
         EXPECT_STREQ(mw::chooseKernels().name, b.name);
     }
 }
@@ -110,7 +91,7 @@ TEST(KernelPaths, EveryBuildMatchesTheScalarBuildWithinTheReorderingBound) {
                         mw::WarpParams p = withFilter(filter);
                         p.alpha = alpha;
                         const auto warp = [&](const char* build) {
-                            const ForcedKernels forced(build);
+                            const mw::ForcedKernels forced(build);
                             cv::Mat dst;
                             mw::warpPerspective(src, dst, maps[m], cv::Size(96, 64),
                                                 cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, border, cv::Scalar::all(0.3),

@@ -3,12 +3,7 @@
 #include "random_footprints.hpp"
 #include "test_util.hpp"
 
-#include "filter_setup.hpp"
-#include "kernel_builds.hpp"
-
 #include <gtest/gtest.h>
-
-#include <vector>
 
 namespace mw = cv::mipwarp;
 using namespace mipwarp_test;
@@ -118,18 +113,10 @@ void expectSmoothBlocksMatchRows() {
     const mw::Mipmap pyramid(src);
     const mw::FilterSetup setup(smooth(), cv::INTER_LINEAR);
     cv::RNG rng(13);
-    std::vector<mw::Quad> footprints(4000);
-    for (mw::Quad& q : footprints) q = randomFootprint(rng, 0.0f);
-    std::vector<float> blocks(footprints.size() * CN), rows(footprints.size() * CN);
-    for (const mw::KernelBuild& build : mw::kernelBuilds()) {
-        if (!build.supported) continue;
-        build.probes->blocksAndRows(pyramid, setup, footprints.data(), (int)footprints.size(), blocks.data(),
-                                    rows.data());
-        // Reordering a float sum of at most the budget's ~130 terms: 130 * 6e-8
-        // of full scale.
-        for (size_t i = 0; i < blocks.size(); ++i)
-            ASSERT_NEAR(blocks[i], rows[i], 1e-5f * 255) << build.name << " footprint " << i / CN << " channel " << i % CN;
-    }
+    // Reordering a float sum of at most the budget's ~130 terms: 130 * 6e-8
+    // of full scale.
+    for (const auto& build : blocksAgainstRows(pyramid, setup, randomFootprints(rng, 4000, 0.0f)))
+        EXPECT_LE(build.second, 1e-5f * 255) << build.first << " CN " << CN;
 }
 
 } // namespace

@@ -28,12 +28,11 @@ const cv::Size kDst(120, 90);
 
 //! The warp of `src` under the destination-to-source matrix H on build `name`.
 cv::Mat warpOn(const char* name, const cv::Mat& src, const cv::Matx33d& H, int interpolation) {
-    setenv("MIPWARP_KERNELS", name, 1);
+    const mw::ForcedKernels forced(name);
     mw::WarpParams params;
     params.filter = mw::FILTER_TRILINEAR;
     cv::Mat dst;
     mw::warpPerspective(src, dst, H, kDst, interpolation | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE, {}, params);
-    unsetenv("MIPWARP_KERNELS");
     return dst;
 }
 

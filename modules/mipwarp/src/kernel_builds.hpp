@@ -6,6 +6,8 @@
 #include "precomp.hpp"
 #include "quad.hpp"
 
+#include <cstdlib>
+#include <string>
 #include <vector>
 
 namespace cv {
@@ -60,6 +62,28 @@ const std::vector<KernelBuild>& kernelBuilds();
 //! for tests and benchmarks), the best one from it down. Throws, listing the
 //! builds, where it names none.
 KernelBuild chooseKernels();
+
+//! Sets MIPWARP_KERNELS to a build's name for its lifetime, and puts back
+//! what was there: the tests and mipwarp_golden force each build in turn.
+class ForcedKernels {
+public:
+    explicit ForcedKernels(const std::string& name) {
+        const char* old = std::getenv("MIPWARP_KERNELS");
+        hadOld_ = old != nullptr;
+        if (hadOld_) old_ = old;
+        setenv("MIPWARP_KERNELS", name.c_str(), 1);
+    }
+    ~ForcedKernels() {
+        if (hadOld_) setenv("MIPWARP_KERNELS", old_.c_str(), 1);
+        else unsetenv("MIPWARP_KERNELS");
+    }
+    ForcedKernels(const ForcedKernels&) = delete;
+    ForcedKernels& operator=(const ForcedKernels&) = delete;
+
+private:
+    bool hadOld_;
+    std::string old_;
+};
 
 } // namespace mipwarp
 } // namespace cv
