@@ -8,6 +8,7 @@
 #include "kernel_builds.hpp"
 
 #include <cstdlib>
+#include <iterator>
 #include <string>
 
 namespace mw = cv::mipwarp;
@@ -15,32 +16,43 @@ using namespace mipwarp_test;
 
 namespace {
 
-//! Sets MIPWARP_KERNELS for its lifetime, and puts back what was there.
-class ForcedKernels {
-public:
-    explicit ForcedKernels(const std::string& name) {
-        const char* old = std::getenv("MIPWARP_KERNELS");
-        hadOld_ = old != nullptr;
-        if (hadOld_) old_ = old;
-        setenv("MIPWARP_KERNELS", name.c_str(), 1);
-    }
-    ~ForcedKernels() {
-        if (hadOld_) setenv("MIPWARP_KERNELS", old_.c_str(), 1);
-        else unsetenv("MIPWARP_KERNELS");
-    }
-
-private:
-    bool hadOld_;
-    std::string old_;
-};
-
 const mw::KernelBuild& scalarBuild() { return mw::kernelBuilds().back(); }
+
+//! How many builds this CPU runs, the fallback included.
+int supportedBuilds() {
+    int n = 0;
+    for (const mw::KernelBuild& b : mw::kernelBuilds()) n += b.supported;
+    return n;
+}
+
+TEST(KernelPaths, TheFallbackIsScalarUnderEveryCompiler) {
+    // Highway's SCALAR, not EMU128 (warp_kernels.cpp): the build the golden
+    // record and the tests take as the reference.
+#if defined(__x86_64__) || defined(_M_X64)
+    EXPECT_STREQ(scalarBuild().name, "SCALAR");
+#endif
+    EXPECT_FALSE(scalarBuild().probes->fusesMultiplyAdd);
+}
+
+TEST(KernelPaths, AnUnknownBuildNameIsAnErrorThatListsTheBuilds) {
+    const mw::ForcedKernels forced("AVX9");
+    const cv::Mat src(16, 16, CV_8UC1, cv::Scalar(7));
+    cv::Mat dst;
+    try {
+        mw::warpPerspective(src, dst, cv::Matx33d::eye(), src.size());
+        FAIL() << "MIPWARP_KERNELS=AVX9 gave no error";
+    } catch (const cv::Exception& e) {
+        EXPECT_NE(e.err.find("MIPWARP_KERNELS=AVX9"), std::string::npos) << e.err;
+        for (const mw::KernelBuild& b : mw::kernelBuilds())
+            EXPECT_NE(e.err.find(b.name), std::string::npos) << b.name << " not in: " << e.err;
+    }
+}
 
 TEST(KernelPaths, EachSupportedBuildCanBeForced) {
     ASSERT_TRUE(scalarBuild().supported) << "the last build runs on any CPU";
     for (const mw::KernelBuild& b : mw::kernelBuilds()) {
         if (!b.supported) continue;
-        const ForcedKernels forced(b.name);
+        const mw::ForcedKernels forced(b.name);
         EXPECT_STREQ(mw::chooseKernels().name, b.name);
     }
 }
@@ -79,7 +91,7 @@ TEST(KernelPaths, EveryBuildMatchesTheScalarBuildWithinTheReorderingBound) {
                         mw::WarpParams p = withFilter(filter);
                         p.alpha = alpha;
                         const auto warp = [&](const char* build) {
-                            const ForcedKernels forced(build);
+                            const mw::ForcedKernels forced(build);
                             cv::Mat dst;
                             mw::warpPerspective(src, dst, maps[m], cv::Size(96, 64),
                                                 cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, border, cv::Scalar::all(0.3),
@@ -97,6 +109,11 @@ TEST(KernelPaths, EveryBuildMatchesTheScalarBuildWithinTheReorderingBound) {
                     }
     }
     std::cout << "compared " << compared << " warps against the " << scalarBuild().name << " build\n";
+    // Every build but the fallback, on every warp: none compared where this
+    // CPU runs more than the fallback is a broken test, not a pass.
+    const int warps = (int)(std::size(types) * std::size(kFilters) * 2 * 2 * maps.size());
+    EXPECT_EQ(compared, (supportedBuilds() - 1) * warps);
+    if (supportedBuilds() == 1) GTEST_SKIP() << "this CPU runs only the fallback build: nothing to compare";
 }
 
 } // namespace

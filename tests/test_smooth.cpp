@@ -3,8 +3,6 @@
 #include "random_footprints.hpp"
 #include "test_util.hpp"
 
-#include "filter_ewa-inl.h"
-
 #include <gtest/gtest.h>
 
 namespace mw = cv::mipwarp;
@@ -105,29 +103,20 @@ TEST(SmoothMode, PowerOfTwoShrinkIsCloseToTheAreaMean) {
 
 namespace {
 
-namespace simd = cv::mipwarp::MIPWARP_SIMD;
-
 // The block kernel, taken by ellipses inside their level, against the row
-// scan on the same footprints: the same texels and weights, summed in
-// another order, so equal to float rounding.
+// scan on the same footprints, on every build this CPU runs: the same texels
+// and weights, summed in another order, so equal to float rounding.
 template <typename T, int CN>
 void expectSmoothBlocksMatchRows() {
     cv::Mat src(97, 131, CV_MAKETYPE(cv::DataType<T>::depth, CN));
     cv::randu(src, 0, 255);
     const mw::Mipmap pyramid(src);
-    const simd::Texture<T, CN> tex(pyramid, cv::BORDER_REPLICATE, cv::Scalar());
     const mw::FilterSetup setup(smooth(), cv::INTER_LINEAR);
-    const simd::EwaFilter<T, CN> filter(tex, setup);
     cv::RNG rng(13);
-    for (int n = 0; n < 4000; ++n) {
-        const mw::Quad q = randomFootprint(rng, 0.0f);
-        float blocks[CN], rows[CN];
-        filter.apply(q, blocks);
-        filter.applyByRows(q, rows);
-        // Reordering a float sum of at most the budget's ~130 terms: 130 * 6e-8
-        // of full scale.
-        for (int c = 0; c < CN; ++c) ASSERT_NEAR(blocks[c], rows[c], 1e-5f * 255) << "footprint " << n << " channel " << c;
-    }
+    // Reordering a float sum of at most the budget's ~130 terms: 130 * 6e-8
+    // of full scale.
+    for (const auto& build : blocksAgainstRows(pyramid, setup, randomFootprints(rng, 4000, 0.0f)))
+        EXPECT_LE(build.second, 1e-5f * 255) << build.first << " CN " << CN;
 }
 
 } // namespace

@@ -27,10 +27,12 @@ if(DEFINED OPENCV_INITIAL_PASS) # inside OpenCV's build (cmake/OpenCVModule.cmak
 endif()
 
 # src/ by room (docs/architecture.md): entry points and validation, the
-# pyramid, the footprint sources, INTER_NEAREST, the dispatcher (render.cpp),
-# and the kernels' build (warp_kernels.cpp, compiled once per instruction set).
+# destination, the pyramid, the footprint sources, INTER_NEAREST, the
+# dispatcher (render.cpp), and the kernels' builds (warp_kernels.cpp,
+# compiled once per instruction set).
 add_library(mipwarp
   src/arguments.cpp
+  src/destination.cpp
   src/warp.cpp
   src/remap.cpp
   src/mipmap.cpp
