@@ -57,7 +57,7 @@ int plane(int argc, const char** argv) {
     options.border = cv::BORDER_WRAP; // the texture tiles the whole plane
     const OIIO::TypeDesc depth = parseFormat(ap["depth"].as_string());
     const std::string &input = files[0], &output = files[1];
-    cv::mipwarp::io::checkWritable(output);
+    prepareOutput(output, input, ap["overwrite"].get<int>() != 0);
 
     OIIO::TypeDesc fileFormat;
     const cv::mipwarp::Mipmap pyramid = cv::mipwarp::io::readMipmap(input, &fileFormat);

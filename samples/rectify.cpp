@@ -57,7 +57,7 @@ int rectify(int argc, const char** argv) {
     options.borderValue = parseScalar(ap["border-value"].as_string());
     const OIIO::TypeDesc depth = parseFormat(ap["depth"].as_string());
     const std::string &input = files[0], &output = files[1];
-    cv::mipwarp::io::checkWritable(output);
+    prepareOutput(output, input, ap["overwrite"].get<int>() != 0);
 
     const auto start = std::chrono::steady_clock::now();
     OIIO::TypeDesc fileFormat;

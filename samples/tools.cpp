@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -190,10 +191,36 @@ bool parseCommandLine(OIIO::ArgParse& ap, int argc, const char** argv, const std
     ap.arg("--depth FORMAT")
         .help(std::string("output bit depth: same (as ") + source + "), uint8, uint16, half or float")
         .defaultval("same");
-    if (ap.parse_args(argc, argv) < 0) fail(ap.geterror() + " (see --help)");
+    ap.arg("--overwrite").help("replace OUTPUT if it exists (never the input)");
+    // "--name=value" as "--name value": ArgParse takes only the latter, argparse both.
+    std::vector<std::string> split;
+    for (int i = 0; i < argc; ++i) {
+        const std::string a = argv[i];
+        const size_t eq = a.find('=');
+        if (i > 0 && a.rfind("--", 0) == 0 && eq != std::string::npos) {
+            split.push_back(a.substr(0, eq));
+            split.push_back(a.substr(eq + 1));
+        } else {
+            split.push_back(a);
+        }
+    }
+    std::vector<const char*> args;
+    for (const std::string& a : split) args.push_back(a.c_str());
+    if (ap.parse_args((int)args.size(), args.data()) < 0) fail(ap.geterror() + " (see --help)");
     if (ap.aborted()) return false;
     if (files.size() != 2) fail(std::string("need ") + source + " and OUTPUT (see --help)");
     return true;
+}
+
+void prepareOutput(const std::string& output, const std::string& input, bool overwrite) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (fs::equivalent(output, input, ec))
+        fail("the output '" + output + "' is the input: the tools never overwrite their input");
+    if (fs::exists(fs::symlink_status(output, ec)) && !overwrite)
+        fail("the output '" + output + "' exists: give --overwrite to replace it");
+    cv::mipwarp::io::checkWritable(output);
+    cv::mipwarp::io::removeStaleTemporaries(output);
 }
 
 int runTool(const char* tool, const std::function<int()>& body) {

@@ -98,13 +98,22 @@ the help prints their defaults.
 */
 void startCommandLine(OIIO::ArgParse& ap, const std::string& tool, const std::string& intro, const std::string& usage,
                       const std::string& example, std::vector<std::string>& files);
-/** @brief Adds the options every tool ends with (--texels, --depth), then parses.
+/** @brief Adds the options every tool ends with (--texels, --depth, --overwrite), then parses.
+An option's value may follow it (`--corners -1,0,...`) or join it with `=`
+(`--corners=-1,0,...`), as in the Python twins.
 @param source the input's name in the usage (INPUT, TEXTURE), for the help and messages.
 @return false when --help or --version was asked for (and printed).
 @throws cv::Exception on an unknown option, or unless exactly two files were given.
 */
 bool parseCommandLine(OIIO::ArgParse& ap, int argc, const char** argv, const std::vector<std::string>& files,
                       const char* source);
+
+/** @brief Throws unless `output` may be written: it is not `input` (never, not
+even with `overwrite`), it does not exist unless `overwrite`, and
+cv::mipwarp::io::checkWritable passes. Then removes the temporaries a killed
+run left for it. Call it before any work.
+*/
+void prepareOutput(const std::string& output, const std::string& input, bool overwrite);
 
 //! Runs a tool's body: a cv::Exception or std::exception becomes
 //! "tool: error: message" on one line of stderr and exit code 1.

@@ -4,10 +4,14 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <cerrno>
+#include <csignal>
 #include <filesystem>
 #include <memory>
+#include <regex>
 #include <vector>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 namespace cv {
@@ -32,6 +36,8 @@ std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) fail("cannot read '" + path + "': no such file");
     if (fs::is_directory(path, ec)) fail("cannot read '" + path + "': it is a folder");
+    if (fs::is_regular_file(path, ec) && fs::file_size(path, ec) == 0)
+        fail("cannot read '" + path + "': the file is empty (0 bytes)");
     auto in = OIIO::ImageInput::open(path);
     if (!in) fail("cannot read '" + path + "': " + oiioError(OIIO::geterror()));
     if (in->spec().deep) fail("cannot read '" + path + "': deep images are not supported");
@@ -45,9 +51,28 @@ Mat readLevel(OIIO::ImageInput& in, const std::string& path, int miplevel) {
     if (spec.depth > 1) fail("cannot read '" + path + "': volume images are not supported");
     const int depth = depthOf(spec.format);
     Mat m(spec.height, spec.width, CV_MAKETYPE(depth, spec.nchannels));
-    if (!in.read_image(0, miplevel, 0, spec.nchannels, formatOf(depth), m.data, m.elemSize(), m.step[0]))
+    // has_error too: a decoder's warning (libjpeg's "Premature end of JPEG
+    // file") comes with pixels, made up where the file ends.
+    if (!in.read_image(0, miplevel, 0, spec.nchannels, formatOf(depth), m.data, m.elemSize(), m.step[0]) ||
+        in.has_error())
         fail("cannot read '" + path + "': " + oiioError(in.geterror()));
     return m;
+}
+
+// The temporary writeImage renames to `target`: hidden, unique per process,
+// with the same extension for writers that look at it (as python/mipwarp/tools/_io.py).
+fs::path temporaryPath(const fs::path& target, long pid) {
+    return target.parent_path() /
+           ("." + target.stem().string() + ".part" + std::to_string(pid) + target.extension().string());
+}
+
+// fsync: the file's bytes (or a folder's entries) are on the disk, not only in the page cache.
+bool flushToDisk(const fs::path& path, std::error_code& ec) {
+    const int fd = ::open(path.empty() ? "." : path.c_str(), O_RDONLY);
+    const bool ok = fd >= 0 && ::fsync(fd) == 0;
+    if (!ok) ec.assign(errno, std::generic_category());
+    if (fd >= 0) ::close(fd);
+    return ok;
 }
 
 } // namespace
@@ -150,13 +175,30 @@ void checkWritable(const std::string& path) {
         fail("cannot write '" + path + "': folder '" + folder.string() + "' is not writable");
 }
 
+std::vector<std::string> removeStaleTemporaries(const std::string& path) {
+    const fs::path target(path);
+    const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    const std::string stem = target.stem().string(), ext = target.extension().string();
+    const std::regex pattern("\\.(.+)\\.part([0-9]+)(\\.[^.]*)?");
+    std::vector<std::string> removed;
+    std::error_code ec;
+    for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
+        std::smatch m;
+        const std::string name = entry.path().filename().string();
+        if (!std::regex_match(name, m, pattern) || m[1] != stem || m[3] != ext) continue;
+        const long pid = std::stol(m[2]);
+        if (::kill((pid_t)pid, 0) == 0 || errno != ESRCH) continue; // its writer runs: not stale
+        std::error_code gone;
+        fs::remove(entry.path(), gone);
+        removed.push_back(entry.path().string());
+    }
+    return removed;
+}
+
 void writeImage(const std::string& path, const Mat& image, OIIO::TypeDesc format) {
     checkWritable(path);
     const fs::path target(path);
-    // Hidden, unique per process, and with the same extension, for writers that look at it.
-    const fs::path temporary =
-        target.parent_path() / ("." + target.stem().string() + ".part" + std::to_string(getpid()) +
-                                target.extension().string());
+    const fs::path temporary = temporaryPath(target, (long)getpid());
     const int cn = image.channels();
     OIIO::ImageSpec spec(image.cols, image.rows, cn, format == OIIO::TypeUnknown ? formatOf(image.depth()) : format);
     if (cn == 2) { // grey and alpha, as OpenImageIO reads a two-channel file
@@ -168,13 +210,23 @@ void writeImage(const std::string& path, const Mat& image, OIIO::TypeDesc format
     ok = ok && out->write_image(formatOf(image.depth()), image.data, (OIIO::stride_t)image.elemSize(),
                                 (OIIO::stride_t)image.step[0]);
     ok = ok && out->close();
+    std::string why = ok ? "" : oiioError(out ? out->geterror() : OIIO::geterror());
+    if (!ok && out) out->close(); // a failed write leaves the temporary open
+    // Flushed before the rename (ENOSPC may first show here, where the file
+    // system allocates late) and the folder after it, so that an output that
+    // exists is complete even after a crash of the machine.
     std::error_code ec;
+    ok = ok && flushToDisk(temporary, ec);
     if (ok) fs::rename(temporary, target, ec);
-    if (!ok || ec) {
-        const std::string why = ec ? ec.message() : oiioError(out ? out->geterror() : OIIO::geterror());
-        fs::remove(temporary, ec);
-        fail("cannot write '" + path + "': " + why);
+    if (ok && !ec) {
+        std::error_code folder; // the rename's own durability, at best: the file is complete either way
+        flushToDisk(target.parent_path(), folder);
+        return;
     }
+    if (ec) why = ec.message();
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    fail("cannot write '" + path + "': " + why);
 }
 
 } // namespace io

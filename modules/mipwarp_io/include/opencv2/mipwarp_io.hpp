@@ -12,6 +12,7 @@
 #include <OpenImageIO/imagebuf.h>
 
 #include <string>
+#include <vector>
 
 namespace cv {
 namespace mipwarp {
@@ -50,7 +51,9 @@ back in the same one: half stays half though it is read as CV_32F).
 @return all channels, in the file's order, with depth depthOf(file format).
 Alpha is associated (premultiplied), as OpenImageIO reads it, which is what a
 filter must average; writeImage undoes it for formats that store it unassociated.
-@throws cv::Exception with a one-line message if the file is missing or unreadable.
+@throws cv::Exception with a one-line message if the file is missing, empty or
+unreadable, or decodes with an error or a decoder's warning of missing data (a
+truncated JPEG, PNG or TIFF): the message carries the decoder's words.
 */
 Mat readImage(const std::string& path, OIIO::TypeDesc* format = nullptr);
 
@@ -73,10 +76,12 @@ extension exists and its folder does. Call it before long work.
 */
 void checkWritable(const std::string& path);
 
-/** @brief Writes an image file atomically.
+/** @brief Writes an image file atomically and durably.
 
-The pixels go to a temporary file beside `path`, renamed to `path` once
-complete and removed on any failure, so a failed write leaves no partial file.
+The pixels go to a hidden temporary file beside `path` (.STEM.partPID.EXT),
+flushed to disk (fsync), renamed to `path` and the folder flushed, so an
+output that exists is complete; on any failure the temporary is removed, so a
+failed write leaves no partial file.
 @param path the output; its extension chooses the format.
 @param image 2-D Mat, channels in file order (see readImage).
 @param format the file's pixel format; TypeUnknown means formatOf(image.depth()).
@@ -84,6 +89,13 @@ Values convert as OpenImageIO converts them (a CV_8U image written as float
 is scaled to [0, 1]).
 */
 void writeImage(const std::string& path, const Mat& image, OIIO::TypeDesc format = OIIO::TypeUnknown);
+
+/** @brief Removes the temporaries writeImage left for `path` in a run that was
+killed: files of its pattern (.STEM.partPID.EXT, no other) whose process no
+longer runs on this machine.
+@return the paths removed.
+*/
+std::vector<std::string> removeStaleTemporaries(const std::string& path);
 
 } // namespace io
 } // namespace mipwarp

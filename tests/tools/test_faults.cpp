@@ -1,0 +1,100 @@
+// mipwarp_rectify (and the bridge under it) facing what users' files and
+// command lines do to it: inputs cut short or corrupt, an output that is the
+// input or exists already, temporaries left by a killed run, and options
+// written --name=value as the Python twins take them.
+#include "tool_testing.hpp"
+
+#include <unistd.h>
+
+namespace mipwarp_tools {
+namespace {
+
+namespace io = cv::mipwarp::io;
+
+const char* const kCorners = " --corners 1,1,30,2,29,20,2,21";
+
+class Faults : public Scratch {
+protected:
+    //! A good file of `name`'s format, cut to its first third (or emptied).
+    void truncated(const std::string& name, size_t keepNumerator = 1) {
+        io::writeImage(path("whole_" + name), pattern({32, 24}, CV_8UC3));
+        const std::string whole = slurp(path("whole_" + name));
+        std::filesystem::remove(path("whole_" + name));
+        std::ofstream(path(name), std::ios::binary) << whole.substr(0, whole.size() * keepNumerator / 3);
+    }
+};
+
+TEST_F(Faults, AnInputCutShortFailsInTheDecodersWordsAndWritesNothing) {
+    truncated("cut.jpg");
+    truncated("cut.png");
+    truncated("cut.tif");
+    truncated("empty.png", 0);
+    const std::pair<const char*, const char*> cases[] = {{"cut.jpg", "Premature end of JPEG file"},
+                                                         {"cut.png", "hit end of file"},
+                                                         {"cut.tif", "Read error"},
+                                                         {"empty.png", "the file is empty (0 bytes)"}};
+    for (const auto& c : cases) {
+        const Outcome r = run(MIPWARP_RECTIFY, path(c.first) + " " + path("out.png") + kCorners, dir_);
+        EXPECT_EQ(r.code, 1) << c.first;
+        EXPECT_NE(r.err.find("mipwarp_rectify: error: cannot read '" + path(c.first) + "': "), std::string::npos)
+            << r.err;
+        EXPECT_NE(r.err.find(c.second), std::string::npos) << r.err;
+    }
+    EXPECT_EQ(listing(), (std::vector<std::string>{"cut.jpg", "cut.png", "cut.tif", "empty.png"}));
+}
+
+TEST_F(Faults, TheInputIsNeverTheOutputAndAnExistingOutputNeedsOverwrite) {
+    io::writeImage(path("in.png"), pattern({32, 24}, CV_8UC3));
+    const std::string before = slurp(path("in.png"));
+    for (const char* extra : {"", " --overwrite"}) {
+        const Outcome r = run(MIPWARP_RECTIFY, path("in.png") + " " + dir_.string() + "/./in.png --size 10x10" +
+                                                   kCorners + extra, dir_);
+        EXPECT_EQ(r.code, 1);
+        EXPECT_NE(r.err.find("is the input: the tools never overwrite their input"), std::string::npos) << r.err;
+    }
+    EXPECT_EQ(slurp(path("in.png")), before);
+    io::writeImage(path("out.png"), pattern({4, 4}, CV_8UC3));
+    const Outcome refused = run(MIPWARP_RECTIFY, path("in.png") + " " + path("out.png") + kCorners, dir_);
+    EXPECT_EQ(refused.code, 1);
+    EXPECT_NE(refused.err.find("the output '" + path("out.png") + "' exists: give --overwrite to replace it"),
+              std::string::npos) << refused.err;
+    EXPECT_EQ(io::readImage(path("out.png")).size(), cv::Size(4, 4));
+    const Outcome replaced = run(MIPWARP_RECTIFY, path("in.png") + " " + path("out.png") + kCorners + " --overwrite",
+                                 dir_);
+    EXPECT_EQ(replaced.code, 0) << replaced.err;
+    EXPECT_EQ(io::readImage(path("out.png")).size(), cv::Size(29, 20));
+}
+
+TEST_F(Faults, AKilledRunsTemporariesAreRemovedAndNoOtherFile) {
+    io::writeImage(path("in.png"), pattern({32, 24}, CV_8UC3));
+    // A pid no process has: a child that has exited and been waited for.
+    const pid_t dead = fork();
+    if (dead == 0) _exit(0);
+    waitpid(dead, nullptr, 0);
+    const std::string stale = ".out.part" + std::to_string(dead) + ".png";
+    const std::string live = ".out.part" + std::to_string(getpid()) + ".png";
+    for (const std::string& name : {stale, live, std::string(".out.partial.png"),
+                                    ".other.part" + std::to_string(dead) + ".png"})
+        std::ofstream(path(name)) << "x";
+    const Outcome r = run(MIPWARP_RECTIFY, path("in.png") + " " + path("out.png") + kCorners, dir_);
+    EXPECT_EQ(r.code, 0) << r.err;
+    const std::vector<std::string> want = {".other.part" + std::to_string(dead) + ".png", ".out.partial.png", live,
+                                           "in.png", "out.png"};
+    std::vector<std::string> sorted = want;
+    std::sort(sorted.begin(), sorted.end());
+    EXPECT_EQ(listing(), sorted);
+}
+
+TEST_F(Faults, AnOptionsValueMayJoinItWithAnEqualsSignAndStartWithAMinus) {
+    io::writeImage(path("in.png"), pattern({32, 24}, CV_8UC3));
+    const Outcome joined = run(MIPWARP_RECTIFY, path("in.png") + " " + path("a.png") +
+                                                    " --corners=-1,1,30,2,29,20,2,21 --border-value=-0.5", dir_);
+    EXPECT_EQ(joined.code, 0) << joined.err;
+    const Outcome apart = run(MIPWARP_RECTIFY, path("in.png") + " " + path("b.png") +
+                                                   " --corners -1,1,30,2,29,20,2,21 --border-value -0.5", dir_);
+    EXPECT_EQ(apart.code, 0) << apart.err;
+    EXPECT_EQ(maxDifference(io::readImage(path("a.png")), io::readImage(path("b.png"))), 0.0);
+}
+
+} // namespace
+} // namespace mipwarp_tools
