@@ -96,5 +96,21 @@ TEST_F(Faults, AnOptionsValueMayJoinItWithAnEqualsSignAndStartWithAMinus) {
     EXPECT_EQ(maxDifference(io::readImage(path("a.png")), io::readImage(path("b.png"))), 0.0);
 }
 
+// A disk that fills: a tmpfs of two pages in a mount namespace of the test's
+// own (root only, as .ci/wheel-test.sh hides libraries), one page taken.
+TEST_F(Faults, AFullDiskFailsTheWriteAndLeavesNothing) {
+    if (geteuid() != 0 || std::system("unshare --mount --propagation private true 2>/dev/null") != 0)
+        GTEST_SKIP() << "needs root and unshare for a private mount";
+    io::writeImage(path("in.png"), pattern({32, 24}, CV_8UC3));
+    std::filesystem::create_directories(path("disk"));
+    const std::string script = "mount -t tmpfs -o size=8k none " + path("disk") + " && head -c 7000 /dev/zero >" +
+                               path("disk/fill") + " && { " MIPWARP_RECTIFY " " + path("in.png") + " " +
+                               path("disk/out.png") + kCorners + "; echo \"rc $?\"; ls -a " + path("disk") + "; }";
+    const Outcome r = run("unshare --mount --propagation private bash -c", "'" + script + "'", dir_);
+    EXPECT_NE(r.out.find("rc 1\n.\n..\nfill\n"), std::string::npos) << r.out; // no out.png, no temporary
+    EXPECT_NE(r.err.find("cannot write '" + path("disk/out.png") + "': the file written does not read back whole "
+                         "(No space left on device)"), std::string::npos) << r.err;
+}
+
 } // namespace
 } // namespace mipwarp_tools

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <fcntl.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 namespace cv {
@@ -73,6 +74,28 @@ bool flushToDisk(const fs::path& path, std::error_code& ec) {
     if (!ok) ec.assign(errno, std::generic_category());
     if (fd >= 0) ::close(fd);
     return ok;
+}
+
+// Empty unless the file just written decodes whole, to the size written; else
+// why not. Writers do not all report a failed write: OpenImageIO's PNG writer
+// closes without an error after the disk filled, leaving an empty or short file.
+std::string readsBack(const fs::path& temporary, const fs::path& folder, const Mat& image) {
+    std::string why;
+    try {
+        auto in = openInput(temporary.string());
+        const Mat back = readLevel(*in, temporary.string(), 0);
+        if (back.size() != image.size() || back.channels() != image.channels())
+            why = cv::format("it reads back as %dx%dx%d", back.cols, back.rows, back.channels());
+    } catch (const cv::Exception& e) {
+        why = e.err;
+        const std::string prefix = "cannot read '" + temporary.string() + "': ";
+        if (why.rfind(prefix, 0) == 0) why = why.substr(prefix.size());
+    }
+    if (why.empty()) return why;
+    struct statvfs disk;
+    const bool full = ::statvfs(folder.empty() ? "." : folder.c_str(), &disk) == 0 && disk.f_bavail == 0;
+    return std::string("the file written does not read back whole") + (full ? " (No space left on device)" : "") +
+           ": " + why;
 }
 
 } // namespace
@@ -215,6 +238,10 @@ void writeImage(const std::string& path, const Mat& image, OIIO::TypeDesc format
     // Flushed before the rename (ENOSPC may first show here, where the file
     // system allocates late) and the folder after it, so that an output that
     // exists is complete even after a crash of the machine.
+    if (ok) {
+        why = readsBack(temporary, target.parent_path(), image);
+        ok = why.empty();
+    }
     std::error_code ec;
     ok = ok && flushToDisk(temporary, ec);
     if (ok) fs::rename(temporary, target, ec);
