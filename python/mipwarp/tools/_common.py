@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
+import re
 import sys
 from typing import Callable, Sequence
 
@@ -14,7 +16,7 @@ import numpy as np
 import mipwarp
 
 from . import need
-from ._io import ToolError
+from ._io import ToolError, ToolErrors, check_writable, remove_stale_temporaries
 
 cv2 = need("cv2")
 
@@ -36,6 +38,9 @@ class _Formatter(argparse.HelpFormatter):
                            for p in text.split("\n\n"))
 
 
+_NUMBER_LIST = re.compile(r"^-[0-9.]")
+
+
 class Parser(argparse.ArgumentParser):
     """argparse with the tools' one-line errors and exit code 1, --version, and
     after the options an example (the arguments after the program's name)."""
@@ -44,6 +49,10 @@ class Parser(argparse.ArgumentParser):
         super().__init__(prog=prog, description=description, formatter_class=_Formatter,
                          epilog=(epilog + "\n\n" if epilog else "") + f"example:\n\n  {prog} {example}")
         self.add_argument("--version", action="version", version=f"%(prog)s {mipwarp.__version__}")
+        # A value that starts with a minus sign is a value, not an option, when it
+        # is a list of numbers (--homography -1,0,399,...; argparse alone takes
+        # only one number so), as the C++ twins read it.
+        self._negative_number_matcher = _NUMBER_LIST
 
     def error(self, message: str):
         self.exit(1, f"{self.prog}: error: {message} (see --help)\n")
@@ -74,6 +83,23 @@ def add_common_tail(p: argparse.ArgumentParser, source: str) -> None:
                    help="texel budget per pixel of the gaussian filter, in [1, 1024]; default %(default)s")
     p.add_argument("--depth", default="same", type=choice(DEPTHS, "bit depth"), metavar="FORMAT",
                    help=f"output bit depth: same (as {source}), uint8, uint16, half or float; default %(default)s")
+
+
+def add_overwrite(p: argparse.ArgumentParser, source: str) -> None:
+    p.add_argument("--overwrite", action="store_true", help=f"replace OUTPUT if it exists (never {source})")
+
+
+def prepare_output(output: str, source: str, overwrite: bool) -> None:
+    """Raises unless `output` may be written: it is not `source` (never, not
+    even with `overwrite`), it does not exist unless `overwrite`, and its
+    folder takes it. Then removes the temporaries a killed run left for it.
+    Call it before any work (as samples/tools.hpp's prepareOutput)."""
+    if os.path.exists(output) and os.path.exists(source) and os.path.samefile(output, source):
+        raise ToolError(f"the output '{output}' is the input: the tools never overwrite their input")
+    if os.path.lexists(output) and not overwrite:
+        raise ToolError(f"the output '{output}' exists: give --overwrite to replace it")
+    check_writable(output)
+    remove_stale_temporaries([output])
 
 
 def choice(table: dict, what: str) -> Callable[[str], str]:
@@ -176,11 +202,25 @@ def format_matrix(M: np.ndarray) -> str:
     return "\n".join("  [" + " ".join(f"{v:14.8g}" for v in row) + "]" for row in M)
 
 
+def say(text: str) -> None:
+    """Prints a line of a tool's report on stdout. A reader that left (`| head`)
+    is no failure: the work is done, the rest of the report goes nowhere."""
+    try:
+        print(text, flush=True)
+    except BrokenPipeError:
+        # stdout to /dev/null, so that the interpreter's flush at exit does not fail again
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+
+
 def run_tool(prog: str, body: Callable[[], int]) -> int:
     """Runs a tool's body: a ToolError, a ValueError from mipwarp or an OSError
-    becomes "prog: error: message" on one line of stderr and exit code 1."""
+    becomes "prog: error: message" on one line of stderr (one line per message
+    of a ToolErrors) and exit code 1."""
     try:
         return body()
+    except ToolErrors as e:
+        for message in e.messages:
+            print(f"{prog}: error: {' '.join(message.split())}", file=sys.stderr)
     except (ToolError, ValueError, OSError) as e:
         print(f"{prog}: error: {' '.join(str(e).split())}", file=sys.stderr)
-        return 1
+    return 1

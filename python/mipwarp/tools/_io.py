@@ -4,12 +4,22 @@ The Python twin of the C++ bridge ``modules/mipwarp_io``: pixels keep the
 file's channel order (RGB, RGBA: not cv2's BGR), a dtype that holds the file's
 format without loss (uint8, uint16, float32 for half and float, float64), and
 alpha is associated (premultiplied) as OpenImageIO reads it, which is what a
-filter must average. Writes are atomic: a failed one leaves no file behind.
+filter must average.
+
+An input that decodes with an error, or with a decoder's warning of missing
+data (a truncated JPEG decodes to grey rows and a warning), fails with the
+decoder's words: no output is made from part of a file. Writes are atomic and
+durable: the pixels go to a hidden temporary beside the output, flushed to
+disk, then renamed, so an output that exists is complete; a failed write
+leaves nothing, and the temporaries a killed run left are removed by a later
+one (remove_stale_temporaries).
 """
 
 from __future__ import annotations
 
 import os
+import re
+import stat
 
 import numpy as np
 
@@ -22,6 +32,14 @@ oiio = need("OpenImageIO")
 
 class ToolError(Exception):
     """A failure a tool reports on one line and exits on with a non-zero code."""
+
+
+class ToolErrors(ToolError):
+    """Several failures found in one pass of checks, each reported on a line of its own."""
+
+    def __init__(self, messages: list[str]):
+        super().__init__("; ".join(messages))
+        self.messages = messages
 
 
 _DTYPES = {oiio.UINT8: np.uint8, oiio.UINT16: np.uint16, oiio.DOUBLE: np.float64}
@@ -41,8 +59,11 @@ def _one_line(message: str) -> str:
 def _open(path: str) -> oiio.ImageInput:
     if not os.path.exists(path):
         raise ToolError(f"cannot read '{path}': no such file")
-    if os.path.isdir(path):
+    info = os.stat(path)
+    if stat.S_ISDIR(info.st_mode):
         raise ToolError(f"cannot read '{path}': it is a folder")
+    if stat.S_ISREG(info.st_mode) and info.st_size == 0:
+        raise ToolError(f"cannot read '{path}': the file is empty (0 bytes)")
     inp = oiio.ImageInput.open(path)
     if inp is None:
         raise ToolError(f"cannot read '{path}': {_one_line(oiio.geterror())}")
@@ -57,7 +78,9 @@ def _read_level(inp: oiio.ImageInput, path: str, miplevel: int) -> np.ndarray:
     spec = inp.spec()
     dtype = dtype_of(spec.format)
     pixels = inp.read_image(0, miplevel, 0, spec.nchannels, _FORMATS[dtype])
-    if pixels is None:
+    # has_error too: a decoder's warning (libjpeg's "Premature end of JPEG
+    # file") comes with pixels, made up where the file ends.
+    if pixels is None or inp.has_error:
         raise ToolError(f"cannot read '{path}': {_one_line(inp.geterror())}")
     return np.ascontiguousarray(pixels.reshape(spec.height, spec.width, spec.nchannels))
 
@@ -124,16 +147,70 @@ def check_writable(path: str) -> None:
         raise ToolError(f"cannot write '{path}': folder '{folder}' is not writable")
 
 
+_TEMPORARY = re.compile(r"\.(?P<stem>.+)\.part(?P<pid>[0-9]+)(?P<ext>\.[^.]*)?")
+
+
+def temporary_path(path: str, pid: int | None = None) -> str:
+    """Where write_image puts the pixels of `path` before the rename:
+    ".STEM.partPID.EXT" beside it, hidden, unique per process, with the
+    output's extension for writers that look at it (as modules/mipwarp_io)."""
+    folder, name = os.path.split(path)
+    stem, ext = os.path.splitext(name)
+    return os.path.join(folder, f".{stem}.part{os.getpid() if pid is None else pid}{ext}")
+
+
+def _running(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # someone else's process
+        return True
+    return True
+
+
+def remove_stale_temporaries(outputs: list[str]) -> list[str]:
+    """Removes the temporaries of these outputs (temporary_path's pattern, no
+    other file) whose writing process no longer runs on this machine: what a
+    killed run left. Returns the paths removed."""
+    wanted: dict[str, set[tuple[str, str]]] = {}
+    for path in outputs:
+        folder, name = os.path.split(path)
+        wanted.setdefault(folder or ".", set()).add(os.path.splitext(name))
+    removed = []
+    for folder, names in wanted.items():
+        try:
+            entries = os.listdir(folder)
+        except OSError:  # no folder: nothing was left there
+            continue
+        for entry in entries:
+            m = _TEMPORARY.fullmatch(entry)
+            if m and (m["stem"], m["ext"] or "") in names and not _running(int(m["pid"])):
+                _remove(os.path.join(folder, entry))  # another run may have removed it first
+                if not os.path.lexists(os.path.join(folder, entry)):
+                    removed.append(os.path.join(folder, entry))
+    return removed
+
+
+def _flush_to_disk(path: str) -> None:
+    """fsync: the file's bytes (or a folder's entries) are on the disk, not only in the page cache."""
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
 def write_image(path: str, image: np.ndarray, fmt: str | None = None) -> None:
     """Writes an (h, w) or (h, w, c) array atomically, in format `fmt` ("uint8",
     "half", ...; None keeps the array's dtype). Values convert as OpenImageIO
-    converts them (uint8 written as float is scaled to [0, 1])."""
+    converts them (uint8 written as float is scaled to [0, 1]).
+
+    The temporary is flushed to disk before the rename, and the folder after
+    it, so that a crash of the machine cannot leave a renamed but empty file."""
     check_writable(path)
     image = image.reshape(image.shape[0], image.shape[1], -1)
-    folder, name = os.path.split(path)
-    stem, ext = os.path.splitext(name)
-    # Hidden, unique per process, with the same extension for writers that look at it.
-    temporary = os.path.join(folder, f".{stem}.part{os.getpid()}{ext}")
+    temporary = temporary_path(path)
     spec = oiio.ImageSpec(image.shape[1], image.shape[0], image.shape[2],
                           oiio.TypeDesc(fmt or _FORMATS[image.dtype]))
     if image.shape[2] == 2:  # grey and alpha, as OpenImageIO reads a two-channel file
@@ -143,9 +220,47 @@ def write_image(path: str, image: np.ndarray, fmt: str | None = None) -> None:
     try:
         ok = out.open(temporary, spec) and out.write_image(np.ascontiguousarray(image)) and out.close()
         if not ok:
-            raise ToolError(f"cannot write '{path}': {_one_line(out.geterror() or oiio.geterror())}")
+            why = _one_line(out.geterror() or oiio.geterror())
+            out.close()  # a failed write leaves the temporary open
+            raise ToolError(f"cannot write '{path}': {why}")
+        _check_reads_back(temporary, path, image.shape)
+        _flush_to_disk(temporary)  # ENOSPC may first show here, where the file system allocates late
         os.replace(temporary, path)
+    except OSError as e:
+        _remove(temporary)
+        raise ToolError(f"cannot write '{path}': {e.strerror}") from None
     except BaseException:
-        if os.path.exists(temporary):
-            os.remove(temporary)
+        _remove(temporary)
         raise
+    try:  # the rename's own durability, at best: the file is complete either way
+        _flush_to_disk(os.path.dirname(path) or ".")
+    except OSError:
+        pass
+
+
+def _check_reads_back(temporary: str, path: str, shape: tuple) -> None:
+    """Raises unless the file just written decodes whole, to the shape written.
+    Writers do not all report a failed write: OpenImageIO's PNG writer closes
+    without an error after the disk filled, leaving an empty or short file."""
+    try:
+        inp = _open(temporary)
+        try:
+            back = _read_level(inp, temporary, 0)
+        finally:
+            inp.close()
+        if back.shape != shape:
+            raise ToolError(f"it reads back as {back.shape[1]}x{back.shape[0]}x{back.shape[2]}")
+    except ToolError as e:
+        why = str(e).replace(f"cannot read '{temporary}': ", "")
+        disk = os.statvfs(os.path.dirname(path) or ".")
+        full = " (No space left on device)" if disk.f_bavail == 0 else ""
+        raise ToolError(f"cannot write '{path}': the file written does not read back whole{full}: {why}") from None
+
+
+def _remove(path: str) -> None:
+    """Removes a temporary, at best: where it cannot (a folder made read-only
+    meanwhile), a later run's remove_stale_temporaries does."""
+    try:
+        os.remove(path)
+    except OSError:
+        pass

@@ -3,10 +3,10 @@ applied to many images in parallel, with a progress bar.
 
 Jobs that read the same source share one Mipmap: the pyramid is built (or read
 from a .tx) once per source and warped for each of its outputs. A failing job
-is reported and the others go on; the exit code is 1 if any failed. Without
-``--scheduler`` the jobs run in a local process pool; with it, on a Dask
-distributed cluster (the workers need mipwarp and OpenImageIO installed and the
-files on a shared path).
+is reported and the others go on; the exit code is 1 if any failed, and the
+last line names the failed inputs. Without ``--scheduler`` the jobs run in a
+local process pool; with it, on a Dask distributed cluster (the workers need
+mipwarp and OpenImageIO installed and the files on a shared path).
 
 A job list is a JSON array of objects, or a CSV file with a header row, with
 the fields ``input``, ``output`` (optional: OUTDIR/<input's name>),
@@ -14,72 +14,42 @@ the fields ``input``, ``output`` (optional: OUTDIR/<input's name>),
 columns h00..h22 or one ``homography`` column of 9 space-separated numbers) and
 ``size`` (optional "WxH"; default --size, else the input's size).
 
-Nothing is lost: before any work, two jobs that would write one file (as
-``a/x.png`` and ``b/x.png`` into one --outdir do) are refused, naming both
-inputs; an output that is an input is refused, always; an output that exists
-is refused without --overwrite.
+Nothing is lost: every check runs before any work, and all that fail are
+reported at once. Two jobs that would write one file (as ``a/x.png`` and
+``b/x.png`` into one --outdir do) are refused, naming both inputs; an output
+that is an input is refused, always; an output that exists is refused without
+--overwrite or --resume. An output that exists is complete: outputs are written
+to a temporary, flushed and renamed, and the temporaries a killed run left are
+removed. So after a crash or a Ctrl-C, the same command with --resume runs
+the jobs whose outputs are missing and skips the rest.
 """
 
 from __future__ import annotations
 
-import concurrent.futures
 import csv
 import json
-import multiprocessing
 import os
+import signal
 import sys
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from . import _common as c
 from . import need
-from ._io import ToolError, read_mipmap, write_image
+from ._dask import DaskRun, connect
+from ._io import ToolError, ToolErrors, check_writable, remove_stale_temporaries
+from ._jobs import Group, Job, Options, run_group, run_jobs  # noqa: F401 (run_group: the tasks' function)
+from ._pool import LocalPool
+from ._report import Report
 
-tqdm = need("tqdm").tqdm
+need("tqdm")
 
+#: Seconds a local worker may go without finishing a job before it is killed (--timeout's default): ten
+#: times the longest job measured (a 16k x 16k float source, read and warped once) on one slow core.
+TIMEOUT = 600
 
-@dataclass
-class Job:
-    output: str
-    homography: list[float]  # 9 numbers, row by row
-    size: tuple[int, int]    # (0, 0): the input's size
-
-
-@dataclass
-class Options:
-    filter: str = "gaussian"
-    texels: int = 32
-    border: str = "constant"
-    value: tuple = (0.0, 0.0, 0.0, 0.0)
-    depth: str | None = None
-
-
-@dataclass
-class Group:
-    """The jobs of one source: its pyramid is made once for all of them."""
-    input: str
-    jobs: list[Job] = field(default_factory=list)
-
-
-def run_group(group: Group, options: Options) -> list[tuple[str, str | None]]:
-    """Runs the jobs of one source; returns (output, error message or None) for each.
-    A top-level function, so that process pools and Dask can ship it."""
-    try:
-        pyramid, source, _, fmt = read_mipmap(group.input)
-    except (ToolError, ValueError, OSError) as e:
-        return [(job.output, f"{group.input}: {e}") for job in group.jobs]
-    results = []
-    for job in group.jobs:
-        try:
-            M = np.array(job.homography, dtype=np.float64).reshape(3, 3)
-            size = job.size if job.size != (0, 0) else (source.shape[1], source.shape[0])
-            result = c.warp(pyramid, source, M, size, options.filter, options.texels, options.border, options.value)
-            write_image(job.output, result, options.depth or fmt)
-            results.append((job.output, None))
-        except (ToolError, ValueError, OSError) as e:
-            results.append((job.output, " ".join(str(e).split())))
-    return results
+#: At most this many of the checks' errors are listed; the count of the rest follows.
+MAX_ERRORS = 10
 
 
 def _homography(record: dict, where: str) -> list[float]:
@@ -112,60 +82,124 @@ def read_list(path: str) -> list[dict]:
     return records
 
 
-def check_outputs(groups: list[Group], overwrite: bool) -> None:
-    """Raises unless every job writes a file of its own that is no input, and
-    that does not exist yet unless `overwrite`."""
+class _Checks:
+    """Collects the errors of one pass of checks, to report them all at once."""
+
+    def __init__(self):
+        self.errors: list[str] = []
+
+    def __call__(self, check, *args):
+        """check(*args), or None with its ToolError collected."""
+        try:
+            return check(*args)
+        except ToolError as e:
+            self.errors.append(str(e))
+            return None
+
+    def raise_any(self) -> None:
+        if self.errors:
+            shown = self.errors[:MAX_ERRORS]
+            if len(self.errors) > MAX_ERRORS:
+                shown.append(f"and {len(self.errors) - MAX_ERRORS} more errors")
+            raise ToolErrors(shown)
+
+
+def check_outputs(groups: list[Group], overwrite: bool, resume: bool, checks: _Checks) -> None:
+    """Collects an error unless every job writes a file of its own that is no
+    input, into a folder that takes it, and that does not exist yet (unless
+    `overwrite` or `resume`)."""
     inputs = {os.path.realpath(g.input) for g in groups}
     writers: dict[str, str] = {}
+    folders: set[tuple[str, str]] = set()
     for g in groups:
         for job in g.jobs:
             target = os.path.realpath(job.output)
             if target in writers:
-                raise ToolError(f"'{writers[target]}' and '{g.input}' would both be written to '{job.output}': "
-                                "give the jobs outputs of their own (a --list with 'output')")
+                checks.errors.append(f"'{writers[target]}' and '{g.input}' would both be written to '{job.output}': "
+                                     "give the jobs outputs of their own (a --list with 'output')")
             writers[target] = g.input
             if target in inputs:
-                raise ToolError(f"the output '{job.output}' is an input: mipwarp-batch never overwrites its inputs")
+                checks.errors.append(f"the output '{job.output}' is an input: mipwarp-batch never overwrites its "
+                                     "inputs")
+            where = (os.path.dirname(job.output) or ".", os.path.splitext(job.output)[1].lower())
+            if where not in folders:  # one check per folder and format: the same answer for all its files
+                folders.add(where)
+                checks(check_writable, job.output)
     existing = [job.output for g in groups for job in g.jobs if os.path.lexists(job.output)]
-    if existing and not overwrite:
+    if existing and not overwrite and not resume:
         more = f" (and {len(existing) - 1} more)" if len(existing) > 1 else ""
-        raise ToolError(f"the output '{existing[0]}'{more} exists: give --overwrite to replace it")
+        checks.errors.append(f"the output '{existing[0]}'{more} exists: give --overwrite to replace it, or --resume "
+                             "to keep it and run the jobs whose outputs are missing")
+
+
+def _check_options(a, checks: _Checks) -> None:
+    if a.jobs is not None and a.jobs < 1:
+        checks.errors.append(f"--jobs {a.jobs}: give at least 1 worker process")
+    if a.timeout is not None and not a.timeout >= 0:
+        checks.errors.append(f"--timeout {a.timeout:g}: give seconds, or 0 for no timeout")
+    if a.overwrite and a.resume:
+        checks.errors.append("--overwrite and --resume contradict: --overwrite redoes every job, --resume keeps "
+                             "the outputs that exist")
+    if a.outdir is not None and not os.path.isdir(a.outdir):
+        checks.errors.append(f"the output folder '{a.outdir}' does not exist")
+    if a.log is not None:
+        folder = os.path.dirname(a.log) or "."
+        if not os.path.isdir(folder) or not os.access(folder, os.W_OK) or os.path.isdir(a.log):
+            checks.errors.append(f"cannot write the log '{a.log}': its folder '{folder}' does not exist or is not "
+                                 "writable")
+
+
+def _records(a, checks: _Checks) -> list[dict]:
+    if a.list:
+        if a.inputs or a.homography:
+            checks.errors.append("give --list, or images with --homography, not both")
+        records = checks(read_list, a.list) or []
+        if not records and not checks.errors:
+            checks.errors.append(f"the job list '{a.list}' holds no jobs")
+        return records
+    if a.homography is None:
+        checks.errors.append("give --homography or --list (see --help)")
+    if not a.inputs:
+        checks.errors.append("no input images: give them before --homography, or a --list (see --help)")
+    return [{"input": name, "homography": (a.homography or "").replace(",", " ")} for name in a.inputs]
 
 
 def plan(args) -> list[Group]:
-    """The groups of jobs, one per source, in the order the sources first appear."""
-    default_size = c.parse_size(args.size) if args.size else (0, 0)
-    if args.list:
-        records = read_list(args.list)
-        if not records:
-            raise ToolError(f"the job list '{args.list}' holds no jobs")
-    else:
-        if args.homography is None:
-            raise ToolError("give --homography or --list (see --help)")
-        if not args.inputs:
-            raise ToolError("no input images: give them before --homography, or a --list (see --help)")
-        records = [{"input": name, "homography": args.homography.replace(",", " ")} for name in args.inputs]
+    """The groups of jobs, one per source, in the order the sources first
+    appear, after every check of the command line and the job list: a
+    ToolErrors lists each one that failed."""
+    checks = _Checks()
+    _check_options(args, checks)
+    default_size = checks(c.parse_size, args.size) or (0, 0) if args.size else (0, 0)
+    checks(c.border_value, args.border_value)
     groups: dict[str, Group] = {}
-    for i, record in enumerate(records):
-        where = f"job {i + 1}"
-        if not record.get("input"):
-            raise ToolError(f"{where}: no input")
-        source = str(record["input"])
+    for i, record in enumerate(_records(args, checks)):
+        source = str(record.get("input") or "")
+        where = f"job {i + 1}" + (f" ({source})" if source else "")
+        if not source:
+            checks.errors.append(f"{where}: no input")
         if not record.get("output") and not args.outdir:
-            raise ToolError(f"{where}: no output, and no --outdir")
-        output = str(record.get("output") or os.path.join(args.outdir, os.path.basename(source)))
-        size = c.parse_size(str(record["size"])) if record.get("size") else default_size
-        groups.setdefault(source, Group(source)).jobs.append(Job(output, _homography(record, where), size))
-    check_outputs(list(groups.values()), args.overwrite)
+            checks.errors.append(f"{where}: no output: give the job an 'output'" if args.list else
+                                 f"{where}: no output: give --outdir, the folder of the outputs")
+        output = str(record.get("output") or os.path.join(args.outdir or "", os.path.basename(source)))
+        size = checks(c.parse_size, str(record["size"])) if record.get("size") else default_size
+        homography = checks(_homography, record, where)
+        if source and homography is not None and size is not None:
+            groups.setdefault(source, Group(source)).jobs.append(Job(output, homography, size))
+    if not checks.errors:  # outputs only of a list that parsed: else they add noise to the real errors
+        check_outputs(list(groups.values()), args.overwrite, args.resume, checks)
+    checks.raise_any()
     return list(groups.values())
 
 
 def parser() -> c.Parser:
     p = c.Parser(prog="mipwarp-batch", description=__doc__.split("\n\n")[0].replace("\n", " "),
                  example="photos/*.jpg --homography 0.5,0.1,2,-0.05,0.6,1,0.001,0.002,1 --outdir out --size 640x480",
-                 epilog="Job lists: " + " ".join(__doc__.split("\n\n")[2].split()))
+                 epilog="Job lists: " + " ".join(__doc__.split("\n\n")[2].split()) +
+                        "\n\nAfter a failure: " + " ".join(__doc__.split("\n\n")[3].split()))
     p.add_argument("inputs", nargs="*", metavar="INPUT", help="images to warp with --homography")
-    p.add_argument("--homography", metavar="H", help="h00,h01,...,h22: one homography (source to destination) for all")
+    p.add_argument("--homography", metavar="H",
+                   help="h00,h01,...,h22: one homography (source to destination) for all")
     p.add_argument("--list", metavar="FILE", help="a JSON or CSV job list, one homography per job")
     p.add_argument("--outdir", metavar="DIR", help="folder of the outputs the list does not name")
     p.add_argument("--size", metavar="WxH", help="output size (default: each input's)")
@@ -176,103 +210,79 @@ def parser() -> c.Parser:
                    help="local worker processes; default %(default)s (the CPUs here)")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run on the Dask distributed cluster whose scheduler is at ADDRESS (tcp://host:8786)")
+    p.add_argument("--timeout", type=float, default=TIMEOUT, metavar="S",
+                   help="seconds a job may run (locally) or the cluster may go without finishing one (Dask) "
+                        "before the job is counted lost; 0 for none; default %(default)s")
     p.add_argument("--overwrite", action="store_true", help="replace outputs that exist (never an input)")
+    p.add_argument("--resume", action="store_true",
+                   help="skip the jobs whose outputs exist (complete by construction) and run the rest")
+    p.add_argument("--log", metavar="FILE",
+                   help="write a JSON line per job (input, output, status, error, seconds) to FILE")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     return p
 
 
-def _local(groups, options, jobs):
-    """(group, results) as each group finishes, from a local process pool.
-    Workers are spawned, not forked: a fork of a process whose OpenCV or
-    OpenImageIO threads hold a lock would deadlock."""
-    spawn = multiprocessing.get_context("spawn")
-    with concurrent.futures.ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=spawn) as pool:
-        futures = {pool.submit(run_group, g, options): g for g in groups}
-        for future in concurrent.futures.as_completed(futures):
-            yield futures[future], future.result()
+class Stopped(Exception):
+    """SIGINT or SIGTERM arrived: the run stops."""
+
+    def __init__(self, signum: int):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
 
 
-#: Seconds to wait for the Dask scheduler to answer, and for a first worker.
-CONNECT_TIMEOUT = 10
+def _stop(signum, frame):
+    for s in (signal.SIGINT, signal.SIGTERM):  # once: the cleanup that follows is not interrupted
+        signal.signal(s, signal.SIG_IGN)
+    raise Stopped(signum)
 
 
-def _connect(address: str, quiet: bool):
-    """A Client of the Dask scheduler at `address` whose workers can run the
-    jobs, or a ToolError within about CONNECT_TIMEOUT seconds."""
-    Client = need("distributed").Client
-
-    if not quiet:
-        print(f"mipwarp-batch: connecting to the Dask scheduler at {address} ...", file=sys.stderr, flush=True)
+def _run(a, runner, options: Options, groups: list[Group], report: Report) -> int:
+    """Runs the groups on `runner`, a LocalPool or a DaskRun; the exit code."""
+    handlers = {s: signal.signal(s, _stop) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
-        client = Client(address, timeout=CONNECT_TIMEOUT)
-    except (OSError, TimeoutError) as e:
-        raise ToolError(f"cannot connect to the Dask scheduler at {address}: {e}") from None
-    try:
-        try:
-            client.wait_for_workers(1, timeout=CONNECT_TIMEOUT)
-        except TimeoutError:
-            raise ToolError(f"the Dask scheduler at {address} has no workers (waited {CONNECT_TIMEOUT} s)") from None
-
-        def missing():  # runs on each worker: a nested function travels by value, not by its module's name
+        with runner:
             try:
-                import mipwarp.tools.batch  # noqa: F401
-            except ImportError as e:  # the package that is missing, not the module that needed it
-                return e.name.partition(".")[0] if e.name else str(e)
-            except SystemExit as e:  # need()'s MissingDependency, by a builtin name: nothing of mipwarp's travels
-                return getattr(e, "package", str(e))
-            return None
-
-        lacking = {worker: name for worker, name in client.run(missing).items() if name}
-        if lacking:
-            workers = sorted(lacking)
-            where = (f"the Dask worker {workers[0]}" if len(workers) == 1 else
-                     f"{len(workers)} Dask workers ({', '.join(workers)})")
-            raise ToolError(f"{where} of the scheduler at {address} cannot import "
-                            f"{', '.join(sorted(set(lacking.values())))}: install mipwarp (with OpenImageIO) there")
-    except BaseException:
-        client.close()
-        raise
-    return client
-
-
-def _dask(groups, options, client):
-    """(group, results) as each group finishes, from a Dask distributed cluster."""
-    from distributed import as_completed
-
-    futures = {client.submit(run_group, g, options, pure=False): g for g in groups}
-    for future in as_completed(futures):
-        try:
-            results = future.result()
-        except Exception as e:  # a worker that joined after the check, or one that died
-            raise ToolError(f"a Dask worker failed on '{futures[future].input}': {type(e).__name__}: "
-                            f"{' '.join(str(e).split())}") from None
-        yield futures[future], results
-
-
-def _report(groups, finished, quiet: bool) -> int:
-    """Counts the results as they come, reports the failures; the exit code."""
-    failures = []
-    with tqdm(total=sum(len(g.jobs) for g in groups), unit="image", disable=quiet, file=sys.stderr) as bar:
-        for _, results in finished:
-            failures += [(out, err) for out, err in results if err]
-            bar.update(len(results))
-    for out, err in failures:
-        print(f"mipwarp-batch: failed: {out}: {err}", file=sys.stderr)
-    done = sum(len(g.jobs) for g in groups) - len(failures)
-    print(f"{done} written, {len(failures)} failed, from {len(groups)} sources")
-    return 1 if failures else 0
+                for result in runner.results(options, groups):
+                    report.add(result)
+            except Stopped as stop:
+                abandoned = runner.abandoned()
+                raise stop
+    except Stopped as stop:
+        report.close()
+        remove_stale_temporaries([out for _, out in report.jobs])  # the abandoned jobs' temporaries
+        report.stopped(str(stop), abandoned)
+        return 128 + stop.signum
+    finally:
+        for s, h in handlers.items():
+            signal.signal(s, h)
+    report.close()
+    remove_stale_temporaries([out for _, out in report.jobs])  # a lost worker's temporaries
+    return report.finish(a.resume)
 
 
 def batch(argv: list[str] | None) -> int:
     a = parser().parse_args(argv)
-    if a.outdir and not os.path.isdir(a.outdir):
-        raise ToolError(f"the output folder '{a.outdir}' does not exist")
-    options = Options(a.filter, a.texels, a.border, c.border_value(a.border_value), c.DEPTHS[a.depth])
     groups = plan(a)
+    options = Options(a.filter, a.texels, a.border, c.border_value(a.border_value), c.DEPTHS[a.depth])
+    timeout = a.timeout or None
     if not a.scheduler:
-        return _report(groups, _local(groups, options, a.jobs), a.quiet)
-    with _connect(a.scheduler, a.quiet) as client:
-        return _report(groups, _dask(groups, options, client), a.quiet)
+        return _start(a, LocalPool(run_jobs, a.jobs, timeout), options, groups)
+    with connect(a.scheduler, a.quiet) as client:
+        return _start(a, DaskRun(client, timeout), options, groups)
+
+
+def _start(a, runner, options: Options, groups: list[Group]) -> int:
+    """Removes what a killed run left, skips the jobs --resume keeps, runs the rest."""
+    report = Report([(g.input, j.output) for g in groups for j in g.jobs], len(groups), a.log, a.quiet)
+    remove_stale_temporaries([out for _, out in report.jobs])
+    if a.resume:
+        for g in groups:
+            for job in g.jobs:
+                if os.path.lexists(job.output):
+                    report.skip(g.input, job.output)
+        groups = [Group(g.input, [j for j in g.jobs if not os.path.lexists(j.output)]) for g in groups]
+        groups = [g for g in groups if g.jobs]
+    return _run(a, runner, options, groups, report)
 
 
 def main(argv: list[str] | None = None) -> int:

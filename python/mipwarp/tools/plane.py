@@ -13,7 +13,7 @@ import numpy as np
 
 from . import _common as c
 from . import need
-from ._io import ToolError, check_writable, read_mipmap, write_image
+from ._io import ToolError, read_mipmap, write_image
 
 cv2 = need("cv2")
 
@@ -94,6 +94,7 @@ def parser() -> c.Parser:
                    help="horizontal field of view in degrees; default %(default)s")
     c.add_filter(p, montage=True)
     c.add_common_tail(p, "TEXTURE")
+    c.add_overwrite(p, "TEXTURE")
     return p
 
 
@@ -103,7 +104,7 @@ def plane(argv: list[str] | None) -> int:
     if 0 in size:
         raise ToolError("--size needs both sides, e.g. 640x400")
     chosen = list(c.FILTERS) if a.filter == "all" else [a.filter]
-    check_writable(a.output)
+    c.prepare_output(a.output, a.texture, a.overwrite)
 
     pyramid, source, levels, fmt = read_mipmap(a.texture)
     th, tw, ch = source.shape
@@ -120,7 +121,7 @@ def plane(argv: list[str] | None) -> int:
     out_fmt = c.DEPTHS[a.depth] or fmt
     write_image(a.output, result, out_fmt)
 
-    print(f"texture {a.texture}: {tw}x{th}, {ch} channels, {fmt}, {levels} MIP levels in the file\n"
+    c.say(f"texture {a.texture}: {tw}x{th}, {ch} channels, {fmt}, {levels} MIP levels in the file\n"
           f"output  {a.output}: {result.shape[1]}x{result.shape[0]}, {out_fmt}\n"
           f"camera  height {a.height:g}, pitch {a.pitch:g}, yaw {a.yaw:g}, fov {a.fov:g}\n"
           f"homography (texture to output pixels):\n{c.format_matrix(M)}\n"

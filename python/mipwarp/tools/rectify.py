@@ -11,7 +11,7 @@ import time
 
 
 from . import _common as c
-from ._io import ToolError, check_writable, read_mipmap, write_image
+from ._io import ToolError, read_mipmap, write_image
 
 
 def corners_from_json(path: str) -> str:
@@ -39,6 +39,7 @@ def parser() -> c.Parser:
     c.add_filter(p)
     c.add_border(p, "INPUT")
     c.add_common_tail(p, "INPUT")
+    c.add_overwrite(p, "INPUT")
     return p
 
 
@@ -47,7 +48,7 @@ def rectify(argv: list[str] | None) -> int:
     corners = c.parse_corners(corners_from_json(a.corners) if os.path.isfile(a.corners) else a.corners)
     requested = c.parse_size(a.size) if a.size else (0, 0)
     value = c.border_value(a.border_value)
-    check_writable(a.output)
+    c.prepare_output(a.output, a.input, a.overwrite)
 
     start = time.perf_counter()
     pyramid, source, levels, fmt = read_mipmap(a.input)
@@ -61,7 +62,7 @@ def rectify(argv: list[str] | None) -> int:
     written = time.perf_counter()
 
     h, w, ch = source.shape
-    print(f"input   {a.input}: {w}x{h}, {ch} channels, {fmt}, {levels} MIP levels in the file\n"
+    c.say(f"input   {a.input}: {w}x{h}, {ch} channels, {fmt}, {levels} MIP levels in the file\n"
           f"output  {a.output}: {size[0]}x{size[1]}, {out_fmt}\n"
           f"filter  {a.filter} (texels {a.texels})\n"
           f"homography (input to output pixels):\n{c.format_matrix(M)}\n"
