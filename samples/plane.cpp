@@ -35,7 +35,7 @@ int plane(int argc, const char** argv) {
     OIIO::ArgParse ap;
     startCommandLine(ap, "mipwarp_plane", "a texture tiled on an infinite ground plane, filtered by mipwarp",
                      "TEXTURE OUTPUT [options]",
-                     "texture.png plane.png --size 960x300 --height 40 --pitch 8 --filter all", files);
+                     "texture.png plane.png --size 480x300 --height 0.2 --pitch 12 --yaw 25 --filter all", files);
     ap.arg("--size WxH").help("output size of each view").defaultval("640x400");
     ap.arg("--height H").help("camera height above the plane, in texture widths").defaultval(camera.height);
     ap.arg("--pitch DEG").help("degrees the camera looks below the horizon, in (0, 90]").defaultval(camera.pitch);

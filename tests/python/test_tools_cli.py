@@ -6,6 +6,7 @@ import argparse
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 import mipwarp
@@ -52,3 +53,19 @@ def test_a_missing_optional_dependency_is_one_line_naming_the_extra(tmp_path, pr
     r = run_tool(prog, [a.format(d=tmp_path) for a in argv], before=f"sys.modules[{module!r}] = None")
     assert r.returncode == 1
     assert r.stderr.count("\n") == 1 and f"pip install 'mipwarp[{extra}]'" in r.stderr, r.stderr
+
+
+def test_the_plane_example_shows_a_plane(tmp_path):
+    # A checker of 16-texel squares: where the plane is seen, the panel's lower
+    # rows alternate; a camera so far that every footprint covers many squares
+    # (the example once had --height 40) renders them a flat mean grey.
+    from mipwarp.tools import _io
+    checker = ((np.indices((128, 128)).sum(axis=0) // 16 % 2) * 255).astype(np.uint8)
+    _io.write_image(str(tmp_path / "texture.png"), np.repeat(checker[..., None], 3, axis=2))
+    example = plane.parser().format_help().split("example:")[1].split()[1:]
+    argv = [str(tmp_path / a) if a.endswith(".png") else a for a in example]
+    assert plane.main(argv) == 0
+    image, _ = _io.read_image(str(tmp_path / "plane.png"))
+    width = int(example[example.index("--size") + 1].split("x")[0])
+    gaussian = image[image.shape[0] // 2:, :width].astype(float)
+    assert gaussian.std() > 40, gaussian.std()  # a checker's grey levels spread: 0 to 255, std 127
