@@ -74,12 +74,12 @@ int plane(int argc, const char** argv) {
         if (chosen.size() > 1) label(panel, chosen[i].name);
     }
     const OIIO::TypeDesc outFormat = depth == OIIO::TypeUnknown ? fileFormat : depth;
-    cv::mipwarp::io::writeImage(output, result, outFormat);
+    const std::string held = formatWritten(outFormat, cv::mipwarp::io::writeImage(output, result, outFormat));
 
     const cv::Mat& src = pyramid.level(0);
     std::cout << "texture " << input << ": " << src.cols << "x" << src.rows << ", " << src.channels() << " channels, "
-              << fileFormat.c_str() << ", " << pyramid.levels() << " MIP levels\n"
-              << "output  " << output << ": " << result.cols << "x" << result.rows << ", " << outFormat.c_str() << "\n"
+              << fileFormat.c_str() << ", " << mipLevelsInFile(input) << "\n"
+              << "output  " << output << ": " << result.cols << "x" << result.rows << ", " << held << "\n"
               << cv::format("camera  height %g, pitch %g, yaw %g, fov %g\n", camera.height, camera.pitch, camera.yaw,
                             camera.fov)
               << "homography (texture to output pixels):\n" << formatMatrix(M) << "time   " << times << "\n";

@@ -68,14 +68,14 @@ int rectify(int argc, const char** argv) {
     const cv::Mat result = warp(pyramid, M, dsize, options);
     const auto warped = std::chrono::steady_clock::now();
     const OIIO::TypeDesc outFormat = depth == OIIO::TypeUnknown ? fileFormat : depth;
-    cv::mipwarp::io::writeImage(output, result, outFormat);
+    const std::string held = formatWritten(outFormat, cv::mipwarp::io::writeImage(output, result, outFormat));
     const auto written = std::chrono::steady_clock::now();
 
     const auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
     const cv::Mat& src = pyramid.level(0);
     std::cout << "input   " << input << ": " << src.cols << "x" << src.rows << ", " << src.channels() << " channels, "
-              << fileFormat.c_str() << ", " << pyramid.levels() << " MIP levels\n"
-              << "output  " << output << ": " << dsize.width << "x" << dsize.height << ", " << outFormat.c_str()
+              << fileFormat.c_str() << ", " << mipLevelsInFile(input) << "\n"
+              << "output  " << output << ": " << dsize.width << "x" << dsize.height << ", " << held
               << "\nfilter  " << options.filter.name << " (texels " << options.texels << ")\n"
               << "homography (input to output pixels):\n" << formatMatrix(M)
               << cv::format("time    read and pyramid %.1f ms, warp %.1f ms, write %.1f ms\n", ms(start, read), ms(read, warped),

@@ -3,6 +3,7 @@
 #include "tools.hpp"
 
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -223,7 +224,19 @@ void prepareOutput(const std::string& output, const std::string& input, bool ove
     cv::mipwarp::io::removeStaleTemporaries(output);
 }
 
+std::string mipLevelsInFile(const std::string& path) {
+    const int n = cv::mipwarp::io::mipLevels(path);
+    return std::to_string(n) + (n == 1 ? " MIP level" : " MIP levels") + " in the file";
+}
+
+std::string formatWritten(OIIO::TypeDesc asked, OIIO::TypeDesc held) {
+    return held == asked ? held.c_str() : std::string(held.c_str()) + " (the file format cannot hold " + asked.c_str() + ")";
+}
+
 int runTool(const char* tool, const std::function<int()>& body) {
+    // A reader that left (`| head`) is no failure: the report's lines then go
+    // nowhere, rather than SIGPIPE ending the tool after its work is done.
+    std::signal(SIGPIPE, SIG_IGN);
     try {
         return body();
     } catch (const cv::Exception& e) {

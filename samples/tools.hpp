@@ -115,6 +115,11 @@ run left for it. Call it before any work.
 */
 void prepareOutput(const std::string& output, const std::string& input, bool overwrite);
 
+//! The report's words for the MIP levels the file `path` holds, as the Python twins print them.
+std::string mipLevelsInFile(const std::string& path);
+//! The output's format for the report, saying so where the file format could not hold the one asked for.
+std::string formatWritten(OIIO::TypeDesc asked, OIIO::TypeDesc held);
+
 //! Runs a tool's body: a cv::Exception or std::exception becomes
 //! "tool: error: message" on one line of stderr and exit code 1.
 int runTool(const char* tool, const std::function<int()>& body);

@@ -3,6 +3,7 @@ and every default, --version, and one line naming the extra to install when a
 tool's optional dependency is missing."""
 
 import argparse
+import os
 import subprocess
 import sys
 
@@ -69,3 +70,51 @@ def test_the_plane_example_shows_a_plane(tmp_path):
     width = int(example[example.index("--size") + 1].split("x")[0])
     gaussian = image[image.shape[0] // 2:, :width].astype(float)
     assert gaussian.std() > 40, gaussian.std()  # a checker's grey levels spread: 0 to 255, std 127
+
+
+def test_a_value_may_start_with_a_minus_sign_or_join_its_option(tmp_path):
+    h = "-1,0,31,0,1,0,0,0,1"  # a mirror: starts with a minus sign
+    for argv in (["in.png", "--homography", h], ["in.png", f"--homography={h}"]):
+        assert batch.parser().parse_args(argv).homography == h
+    corners = "-1,0,30,1,29,20,1,21"
+    for argv in (["in.png", "out.png", "--corners", corners], ["in.png", "out.png", f"--corners={corners}"]):
+        assert rectify.parser().parse_args(argv).corners == corners
+
+
+def test_batch_reports_every_check_that_fails_before_any_work(tmp_path, capsys):
+    from mipwarp.tools import _io
+    _io.write_image(str(tmp_path / "a.png"), np.zeros((4, 4, 3), np.uint8))
+    jobs = [{"input": str(tmp_path / "a.png"), "output": str(tmp_path / "nowhere" / "x.png"),
+             "homography": [1, 0, 0, 0, 1, 0, 0, 0, 1]},
+            {"input": str(tmp_path / "a.png"), "homography": [1, 2]}]
+    (tmp_path / "jobs.json").write_text(__import__("json").dumps(jobs))
+    assert batch.main(["--list", str(tmp_path / "jobs.json"), "--jobs", "0", "--quiet"]) == 1
+    err = capsys.readouterr().err.splitlines()
+    assert err == ["mipwarp-batch: error: --jobs 0: give at least 1 worker process",
+                   f"mipwarp-batch: error: job 2 ({tmp_path / 'a.png'}): no output: give the job an 'output'",
+                   f"mipwarp-batch: error: job 2 ({tmp_path / 'a.png'}): the homography needs 9 numbers, got 2"]
+    # The list's other faults fixed, the missing folder is found before any work, too.
+    jobs[1]["output"], jobs[1]["homography"] = str(tmp_path / "y.png"), jobs[0]["homography"]
+    (tmp_path / "jobs.json").write_text(__import__("json").dumps(jobs))
+    assert batch.main(["--list", str(tmp_path / "jobs.json"), "--quiet"]) == 1
+    assert capsys.readouterr().err == (f"mipwarp-batch: error: cannot write '{tmp_path / 'nowhere' / 'x.png'}': "
+                                       f"folder '{tmp_path / 'nowhere'}' does not exist\n")
+    assert sorted(os.listdir(tmp_path)) == ["a.png", "jobs.json"]
+
+
+def test_the_report_says_what_was_written_and_a_reader_that_leaves_is_no_error(tmp_path):
+    from mipwarp.tools import _io
+    _io.write_image(str(tmp_path / "in.png"), np.zeros((24, 32, 3), np.uint8))
+    code = ("import sys; from mipwarp.tools.rectify import main; "
+            f"sys.exit(main({[str(tmp_path / 'in.png'), str(tmp_path / 'out.jpg'), '--corners', '0,0,31,0,31,23,0,23', '--depth', 'float']!r}))")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert "3 channels, uint8, 1 MIP level in the file\n" in r.stdout
+    assert "out.jpg: 31x23, uint8 (the file format cannot hold float)\n" in r.stdout
+    # `| head -0`: the reader is gone before the report; the file is written, the exit code 0, stderr quiet.
+    reader = subprocess.Popen([sys.executable, "-c", code.replace("out.jpg", "piped.png")], stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True)
+    reader.stdout.close()
+    assert reader.wait(timeout=120) == 0
+    assert reader.stderr.read() == ""
+    assert os.path.exists(tmp_path / "piped.png")

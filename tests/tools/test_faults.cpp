@@ -96,6 +96,16 @@ TEST_F(Faults, AnOptionsValueMayJoinItWithAnEqualsSignAndStartWithAMinus) {
     EXPECT_EQ(maxDifference(io::readImage(path("a.png")), io::readImage(path("b.png"))), 0.0);
 }
 
+// The twins' reports agree: the levels the file holds (not the pyramid's), and
+// the format the output holds where the file format cannot hold --depth.
+TEST_F(Faults, TheReportSaysTheLevelsInTheFileAndTheFormatWritten) {
+    io::writeImage(path("in.png"), pattern({32, 24}, CV_8UC3));
+    const Outcome r = run(MIPWARP_RECTIFY, path("in.png") + " " + path("out.jpg") + kCorners + " --depth float", dir_);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("3 channels, uint8, 1 MIP level in the file\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("out.jpg: 29x20, uint8 (the file format cannot hold float)\n"), std::string::npos) << r.out;
+}
+
 // A disk that fills: a tmpfs of two pages in a mount namespace of the test's
 // own (root only, as .ci/wheel-test.sh hides libraries), one page taken.
 TEST_F(Faults, AFullDiskFailsTheWriteAndLeavesNothing) {

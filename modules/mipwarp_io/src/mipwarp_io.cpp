@@ -77,12 +77,13 @@ bool flushToDisk(const fs::path& path, std::error_code& ec) {
 }
 
 // Empty unless the file just written decodes whole, to the size written; else
-// why not. Writers do not all report a failed write: OpenImageIO's PNG writer
+// why not. `held` receives the format the file holds. Writers do not all report a failed write: OpenImageIO's PNG writer
 // closes without an error after the disk filled, leaving an empty or short file.
-std::string readsBack(const fs::path& temporary, const fs::path& folder, const Mat& image) {
+std::string readsBack(const fs::path& temporary, const fs::path& folder, const Mat& image, OIIO::TypeDesc& held) {
     std::string why;
     try {
         auto in = openInput(temporary.string());
+        held = in->spec().format;
         const Mat back = readLevel(*in, temporary.string(), 0);
         if (back.size() != image.size() || back.channels() != image.channels())
             why = cv::format("it reads back as %dx%dx%d", back.cols, back.rows, back.channels());
@@ -218,7 +219,7 @@ std::vector<std::string> removeStaleTemporaries(const std::string& path) {
     return removed;
 }
 
-void writeImage(const std::string& path, const Mat& image, OIIO::TypeDesc format) {
+OIIO::TypeDesc writeImage(const std::string& path, const Mat& image, OIIO::TypeDesc format) {
     checkWritable(path);
     const fs::path target(path);
     const fs::path temporary = temporaryPath(target, (long)getpid());
@@ -229,6 +230,7 @@ void writeImage(const std::string& path, const Mat& image, OIIO::TypeDesc format
         spec.alpha_channel = 1;
     }
     auto out = OIIO::ImageOutput::create(path);
+    OIIO::TypeDesc held;
     bool ok = out && out->open(temporary.string(), spec);
     ok = ok && out->write_image(formatOf(image.depth()), image.data, (OIIO::stride_t)image.elemSize(),
                                 (OIIO::stride_t)image.step[0]);
@@ -239,7 +241,7 @@ void writeImage(const std::string& path, const Mat& image, OIIO::TypeDesc format
     // system allocates late) and the folder after it, so that an output that
     // exists is complete even after a crash of the machine.
     if (ok) {
-        why = readsBack(temporary, target.parent_path(), image);
+        why = readsBack(temporary, target.parent_path(), image, held);
         ok = why.empty();
     }
     std::error_code ec;
@@ -248,7 +250,7 @@ void writeImage(const std::string& path, const Mat& image, OIIO::TypeDesc format
     if (ok && !ec) {
         std::error_code folder; // the rename's own durability, at best: the file is complete either way
         flushToDisk(target.parent_path(), folder);
-        return;
+        return held;
     }
     if (ec) why = ec.message();
     std::error_code ignored;

@@ -202,6 +202,16 @@ def format_matrix(M: np.ndarray) -> str:
     return "\n".join("  [" + " ".join(f"{v:14.8g}" for v in row) + "]" for row in M)
 
 
+def mip_levels(n: int) -> str:
+    """The report's words for the levels a file holds, as the C++ twins print them."""
+    return f"{n} MIP level{'' if n == 1 else 's'} in the file"
+
+
+def written_format(asked: str, held: str) -> str:
+    """The output's format for the report, saying so where the file format could not hold the one asked for."""
+    return held if held == asked else f"{held} (the file format cannot hold {asked})"
+
+
 def say(text: str) -> None:
     """Prints a line of a tool's report on stdout. A reader that left (`| head`)
     is no failure: the work is done, the rest of the report goes nowhere."""

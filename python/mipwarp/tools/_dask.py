@@ -29,7 +29,8 @@ from ._jobs import Group, JobResult, Options, run_group
 #: Seconds to wait for the Dask scheduler to answer, for a first worker, and for the workers' import check.
 CONNECT_TIMEOUT = 10
 
-#: Seconds between looks at the run's futures: how soon a stop signal or the timeout is noticed.
+#: Seconds between looks at the run's futures when none has finished: how soon the timeout is noticed
+#: (a stop signal interrupts the wait at once).
 POLL = 0.2
 
 
@@ -99,16 +100,19 @@ class DaskRun:
         return None
 
     def results(self, options: Options, groups: list[Group]) -> Iterator[JobResult]:
-        from distributed import TimeoutError as DaskTimeout, wait
+        from distributed import as_completed
 
         self.pending = {self.client.submit(run_group, g, options, pure=False, retries=1): g for g in groups}
+        finished = as_completed(list(self.pending))  # incremental: no pass over every pending future per result
         last = time.monotonic()
         while self.pending:
-            try:
-                done, _ = wait(list(self.pending), timeout=POLL, return_when="FIRST_COMPLETED")
-            except (TimeoutError, DaskTimeout):
-                done = ()
-            for future in done:
+            if not finished.has_ready():
+                if self.timeout is not None and time.monotonic() - last >= self.timeout:
+                    yield from self._give_up()
+                    return
+                time.sleep(POLL)  # a stop signal interrupts it
+                continue
+            for future in finished.next_batch(block=False):
                 group = self.pending.pop(future)
                 last = time.monotonic()
                 try:
@@ -117,11 +121,12 @@ class DaskRun:
                     why = f"{type(e).__name__}: {' '.join(str(e).split())}"
                     for job in group.jobs:
                         yield JobResult(group.input, job.output, f"{group.input}: on the Dask cluster: {why}", 0.0)
-            if self.timeout is not None and self.pending and time.monotonic() - last >= self.timeout:
-                stuck = self.pending
-                self.client.cancel(list(stuck))
-                self.pending = {}
-                for group in stuck.values():
-                    for job in group.jobs:
-                        yield JobResult(group.input, job.output, f"{group.input}: no job ended on the Dask cluster "
-                                        f"for {self.timeout:g} s (--timeout): cancelled", 0.0)
+
+    def _give_up(self) -> Iterator[JobResult]:
+        """Fails and cancels the pending jobs of a run in which none ended for `timeout` seconds."""
+        stuck, self.pending = self.pending, {}
+        self.client.cancel(list(stuck))
+        for group in stuck.values():
+            for job in group.jobs:
+                yield JobResult(group.input, job.output, f"{group.input}: no job ended on the Dask cluster for "
+                                f"{self.timeout:g} s (--timeout): cancelled", 0.0)

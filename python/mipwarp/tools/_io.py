@@ -201,10 +201,12 @@ def _flush_to_disk(path: str) -> None:
         os.close(fd)
 
 
-def write_image(path: str, image: np.ndarray, fmt: str | None = None) -> None:
+def write_image(path: str, image: np.ndarray, fmt: str | None = None) -> str:
     """Writes an (h, w) or (h, w, c) array atomically, in format `fmt` ("uint8",
-    "half", ...; None keeps the array's dtype). Values convert as OpenImageIO
-    converts them (uint8 written as float is scaled to [0, 1]).
+    "half", ...; None keeps the array's dtype), and returns the format the file
+    holds: the file format's nearest where it has not `fmt` (JPEG stores uint8).
+    Values convert as OpenImageIO converts them (uint8 written as float is
+    scaled to [0, 1]).
 
     The temporary is flushed to disk before the rename, and the folder after
     it, so that a crash of the machine cannot leave a renamed but empty file."""
@@ -223,7 +225,7 @@ def write_image(path: str, image: np.ndarray, fmt: str | None = None) -> None:
             why = _one_line(out.geterror() or oiio.geterror())
             out.close()  # a failed write leaves the temporary open
             raise ToolError(f"cannot write '{path}': {why}")
-        _check_reads_back(temporary, path, image.shape)
+        held = _check_reads_back(temporary, path, image.shape)
         _flush_to_disk(temporary)  # ENOSPC may first show here, where the file system allocates late
         os.replace(temporary, path)
     except OSError as e:
@@ -236,16 +238,17 @@ def write_image(path: str, image: np.ndarray, fmt: str | None = None) -> None:
         _flush_to_disk(os.path.dirname(path) or ".")
     except OSError:
         pass
+    return held
 
 
-def _check_reads_back(temporary: str, path: str, shape: tuple) -> None:
-    """Raises unless the file just written decodes whole, to the shape written.
+def _check_reads_back(temporary: str, path: str, shape: tuple) -> str:
+    """The pixel format the file just written holds; raises unless it decodes whole, to the shape written.
     Writers do not all report a failed write: OpenImageIO's PNG writer closes
     without an error after the disk filled, leaving an empty or short file."""
     try:
         inp = _open(temporary)
         try:
-            back = _read_level(inp, temporary, 0)
+            back, held = _read_level(inp, temporary, 0), str(inp.spec().format)
         finally:
             inp.close()
         if back.shape != shape:
@@ -255,6 +258,7 @@ def _check_reads_back(temporary: str, path: str, shape: tuple) -> None:
         disk = os.statvfs(os.path.dirname(path) or ".")
         full = " (No space left on device)" if disk.f_bavail == 0 else ""
         raise ToolError(f"cannot write '{path}': the file written does not read back whole{full}: {why}") from None
+    return held
 
 
 def _remove(path: str) -> None:

@@ -119,10 +119,10 @@ def plane(argv: list[str] | None) -> int:
         if len(chosen) > 1:
             label(panel, name)
     out_fmt = c.DEPTHS[a.depth] or fmt
-    write_image(a.output, result, out_fmt)
+    held = c.written_format(out_fmt, write_image(a.output, result, out_fmt))
 
-    c.say(f"texture {a.texture}: {tw}x{th}, {ch} channels, {fmt}, {levels} MIP levels in the file\n"
-          f"output  {a.output}: {result.shape[1]}x{result.shape[0]}, {out_fmt}\n"
+    c.say(f"texture {a.texture}: {tw}x{th}, {ch} channels, {fmt}, {c.mip_levels(levels)}\n"
+          f"output  {a.output}: {result.shape[1]}x{result.shape[0]}, {held}\n"
           f"camera  height {a.height:g}, pitch {a.pitch:g}, yaw {a.yaw:g}, fov {a.fov:g}\n"
           f"homography (texture to output pixels):\n{c.format_matrix(M)}\n"
           f"time    {', '.join(times)}")

@@ -58,12 +58,12 @@ def rectify(argv: list[str] | None) -> int:
     result = c.warp(pyramid, source, M, size, a.filter, a.texels, a.border, value)
     warped = time.perf_counter()
     out_fmt = c.DEPTHS[a.depth] or fmt
-    write_image(a.output, result, out_fmt)
+    held = c.written_format(out_fmt, write_image(a.output, result, out_fmt))
     written = time.perf_counter()
 
     h, w, ch = source.shape
-    c.say(f"input   {a.input}: {w}x{h}, {ch} channels, {fmt}, {levels} MIP levels in the file\n"
-          f"output  {a.output}: {size[0]}x{size[1]}, {out_fmt}\n"
+    c.say(f"input   {a.input}: {w}x{h}, {ch} channels, {fmt}, {c.mip_levels(levels)}\n"
+          f"output  {a.output}: {size[0]}x{size[1]}, {held}\n"
           f"filter  {a.filter} (texels {a.texels})\n"
           f"homography (input to output pixels):\n{c.format_matrix(M)}\n"
           f"time    read and pyramid {1e3 * (read - start):.1f} ms, warp {1e3 * (warped - read):.1f} ms, "

@@ -87,8 +87,10 @@ failed write leaves no partial file.
 @param format the file's pixel format; TypeUnknown means formatOf(image.depth()).
 Values convert as OpenImageIO converts them (a CV_8U image written as float
 is scaled to [0, 1]).
+@return the format the file holds: the file format's nearest where it has not
+`format` (JPEG stores uint8).
 */
-void writeImage(const std::string& path, const Mat& image, OIIO::TypeDesc format = OIIO::TypeUnknown);
+OIIO::TypeDesc writeImage(const std::string& path, const Mat& image, OIIO::TypeDesc format = OIIO::TypeUnknown);
 
 /** @brief Removes the temporaries writeImage left for `path` in a run that was
 killed: files of its pattern (.STEM.partPID.EXT, no other) whose process no
