@@ -103,7 +103,10 @@ class DaskRun:
         from distributed import as_completed
 
         self.pending = {self.client.submit(run_group, g, options, pure=False, retries=1): g for g in groups}
-        finished = as_completed(list(self.pending))  # incremental: no pass over every pending future per result
+        # Results gathered in Dask's event loop as tasks end, not one round trip
+        # per result from here: a client slower than its workers leaves results
+        # on them, which a lost worker takes along (and Dask computes again).
+        finished = as_completed(list(self.pending), with_results=True, raise_errors=False)
         last = time.monotonic()
         while self.pending:
             if not finished.has_ready():
@@ -112,15 +115,17 @@ class DaskRun:
                     return
                 time.sleep(POLL)  # a stop signal interrupts it
                 continue
-            for future in finished.next_batch(block=False):
+            for future, result in finished.next_batch(block=False):
                 group = self.pending.pop(future)
                 last = time.monotonic()
-                try:
-                    yield from future.result()
-                except Exception as e:  # KilledWorker, or what the task raised on each try
-                    why = f"{type(e).__name__}: {' '.join(str(e).split())}"
-                    for job in group.jobs:
-                        yield JobResult(group.input, job.output, f"{group.input}: on the Dask cluster: {why}", 0.0)
+                if future.status == "finished":
+                    yield from result
+                    continue
+                # KilledWorker, or what the task raised on each try: (type, exception, traceback)
+                e = result[1] if isinstance(result, tuple) else result
+                why = f"{type(e).__name__}: {' '.join(str(e).split())}"
+                for job in group.jobs:
+                    yield JobResult(group.input, job.output, f"{group.input}: on the Dask cluster: {why}", 0.0)
 
     def _give_up(self) -> Iterator[JobResult]:
         """Fails and cancels the pending jobs of a run in which none ended for `timeout` seconds."""
