@@ -118,3 +118,22 @@ def test_the_report_says_what_was_written_and_a_reader_that_leaves_is_no_error(t
     assert reader.wait(timeout=120) == 0
     assert reader.stderr.read() == ""
     assert os.path.exists(tmp_path / "piped.png")
+
+
+@pytest.mark.parametrize("prog", ["mipwarp-rectify", "mipwarp-plane"])
+def test_a_single_image_tool_never_writes_its_input_and_replaces_an_output_only_with_overwrite(tmp_path, prog):
+    from mipwarp.tools import _io
+    source = str(tmp_path / "p2.png")
+    _io.write_image(source, np.full((24, 32, 3), 100, np.uint8))
+    before = open(source, "rb").read()
+    tail = ["--corners", "0,0,31,0,31,23,0,23"] if prog == "mipwarp-rectify" else []
+    main = {"mipwarp-rectify": rectify.main, "mipwarp-plane": plane.main}[prog]
+    for extra in ([], ["--overwrite"]):  # the 'mipwarp-rectify p2.jpg p2.jpg --size 10x10'
+        assert main([source, str(tmp_path / "." / "p2.png"), "--size", "10x10"] + tail + extra) == 1
+    assert open(source, "rb").read() == before
+    out = str(tmp_path / "out.png")
+    _io.write_image(out, np.zeros((4, 4, 3), np.uint8))
+    assert main([source, out, "--size", "10x10"] + tail) == 1
+    assert _io.read_image(out)[0].shape == (4, 4, 3)
+    assert main([source, out, "--size", "10x10", "--overwrite"] + tail) == 0
+    assert _io.read_image(out)[0].shape[:2] == (10, 10)
