@@ -75,11 +75,20 @@ def release(hold):
     open(os.path.join(events(hold), "release"), "w").close()
 
 
-def start_batch(args, hold=None, **popen):
-    """mipwarp-batch as a program, its workers holding the output `hold`."""
-    env = hook_env(hold)
-    return subprocess.Popen([sys.executable, "-m", "mipwarp.tools.batch"] + args, env=env, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, **popen)
+def start_batch(args, hold=None):
+    """mipwarp-batch as a program in a process group of its own, its workers holding the output `hold`."""
+    return subprocess.Popen([sys.executable, "-m", "mipwarp.tools.batch"] + args, env=hook_env(hold),
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+
+
+def finish(run):
+    """The run's stdout and stderr once it ends; a run that outlives the bound is killed with its workers."""
+    try:
+        return run.communicate(timeout=BOUND)
+    except subprocess.TimeoutExpired:
+        os.killpg(run.pid, signal.SIGKILL)
+        run.communicate()
+        raise
 
 
 def held_worker(hold, seen=()):
@@ -113,7 +122,7 @@ def test_a_local_worker_killed_while_it_holds_a_job_is_replaced_and_the_job_run_
     assert glob.glob(str(out / ".in3.part*.png")), "the held worker's temporary is on disk"
     release(hold)  # the next try goes through
     os.kill(pid, signal.SIGKILL)
-    stdout, stderr = run.communicate(timeout=BOUND)
+    stdout, stderr = finish(run)
     assert run.returncode == 0, stderr
     assert "8 written, 0 failed, from 8 sources" in stdout
     assert_complete(out, reference, reference)
@@ -130,7 +139,7 @@ def test_a_job_whose_worker_dies_twice_fails_named_and_resume_finishes_it(job):
     first = held_worker(hold)
     os.kill(first, signal.SIGKILL)
     os.kill(held_worker(hold, seen={first}), signal.SIGKILL)  # the fresh worker of the retry
-    stdout, stderr = run.communicate(timeout=BOUND)
+    stdout, stderr = finish(run)
     assert run.returncode == 1
     assert "7 written, 1 failed, from 8 sources" in stdout
     assert (f"failed: {hold}: {inputs[3]}: its worker was lost on each of 2 tries (the last killed by SIGKILL)"
@@ -158,7 +167,7 @@ def test_a_dask_worker_killed_while_it_holds_a_job_is_retried_by_the_scheduler(j
         pid = held_worker(hold)
         release(hold)
         os.kill(pid, signal.SIGKILL)
-        stdout, stderr = run.communicate(timeout=BOUND)
+        stdout, stderr = finish(run)
     assert run.returncode == 0, stderr
     assert "8 written, 0 failed, from 8 sources" in stdout
     assert_complete(out, reference, reference)
@@ -211,9 +220,11 @@ def in_mount_namespace(script, *args, hold=None):
     probe = subprocess.run(["unshare", "--mount", "--propagation", "private", "true"], capture_output=True)
     if probe.returncode != 0:
         pytest.skip(f"unshare --mount fails here: {probe.stderr.decode().strip()}")
-    return subprocess.run(["unshare", "--mount", "--propagation", "private", "bash", "-euc", script, "bash",
-                           sys.executable] + [str(a) for a in args], capture_output=True, text=True, env=hook_env(hold),
-                          timeout=BOUND)
+    run = subprocess.Popen(["unshare", "--mount", "--propagation", "private", "bash", "-euc", script, "bash",
+                            sys.executable] + [str(a) for a in args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           text=True, env=hook_env(hold), start_new_session=True)
+    stdout, stderr = finish(run)
+    return subprocess.CompletedProcess(run.args, run.returncode, stdout, stderr)
 
 
 # $1 python, $2 output folder, $3 the inputs' folder, $4 a copy of what the first run left, $5 the log.
@@ -294,13 +305,13 @@ def test_a_stop_signal_ends_the_run_with_one_line_and_resume_finishes_it(job, ho
     inputs, reference, out = job
     hold = out / "in0.png"  # the first job: the others are queued or running when the signal comes
     run = start_batch(inputs + ["--homography", HOMOGRAPHY, "--outdir", str(out), "--jobs", "2", "--quiet"],
-                      hold=hold, start_new_session=True)
+                      hold=hold)
     held_worker(hold)
     if how.startswith("SIGINT"):
         os.killpg(run.pid, signal.SIGINT)
     else:
         os.kill(run.pid, signal.SIGTERM)
-    stdout, stderr = run.communicate(timeout=BOUND)
+    stdout, stderr = finish(run)
     assert run.returncode == code, stderr
     name = signal.Signals(code - 128).name
     assert stdout == "" and stderr.count("\n") == 1, stderr
@@ -337,3 +348,19 @@ def test_an_output_is_flushed_to_disk_before_its_rename(tmp_path, monkeypatch):
     _io.write_image(str(tmp_path / "x.png"), np.zeros((4, 4, 3), np.uint8))
     temporary = _io.temporary_path(str(tmp_path / "x.png"))
     assert events == [("fsync", temporary), ("replace", temporary), ("fsync", str(tmp_path))]
+
+
+def test_a_worker_that_hangs_is_killed_after_timeout_and_its_job_reported(job):
+    inputs, reference, out = job
+    hold = out / "in3.png"  # held on both tries: a job that never ends, as on a stalled network file system
+    run = start_batch(inputs + ["--homography", HOMOGRAPHY, "--outdir", str(out), "--jobs", "2", "--quiet",
+                                "--timeout", "1"], hold=hold)
+    stdout, stderr = finish(run)
+    assert run.returncode == 1
+    assert "7 written, 1 failed, from 8 sources" in stdout
+    assert (f"failed: {hold}: {inputs[3]}: its worker was lost on each of 2 tries (the last silent for 1 s "
+            "(--timeout), so killed)") in stderr
+    assert len(glob.glob(os.path.join(events(hold), "held.*"))) == 2  # two workers held it, each killed
+    assert_complete(out, reference, set(reference) - {"in3.png"})
+    assert resume(inputs, out) == 0
+    assert assert_complete(out, reference, reference) == sorted(reference)

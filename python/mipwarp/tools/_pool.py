@@ -7,8 +7,9 @@ each worker has a pipe of its own; the main process hands it one Group, reads
 one JobResult per job as it ends, and watches its process sentinel. A worker
 that dies (the OOM killer, a SIGKILL, a crash in a decoder) costs only the jobs
 it had not finished: they go once more to a fresh worker, then are reported
-failed. A worker silent for longer than `timeout` seconds (a job that hangs, a
-worker that never starts) is killed and counts as one that died.
+failed. A worker silent for longer than `timeout` seconds in a job (a job that
+hangs), or STARTUP_TIMEOUT seconds before it is ready, is killed and counts as
+one that died.
 """
 
 from __future__ import annotations
@@ -26,10 +27,17 @@ from ._jobs import Group, JobResult, Options
 #: has to return from reading its pipe.
 SHUTDOWN_TIMEOUT = 5.0
 
+#: Seconds a spawned worker may take to be ready (to import numpy, cv2, OpenImageIO and mipwarp: 1 to 3 s
+#: on a loaded 2-core machine) before it counts as lost; not part of a job's --timeout.
+STARTUP_TIMEOUT = 120.0
+
 #: Tries of a job list whose worker died: the first, and one on a fresh worker.
 ATTEMPTS = 2
 
 _STOP_SIGNALS = {signal.SIGINT, signal.SIGTERM}
+
+#: A worker's first message: its imports are done, the job's clock starts.
+_READY = "ready"
 
 
 def _serve(conn, run: Callable) -> None:
@@ -38,6 +46,7 @@ def _serve(conn, run: Callable) -> None:
     for s in _STOP_SIGNALS:
         signal.signal(s, signal.SIG_IGN)
     signal.pthread_sigmask(signal.SIG_UNBLOCK, _STOP_SIGNALS)
+    conn.send(_READY)
     while True:
         try:
             task = conn.recv()
@@ -75,6 +84,7 @@ class _Worker:
         self.group: Group | None = None
         self.done = 0           # results received for self.group
         self.attempt = 0        # of self.group
+        self.ready = False      # it has sent _READY
         self.heard = time.monotonic()
 
     def kill(self) -> None:
@@ -131,8 +141,8 @@ class LocalPool:
                 self.workers.append(w)
                 self._hand(w, options, *queue.popleft())
             busy = [w for w in self.workers if w.group is not None]
-            wait = None if self.timeout is None else max(0.0, min(w.heard for w in busy) + self.timeout
-                                                           - time.monotonic())
+            limits = [w.heard + self._limit(w) for w in busy if self._limit(w) is not None]
+            wait = max(0.0, min(limits) - time.monotonic()) if limits else None
             ready = multiprocessing.connection.wait([w.conn for w in busy] + [w.process.sentinel for w in busy],
                                                     timeout=wait)
             for w in busy:
@@ -145,6 +155,9 @@ class LocalPool:
                         lost = _describe(w.process.exitcode)
                     else:
                         w.heard = time.monotonic()
+                        if result == _READY:
+                            w.ready = True
+                            continue
                         w.done += 1
                         if w.done == len(w.group.jobs):
                             w.group = None
@@ -153,8 +166,9 @@ class LocalPool:
                 elif w.process.sentinel in ready:
                     w.process.join(SHUTDOWN_TIMEOUT)
                     lost = _describe(w.process.exitcode)
-                elif self.timeout is not None and time.monotonic() - w.heard >= self.timeout:
-                    lost = f"silent for {self.timeout:g} s (--timeout), so killed"
+                elif self._limit(w) is not None and time.monotonic() - w.heard >= self._limit(w):
+                    lost = (f"silent for {self.timeout:g} s (--timeout), so killed" if w.ready else
+                            f"not ready after {STARTUP_TIMEOUT:g} s, so killed")
                 if lost is None:
                     continue
                 group, attempt = Group(w.group.input, w.group.jobs[w.done:]), w.attempt
@@ -166,6 +180,10 @@ class LocalPool:
                     for job in group.jobs:
                         yield JobResult(group.input, job.output, f"{group.input}: its worker was lost on each of "
                                                            f"{ATTEMPTS} tries (the last {lost})", 0.0)
+
+    def _limit(self, w: _Worker) -> float | None:
+        """Seconds `w` may stay silent: starting, or in a job."""
+        return self.timeout if w.ready else STARTUP_TIMEOUT
 
     def _hand(self, w: _Worker, options: Options, group: Group, attempt: int) -> None:
         w.group, w.done, w.attempt, w.heard = group, 0, attempt, time.monotonic()
