@@ -118,7 +118,9 @@ class DaskRun:
             for future, result in finished.next_batch(block=False):
                 group = self.pending.pop(future)
                 last = time.monotonic()
-                if future.status == "finished":
+                # By the value, not future.status: a result gathered before its
+                # worker died is whole, though the scheduler then marks the key lost.
+                if isinstance(result, list):
                     yield from result
                     continue
                 # KilledWorker, or what the task raised on each try: (type, exception, traceback)
