@@ -76,6 +76,13 @@ bool flushToDisk(const fs::path& path, std::error_code& ec) {
     return ok;
 }
 
+// " (No space left on device)" where the output's disk has no free block: the likely cause of a failed write.
+std::string fullNote(const fs::path& folder) {
+    struct statvfs disk;
+    const bool full = ::statvfs(folder.empty() ? "." : folder.c_str(), &disk) == 0 && disk.f_bavail == 0;
+    return full ? " (No space left on device)" : "";
+}
+
 // Empty unless the file just written decodes whole, to the size written; else
 // why not. `held` receives the format the file holds. Writers do not all report a failed write: OpenImageIO's PNG writer
 // closes without an error after the disk filled, leaving an empty or short file.
@@ -92,11 +99,7 @@ std::string readsBack(const fs::path& temporary, const fs::path& folder, const M
         const std::string prefix = "cannot read '" + temporary.string() + "': ";
         if (why.rfind(prefix, 0) == 0) why = why.substr(prefix.size());
     }
-    if (why.empty()) return why;
-    struct statvfs disk;
-    const bool full = ::statvfs(folder.empty() ? "." : folder.c_str(), &disk) == 0 && disk.f_bavail == 0;
-    return std::string("the file written does not read back whole") + (full ? " (No space left on device)" : "") +
-           ": " + why;
+    return why.empty() ? why : "the file written does not read back whole" + fullNote(folder) + ": " + why;
 }
 
 } // namespace
@@ -235,7 +238,7 @@ OIIO::TypeDesc writeImage(const std::string& path, const Mat& image, OIIO::TypeD
     ok = ok && out->write_image(formatOf(image.depth()), image.data, (OIIO::stride_t)image.elemSize(),
                                 (OIIO::stride_t)image.step[0]);
     ok = ok && out->close();
-    std::string why = ok ? "" : oiioError(out ? out->geterror() : OIIO::geterror());
+    std::string why = ok ? "" : oiioError(out ? out->geterror() : OIIO::geterror()) + fullNote(target.parent_path());
     if (!ok && out) out->close(); // a failed write leaves the temporary open
     // Flushed before the rename (ENOSPC may first show here, where the file
     // system allocates late) and the folder after it, so that an output that

@@ -224,7 +224,7 @@ def write_image(path: str, image: np.ndarray, fmt: str | None = None) -> str:
         if not ok:
             why = _one_line(out.geterror() or oiio.geterror())
             out.close()  # a failed write leaves the temporary open
-            raise ToolError(f"cannot write '{path}': {why}")
+            raise ToolError(f"cannot write '{path}'{_full(path)}: {why}")
         held = _check_reads_back(temporary, path, image.shape)
         _flush_to_disk(temporary)  # ENOSPC may first show here, where the file system allocates late
         os.replace(temporary, path)
@@ -255,10 +255,15 @@ def _check_reads_back(temporary: str, path: str, shape: tuple) -> str:
             raise ToolError(f"it reads back as {back.shape[1]}x{back.shape[0]}x{back.shape[2]}")
     except ToolError as e:
         why = str(e).replace(f"cannot read '{temporary}': ", "")
-        disk = os.statvfs(os.path.dirname(path) or ".")
-        full = " (No space left on device)" if disk.f_bavail == 0 else ""
-        raise ToolError(f"cannot write '{path}': the file written does not read back whole{full}: {why}") from None
+        raise ToolError(f"cannot write '{path}': the file written does not read back whole{_full(path)}: {why}") \
+            from None
     return held
+
+
+def _full(path: str) -> str:
+    """" (No space left on device)" where the output's disk has no free block: the likely cause of a failed write."""
+    disk = os.statvfs(os.path.dirname(path) or ".")
+    return " (No space left on device)" if disk.f_bavail == 0 else ""
 
 
 def _remove(path: str) -> None:
