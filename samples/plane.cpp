@@ -35,7 +35,7 @@ int plane(int argc, const char** argv) {
     OIIO::ArgParse ap;
     startCommandLine(ap, "mipwarp_plane", "a texture tiled on an infinite ground plane, filtered by mipwarp",
                      "TEXTURE OUTPUT [options]",
-                     "texture.png plane.png --size 960x300 --height 40 --pitch 8 --filter all", files);
+                     "texture.png plane.png --size 480x300 --height 0.2 --pitch 12 --yaw 25 --filter all", files);
     ap.arg("--size WxH").help("output size of each view").defaultval("640x400");
     ap.arg("--height H").help("camera height above the plane, in texture widths").defaultval(camera.height);
     ap.arg("--pitch DEG").help("degrees the camera looks below the horizon, in (0, 90]").defaultval(camera.pitch);
@@ -57,7 +57,7 @@ int plane(int argc, const char** argv) {
     options.border = cv::BORDER_WRAP; // the texture tiles the whole plane
     const OIIO::TypeDesc depth = parseFormat(ap["depth"].as_string());
     const std::string &input = files[0], &output = files[1];
-    cv::mipwarp::io::checkWritable(output);
+    prepareOutput(output, input, ap["overwrite"].get<int>() != 0);
 
     OIIO::TypeDesc fileFormat;
     const cv::mipwarp::Mipmap pyramid = cv::mipwarp::io::readMipmap(input, &fileFormat);
@@ -74,12 +74,12 @@ int plane(int argc, const char** argv) {
         if (chosen.size() > 1) label(panel, chosen[i].name);
     }
     const OIIO::TypeDesc outFormat = depth == OIIO::TypeUnknown ? fileFormat : depth;
-    cv::mipwarp::io::writeImage(output, result, outFormat);
+    const std::string held = formatWritten(outFormat, cv::mipwarp::io::writeImage(output, result, outFormat));
 
     const cv::Mat& src = pyramid.level(0);
     std::cout << "texture " << input << ": " << src.cols << "x" << src.rows << ", " << src.channels() << " channels, "
-              << fileFormat.c_str() << ", " << pyramid.levels() << " MIP levels\n"
-              << "output  " << output << ": " << result.cols << "x" << result.rows << ", " << outFormat.c_str() << "\n"
+              << fileFormat.c_str() << ", " << mipLevelsInFile(input) << "\n"
+              << "output  " << output << ": " << result.cols << "x" << result.rows << ", " << held << "\n"
               << cv::format("camera  height %g, pitch %g, yaw %g, fov %g\n", camera.height, camera.pitch, camera.yaw,
                             camera.fov)
               << "homography (texture to output pixels):\n" << formatMatrix(M) << "time   " << times << "\n";

@@ -4,10 +4,15 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <cerrno>
+#include <csignal>
 #include <filesystem>
 #include <memory>
+#include <regex>
 #include <vector>
 
+#include <fcntl.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 namespace cv {
@@ -32,6 +37,8 @@ std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) fail("cannot read '" + path + "': no such file");
     if (fs::is_directory(path, ec)) fail("cannot read '" + path + "': it is a folder");
+    if (fs::is_regular_file(path, ec) && fs::file_size(path, ec) == 0)
+        fail("cannot read '" + path + "': the file is empty (0 bytes)");
     auto in = OIIO::ImageInput::open(path);
     if (!in) fail("cannot read '" + path + "': " + oiioError(OIIO::geterror()));
     if (in->spec().deep) fail("cannot read '" + path + "': deep images are not supported");
@@ -45,9 +52,54 @@ Mat readLevel(OIIO::ImageInput& in, const std::string& path, int miplevel) {
     if (spec.depth > 1) fail("cannot read '" + path + "': volume images are not supported");
     const int depth = depthOf(spec.format);
     Mat m(spec.height, spec.width, CV_MAKETYPE(depth, spec.nchannels));
-    if (!in.read_image(0, miplevel, 0, spec.nchannels, formatOf(depth), m.data, m.elemSize(), m.step[0]))
+    // has_error too: a decoder's warning (libjpeg's "Premature end of JPEG
+    // file") comes with pixels, made up where the file ends.
+    if (!in.read_image(0, miplevel, 0, spec.nchannels, formatOf(depth), m.data, m.elemSize(), m.step[0]) ||
+        in.has_error())
         fail("cannot read '" + path + "': " + oiioError(in.geterror()));
     return m;
+}
+
+// The temporary writeImage renames to `target`: hidden, unique per process,
+// with the same extension for writers that look at it (as python/mipwarp/tools/_io.py).
+fs::path temporaryPath(const fs::path& target, long pid) {
+    return target.parent_path() /
+           ("." + target.stem().string() + ".part" + std::to_string(pid) + target.extension().string());
+}
+
+// fsync: the file's bytes (or a folder's entries) are on the disk, not only in the page cache.
+bool flushToDisk(const fs::path& path, std::error_code& ec) {
+    const int fd = ::open(path.empty() ? "." : path.c_str(), O_RDONLY);
+    const bool ok = fd >= 0 && ::fsync(fd) == 0;
+    if (!ok) ec.assign(errno, std::generic_category());
+    if (fd >= 0) ::close(fd);
+    return ok;
+}
+
+// " (No space left on device)" where the output's disk has no free block: the likely cause of a failed write.
+std::string fullNote(const fs::path& folder) {
+    struct statvfs disk;
+    const bool full = ::statvfs(folder.empty() ? "." : folder.c_str(), &disk) == 0 && disk.f_bavail == 0;
+    return full ? " (No space left on device)" : "";
+}
+
+// Empty unless the file just written decodes whole, to the size written; else
+// why not. `held` receives the format the file holds. Writers do not all report a failed write: OpenImageIO's PNG writer
+// closes without an error after the disk filled, leaving an empty or short file.
+std::string readsBack(const fs::path& temporary, const fs::path& folder, const Mat& image, OIIO::TypeDesc& held) {
+    std::string why;
+    try {
+        auto in = openInput(temporary.string());
+        held = in->spec().format;
+        const Mat back = readLevel(*in, temporary.string(), 0);
+        if (back.size() != image.size() || back.channels() != image.channels())
+            why = cv::format("it reads back as %dx%dx%d", back.cols, back.rows, back.channels());
+    } catch (const cv::Exception& e) {
+        why = e.err;
+        const std::string prefix = "cannot read '" + temporary.string() + "': ";
+        if (why.rfind(prefix, 0) == 0) why = why.substr(prefix.size());
+    }
+    return why.empty() ? why : "the file written does not read back whole" + fullNote(folder) + ": " + why;
 }
 
 } // namespace
@@ -150,13 +202,30 @@ void checkWritable(const std::string& path) {
         fail("cannot write '" + path + "': folder '" + folder.string() + "' is not writable");
 }
 
-void writeImage(const std::string& path, const Mat& image, OIIO::TypeDesc format) {
+std::vector<std::string> removeStaleTemporaries(const std::string& path) {
+    const fs::path target(path);
+    const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    const std::string stem = target.stem().string(), ext = target.extension().string();
+    const std::regex pattern("\\.(.+)\\.part([0-9]+)(\\.[^.]*)?");
+    std::vector<std::string> removed;
+    std::error_code ec;
+    for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
+        std::smatch m;
+        const std::string name = entry.path().filename().string();
+        if (!std::regex_match(name, m, pattern) || m[1] != stem || m[3] != ext) continue;
+        const long pid = std::stol(m[2]);
+        if (::kill((pid_t)pid, 0) == 0 || errno != ESRCH) continue; // its writer runs: not stale
+        std::error_code gone;
+        fs::remove(entry.path(), gone);
+        removed.push_back(entry.path().string());
+    }
+    return removed;
+}
+
+OIIO::TypeDesc writeImage(const std::string& path, const Mat& image, OIIO::TypeDesc format) {
     checkWritable(path);
     const fs::path target(path);
-    // Hidden, unique per process, and with the same extension, for writers that look at it.
-    const fs::path temporary =
-        target.parent_path() / ("." + target.stem().string() + ".part" + std::to_string(getpid()) +
-                                target.extension().string());
+    const fs::path temporary = temporaryPath(target, (long)getpid());
     const int cn = image.channels();
     OIIO::ImageSpec spec(image.cols, image.rows, cn, format == OIIO::TypeUnknown ? formatOf(image.depth()) : format);
     if (cn == 2) { // grey and alpha, as OpenImageIO reads a two-channel file
@@ -164,17 +233,32 @@ void writeImage(const std::string& path, const Mat& image, OIIO::TypeDesc format
         spec.alpha_channel = 1;
     }
     auto out = OIIO::ImageOutput::create(path);
+    OIIO::TypeDesc held;
     bool ok = out && out->open(temporary.string(), spec);
     ok = ok && out->write_image(formatOf(image.depth()), image.data, (OIIO::stride_t)image.elemSize(),
                                 (OIIO::stride_t)image.step[0]);
     ok = ok && out->close();
-    std::error_code ec;
-    if (ok) fs::rename(temporary, target, ec);
-    if (!ok || ec) {
-        const std::string why = ec ? ec.message() : oiioError(out ? out->geterror() : OIIO::geterror());
-        fs::remove(temporary, ec);
-        fail("cannot write '" + path + "': " + why);
+    std::string why = ok ? "" : oiioError(out ? out->geterror() : OIIO::geterror()) + fullNote(target.parent_path());
+    if (!ok && out) out->close(); // a failed write leaves the temporary open
+    // Flushed before the rename (ENOSPC may first show here, where the file
+    // system allocates late) and the folder after it, so that an output that
+    // exists is complete even after a crash of the machine.
+    if (ok) {
+        why = readsBack(temporary, target.parent_path(), image, held);
+        ok = why.empty();
     }
+    std::error_code ec;
+    ok = ok && flushToDisk(temporary, ec);
+    if (ok) fs::rename(temporary, target, ec);
+    if (ok && !ec) {
+        std::error_code folder; // the rename's own durability, at best: the file is complete either way
+        flushToDisk(target.parent_path(), folder);
+        return held;
+    }
+    if (ec) why = ec.message();
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    fail("cannot write '" + path + "': " + why);
 }
 
 } // namespace io

@@ -13,7 +13,7 @@ import numpy as np
 
 from . import _common as c
 from . import need
-from ._io import ToolError, check_writable, read_mipmap, write_image
+from ._io import ToolError, read_mipmap, write_image
 
 cv2 = need("cv2")
 
@@ -80,7 +80,7 @@ def label(panel: np.ndarray, text: str) -> None:
 def parser() -> c.Parser:
     p = c.Parser(prog="mipwarp-plane",
                  description="A texture tiled on an infinite ground plane, filtered by mipwarp.",
-                 example="texture.png plane.png --size 960x300 --height 40 --pitch 8 --filter all")
+                 example="texture.png plane.png --size 480x300 --height 0.2 --pitch 12 --yaw 25 --filter all")
     p.add_argument("texture", metavar="TEXTURE", help="any file OpenImageIO reads (a .tx uses its MIP levels)")
     p.add_argument("output", metavar="OUTPUT", help="the result; its extension chooses the format")
     p.add_argument("--size", default="640x400", metavar="WxH", help="output size of each view; default %(default)s")
@@ -94,6 +94,7 @@ def parser() -> c.Parser:
                    help="horizontal field of view in degrees; default %(default)s")
     c.add_filter(p, montage=True)
     c.add_common_tail(p, "TEXTURE")
+    c.add_overwrite(p, "TEXTURE")
     return p
 
 
@@ -103,7 +104,7 @@ def plane(argv: list[str] | None) -> int:
     if 0 in size:
         raise ToolError("--size needs both sides, e.g. 640x400")
     chosen = list(c.FILTERS) if a.filter == "all" else [a.filter]
-    check_writable(a.output)
+    c.prepare_output(a.output, a.texture, a.overwrite)
 
     pyramid, source, levels, fmt = read_mipmap(a.texture)
     th, tw, ch = source.shape
@@ -118,9 +119,9 @@ def plane(argv: list[str] | None) -> int:
         if len(chosen) > 1:
             label(panel, name)
     out_fmt = c.DEPTHS[a.depth] or fmt
-    write_image(a.output, result, out_fmt)
+    held = c.written_format(out_fmt, write_image(a.output, result, out_fmt))
 
-    c.print_summary("texture", a.texture, source, fmt, levels, a.output, result, out_fmt,
+    c.print_summary("texture", a.texture, source, fmt, levels, a.output, (result.shape[1], result.shape[0]), held,
                     f"camera  height {a.height:g}, pitch {a.pitch:g}, yaw {a.yaw:g}, fov {a.fov:g}", M,
                     ", ".join(times))
     return 0

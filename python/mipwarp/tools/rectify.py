@@ -11,7 +11,7 @@ import time
 
 
 from . import _common as c
-from ._io import ToolError, check_writable, read_mipmap, write_image
+from ._io import ToolError, read_mipmap, write_image
 
 
 def corners_from_json(path: str) -> str:
@@ -39,6 +39,7 @@ def parser() -> c.Parser:
     c.add_filter(p)
     c.add_border(p, "INPUT")
     c.add_common_tail(p, "INPUT")
+    c.add_overwrite(p, "INPUT")
     return p
 
 
@@ -47,7 +48,7 @@ def rectify(argv: list[str] | None) -> int:
     corners = c.parse_corners(corners_from_json(a.corners) if os.path.isfile(a.corners) else a.corners)
     requested = c.parse_size(a.size) if a.size else (0, 0)
     value = c.border_value(a.border_value)
-    check_writable(a.output)
+    c.prepare_output(a.output, a.input, a.overwrite)
 
     start = time.perf_counter()
     pyramid, source, levels, fmt = read_mipmap(a.input)
@@ -57,10 +58,10 @@ def rectify(argv: list[str] | None) -> int:
     result = c.warp(pyramid, source, M, size, a.filter, a.texels, a.border, value)
     warped = time.perf_counter()
     out_fmt = c.DEPTHS[a.depth] or fmt
-    write_image(a.output, result, out_fmt)
+    held = c.written_format(out_fmt, write_image(a.output, result, out_fmt))
     written = time.perf_counter()
 
-    c.print_summary("input", a.input, source, fmt, levels, a.output, result, out_fmt,
+    c.print_summary("input", a.input, source, fmt, levels, a.output, size, held,
                     f"filter  {a.filter} (texels {a.texels})", M,
                     f"read and pyramid {1e3 * (read - start):.1f} ms, warp {1e3 * (warped - read):.1f} ms, "
                     f"write {1e3 * (written - warped):.1f} ms")
