@@ -36,7 +36,8 @@ TEST(KernelPaths, TheFallbackIsScalarUnderEveryCompiler) {
 
 TEST(KernelPaths, AnUnknownBuildNameIsAnErrorThatListsTheBuilds) {
     const mw::ForcedKernels forced("AVX9");
-    const cv::Mat src(16, 16, CV_8UC1, cv::Scalar(7));
+    // A float image: the kernels render it (an 8-bit identity would be OpenCV's own warp).
+    const cv::Mat src(16, 16, CV_32FC1, cv::Scalar(7));
     cv::Mat dst;
     try {
         mw::warpPerspective(src, dst, cv::Matx33d::eye(), src.size());
