@@ -501,7 +501,10 @@ template <Transform transform>
 nb::object warpByCv2(nb::handle src, const Matrix &matrix, cv::Size dsize, nb::handle dst, int flags, int borderMode,
                      const cv::Scalar &borderValue) {
     PyObject *function = transform == Transform::Perspective ? cv2Warps().perspective : cv2Warps().affine;
-    if (!function) return nb::object();
+    // cv2 5.1 crashes (a segmentation fault) on a destination 10^9 pixels wide:
+    // a side beyond OpenCV's short coordinates stays mipwarp's own call.
+    constexpr int kWidest = 32767;
+    if (!function || dsize.width > kWidest || dsize.height > kWidest) return nb::object();
     try {
         return nb::borrow(function)(src, matrix.array, nb::make_tuple(dsize.width, dsize.height), dst, flags,
                                     borderMode,

@@ -132,6 +132,9 @@ def test_a_rejected_value_is_one_line_naming_the_keyword(kwargs, message):
 
 
 def test_a_destination_too_large_names_dsize():
+    # A shrink, which the footprint filter renders (its rows' buffers are what
+    # a 10^9-pixel row cannot hold; OpenCV's own warp of an identity can).
+    shrink = np.diag([0.5, 0.5, 1.0])
     for dsize in [(10**9, 1), (100000, 100000)]:
         with pytest.raises(MemoryError, match=f"dsize {dsize[0]}x{dsize[1]}: "):
-            warp(SRC, H, dsize)
+            warp(SRC, shrink, dsize)
