@@ -531,10 +531,15 @@ nb::object warp(nb::handle src, nb::handle M, nb::handle dsizeArg, nb::handle ds
     if (!pyramid) checkLabels(image, src, flags);
     const Image &source = pyramid ? pyramid->source : image;
     const cv::Size size = dsize.empty() ? source.mat.size() : dsize;
-    if (!pyramid && mw::returnsOpenCVWarp(source.mat.size(), source.mat.type(), matrix.mat, dsize, flags, borderMode,
-                                          params, transform == Transform::Affine))
-        if (nb::object result = warpByCv2<transform>(src, matrix, size, dst, flags, borderMode, borderValue))
+    if (mw::returnsOpenCVWarp(source.mat.size(), source.mat.type(), matrix.mat, dsize, flags, borderMode, params,
+                              transform == Transform::Affine)) {
+        // A Mipmap's level 0 as a read-only view (the Mipmap keeps it), so that
+        // a pyramid and its array give the same pixels.
+        const nb::object from = pyramid ? toArray<nb::ro>(pyramid->mipmap.level(0), source.hasChannelAxis, src)
+                                        : nb::borrow(src);
+        if (nb::object result = warpByCv2<transform>(from, matrix, size, dst, flags, borderMode, borderValue))
             return result;
+    }
     Output out = outputFor(dst, source, size, borderMode);
     runWarp(size, [&] {
         const auto run = [&](const auto &from) {
