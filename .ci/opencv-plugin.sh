@@ -71,4 +71,7 @@ touch "$work/.complete"
 echo "opencv-plugin: OpenCV $version with mipwarp built in $((SECONDS - start)) s at $work/build"
 
 cv2_dir="$work/build/lib/python3"
-PYTHONPATH="$cv2_dir" MIPWARP_CV2_DIR="$cv2_dir" "$py" -m pytest "$root/tests/opencv_module" -q -p no:cacheprovider
+# MIPWARP_CV2=0: the package compared is mipwarp's own code throughout; it
+# would otherwise hand its unfiltered calls to the cv2 on the path, here
+# this OpenCV 4.6 build, whose INTER_NEAREST is not cv2 5.1's.
+PYTHONPATH="$cv2_dir" MIPWARP_CV2_DIR="$cv2_dir" MIPWARP_CV2=0 "$py" -m pytest "$root/tests/opencv_module" -q -p no:cacheprovider
