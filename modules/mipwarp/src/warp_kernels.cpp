@@ -66,11 +66,8 @@ public:
                                    ? Range(std::max(interpolated.x, near.xs.start),
                                            std::min(interpolated.x + interpolated.width, near.xs.end))
                                    : Range(0, 0);
-            if (kept.empty()) {
-                shadeRow(y, near.xs, kept, quads.data(), status.data(), out);
-                continue;
-            }
-            const Range magnified = footprints_.atMostOneTexel(y, kept);
+            const Range magnified =
+                kept.empty() ? Range(near.xs.start, near.xs.start) : footprints_.atMostOneTexel(y, kept);
             shadeRow(y, Range(near.xs.start, magnified.start), kept, quads.data(), status.data(), out);
             shadeRow(y, Range(magnified.end, near.xs.end), kept, quads.data(), status.data(), out);
         }
