@@ -193,6 +193,62 @@ TEST(FastPaths, GaussianBlocksMatchTheRowScan) {
     }
 }
 
+// FILTER_GAUSSIAN's pixels taken together (lanes = pixels, 8-bit images,
+// pixel_lanes-inl.h) against the row scan, on every build this CPU runs: the
+// same texels and weights but for a row's distances stepped from texel to
+// texel (at most 8 roundings of a few-texel distance, 1e-6 of a weight) and
+// another order of the sums; and the hand-over's bilinear value to the bit.
+template <int CN>
+void expectLanesMatchRows(float alpha) {
+    cv::Mat src(97, 131, CV_8UC(CN));
+    cv::randu(src, 0, 255);
+    const mw::Mipmap pyramid(src);
+    mw::WarpParams params;
+    params.alpha = alpha;
+    const mw::FilterSetup setup(params, cv::INTER_LINEAR);
+    cv::RNG rng(12);
+    // In order of area, as a row's neighbours, so that most runs of them read one level.
+    std::vector<mw::Quad> footprints = mipwarp_test::randomFootprints(rng, 4000, 0.2f);
+    const auto area = [](const mw::Quad& q) { return glm::abs(glm::determinant(glm::mat2(q.p[2] - q.p[0], q.p[3] - q.p[1]))); };
+    std::sort(footprints.begin(), footprints.end(), [&](const mw::Quad& a, const mw::Quad& b) { return area(a) < area(b); });
+    const int n = (int)footprints.size();
+    std::vector<float> values(n * CN), plains(n * CN), interpolated(n * CN), blocks(n * CN), rows(n * CN);
+    std::vector<uchar> done(n);
+    for (const mw::KernelBuild& build : mw::kernelBuilds()) {
+        if (!build.supported) continue;
+        build.probes->lanes(pyramid, setup, footprints.data(), n, values.data(), plains.data(), done.data(),
+                            interpolated.data());
+        build.probes->blocksAndRows(pyramid, setup, footprints.data(), n, blocks.data(), rows.data());
+        int filtered = 0, handedOver = 0;
+        float largest = 0;
+        for (int i = 0; i < n; ++i) {
+            if (done[i] & 1) {
+                ++filtered;
+                for (int c = 0; c < CN; ++c) largest = std::max(largest, std::abs(values[i * CN + c] - rows[i * CN + c]));
+            }
+            if (done[i] & 2) {
+                ++handedOver;
+                for (int c = 0; c < CN; ++c)
+                    ASSERT_EQ(plains[i * CN + c], interpolated[i * CN + c]) << build.name << " footprint " << i;
+            }
+        }
+        EXPECT_LE(largest, 3e-5f * 255) << build.name << " CN " << CN << " alpha " << alpha;
+        // About half the footprints hold 1 to 36 texels inside the image; the
+        // hand-over band (1 to 1.5625 texels) a few percent.
+        EXPECT_GE(filtered, n / 4) << build.name << " CN " << CN;
+        EXPECT_GE(handedOver, n / 100) << build.name << " CN " << CN;
+    }
+}
+
+TEST(FastPaths, GaussianLanesMatchTheRowScan) {
+    for (const float alpha : {0.0f, 2.0f}) {
+        expectLanesMatchRows<1>(alpha);
+        expectLanesMatchRows<2>(alpha);
+        expectLanesMatchRows<3>(alpha);
+        expectLanesMatchRows<4>(alpha);
+    }
+}
+
 } // namespace
 
 // HomographyFootprints stores the footprints of a row's interior run without

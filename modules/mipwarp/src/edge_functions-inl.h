@@ -182,16 +182,27 @@ struct EdgeCoverage {
     //! tests/test_kernel_paths.cpp).
     //! kFlat: the profile is constant 1 (alpha = 0, the default), which
     //! needs no distance d and multiplies by exactly 1.
-    //! au[e] is edge e's a_e u at the texels, which every row of a block shares.
+    //! au[e] is edge e's a_e u at the texels, which every row of a block
+    //! shares, and offset[e] its b_e v + c_e on the row (Terms).
     template <bool kFlat>
     HWY_INLINE BlockV weights(const Terms& row, const BlockV* au, const WeightTable& profile) const {
+        const BlockV dist[4] = {hn::Add(au[0], row.offset[0]), hn::Add(au[1], row.offset[1]),
+                                hn::Add(au[2], row.offset[2]), hn::Add(au[3], row.offset[3])};
+        return weightsAt<kFlat>(dist, row.invCentre, profile);
+    }
+
+    //! weights() from the four edges' distances at the texels and their
+    //! invCentre, spread over the lanes where the lanes are a footprint's
+    //! texels (weights()), each lane its own where they are pixels
+    //! (pixel_lanes-inl.h).
+    template <bool kFlat>
+    static HWY_INLINE BlockV weightsAt(const BlockV* dist, const BlockV* invCentre, const WeightTable& profile) {
         const BlockD d;
         const BlockV one = hn::Set(d, 1.0f), half = hn::Set(d, 0.5f), zero = hn::Zero(d);
         BlockV t[4], r = one;
         for (int e = 0; e < 4; ++e) {
-            const BlockV dist = hn::Add(au[e], row.offset[e]);
-            t[e] = hn::Min(hn::Max(dist, hn::Set(d, -1.0f)), one);
-            if (!kFlat) r = hn::Min(r, hn::Mul(dist, row.invCentre[e]));
+            t[e] = hn::Min(hn::Max(dist[e], hn::Set(d, -1.0f)), one);
+            if (!kFlat) r = hn::Min(r, hn::Mul(dist[e], invCentre[e]));
         }
         // MulAdd and NegMulAdd fuse where the build has FMA (AVX2, AVX3) and
         // are slab()'s multiply and add elsewhere (docs/performance.md).

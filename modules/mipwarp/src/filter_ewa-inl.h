@@ -30,7 +30,7 @@ inline BlockV expMinus2(BlockV q) {
 }
 
 template <typename T, int CN>
-class Filters<T, CN>::EwaFilter {
+class Filters<T, CN>::EwaFilter : public FilterHooks<T, CN> {
 public:
     //! Magnified pixels are the flags' interpolation, as cv2's (WarpRows).
     static constexpr bool kHandover = true;
@@ -50,8 +50,6 @@ public:
     //! apply() through the per-texel row scan alone: the reference that the
     //! block kernel is tested against.
     void applyByRows(const Quad_<R>& q, WT* out) const { filter(q, false, out); }
-    //! The row-kernel hook (WarpRows): none, every pixel takes apply().
-    Range shadeRun(const FootprintSource&, int, Range xs, T*) const { return Range(xs.start, xs.start); }
 
 private:
     void filter(const Quad_<R>& q, bool blocks, WT* out) const {

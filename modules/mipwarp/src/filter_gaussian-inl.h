@@ -8,6 +8,7 @@
 #include "filters-inl.h"
 #include "footprint_source.hpp"
 #include "level_of_detail-inl.h"
+#include "pixel_lanes-inl.h"
 #include "reconstruction-inl.h"
 
 #if defined(MIPWARP_FILTER_GAUSSIAN_INL_H) == defined(HWY_TARGET_TOGGLE)
@@ -46,7 +47,7 @@ inline void texelBounds(const Box_<R>& b, R reach, int& i0, int& i1, int& j0, in
 }
 
 template <typename T, int CN>
-class Filters<T, CN>::GaussianFilter {
+class Filters<T, CN>::GaussianFilter : public FilterHooks<T, CN> {
 public:
     //! Below a texel per pixel the driver hands over to interpolation, so that
     //! a 1:1 warp reproduces the source (the tent cover would blur it).
@@ -56,14 +57,29 @@ public:
         : tex_(tex), weights_(setup.distanceWeights), texels_(setup.params.texels),
           paperLod_(setup.params.lod == LOD_PAPER),
           maxSide_(std::max((float)texels_, 2.0f * std::sqrt((float)texels_))),
-          budget_(4.0 * texels_ + 8.0 * maxSide_ + 9.0), flat_(weights_.flat()) {}
+          budget_(4.0 * texels_ + 8.0 * maxSide_ + 9.0), flat_(weights_.flat()),
+          linear_(setup.interpolation == INTER_LINEAR) {}
 
     void apply(const Quad_<R>& footprint, WT* out) const { filter(footprint, true, out); }
     //! apply() through the general row scan alone: the reference that the
     //! block kernel is tested against.
     void applyByRows(const Quad_<R>& footprint, WT* out) const { filter(footprint, false, out); }
-    //! The row-kernel hook (WarpRows): none, every pixel takes apply().
-    Range shadeRun(const FootprintSource&, int, Range xs, T*) const { return Range(xs.start, xs.start); }
+    //! FilterHooks::filterRun: 8-bit footprints under LOD_AREA, kLanes at a
+    //! time (pixel_lanes-inl.h), and their bilinear hand-over.
+    void filterRun(const Quad_<R>* quads, const uchar* status, int n, WT* values, WT* plains, uchar* done) const {
+        std::fill(done, done + n, uchar(0));
+        if constexpr (std::is_same<T, uchar>::value) {
+            if (paperLod_) return;
+            const LaneLimits limits{texels_, maxSide_, budget_};
+            for (int x = 0; x < n; x += kLanes) {
+                const int m = std::min(kLanes, n - x);
+                const LaneQuads lanes(quads + x, status + x, m);
+                if (linear_) bilinearLanes(tex_, lanes, m, plains + x * CN, done + x);
+                if (flat_) filterLanes<true>(tex_, limits, weights_, lanes, m, values + x * CN, done + x);
+                else filterLanes<false>(tex_, limits, weights_, lanes, m, values + x * CN, done + x);
+            }
+        }
+    }
 
 private:
     void filter(const Quad_<R>& footprint, bool blocks, WT* out) const {
@@ -198,6 +214,7 @@ private:
     //! either lod (a lattice-point bound, docs/derivations.md).
     double budget_;
     bool flat_; //!< alpha = 0: Eq. 3 weighs every texel 1
+    bool linear_; //!< the hand-over interpolates bilinearly (INTER_LINEAR)
 };
 
 MIPWARP_SIMD_END

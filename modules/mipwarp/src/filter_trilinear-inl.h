@@ -18,7 +18,7 @@
 MIPWARP_SIMD_BEGIN
 
 template <typename T, int CN>
-class Filters<T, CN>::TrilinearFilter {
+class Filters<T, CN>::TrilinearFilter : public FilterHooks<T, CN> {
 public:
     //! lambda <= 0 is magnification, which the filter itself hands to interpolation.
     static constexpr bool kHandover = false;

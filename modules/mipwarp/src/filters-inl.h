@@ -2,9 +2,12 @@
 // (filter_gaussian-inl.h, filter_trilinear-inl.h, filter_ewa-inl.h): what
 // they have in common is said here once. Each is constructed from the
 // level's Texture and the call's FilterSetup and offers kHandover,
-// apply(quad, out) and shadeRun(footprints, y, xs, out) (warp_kernels.cpp).
+// apply(quad, out) and the hooks of FilterHooks (warp_kernels.cpp).
+#include "footprint_source.hpp"
 #include "simd_build.hpp"
 #include "work_type.hpp"
+
+#include <algorithm>
 
 #if defined(MIPWARP_FILTERS_INL_H) == defined(HWY_TARGET_TOGGLE)
 #ifdef MIPWARP_FILTERS_INL_H
@@ -14,6 +17,23 @@
 #endif
 
 MIPWARP_SIMD_BEGIN
+
+//! The row driver's hooks into a filter, which a filter overrides where it
+//! does better than apply() one pixel at a time.
+template <typename T, int CN>
+struct FilterHooks {
+    //! The run of xs on row y that the filter shaded itself into `out` (a
+    //! row kernel from the matrix alone); by default none.
+    Range shadeRun(const FootprintSource&, int, Range xs, T*) const { return Range(xs.start, xs.start); }
+    //! The footprints quads[0, n) of a row, with their statuses, taken
+    //! together where the filter can: done[x] says what it computed of
+    //! footprint x, LANE_FILTERED its filtered value into values[x CN + c],
+    //! LANE_INTERPOLATED the hand-over's interpolation into plains[x CN + c]
+    //! (pixel_lanes-inl.h); by default nothing.
+    void filterRun(const Quad_<WorkType<T>>*, const uchar*, int n, WorkType<T>*, WorkType<T>*, uchar* done) const {
+        std::fill(done, done + n, uchar(0));
+    }
+};
 
 //! The filters for texels T of CN channels, which see the types below as
 //! their own.

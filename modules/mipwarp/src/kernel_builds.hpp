@@ -39,6 +39,12 @@ struct KernelProbes {
     //! setup.params.filter, FILTER_GAUSSIAN or FILTER_EWA, on each footprint.
     void (*blocksAndRows)(const Mipmap& pyramid, const FilterSetup& setup, const Quad* footprints, int count,
                           float* blocks, float* rows);
+    //! FILTER_GAUSSIAN's filterRun (lanes = pixels, 8-bit pyramids) on the
+    //! footprints, each with status FOOTPRINT_FILTER: values, plains and done
+    //! as FilterHooks::filterRun says; and `interpolated`, the bilinear
+    //! reconstruction that plains must reproduce, at every footprint's centre.
+    void (*lanes)(const Mipmap& pyramid, const FilterSetup& setup, const Quad* footprints, int count, float* values,
+                  float* plains, uchar* done, float* interpolated);
     //! TrilinearFilter::apply, the quad-based reference that FILTER_TRILINEAR's
     //! row kernel stands in for, and the footprint's level (lodJacobian).
     void (*trilinear)(const Mipmap& pyramid, const FilterSetup& setup, const Quad* footprints, int count,

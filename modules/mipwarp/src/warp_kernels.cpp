@@ -53,6 +53,8 @@ public:
     void operator()(const Range& rows) const override {
         std::vector<Quad_<R>> quads(dst_.cols);
         std::vector<uchar> status(dst_.cols);
+        Filtered filtered{std::vector<WT>((size_t)dst_.cols * CN), std::vector<WT>((size_t)dst_.cols * CN),
+                          std::vector<uchar>(dst_.cols)};
         const Rect& interpolated = setup_.interpolated;
         for (int y = rows.start; y < rows.end; ++y) {
             T* out = dst_.ptr<T>(y);
@@ -68,12 +70,18 @@ public:
                                    : Range(0, 0);
             const Range magnified =
                 kept.empty() ? Range(near.xs.start, near.xs.start) : footprints_.atMostOneTexel(y, kept);
-            shadeRow(y, Range(near.xs.start, magnified.start), kept, quads.data(), status.data(), out);
-            shadeRow(y, Range(magnified.end, near.xs.end), kept, quads.data(), status.data(), out);
+            shadeRow(y, Range(near.xs.start, magnified.start), kept, quads.data(), status.data(), filtered, out);
+            shadeRow(y, Range(magnified.end, near.xs.end), kept, quads.data(), status.data(), filtered, out);
         }
     }
 
 private:
+    //! What the filter computed of a row's pixels together (FilterHooks::filterRun).
+    struct Filtered {
+        std::vector<WT> values, plains;
+        std::vector<uchar> done;
+    };
+
     //! Pixels xs of a row that all have status `outside`: the border value, or left as they are.
     void fill(Range xs, uchar outside, T* out) const {
         if (outside != FOOTPRINT_BORDER) return;
@@ -84,51 +92,62 @@ private:
     }
 
     //! Pixels xs of row y: the filter's row kernel where it offers one, the rest one by one.
-    void shadeRow(int y, Range xs, Range kept, Quad_<R>* quads, uchar* status, T* out) const {
+    void shadeRow(int y, Range xs, Range kept, Quad_<R>* quads, uchar* status, Filtered& filtered, T* out) const {
         const Range run = filter_.shadeRun(footprints_, y, xs, out);
-        shadePixels(y, Range(xs.start, run.start), kept, quads, status, out);
-        shadePixels(y, Range(run.end, xs.end), kept, quads, status, out);
+        shadePixels(y, Range(xs.start, run.start), kept, quads, status, filtered, out);
+        shadePixels(y, Range(run.end, xs.end), kept, quads, status, filtered, out);
     }
 
     //! `kept`: the pixels of the row that hold OpenCV's interpolation, left
     //! as they are where their footprints hold at most a texel.
-    void shadePixels(int y, Range xs, Range kept, Quad_<R>* quads, uchar* status, T* out) const {
+    void shadePixels(int y, Range xs, Range kept, Quad_<R>* quads, uchar* status, Filtered& filtered, T* out) const {
         if (xs.empty()) return;
         footprints_.row(y, xs, quads, status);
+        filter_.filterRun(quads + xs.start, status + xs.start, xs.size(), filtered.values.data() + xs.start * CN,
+                          filtered.plains.data() + xs.start * CN, filtered.done.data() + xs.start);
         for (int x = xs.start; x < xs.end; ++x) {
             if (status[x] == FOOTPRINT_SKIP) continue;
             WT value[CN];
-            if (!shade(quads[x], status[x], x >= kept.start && x < kept.end, value)) continue;
+            const uchar done = filtered.done[x];
+            const WT* value0 = done & LANE_FILTERED ? filtered.values.data() + x * CN : nullptr;
+            const WT* plain0 = done & LANE_INTERPOLATED ? filtered.plains.data() + x * CN : nullptr;
+            if (!shade(quads[x], status[x], x >= kept.start && x < kept.end, value0, plain0, value)) continue;
             for (int c = 0; c < CN; ++c) out[x * CN + c] = saturate_cast<T>(value[c]);
         }
     }
 
     //! The pixel's value from its footprint; false where it is to stay as it
     //! is (`interpolated`: it holds OpenCV's interpolation, which a footprint
-    //! of at most a texel keeps).
-    bool shade(const Quad_<R>& q, uchar status, bool interpolated, WT* value) const {
+    //! of at most a texel keeps). `filtered` and `plain`: the filter's value
+    //! and the interpolation where filterRun computed them, else null.
+    bool shade(const Quad_<R>& q, uchar status, bool interpolated, const WT* filtered, const WT* plain,
+               WT* value) const {
         if (status != FOOTPRINT_FILTER) {
             const WT* fill = status == FOOTPRINT_BORDER ? tex_.borderValue() : tex_.mean();
             for (int c = 0; c < CN; ++c) value[c] = fill[c];
             return true;
         }
-        if (!Filter<T, CN>::kHandover) return filter_.apply(q, value), true;
-        // The hand-over (docs/quality.md): interpolation up to a footprint of
-        // one texel, the filter from a side of kHandoverEnd texels, linear in
-        // the side between.
-        constexpr R kHandoverEnd = R(1.25);
+        const auto take = [](const WT* from, WT* to) {
+            for (int c = 0; c < CN; ++c) to[c] = from[c];
+        };
+        const auto filter = [&](WT* v) { return filtered ? take(filtered, v) : filter_.apply(q, v); };
+        const auto interpolation = [&](WT* v) {
+            return plain ? take(plain, v) : interpolate(tex_, setup_.interpolation, q.centre.x, q.centre.y, v);
+        };
+        if (!Filter<T, CN>::kHandover) return filter(value), true;
+        // The hand-over (kHandoverEnd).
         const R area = quadArea(q);
         if (!(area > 1.0f)) {
             if (interpolated) return false;
-            return interpolate(tex_, setup_.interpolation, q.centre.x, q.centre.y, value), true;
+            return interpolation(value), true;
         }
-        filter_.apply(q, value);
+        filter(value);
         if (area < kHandoverEnd * kHandoverEnd) {
             const R side = std::sqrt(area);
-            WT plain[CN];
-            interpolate(tex_, setup_.interpolation, q.centre.x, q.centre.y, plain);
+            WT blend[CN];
+            interpolation(blend);
             const WT t = (WT)((side - 1.0f) / (kHandoverEnd - 1.0f));
-            for (int c = 0; c < CN; ++c) value[c] = plain[c] + t * (value[c] - plain[c]);
+            for (int c = 0; c < CN; ++c) value[c] = blend[c] + t * (value[c] - blend[c]);
         }
         return true;
     }
@@ -232,6 +251,22 @@ void probeBlocksAndRows(const Mipmap& pyramid, const FilterSetup& setup, const Q
     });
 }
 
+void probeLanes(const Mipmap& pyramid, const FilterSetup& setup, const Quad* footprints, int count, float* values,
+                float* plains, uchar* done, float* interpolated) {
+    CV_CheckDepthEQ(CV_MAT_DEPTH(pyramid.type()), CV_8U, "filterRun takes pixels together in 8-bit pyramids");
+    withType(pyramid.type(), [&](auto t, auto cn) {
+        using T = decltype(t);
+        constexpr int CN = decltype(cn)::value;
+        if constexpr (std::is_same<T, uchar>::value) {
+            const Texture<T, CN> tex(pyramid, BORDER_REPLICATE, Scalar());
+            const std::vector<uchar> status(count, FOOTPRINT_FILTER);
+            GaussianFilter<T, CN>(tex, setup).filterRun(footprints, status.data(), count, values, plains, done);
+            for (int i = 0; i < count; ++i)
+                interpolate(tex, INTER_LINEAR, footprints[i].centre.x, footprints[i].centre.y, interpolated + i * CN);
+        }
+    });
+}
+
 void probeTrilinear(const Mipmap& pyramid, const FilterSetup& setup, const Quad* footprints, int count,
                     float* values, float* lambdas) {
     withFloatTexture(pyramid, [&](const auto& tex, auto t, auto cn) {
@@ -246,7 +281,8 @@ void probeTrilinear(const Mipmap& pyramid, const FilterSetup& setup, const Quad*
 
 } // namespace
 
-const KernelProbes kProbes = {HWY_NATIVE_FMA != 0, &probeCoverageRow, &probeBlocksAndRows, &probeTrilinear};
+const KernelProbes kProbes = {HWY_NATIVE_FMA != 0, &probeCoverageRow, &probeBlocksAndRows, &probeLanes,
+                               &probeTrilinear};
 
 MIPWARP_SIMD_END
 

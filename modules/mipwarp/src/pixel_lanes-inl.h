@@ -1,0 +1,303 @@
+// FILTER_GAUSSIAN's 8-bit pixels with lanes = pixels: a row's neighbouring
+// pixels taken together, one per lane, from the set-up (the quad's area, its
+// level of detail, edges and texel bounds: Eqs. 1-5) to the sum of Eq. 2, and
+// the hand-over's bilinear value beside it, so that nothing is done one pixel
+// at a time but the store. The per-pixel block kernel (filter_gaussian-inl.h,
+// lanes = texels) spent half its work on the set-up and left most lanes of a
+// group empty on the 3-5 texel wide footprints of the mild shrinks (issue
+// 25's profile); here every lane is a pixel, and each texel of a window is
+// one step for all of them.
+//
+// The arithmetic is the per-pixel kernels', lane by lane: the same quad
+// measures, level, edges and bounds, each texel's weight from its edges'
+// distances (EdgeCoverage::weightsAt), fused multiply-adds where the build
+// has them; but a row's distances are stepped from texel to texel by a_e
+// and the texels summed in row order, which moves a float's last places
+// (tests/test_pixel_lanes.cpp compares the two within that). The bilinear
+// value is bilinear()'s to the bit.
+#include "edge_functions-inl.h"
+#include "footprint_source.hpp"
+#include "level_of_detail-inl.h"
+
+#include <algorithm>
+
+#if defined(MIPWARP_PIXEL_LANES_INL_H) == defined(HWY_TARGET_TOGGLE)
+#ifdef MIPWARP_PIXEL_LANES_INL_H
+#undef MIPWARP_PIXEL_LANES_INL_H
+#else
+#define MIPWARP_PIXEL_LANES_INL_H
+#endif
+
+MIPWARP_SIMD_BEGIN
+
+//! What a lane's pixel got (FilterHooks::filterRun's done[x]).
+enum LaneResult : uchar {
+    LANE_FILTERED = 1,    //!< values: the footprint filter's
+    LANE_INTERPOLATED = 2 //!< plains: the bilinear reconstruction at the projected centre
+};
+
+//! What the lanes kernel needs of the call's Gaussian filter.
+struct LaneLimits {
+    int texels;    //!< M
+    float maxSide; //!< the longest box side read at stride 1 (GaussianFilter::maxSide_)
+    double budget; //!< texels a footprint may hold at stride 1 (GaussianFilter::budget_)
+};
+
+//! The widest and tallest window of texels, at its level, that a pixel takes
+//! here (8 x 8 covers a quad of up to 6 x 6 texels with the tent's reach);
+//! larger footprints take the per-pixel kernel.
+constexpr int kLaneWindow = 8;
+
+using LaneD = BlockD;
+using LaneV = BlockV;
+using LaneDI = hn::RebindToSigned<LaneD>;
+using LaneVI = hn::Vec<LaneDI>;
+constexpr int kLanes = kBlockLanes;
+
+//! The hand-over (WarpRows::shade, docs/quality.md): interpolation up to a
+//! footprint of one texel, the filter from a side of kHandoverEnd texels,
+//! linear in the side between.
+constexpr float kHandoverEnd = 1.25f;
+
+//! Up to kLanes footprints of a row, one per lane: corners, centres, areas
+//! (quadArea) and which are to be filtered (FOOTPRINT_FILTER); past n the
+//! last repeated, so that every lane holds a quad.
+struct LaneQuads {
+    LaneV cx, cy, px[4], py[4], area;
+    hn::Mask<LaneD> filter;
+
+    LaneQuads(const Quad* quads, const uchar* status, int n) {
+        const LaneD d;
+        float cxs[kLanes], cys[kLanes], pxs[4][kLanes], pys[4][kLanes];
+        int32_t toFilter[kLanes];
+        for (int l = 0; l < kLanes; ++l) {
+            const int x = std::min(l, n - 1);
+            const Quad& q = quads[x];
+            cxs[l] = q.centre.x, cys[l] = q.centre.y;
+            for (int c = 0; c < 4; ++c) pxs[c][l] = q.p[c].x, pys[c][l] = q.p[c].y;
+            toFilter[l] = l < n && status[x] == FOOTPRINT_FILTER ? -1 : 0;
+        }
+        cx = hn::LoadU(d, cxs), cy = hn::LoadU(d, cys);
+        for (int c = 0; c < 4; ++c) px[c] = hn::LoadU(d, pxs[c]), py[c] = hn::LoadU(d, pys[c]);
+        filter = hn::MaskFromVec(hn::BitCast(d, hn::LoadU(LaneDI(), toFilter)));
+        area = hn::Mul(hn::Set(d, 0.5f), hn::Abs(hn::Sub(hn::Mul(hn::Sub(px[2], px[0]), hn::Sub(py[3], py[1])),
+                                                          hn::Mul(hn::Sub(py[2], py[0]), hn::Sub(px[3], px[1])))));
+    }
+};
+
+//! Whether the texels [i0, i1 + margin] x [j0, j1] lie inside `level`,
+//! margin the texels that a 4-byte read of the last one reaches past it.
+template <int CN>
+HWY_INLINE hn::Mask<LaneD> readableLanes(const Mat& level, LaneVI i0, LaneVI i1, LaneVI j0, LaneVI j1) {
+    const LaneDI di;
+    constexpr int kMargin = 3 / CN;
+    const auto lows = hn::And(hn::Gt(i0, hn::Set(di, -1)), hn::Gt(j0, hn::Set(di, -1)));
+    const auto highs = hn::And(hn::Lt(hn::Add(i1, hn::Set(di, kMargin)), hn::Set(di, level.cols)),
+                               hn::Lt(j1, hn::Set(di, level.rows)));
+    return hn::RebindMask(LaneD(), hn::And(lows, highs));
+}
+
+//! The texels at byte offsets `at` from the level's first, channel c in
+//! byte c of a lane's word; the caller checked readableLanes and that
+//! offsets fit int32 (fitsOffsets).
+HWY_INLINE LaneVI gatherTexels(const Mat& level, LaneVI at) {
+    return hn::GatherOffset(LaneDI(), reinterpret_cast<const int32_t*>(level.data), at);
+}
+inline bool fitsOffsets(const Mat& level) { return (double)level.step[0] * level.rows < (double)INT32_MAX; }
+
+//! Channel ch of the gathered texels, as floats.
+HWY_INLINE LaneV channelOf(LaneVI word, int ch) {
+    const LaneVI value = ch == 0 ? word : hn::ShiftRightSame(word, 8 * ch);
+    return hn::ConvertTo(LaneD(), hn::And(value, hn::Set(LaneDI(), 0xff)));
+}
+
+//! bilinear() at level 0 of each centre to be filtered that the hand-over
+//! interpolates (a footprint below kHandoverEnd^2 texels) and whose 2 x 2
+//! texels lie inside the image: the same taps, weights and sums in the same order
+//! (a tap of weight 0 adds +0, which bilinear() skips), into plains[l CN + c],
+//! with LANE_INTERPOLATED in done[l].
+template <int CN>
+void bilinearLanes(const Texture<uchar, CN>& tex, const LaneQuads& q, int n, float* plains, uchar* done) {
+    const LaneD d;
+    const LaneDI di;
+    const Mat& image = tex.level(0);
+    const LaneVI ix = hn::ConvertTo(di, hn::Floor(q.cx)), iy = hn::ConvertTo(di, hn::Floor(q.cy));
+    const LaneV one = hn::Set(d, 1.0f);
+    const auto handedOver = hn::And(q.filter, hn::Lt(q.area, hn::Set(d, kHandoverEnd * kHandoverEnd)));
+    const auto take = hn::And(handedOver, readableLanes<CN>(image, ix, hn::Add(ix, hn::Set(di, 1)), iy,
+                                                          hn::Add(iy, hn::Set(di, 1))));
+    if (hn::AllFalse(d, take) || !fitsOffsets(image)) return;
+    const LaneV fx = hn::Sub(q.cx, hn::ConvertTo(d, ix)), fy = hn::Sub(q.cy, hn::ConvertTo(d, iy));
+    const LaneV wx[2] = {hn::Sub(one, fx), fx}, wy[2] = {hn::Sub(one, fy), fy};
+    // Lanes not taken read the first taken one's texels.
+    const LaneVI at = hn::Add(hn::Mul(iy, hn::Set(di, (int32_t)image.step[0])), hn::Mul(ix, hn::Set(di, CN)));
+    int32_t ats[kLanes];
+    hn::StoreU(at, di, ats);
+    const LaneVI origin = hn::IfThenElse(hn::RebindMask(di, take), at, hn::Set(di, ats[hn::FindFirstTrue(d, take)]));
+    LaneV sum[CN], weight = hn::Zero(d);
+    for (int ch = 0; ch < CN; ++ch) sum[ch] = hn::Zero(d);
+    for (int r = 0; r < 2; ++r)
+        for (int c = 0; c < 2; ++c) {
+            const LaneV w = hn::Mul(wx[c], wy[r]);
+            const LaneVI word = gatherTexels(image, hn::Add(origin, hn::Set(di, r * (int32_t)image.step[0] + c * CN)));
+            for (int ch = 0; ch < CN; ++ch) sum[ch] = hn::Add(sum[ch], hn::Mul(w, channelOf(word, ch)));
+            weight = hn::Add(weight, w);
+        }
+    const LaneV norm = hn::Div(one, weight);
+    float out[CN][kLanes];
+    for (int ch = 0; ch < CN; ++ch) hn::StoreU(hn::Mul(sum[ch], norm), d, out[ch]);
+    int32_t taken[kLanes];
+    hn::StoreU(hn::VecFromMask(di, hn::RebindMask(di, take)), di, taken);
+    for (int l = 0; l < n; ++l)
+        if (taken[l]) {
+            done[l] |= LANE_INTERPOLATED;
+            for (int ch = 0; ch < CN; ++ch) plains[l * CN + ch] = out[ch][l];
+        }
+}
+
+//! The footprints of `q` to be filtered that hold more than a texel (the
+//! hand-over interpolates the rest), filtered on the level that the first of
+//! them reads, where their windows lie inside it: values[l CN + c], with
+//! LANE_FILTERED in done[l]; the others are left to the per-pixel kernel.
+template <bool kFlat, int CN>
+void filterLanes(const Texture<uchar, CN>& tex, const LaneLimits& limits, const WeightTable& profile,
+                 const LaneQuads& q, int n, float* values, uchar* done) {
+    const LaneD d;
+    const LaneDI di;
+    const LaneV zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+    LaneV cx = q.cx, cy = q.cy, px[4], py[4];
+    for (int c = 0; c < 4; ++c) px[c] = q.px[c], py[c] = q.py[c];
+
+    // The hand-over's test of the area (WarpRows::shade).
+    const LaneV area = q.area;
+    auto take = hn::And(q.filter, hn::Gt(area, one));
+    if (hn::AllFalse(d, take)) return;
+
+    // boundingBox, then lodArea's level (the area rule) from exponent bits, as ceilLog2.
+    LaneV loX = px[0], loY = py[0], hiX = px[0], hiY = py[0];
+    for (int c = 1; c < 4; ++c) {
+        loX = hn::Min(loX, px[c]), loY = hn::Min(loY, py[c]);
+        hiX = hn::Max(hiX, px[c]), hiY = hn::Max(hiY, py[c]);
+    }
+    const auto ceilLog2 = [&](LaneV x) {
+        const LaneVI bits = hn::BitCast(di, hn::Max(x, hn::Set(d, 1e-30f)));
+        return hn::Sub(hn::ShiftRight<23>(hn::Add(bits, hn::Set(di, 0x7fffff))), hn::Set(di, 127));
+    };
+    const LaneV side0 = hn::Max(hn::Sub(hiX, loX), hn::Sub(hiY, loY));
+    const LaneVI byArea =
+        hn::ShiftRight<1>(hn::Add(ceilLog2(hn::Div(area, hn::Set(d, (float)limits.texels))), hn::Set(di, 1)));
+    const LaneVI bySide = ceilLog2(hn::Div(side0, hn::Set(d, limits.maxSide)));
+    const LaneVI level = hn::Min(hn::Max(hn::Max(byArea, bySide), hn::Zero(di)), hn::Set(di, tex.top()));
+    // One level for the lanes: the first pixel's; a pixel on another takes the per-pixel kernel.
+    int32_t levels[kLanes];
+    hn::StoreU(level, di, levels);
+    const int k = levels[hn::FindFirstTrue(d, take)];
+    take = hn::And(take, hn::RebindMask(d, hn::Eq(level, hn::Set(di, k))));
+
+    // quadAtLevel and boxAtLevel.
+    if (k > 0) {
+        const LaneV s = hn::Set(d, levelScale(k)), h = hn::Set(d, 0.5f);
+        const auto toLevel = [&](LaneV v) { return hn::Sub(hn::Mul(hn::Add(v, h), s), h); };
+        cx = toLevel(cx), cy = toLevel(cy);
+        for (int c = 0; c < 4; ++c) px[c] = toLevel(px[c]), py[c] = toLevel(py[c]);
+        loX = toLevel(loX), loY = toLevel(loY), hiX = toLevel(hiX), hiY = toLevel(hiY);
+    }
+
+    // EdgeCoverage::build: edge e from corner e to corner e + 1, its signed
+    // distance a_e u + b_e v + c_e (positive inside) and 1 / its distance at the centre.
+    LaneV a[4], b[4], c[4], invCentre[4];
+    for (int e = 0; e < 4; ++e) {
+        const LaneV ex = hn::Sub(px[(e + 1) & 3], px[e]), ey = hn::Sub(py[(e + 1) & 3], py[e]);
+        const LaneV len2 = hn::Add(hn::Mul(ex, ex), hn::Mul(ey, ey)), len = hn::Sqrt(len2);
+        const LaneV atCentre = hn::Sub(hn::Mul(ex, hn::Sub(cy, py[e])), hn::Mul(ey, hn::Sub(cx, px[e])));
+        const LaneV absCentre = hn::Abs(atCentre);
+        take = hn::And(take, hn::Gt(absCentre, hn::Mul(hn::Set(d, 1e-6f), len2)));
+        const LaneV s = hn::Div(hn::IfThenElse(hn::Gt(atCentre, zero), one, hn::Set(d, -1.0f)), len);
+        a[e] = hn::Sub(zero, hn::Mul(s, ey));
+        b[e] = hn::Mul(s, ex);
+        c[e] = hn::Mul(s, hn::Sub(hn::Mul(ey, px[e]), hn::Mul(ex, py[e])));
+        invCentre[e] = hn::Div(len, absCentre);
+    }
+
+    // texelBounds within the tent's reach of one texel; the scan's
+    // conditions for stride 1 (GaussianFilter::scan); the window, inside the level.
+    const LaneVI i0 = hn::ConvertTo(di, hn::Ceil(hn::Sub(loX, one))), j0 = hn::ConvertTo(di, hn::Ceil(hn::Sub(loY, one)));
+    const LaneVI i1 = hn::ConvertTo(di, hn::Floor(hn::Add(hiX, one))), j1 = hn::ConvertTo(di, hn::Floor(hn::Add(hiY, one)));
+    const LaneVI cols = hn::Add(hn::Sub(i1, i0), hn::Set(di, 1)), rows = hn::Add(hn::Sub(j1, j0), hn::Set(di, 1));
+    const LaneV side = hn::Max(hn::Sub(hiX, loX), hn::Sub(hiY, loY));
+    take = hn::And(take, hn::Not(hn::Gt(side, hn::Set(d, limits.maxSide))));
+    take = hn::And(take, hn::Le(hn::ConvertTo(d, hn::Mul(cols, rows)), hn::Set(d, (float)limits.budget)));
+    const auto fits = hn::And(hn::Lt(cols, hn::Set(di, kLaneWindow + 1)), hn::Lt(rows, hn::Set(di, kLaneWindow + 1)));
+    const Mat& image = tex.level(k);
+    take = hn::And(take, hn::And(hn::RebindMask(d, fits), readableLanes<CN>(image, i0, i1, j0, j1)));
+    if (hn::AllFalse(d, take) || !fitsOffsets(image)) return;
+
+    // The lanes' common window; lanes not taken read the first taken one's
+    // texels and weigh nothing.
+    int32_t bounds[4][kLanes];
+    hn::StoreU(i0, di, bounds[0]), hn::StoreU(j0, di, bounds[1]);
+    hn::StoreU(i1, di, bounds[2]), hn::StoreU(j1, di, bounds[3]);
+    const intptr_t first = hn::FindFirstTrue(d, take);
+    const auto keep = [&](LaneVI v, int which) {
+        return hn::IfThenElse(hn::RebindMask(di, take), v, hn::Set(di, bounds[which][first]));
+    };
+    const LaneVI u0 = keep(i0, 0), v0 = keep(j0, 1), u1 = keep(i1, 2), v1 = keep(j1, 3);
+    int32_t extent[2][kLanes];
+    hn::StoreU(hn::Sub(u1, u0), di, extent[0]);
+    hn::StoreU(hn::Sub(v1, v0), di, extent[1]);
+    const int width = 1 + *std::max_element(extent[0], extent[0] + kLanes);
+    const int height = 1 + *std::max_element(extent[1], extent[1] + kLanes);
+
+    // What every row of the window shares per column: the texel's byte
+    // offset in its row (the lane's last column past its own) and whether
+    // the lane weighs it.
+    LaneVI columnAt[kLaneWindow];
+    LaneV columnIn[kLaneWindow];
+    const LaneV takeV = hn::VecFromMask(d, take);
+    for (int du = 0; du < width; ++du) {
+        const LaneVI u = hn::Add(u0, hn::Set(di, du));
+        columnAt[du] = hn::Mul(hn::Min(u, u1), hn::Set(di, CN));
+        columnIn[du] = hn::And(takeV, hn::VecFromMask(d, hn::RebindMask(d, hn::Lt(u, hn::Add(u1, hn::Set(di, 1))))));
+    }
+    const LaneV u0f = hn::ConvertTo(d, u0);
+    LaneV au0[4];
+    for (int e = 0; e < 4; ++e) au0[e] = hn::Mul(a[e], u0f);
+    const LaneVI step = hn::Set(di, (int32_t)image.step[0]);
+    LaneV sum[CN], weight = zero;
+    for (int ch = 0; ch < CN; ++ch) sum[ch] = zero;
+    for (int dv = 0; dv < height; ++dv) {
+        const LaneVI v = hn::Add(v0, hn::Set(di, dv));
+        const LaneV vf = hn::ConvertTo(d, v);
+        // The edges' distances at the row's first texel (Terms::setRow, then
+        // a_e u), then a_e further at each next one.
+        LaneV dist[4];
+        for (int e = 0; e < 4; ++e) dist[e] = hn::Add(au0[e], hn::Add(hn::Mul(b[e], vf), c[e]));
+        const LaneV rowIn = hn::VecFromMask(d, hn::RebindMask(d, hn::Lt(v, hn::Add(v1, hn::Set(di, 1)))));
+        const LaneVI rowAt = hn::Mul(hn::Min(v, v1), step);
+        for (int du = 0; du < width; ++du) {
+            const LaneV w = hn::And(EdgeCoverage<float>::weightsAt<kFlat>(dist, invCentre, profile),
+                                    hn::And(rowIn, columnIn[du]));
+            const LaneVI word = gatherTexels(image, hn::Add(rowAt, columnAt[du]));
+            weight = hn::Add(weight, w);
+            for (int ch = 0; ch < CN; ++ch) sum[ch] = hn::MulAdd(w, channelOf(word, ch), sum[ch]);
+            for (int e = 0; e < 4; ++e) dist[e] = hn::Add(dist[e], a[e]);
+        }
+    }
+    // Eq. 2's normalisation, as Accumulator::result; a pixel whose texels all
+    // weigh nothing takes the per-pixel kernel's fallback.
+    take = hn::And(take, hn::Gt(weight, zero));
+    const LaneV norm = hn::Div(one, weight);
+    float out[CN][kLanes];
+    for (int ch = 0; ch < CN; ++ch) hn::StoreU(hn::Mul(sum[ch], norm), d, out[ch]);
+    int32_t taken[kLanes];
+    hn::StoreU(hn::VecFromMask(di, hn::RebindMask(di, take)), di, taken);
+    for (int l = 0; l < n; ++l)
+        if (taken[l]) {
+            done[l] |= LANE_FILTERED;
+            for (int ch = 0; ch < CN; ++ch) values[l * CN + ch] = out[ch][l];
+        }
+}
+
+MIPWARP_SIMD_END
+
+#endif
