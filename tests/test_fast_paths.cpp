@@ -197,7 +197,8 @@ TEST(FastPaths, GaussianBlocksMatchTheRowScan) {
 // pixel_lanes-inl.h) against the row scan, on every build this CPU runs: the
 // same texels and weights but for a row's distances stepped from texel to
 // texel (at most 8 roundings of a few-texel distance, 1e-6 of a weight) and
-// another order of the sums; and the hand-over's bilinear value to the bit.
+// another order of the sums; the hand-over's bilinear value to the bit, and
+// its blend of the two in the band.
 template <int CN>
 void expectLanesMatchRows(float alpha) {
     cv::Mat src(97, 131, CV_8UC(CN));
@@ -224,7 +225,14 @@ void expectLanesMatchRows(float alpha) {
         for (int i = 0; i < n; ++i) {
             if (done[i] & 1) {
                 ++filtered;
-                for (int c = 0; c < CN; ++c) largest = std::max(largest, std::abs(values[i * CN + c] - rows[i * CN + c]));
+                // The hand-over's blend in the band (WarpRows::shade), where done says it is in (4).
+                const float side = std::sqrt(area(footprints[i]) / 2), t = (side - 1.0f) / 0.25f;
+                const bool blended = (done[i] & 4) && side < 1.25f;
+                for (int c = 0; c < CN; ++c) {
+                    const float plain = interpolated[i * CN + c], filter = rows[i * CN + c];
+                    const float expected = blended ? plain + t * (filter - plain) : filter;
+                    largest = std::max(largest, std::abs(values[i * CN + c] - expected));
+                }
             }
             if (done[i] & 2) {
                 ++handedOver;

@@ -74,9 +74,10 @@ public:
             for (int x = 0; x < n; x += kLanes) {
                 const int m = std::min(kLanes, n - x);
                 const LaneQuads lanes(quads + x, status + x, m);
-                if (linear_) bilinearLanes(tex_, lanes, m, plains + x * CN, done + x);
-                if (flat_) filterLanes<true>(tex_, limits, weights_, lanes, m, values + x * CN, done + x);
-                else filterLanes<false>(tex_, limits, weights_, lanes, m, values + x * CN, done + x);
+                const LanePlains<CN> interpolated =
+                    linear_ ? bilinearLanes(tex_, lanes, m, plains + x * CN, done + x) : LanePlains<CN>();
+                if (flat_) filterLanes<true>(tex_, limits, weights_, lanes, interpolated, m, values + x * CN, done + x);
+                else filterLanes<false>(tex_, limits, weights_, lanes, interpolated, m, values + x * CN, done + x);
             }
         }
     }

@@ -27,7 +27,8 @@ struct FilterHooks {
     Range shadeRun(const FootprintSource&, int, Range xs, T*) const { return Range(xs.start, xs.start); }
     //! The footprints quads[0, n) of a row, with their statuses, taken
     //! together where the filter can: done[x] says what it computed of
-    //! footprint x, LANE_FILTERED its filtered value into values[x CN + c],
+    //! footprint x, LANE_FILTERED its filtered value into values[x CN + c]
+    //! (with LANE_FINAL: the pixel's value, the hand-over done), and
     //! LANE_INTERPOLATED the hand-over's interpolation into plains[x CN + c]
     //! (pixel_lanes-inl.h); by default nothing.
     void filterRun(const Quad_<WorkType<T>>*, const uchar*, int n, WorkType<T>*, WorkType<T>*, uchar* done) const {

@@ -32,8 +32,9 @@ MIPWARP_SIMD_BEGIN
 
 //! What a lane's pixel got (FilterHooks::filterRun's done[x]).
 enum LaneResult : uchar {
-    LANE_FILTERED = 1,    //!< values: the footprint filter's
-    LANE_INTERPOLATED = 2 //!< plains: the bilinear reconstruction at the projected centre
+    LANE_FILTERED = 1,     //!< values: the footprint filter's
+    LANE_INTERPOLATED = 2, //!< plains: the bilinear reconstruction at the projected centre
+    LANE_FINAL = 4         //!< values: the pixel's, the hand-over's blend of the two done
 };
 
 //! What the lanes kernel needs of the call's Gaussian filter.
@@ -111,22 +112,47 @@ HWY_INLINE LaneV channelOf(LaneVI word, int ch) {
     return hn::ConvertTo(LaneD(), hn::And(value, hn::Set(LaneDI(), 0xff)));
 }
 
+//! values[ch] into out[l CN + ch] and `result` into done[l] for each lane l < n in `lanes`.
+template <int CN>
+void storeLanes(const LaneV* values, hn::Mask<LaneD> lanes, uchar result, int n, float* out, uchar* done) {
+    const LaneDI di;
+    float lane[CN][kLanes];
+    for (int ch = 0; ch < CN; ++ch) hn::StoreU(values[ch], LaneD(), lane[ch]);
+    int32_t in[kLanes];
+    hn::StoreU(hn::VecFromMask(di, hn::RebindMask(di, lanes)), di, in);
+    for (int l = 0; l < n; ++l)
+        if (in[l]) {
+            done[l] |= result;
+            for (int ch = 0; ch < CN; ++ch) out[l * CN + ch] = lane[ch][l];
+        }
+}
+
+//! What bilinearLanes computed: bilinear() at the centres of `taken`.
+template <int CN>
+struct LanePlains {
+    LaneV value[CN];
+    hn::Mask<LaneD> taken;
+
+    LanePlains() : taken(hn::FirstN(LaneD(), 0)) {}
+};
+
 //! bilinear() at level 0 of each centre to be filtered that the hand-over
 //! interpolates (a footprint below kHandoverEnd^2 texels) and whose 2 x 2
-//! texels lie inside the image: the same taps, weights and sums in the same order
-//! (a tap of weight 0 adds +0, which bilinear() skips), into plains[l CN + c],
-//! with LANE_INTERPOLATED in done[l].
+//! texels lie inside the image: the same taps, weights and sums in the same
+//! order (a tap of weight 0 adds +0, which bilinear() skips); into plains[l
+//! CN + c] with LANE_INTERPOLATED in done[l].
 template <int CN>
-void bilinearLanes(const Texture<uchar, CN>& tex, const LaneQuads& q, int n, float* plains, uchar* done) {
+LanePlains<CN> bilinearLanes(const Texture<uchar, CN>& tex, const LaneQuads& q, int n, float* plains, uchar* done) {
     const LaneD d;
     const LaneDI di;
+    LanePlains<CN> p;
     const Mat& image = tex.level(0);
     const LaneVI ix = hn::ConvertTo(di, hn::Floor(q.cx)), iy = hn::ConvertTo(di, hn::Floor(q.cy));
     const LaneV one = hn::Set(d, 1.0f);
     const auto handedOver = hn::And(q.filter, hn::Lt(q.area, hn::Set(d, kHandoverEnd * kHandoverEnd)));
     const auto take = hn::And(handedOver, readableLanes<CN>(image, ix, hn::Add(ix, hn::Set(di, 1)), iy,
-                                                          hn::Add(iy, hn::Set(di, 1))));
-    if (hn::AllFalse(d, take) || !fitsOffsets(image)) return;
+                                                            hn::Add(iy, hn::Set(di, 1))));
+    if (hn::AllFalse(d, take) || !fitsOffsets(image)) return p;
     const LaneV fx = hn::Sub(q.cx, hn::ConvertTo(d, ix)), fy = hn::Sub(q.cy, hn::ConvertTo(d, iy));
     const LaneV wx[2] = {hn::Sub(one, fx), fx}, wy[2] = {hn::Sub(one, fy), fy};
     // Lanes not taken read the first taken one's texels.
@@ -144,24 +170,21 @@ void bilinearLanes(const Texture<uchar, CN>& tex, const LaneQuads& q, int n, flo
             weight = hn::Add(weight, w);
         }
     const LaneV norm = hn::Div(one, weight);
-    float out[CN][kLanes];
-    for (int ch = 0; ch < CN; ++ch) hn::StoreU(hn::Mul(sum[ch], norm), d, out[ch]);
-    int32_t taken[kLanes];
-    hn::StoreU(hn::VecFromMask(di, hn::RebindMask(di, take)), di, taken);
-    for (int l = 0; l < n; ++l)
-        if (taken[l]) {
-            done[l] |= LANE_INTERPOLATED;
-            for (int ch = 0; ch < CN; ++ch) plains[l * CN + ch] = out[ch][l];
-        }
+    for (int ch = 0; ch < CN; ++ch) p.value[ch] = hn::Mul(sum[ch], norm);
+    p.taken = take;
+    storeLanes<CN>(p.value, take, LANE_INTERPOLATED, n, plains, done);
+    return p;
 }
 
 //! The footprints of `q` to be filtered that hold more than a texel (the
 //! hand-over interpolates the rest), filtered on the level that the first of
 //! them reads, where their windows lie inside it: values[l CN + c], with
-//! LANE_FILTERED in done[l]; the others are left to the per-pixel kernel.
+//! LANE_FILTERED in done[l], and LANE_FINAL where the value is the pixel's,
+//! the hand-over done with `plains` (a footprint of at least kHandoverEnd^2
+//! texels needs none); the others are left to the per-pixel kernel.
 template <bool kFlat, int CN>
 void filterLanes(const Texture<uchar, CN>& tex, const LaneLimits& limits, const WeightTable& profile,
-                 const LaneQuads& q, int n, float* values, uchar* done) {
+                 const LaneQuads& q, const LanePlains<CN>& plains, int n, float* values, uchar* done) {
     const LaneD d;
     const LaneDI di;
     const LaneV zero = hn::Zero(d), one = hn::Set(d, 1.0f);
@@ -287,15 +310,20 @@ void filterLanes(const Texture<uchar, CN>& tex, const LaneLimits& limits, const 
     // weigh nothing takes the per-pixel kernel's fallback.
     take = hn::And(take, hn::Gt(weight, zero));
     const LaneV norm = hn::Div(one, weight);
-    float out[CN][kLanes];
-    for (int ch = 0; ch < CN; ++ch) hn::StoreU(hn::Mul(sum[ch], norm), d, out[ch]);
-    int32_t taken[kLanes];
-    hn::StoreU(hn::VecFromMask(di, hn::RebindMask(di, take)), di, taken);
-    for (int l = 0; l < n; ++l)
-        if (taken[l]) {
-            done[l] |= LANE_FILTERED;
-            for (int ch = 0; ch < CN; ++ch) values[l * CN + ch] = out[ch][l];
-        }
+    LaneV value[CN];
+    for (int ch = 0; ch < CN; ++ch) value[ch] = hn::Mul(sum[ch], norm);
+    // The hand-over's blend in the band, as WarpRows::shade does it.
+    const auto band = hn::Lt(area, hn::Set(d, kHandoverEnd * kHandoverEnd));
+    const LaneV t = hn::Div(hn::Sub(hn::Sqrt(area), one), hn::Set(d, kHandoverEnd - 1.0f));
+    const auto blended = hn::And(band, plains.taken);
+    for (int ch = 0; ch < CN; ++ch) {
+        const LaneV plain = plains.value[ch];
+        value[ch] = hn::IfThenElse(blended, hn::Add(plain, hn::Mul(t, hn::Sub(value[ch], plain))), value[ch]);
+    }
+    const auto whole = hn::And(take, hn::Or(hn::Not(band), blended));
+    storeLanes<CN>(value, whole, uchar(LANE_FILTERED | LANE_FINAL), n, values, done);
+    // In the band without the hand-over's interpolation: the filter's part only.
+    storeLanes<CN>(value, hn::AndNot(whole, take), LANE_FILTERED, n, values, done);
 }
 
 MIPWARP_SIMD_END

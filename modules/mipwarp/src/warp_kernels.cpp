@@ -106,9 +106,13 @@ private:
         filter_.filterRun(quads + xs.start, status + xs.start, xs.size(), filtered.values.data() + xs.start * CN,
                           filtered.plains.data() + xs.start * CN, filtered.done.data() + xs.start);
         for (int x = xs.start; x < xs.end; ++x) {
+            const uchar done = filtered.done[x];
+            if (done & LANE_FINAL) {
+                for (int c = 0; c < CN; ++c) out[x * CN + c] = saturate_cast<T>(filtered.values[x * CN + c]);
+                continue;
+            }
             if (status[x] == FOOTPRINT_SKIP) continue;
             WT value[CN];
-            const uchar done = filtered.done[x];
             const WT* value0 = done & LANE_FILTERED ? filtered.values.data() + x * CN : nullptr;
             const WT* plain0 = done & LANE_INTERPOLATED ? filtered.plains.data() + x * CN : nullptr;
             if (!shade(quads[x], status[x], x >= kept.start && x < kept.end, value0, plain0, value)) continue;
