@@ -45,9 +45,13 @@ struct LaneLimits {
 };
 
 //! The widest and tallest window of texels, at its level, that a pixel takes
-//! here (8 x 8 covers a quad of up to 6 x 6 texels with the tent's reach);
-//! larger footprints take the per-pixel kernel.
-constexpr int kLaneWindow = 8;
+//! here: the block kernel's widest block (kMaxColumns), 14 x 14 texels of a
+//! quad with the tent's reach. A window costs its lanes W H steps, where the
+//! block kernel costs a pixel about 7 + H ceil(W / kBlockLanes) group steps
+//! of 8 times the work (callgrind, AVX2): the lanes are the cheaper up to
+//! 16 x 16. Larger footprints (thin ones, long at their level) take the
+//! per-pixel kernel.
+constexpr int kLaneWindow = 16;
 
 using LaneD = BlockD;
 using LaneV = BlockV;
