@@ -195,9 +195,7 @@ TEST(FastPaths, GaussianBlocksMatchTheRowScan) {
 
 // FILTER_GAUSSIAN's pixels taken together (lanes = pixels, 8-bit images,
 // pixel_lanes-inl.h) against the row scan, on every build this CPU runs: the
-// same texels and weights but for a row's distances stepped from texel to
-// texel (at most 8 roundings of a few-texel distance, 1e-6 of a weight) and
-// another order of the sums; the hand-over's bilinear value to the bit, and
+// same texels and weights in another order of the sums; the hand-over's bilinear value to the bit, and
 // its blend of the two in the band.
 template <int CN>
 void expectLanesMatchRows(float alpha) {

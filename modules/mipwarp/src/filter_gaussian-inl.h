@@ -68,18 +68,34 @@ public:
     //! time (pixel_lanes-inl.h), and their bilinear hand-over.
     void filterRun(const Quad_<R>* quads, const uchar* status, int n, WT* values, WT* plains, uchar* done) const {
         std::fill(done, done + n, uchar(0));
-        if constexpr (std::is_same<T, uchar>::value) {
+        if constexpr (kLanesOf8Bits) {
             if (paperLod_) return;
-            const LaneLimits limits{texels_, maxSide_, budget_};
             for (int x = 0; x < n; x += kLanes) {
                 const int m = std::min(kLanes, n - x);
-                const LaneQuads lanes(quads + x, status + x, m);
-                const LanePlains<CN> interpolated =
-                    linear_ ? bilinearLanes(tex_, lanes, m, plains + x * CN, done + x) : LanePlains<CN>();
-                if (flat_) filterLanes<true>(tex_, limits, weights_, lanes, interpolated, m, values + x * CN, done + x);
-                else filterLanes<false>(tex_, limits, weights_, lanes, interpolated, m, values + x * CN, done + x);
+                filterGroup(LaneQuads(quads + x, status + x, m), m, values + x * CN, plains + x * CN, done + x);
             }
         }
+    }
+    //! FilterHooks::takesMatrix: where filterRun takes pixels together, on a
+    //! build of more than one lane.
+    bool takesMatrix() const { return kLanesOf8Bits && !paperLod_ && HWY_TARGET != HWY_SCALAR; }
+    //! FilterHooks::filterMatrixRun, the footprints from the matrix in the lanes (LaneQuads).
+    void filterMatrixRun(const glm::dmat3& toSource, int y, Range xs, Quad_<R>* quads, uchar* status, WT* values,
+                         WT* plains, uchar* done) const {
+#if HWY_TARGET != HWY_SCALAR
+        if constexpr (kLanesOf8Bits) {
+            std::fill(status + xs.start, status + xs.end, uchar(FOOTPRINT_FILTER));
+            std::fill(done + xs.start, done + xs.end, uchar(0));
+            for (int x = xs.start; x < xs.end; x += kLanes) {
+                const int m = std::min(kLanes, xs.end - x);
+                const LaneQuads lanes(toSource, y, x, m);
+                filterGroup(lanes, m, values + x * CN, plains + x * CN, done + x);
+                lanes.store(done + x, m, quads + x);
+            }
+            return;
+        }
+#endif
+        FilterHooks<T, CN>::filterMatrixRun(toSource, y, xs, quads, status, values, plains, done);
     }
 
 private:
@@ -197,6 +213,18 @@ private:
     //! The column after the whole groups that scanBlocks reads for columns
     //! [i0, i1], which Texture::readable takes as the last one read.
     static int blockEnd(int i0, int i1) { return i0 + kBlockLanes * ((i1 - i0) / kBlockLanes + 1); }
+
+    static constexpr bool kLanesOf8Bits = std::is_same<T, uchar>::value;
+
+    //! Up to kLanes pixels taken together: the hand-over's interpolation, then the filter.
+    void filterGroup(const LaneQuads& lanes, int n, WT* values, WT* plains, uchar* done) const {
+        if constexpr (kLanesOf8Bits) {
+            const LaneLimits limits{texels_, maxSide_, budget_};
+            const LanePlains<CN> interpolated = linear_ ? bilinearLanes(tex_, lanes, n, plains, done) : LanePlains<CN>();
+            if (flat_) filterLanes<true>(tex_, limits, weights_, lanes, interpolated, n, values, done);
+            else filterLanes<false>(tex_, limits, weights_, lanes, interpolated, n, values, done);
+        }
+    }
 
     void finish(const Accumulator<T, CN>& acc, const Quad_<R>& q, int k, WT* out) const {
         // No texel centre inside a thin quad (LOD_PAPER): reconstruct at the projected centre.

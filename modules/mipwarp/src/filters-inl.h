@@ -34,6 +34,17 @@ struct FilterHooks {
     void filterRun(const Quad_<WorkType<T>>*, const uchar*, int n, WorkType<T>*, WorkType<T>*, uchar* done) const {
         std::fill(done, done + n, uchar(0));
     }
+    //! Whether the filter takes a row's projective run (ProjectiveRun) from
+    //! its matrix alone, in filterMatrixRun; by default not.
+    bool takesMatrix() const { return false; }
+    //! filterRun() of the pixels xs of row y in its projective run, their
+    //! footprints computed from `toSource` (all FOOTPRINT_FILTER): the arrays
+    //! are the row's, indexed by x, and quads[x] and status[x] are written for
+    //! every pixel the driver still shades. Called only where takesMatrix().
+    void filterMatrixRun(const glm::dmat3&, int, Range, Quad_<WorkType<T>>*, uchar*, WorkType<T>*, WorkType<T>*,
+                         uchar*) const {
+        CV_Error(Error::StsInternal, "filterMatrixRun of a filter that takes no matrix");
+    }
 };
 
 //! The filters for texels T of CN channels, which see the types below as

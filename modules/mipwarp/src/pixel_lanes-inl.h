@@ -10,11 +10,12 @@
 //
 // The arithmetic is the per-pixel kernels', lane by lane: the same quad
 // measures, level, edges and bounds, each texel's weight from its edges'
-// distances (EdgeCoverage::weightsAt), fused multiply-adds where the build
-// has them; but a row's distances are stepped from texel to texel by a_e
-// and the texels summed in row order, which moves a float's last places
-// (tests/test_pixel_lanes.cpp compares the two within that). The bilinear
-// value is bilinear()'s to the bit.
+// distances (EdgeCoverage::weightsAt) to the bit, fused multiply-adds where
+// the build has them; but the texels are summed in row order instead of per
+// place of a group, which moves a float's last places
+// (FastPaths.GaussianLanesMatchTheRowScan compares the two within that).
+// The bilinear value is bilinear()'s to the bit, and the footprints from
+// the matrix HomographyFootprints::rows's.
 #include "edge_functions-inl.h"
 #include "footprint_source.hpp"
 #include "level_of_detail-inl.h"
@@ -71,6 +72,7 @@ struct LaneQuads {
     LaneV cx, cy, px[4], py[4], area;
     hn::Mask<LaneD> filter;
 
+    //! From a row's footprints and their statuses.
     LaneQuads(const Quad* quads, const uchar* status, int n) {
         const LaneD d;
         float cxs[kLanes], cys[kLanes], pxs[4][kLanes], pys[4][kLanes];
@@ -85,6 +87,62 @@ struct LaneQuads {
         cx = hn::LoadU(d, cxs), cy = hn::LoadU(d, cys);
         for (int c = 0; c < 4; ++c) px[c] = hn::LoadU(d, pxs[c]), py[c] = hn::LoadU(d, pys[c]);
         filter = hn::MaskFromVec(hn::BitCast(d, hn::LoadU(LaneDI(), toFilter)));
+        setArea();
+    }
+
+#if HWY_TARGET != HWY_SCALAR
+    //! The footprints of pixels x0 .. x0 + n - 1 of row y, all in the row's
+    //! projective run (ProjectiveRun: FOOTPRINT_FILTER, unit squares under
+    //! `toSource`), as HomographyFootprints::rows projects them, to the bit:
+    //! pixel x's corners the points x -+ 1/2 of the lines y -+ 1/2 and its
+    //! centre (x, y), each h0 + X dx divided by its w in double, then rounded
+    //! to float. Two halves of doubles to a vector of floats.
+    LaneQuads(const glm::dmat3& toSource, int y, int x0, int n) {
+        const LaneD d;
+        const hn::Half<LaneD> dh;
+        const hn::Rebind<double, decltype(dh)> dd;
+        constexpr int kHalf = kLanes / 2;
+        const glm::dvec3 dx = toSource[0], top0 = toSource * glm::dvec3(-0.5, y - 0.5, 1.0),
+                         bottom0 = toSource * glm::dvec3(-0.5, y + 0.5, 1.0), centre0 = toSource * glm::dvec3(0.0, y, 1.0);
+        // Points h0 + X dx of lanes x0 + offset .. in (u, v), float.
+        const auto line = [&](const glm::dvec3& h0, int offset, LaneV& u, LaneV& v) {
+            hn::Vec<decltype(dh)> us[2], vs[2];
+            for (int half = 0; half < 2; ++half) {
+                const auto X = hn::Add(hn::Iota(dd, 0.0), hn::Set(dd, (double)(x0 + offset + half * kHalf)));
+                const auto w = hn::Add(hn::Set(dd, h0.z), hn::Mul(X, hn::Set(dd, dx.z)));
+                us[half] = hn::DemoteTo(dh, hn::Div(hn::Add(hn::Set(dd, h0.x), hn::Mul(X, hn::Set(dd, dx.x))), w));
+                vs[half] = hn::DemoteTo(dh, hn::Div(hn::Add(hn::Set(dd, h0.y), hn::Mul(X, hn::Set(dd, dx.y))), w));
+            }
+            u = hn::Combine(d, us[1], us[0]), v = hn::Combine(d, vs[1], vs[0]);
+        };
+        line(top0, 0, px[0], py[0]);
+        line(top0, 1, px[1], py[1]);
+        line(bottom0, 1, px[2], py[2]);
+        line(bottom0, 0, px[3], py[3]);
+        line(centre0, 0, cx, cy);
+        filter = hn::FirstN(d, n);
+        setArea();
+    }
+#endif
+
+    //! The quads of the lanes l < n whose done[l] is not LANE_FINAL (that the
+    //! driver still shades), into quads[l].
+    void store(const uchar* done, int n, Quad* quads) const {
+        if (std::all_of(done, done + n, [](uchar r) { return (r & LANE_FINAL) != 0; })) return;
+        const LaneD d;
+        float cxs[kLanes], cys[kLanes], pxs[4][kLanes], pys[4][kLanes];
+        hn::StoreU(cx, d, cxs), hn::StoreU(cy, d, cys);
+        for (int c = 0; c < 4; ++c) hn::StoreU(px[c], d, pxs[c]), hn::StoreU(py[c], d, pys[c]);
+        for (int l = 0; l < n; ++l) {
+            if (done[l] & LANE_FINAL) continue;
+            quads[l].centre = Vec2<float>(cxs[l], cys[l]);
+            for (int c = 0; c < 4; ++c) quads[l].p[c] = Vec2<float>(pxs[c][l], pys[c][l]);
+        }
+    }
+
+private:
+    void setArea() {
+        const LaneD d;
         area = hn::Mul(hn::Set(d, 0.5f), hn::Abs(hn::Sub(hn::Mul(hn::Sub(px[2], px[0]), hn::Sub(py[3], py[1])),
                                                           hn::Mul(hn::Sub(py[2], py[0]), hn::Sub(px[3], px[1])))));
     }
@@ -275,39 +333,38 @@ void filterLanes(const Texture<uchar, CN>& tex, const LaneLimits& limits, const 
     const int width = 1 + *std::max_element(extent[0], extent[0] + kLanes);
     const int height = 1 + *std::max_element(extent[1], extent[1] + kLanes);
 
-    // What every row of the window shares per column: the texel's byte
-    // offset in its row (the lane's last column past its own) and whether
-    // the lane weighs it.
+    // What every row of the window shares per column: the edges' a_e u, the
+    // texel's byte offset in its row (the lane's last column past its own)
+    // and whether the lane weighs it.
+    LaneV columnAu[kLaneWindow][4], columnIn[kLaneWindow];
     LaneVI columnAt[kLaneWindow];
-    LaneV columnIn[kLaneWindow];
     const LaneV takeV = hn::VecFromMask(d, take);
     for (int du = 0; du < width; ++du) {
         const LaneVI u = hn::Add(u0, hn::Set(di, du));
+        const LaneV uf = hn::ConvertTo(d, u);
+        for (int e = 0; e < 4; ++e) columnAu[du][e] = hn::Mul(a[e], uf);
         columnAt[du] = hn::Mul(hn::Min(u, u1), hn::Set(di, CN));
         columnIn[du] = hn::And(takeV, hn::VecFromMask(d, hn::RebindMask(d, hn::Lt(u, hn::Add(u1, hn::Set(di, 1))))));
     }
-    const LaneV u0f = hn::ConvertTo(d, u0);
-    LaneV au0[4];
-    for (int e = 0; e < 4; ++e) au0[e] = hn::Mul(a[e], u0f);
     const LaneVI step = hn::Set(di, (int32_t)image.step[0]);
     LaneV sum[CN], weight = zero;
     for (int ch = 0; ch < CN; ++ch) sum[ch] = zero;
     for (int dv = 0; dv < height; ++dv) {
         const LaneVI v = hn::Add(v0, hn::Set(di, dv));
         const LaneV vf = hn::ConvertTo(d, v);
-        // The edges' distances at the row's first texel (Terms::setRow, then
-        // a_e u), then a_e further at each next one.
-        LaneV dist[4];
-        for (int e = 0; e < 4; ++e) dist[e] = hn::Add(au0[e], hn::Add(hn::Mul(b[e], vf), c[e]));
+        // The edges' b_e v + c_e on the row (Terms::setRow).
+        LaneV offset[4];
+        for (int e = 0; e < 4; ++e) offset[e] = hn::Add(hn::Mul(b[e], vf), c[e]);
         const LaneV rowIn = hn::VecFromMask(d, hn::RebindMask(d, hn::Lt(v, hn::Add(v1, hn::Set(di, 1)))));
         const LaneVI rowAt = hn::Mul(hn::Min(v, v1), step);
         for (int du = 0; du < width; ++du) {
+            const LaneV dist[4] = {hn::Add(columnAu[du][0], offset[0]), hn::Add(columnAu[du][1], offset[1]),
+                                   hn::Add(columnAu[du][2], offset[2]), hn::Add(columnAu[du][3], offset[3])};
             const LaneV w = hn::And(EdgeCoverage<float>::weightsAt<kFlat>(dist, invCentre, profile),
                                     hn::And(rowIn, columnIn[du]));
             const LaneVI word = gatherTexels(image, hn::Add(rowAt, columnAt[du]));
             weight = hn::Add(weight, w);
             for (int ch = 0; ch < CN; ++ch) sum[ch] = hn::MulAdd(w, channelOf(word, ch), sum[ch]);
-            for (int e = 0; e < 4; ++e) dist[e] = hn::Add(dist[e], a[e]);
         }
     }
     // Eq. 2's normalisation, as Accumulator::result; a pixel whose texels all

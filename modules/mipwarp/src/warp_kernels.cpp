@@ -102,9 +102,21 @@ private:
     //! as they are where their footprints hold at most a texel.
     void shadePixels(int y, Range xs, Range kept, Quad_<R>* quads, uchar* status, Filtered& filtered, T* out) const {
         if (xs.empty()) return;
-        footprints_.row(y, xs, quads, status);
-        filter_.filterRun(quads + xs.start, status + xs.start, xs.size(), filtered.values.data() + xs.start * CN,
-                          filtered.plains.data() + xs.start * CN, filtered.done.data() + xs.start);
+        // The footprints of the row's projective run from the matrix, where
+        // the filter takes them so; the others from the source.
+        const ProjectiveRun run =
+            filter_.takesMatrix() ? footprints_.projectiveRun(y, xs) : ProjectiveRun{Range(xs.end, xs.end), {}};
+        const Range from(run.xs.empty() ? xs.end : run.xs.start, run.xs.empty() ? xs.end : run.xs.end);
+        for (const Range part : {Range(xs.start, from.start), Range(from.end, xs.end)}) {
+            if (part.empty()) continue;
+            footprints_.row(y, part, quads, status);
+            filter_.filterRun(quads + part.start, status + part.start, part.size(),
+                              filtered.values.data() + part.start * CN, filtered.plains.data() + part.start * CN,
+                              filtered.done.data() + part.start);
+        }
+        if (!from.empty())
+            filter_.filterMatrixRun(run.toSource, y, from, quads, status, filtered.values.data(), filtered.plains.data(),
+                                    filtered.done.data());
         for (int x = xs.start; x < xs.end; ++x) {
             const uchar done = filtered.done[x];
             if (done & LANE_FINAL) {
