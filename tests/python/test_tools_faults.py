@@ -213,6 +213,57 @@ def test_broken_inputs_fail_named_in_the_decoders_words_and_the_good_ones_are_wr
     assert open(out / "corrupt.png", "rb").read() == reference["in0.png"]
 
 
+def corrupt_pngs(folder):
+    """A PNG with a flipped byte in its pixels (a bad CRC) and one cut to its first third."""
+    good = str(folder / "good.png")
+    _io.write_image(good, (np.random.default_rng(0).random((48, 64, 3)) * 255).astype(np.uint8))
+    data = bytearray(open(good, "rb").read())
+    data[len(data) // 2] ^= 0xFF
+    (folder / "corrupt.png").write_bytes(bytes(data))
+    (folder / "cut.png").write_bytes(bytes(data[:len(data) // 3]))
+    return good, str(folder / "corrupt.png"), str(folder / "cut.png")
+
+
+def run_tool(module, argv):
+    """The tool run as a program: its stderr as a user sees it, libpng's lines included."""
+    return subprocess.run([sys.executable, "-m", f"mipwarp.tools.{module}"] + argv, capture_output=True, text=True,
+                          timeout=BOUND)
+
+
+@pytest.mark.parametrize("broken, words", [("corrupt.png", "IDAT: CRC error"), ("cut.png", "hit end of file")])
+def test_a_broken_png_is_reported_once_in_the_tools_words(tmp_path, broken, words):
+    corrupt_pngs(tmp_path)
+    path = str(tmp_path / broken)
+    r = run_tool("rectify", [path, str(tmp_path / "out.png"), "--corners", "1,1,30,2,29,20,2,21"])
+    assert r.returncode == 1
+    assert r.stderr.startswith(f"mipwarp-rectify: error: cannot read '{path}': ") and "PNG read error" in r.stderr
+    assert words in r.stderr and r.stderr.count("\n") == 1, r.stderr  # no "libpng error: ..." line
+    assert not os.path.exists(tmp_path / "out.png")
+
+
+def test_batch_reports_a_broken_png_once_without_libpngs_line(tmp_path):
+    good, corrupt, cut = corrupt_pngs(tmp_path)
+    out = tmp_path / "out"
+    out.mkdir()
+    r = run_tool("batch", [good, corrupt, cut, "--homography", "1,0,0,0,1,0,0,0,1", "--outdir", str(out),
+                           "--jobs", "2", "--quiet"])
+    assert r.returncode == 1
+    lines = r.stderr.splitlines()  # a line per failure and the summary: no "libpng error: ..." line
+    assert len(lines) == 3 and lines[2].startswith("mipwarp-batch: 2 jobs failed"), r.stderr
+    failed = {line.split(": ")[2]: line for line in lines[:2]}
+    assert failed[str(out / "corrupt.png")].endswith(f"cannot read '{corrupt}': PNG read error: IDAT: CRC error "
+                                                     "PNG library error")
+    assert f"cannot read '{cut}': " in failed[str(out / "cut.png")] and "hit end of file" in failed[str(out / "cut.png")]
+    assert os.listdir(out) == ["good.png"]
+
+
+def test_what_else_a_decoder_prints_is_passed_on(capfd):
+    # Only libpng's error lines are dropped: anything else written to stderr while a file decodes stays.
+    with _io._decoder_stderr():
+        os.write(2, b"libpng error: IDAT: CRC error\nsomething else\n")
+    assert capfd.readouterr().err == "something else\n"
+
+
 def in_mount_namespace(script, *args, hold=None):
     """Runs a bash script in a mount namespace of its own (root, as .ci/wheel-test.sh), or skips."""
     if shutil.which("unshare") is None or os.geteuid() != 0:

@@ -29,18 +29,28 @@ TEST_F(Faults, AnInputCutShortFailsInTheDecodersWordsAndWritesNothing) {
     truncated("cut.png");
     truncated("cut.tif");
     truncated("empty.png", 0);
+    // A flipped byte in a PNG's pixels: a bad CRC. Noise, so that the middle of the file is in them.
+    cv::Mat noise(24, 32, CV_8UC3);
+    cv::RNG(7).fill(noise, cv::RNG::UNIFORM, 0, 256);
+    io::writeImage(path("whole.png"), noise);
+    std::string bytes = slurp(path("whole.png"));
+    std::filesystem::remove(path("whole.png"));
+    bytes[bytes.size() / 2] ^= 0xFF;
+    std::ofstream(path("crc.png"), std::ios::binary) << bytes;
     const std::pair<const char*, const char*> cases[] = {{"cut.jpg", "Premature end of JPEG file"},
                                                          {"cut.png", "hit end of file"},
+                                                         {"crc.png", "PNG read error: IDAT: "},
                                                          {"cut.tif", "Read error"},
                                                          {"empty.png", "the file is empty (0 bytes)"}};
     for (const auto& c : cases) {
         const Outcome r = run(MIPWARP_RECTIFY, path(c.first) + " " + path("out.png") + kCorners, dir_);
         EXPECT_EQ(r.code, 1) << c.first;
-        EXPECT_NE(r.err.find("mipwarp_rectify: error: cannot read '" + path(c.first) + "': "), std::string::npos)
-            << r.err;
+        EXPECT_EQ(r.err.rfind("mipwarp_rectify: error: cannot read '" + path(c.first) + "': ", 0), 0u) << r.err;
         EXPECT_NE(r.err.find(c.second), std::string::npos) << r.err;
+        // Once, in the tool's words: not also libpng's own "libpng error: ..." line.
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     }
-    EXPECT_EQ(listing(), (std::vector<std::string>{"cut.jpg", "cut.png", "cut.tif", "empty.png"}));
+    EXPECT_EQ(listing(), (std::vector<std::string>{"crc.png", "cut.jpg", "cut.png", "cut.tif", "empty.png"}));
 }
 
 TEST_F(Faults, TheInputIsNeverTheOutputAndAnExistingOutputNeedsOverwrite) {

@@ -6,9 +6,12 @@
 
 #include <cerrno>
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <regex>
+#include <sstream>
 #include <vector>
 
 #include <fcntl.h>
@@ -32,6 +35,47 @@ std::string oiioError(const std::string& message) {
     while (!s.empty() && s.back() == ' ') s.pop_back();
     return s;
 }
+
+// libpng hands an error to OpenImageIO's handler, which returns, so libpng's
+// default handler prints it too ("libpng error: IDAT: CRC error") on stderr:
+// a stray line beside the tool's own message, which carries the same words.
+// While a file is decoded, stderr goes to a temporary file; afterwards those
+// lines are dropped and anything else is written back. One decode at a time
+// per process: fd 2 is the process's.
+class DecoderStderr {
+public:
+    DecoderStderr() : lock_(mutex()) {
+        std::fflush(stderr);
+        file_ = std::tmpfile();
+        saved_ = file_ ? ::dup(2) : -1;
+        if (saved_ >= 0) ::dup2(fileno(file_), 2);
+    }
+    ~DecoderStderr() {
+        if (saved_ >= 0) {
+            std::fflush(stderr);
+            ::dup2(saved_, 2);
+            ::close(saved_);
+            std::rewind(file_);
+            std::stringstream kept;
+            char line[4096];
+            while (std::fgets(line, sizeof line, file_))
+                if (std::string(line).rfind("libpng error: ", 0) != 0) kept << line;
+            std::fputs(kept.str().c_str(), stderr);
+        }
+        if (file_) std::fclose(file_);
+    }
+    DecoderStderr(const DecoderStderr&) = delete;
+    DecoderStderr& operator=(const DecoderStderr&) = delete;
+
+private:
+    static std::recursive_mutex& mutex() {
+        static std::recursive_mutex m;
+        return m;
+    }
+    std::lock_guard<std::recursive_mutex> lock_;
+    std::FILE* file_ = nullptr;
+    int saved_ = -1;
+};
 
 std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
     std::error_code ec;
@@ -89,6 +133,7 @@ std::string fullNote(const fs::path& folder) {
 std::string readsBack(const fs::path& temporary, const fs::path& folder, const Mat& image, OIIO::TypeDesc& held) {
     std::string why;
     try {
+        const DecoderStderr quiet;
         auto in = openInput(temporary.string());
         held = in->spec().format;
         const Mat back = readLevel(*in, temporary.string(), 0);
@@ -160,12 +205,14 @@ OIIO::ImageBuf asImageBuf(const Mat& image) {
 }
 
 Mat readImage(const std::string& path, OIIO::TypeDesc* format) {
+    const DecoderStderr quiet;
     auto in = openInput(path);
     if (format) *format = in->spec().format;
     return readLevel(*in, path, 0);
 }
 
 int mipLevels(const std::string& path) {
+    const DecoderStderr quiet;
     auto in = openInput(path);
     int n = 1;
     while (in->seek_subimage(0, n)) ++n;
@@ -173,6 +220,7 @@ int mipLevels(const std::string& path) {
 }
 
 Mipmap readMipmap(const std::string& path, OIIO::TypeDesc* format) {
+    const DecoderStderr quiet;
     auto in = openInput(path);
     if (format) *format = in->spec().format;
     std::vector<Mat> levels{readLevel(*in, path, 0)};

@@ -8,7 +8,8 @@ filter must average.
 
 An input that decodes with an error, or with a decoder's warning of missing
 data (a truncated JPEG decodes to grey rows and a warning), fails with the
-decoder's words: no output is made from part of a file. Writes are atomic and
+decoder's words: no output is made from part of a file, and the decoder's own
+stray lines on stderr (libpng's) are not printed. Writes are atomic and
 durable: the pixels go to a hidden temporary beside the output, flushed to
 disk, then renamed, so an output that exists is complete; a failed write
 leaves nothing, and the temporaries a killed run left are removed by a later
@@ -17,9 +18,14 @@ one (remove_stale_temporaries).
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 import stat
+import sys
+import tempfile
+import threading
+from typing import Iterator
 
 import numpy as np
 
@@ -56,6 +62,32 @@ def _one_line(message: str) -> str:
     return " ".join(message.split())
 
 
+_DECODING = threading.RLock()
+
+
+@contextlib.contextmanager
+def _decoder_stderr() -> Iterator[None]:
+    """While a file is decoded, stderr (fd 2) goes to a temporary file;
+    afterwards libpng's own lines are dropped and anything else is written
+    back. libpng hands an error to OpenImageIO's handler, which returns, so
+    libpng's default handler prints it too ("libpng error: IDAT: CRC error"): a
+    stray line beside the tool's message, which carries the same words. One
+    decode at a time per process: fd 2 is the process's (as modules/mipwarp_io)."""
+    with _DECODING, tempfile.TemporaryFile() as captured:
+        sys.stderr.flush()
+        saved = os.dup(2)
+        os.dup2(captured.fileno(), 2)
+        try:
+            yield
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            captured.seek(0)
+            kept = b"".join(line for line in captured if not line.startswith(b"libpng error: "))
+            if kept:
+                os.write(2, kept)
+
+
 def _open(path: str) -> oiio.ImageInput:
     if not os.path.exists(path):
         raise ToolError(f"cannot read '{path}': no such file")
@@ -87,24 +119,26 @@ def _read_level(inp: oiio.ImageInput, path: str, miplevel: int) -> np.ndarray:
 
 def read_image(path: str) -> tuple[np.ndarray, str]:
     """Level 0 of the file's first subimage as an (h, w, c) array, and the file's format name."""
-    inp = _open(path)
-    try:
-        return _read_level(inp, path, 0), str(inp.spec().format)
-    finally:
-        inp.close()
+    with _decoder_stderr():
+        inp = _open(path)
+        try:
+            return _read_level(inp, path, 0), str(inp.spec().format)
+        finally:
+            inp.close()
 
 
 def read_levels(path: str) -> tuple[list[np.ndarray], str]:
     """Every MIP level of the file's first subimage (one for a plain image), and its format name."""
-    inp = _open(path)
-    try:
-        fmt = str(inp.spec().format)
-        levels = [_read_level(inp, path, 0)]
-        while inp.seek_subimage(0, len(levels)):
-            levels.append(_read_level(inp, path, len(levels)))
-        return levels, fmt
-    finally:
-        inp.close()
+    with _decoder_stderr():
+        inp = _open(path)
+        try:
+            fmt = str(inp.spec().format)
+            levels = [_read_level(inp, path, 0)]
+            while inp.seek_subimage(0, len(levels)):
+                levels.append(_read_level(inp, path, len(levels)))
+            return levels, fmt
+        finally:
+            inp.close()
 
 
 def check_levels(path: str, levels: list[np.ndarray]) -> None:
@@ -246,11 +280,7 @@ def _check_reads_back(temporary: str, path: str, shape: tuple) -> str:
     Writers do not all report a failed write: OpenImageIO's PNG writer closes
     without an error after the disk filled, leaving an empty or short file."""
     try:
-        inp = _open(temporary)
-        try:
-            back, held = _read_level(inp, temporary, 0), str(inp.spec().format)
-        finally:
-            inp.close()
+        back, held = read_image(temporary)
         if back.shape != shape:
             raise ToolError(f"it reads back as {back.shape[1]}x{back.shape[0]}x{back.shape[2]}")
     except ToolError as e:

@@ -53,7 +53,9 @@ Alpha is associated (premultiplied), as OpenImageIO reads it, which is what a
 filter must average; writeImage undoes it for formats that store it unassociated.
 @throws cv::Exception with a one-line message if the file is missing, empty or
 unreadable, or decodes with an error or a decoder's warning of missing data (a
-truncated JPEG, PNG or TIFF): the message carries the decoder's words.
+truncated JPEG, PNG or TIFF): the message carries the decoder's words. The
+decoder's own lines on stderr (libpng prints `libpng error: ...` as it reports
+the error to OpenImageIO) are not printed: the message has their words.
 */
 Mat readImage(const std::string& path, OIIO::TypeDesc* format = nullptr);
 
