@@ -11,9 +11,10 @@ namespace {
 using namespace mipwarp_tools;
 
 // The filter's name in the panel's top-left corner, light on a dark shadow so
-// it reads on any texture; alpha, if any, is opaque under the text.
-void label(cv::Mat& panel, const std::string& text) {
-    const double white = panel.depth() == CV_8U ? 255.0 : panel.depth() == CV_16U ? 65535.0 : 1.0;
+// it reads on any texture; alpha, if any, is opaque under the text. `white`
+// is the source's largest value (the panel may hold it premultiplied in
+// float, where antialiasing's blend is the text composited over the panel).
+void label(cv::Mat& panel, const std::string& text, double white) {
     const double scale = std::max(0.5, panel.rows / 400.0);
     const int thickness = std::max(1, (int)std::lround(scale * 2));
     const cv::Point at(int(10 * scale), int(30 * scale));
@@ -59,26 +60,26 @@ int plane(int argc, const char** argv) {
     const std::string &input = files[0], &output = files[1];
     prepareOutput(output, input, ap["overwrite"].get<int>() != 0);
 
-    OIIO::TypeDesc fileFormat;
-    const cv::mipwarp::Mipmap pyramid = cv::mipwarp::io::readMipmap(input, &fileFormat);
-    const cv::Matx33d M = groundPlaneHomography(pyramid.size(), size, camera);
-    cv::Mat result(size.height, size.width * (int)chosen.size(), pyramid.type());
+    const Source source = readSource(input);
+    const cv::Matx33d M = groundPlaneHomography(source.pyramid.size(), size, camera);
+    cv::Mat result(size.height, size.width * (int)chosen.size(), source.pyramid.type());
     std::string times;
     for (size_t i = 0; i < chosen.size(); ++i) {
         options.filter = chosen[i];
         const auto start = std::chrono::steady_clock::now();
         cv::Mat panel = result.colRange((int)i * size.width, (int)(i + 1) * size.width);
-        warp(pyramid, M, size, options).copyTo(panel);
+        warp(source, M, size, options).copyTo(panel);
         times += cv::format(" %s %.1f ms", chosen[i].name.c_str(),
                             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-        if (chosen.size() > 1) label(panel, chosen[i].name);
+        if (chosen.size() > 1) label(panel, chosen[i].name, topOf(source.depth));
     }
-    const OIIO::TypeDesc outFormat = depth == OIIO::TypeUnknown ? fileFormat : depth;
-    const std::string held = formatWritten(outFormat, cv::mipwarp::io::writeImage(output, result, outFormat));
+    const OIIO::TypeDesc outFormat = depth == OIIO::TypeUnknown ? source.format : depth;
+    const std::string held =
+        formatWritten(outFormat, cv::mipwarp::io::writeImage(output, stored(result, source, output), outFormat));
 
-    const cv::Mat& src = pyramid.level(0);
+    const cv::Mat& src = source.pyramid.level(0);
     std::cout << "texture " << input << ": " << src.cols << "x" << src.rows << ", " << src.channels() << " channels, "
-              << fileFormat.c_str() << ", " << mipLevelsInFile(input) << "\n"
+              << source.format.c_str() << ", " << mipLevelsInFile(source.levels) << "\n"
               << "output  " << output << ": " << result.cols << "x" << result.rows << ", " << held << "\n"
               << cv::format("camera  height %g, pitch %g, yaw %g, fov %g\n", camera.height, camera.pitch, camera.yaw,
                             camera.fov)

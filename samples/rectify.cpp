@@ -60,21 +60,20 @@ int rectify(int argc, const char** argv) {
     prepareOutput(output, input, ap["overwrite"].get<int>() != 0);
 
     const auto start = std::chrono::steady_clock::now();
-    OIIO::TypeDesc fileFormat;
-    const cv::mipwarp::Mipmap pyramid = cv::mipwarp::io::readMipmap(input, &fileFormat);
+    const Source source = readSource(input);
     const auto read = std::chrono::steady_clock::now();
     const cv::Size dsize = rectifiedSize(corners, size.empty() ? cv::Size() : parseSize(size));
     const cv::Matx33d M = rectifyHomography(corners, dsize);
-    const cv::Mat result = warp(pyramid, M, dsize, options);
+    const cv::Mat result = stored(warp(source, M, dsize, options), source, output);
     const auto warped = std::chrono::steady_clock::now();
-    const OIIO::TypeDesc outFormat = depth == OIIO::TypeUnknown ? fileFormat : depth;
+    const OIIO::TypeDesc outFormat = depth == OIIO::TypeUnknown ? source.format : depth;
     const std::string held = formatWritten(outFormat, cv::mipwarp::io::writeImage(output, result, outFormat));
     const auto written = std::chrono::steady_clock::now();
 
     const auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
-    const cv::Mat& src = pyramid.level(0);
+    const cv::Mat& src = source.pyramid.level(0);
     std::cout << "input   " << input << ": " << src.cols << "x" << src.rows << ", " << src.channels() << " channels, "
-              << fileFormat.c_str() << ", " << mipLevelsInFile(input) << "\n"
+              << source.format.c_str() << ", " << mipLevelsInFile(source.levels) << "\n"
               << "output  " << output << ": " << dsize.width << "x" << dsize.height << ", " << held
               << "\nfilter  " << options.filter.name << " (texels " << options.texels << ")\n"
               << "homography (input to output pixels):\n" << formatMatrix(M)

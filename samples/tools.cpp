@@ -161,18 +161,74 @@ cv::Matx33d groundPlaneHomography(cv::Size texture, cv::Size output, const Groun
     return K * R * G;
 }
 
-cv::Mat warp(const cv::mipwarp::Mipmap& pyramid, const cv::Matx33d& M, cv::Size size, const WarpOptions& o) {
+double topOf(int depth) { return depth == CV_8U ? 255.0 : depth == CV_16U ? 65535.0 : 1.0; }
+
+namespace {
+
+// Colour times alpha over the depth's largest value, in double, rounded once
+// to float (the Python twin's arithmetic, so both give the same bits).
+cv::Mat premultiplied(const cv::Mat& level, int alpha, bool multiply) {
+    cv::Mat d;
+    level.convertTo(d, CV_64F);
+    const double top = topOf(level.depth());
+    const int cn = d.channels();
+    for (int y = 0; multiply && y < d.rows; ++y) {
+        double* p = d.ptr<double>(y);
+        for (int x = 0; x < d.cols; ++x, p += cn)
+            for (int k = 0; k < cn; ++k)
+                if (k != alpha) p[k] = p[k] * p[alpha] / top;
+    }
+    cv::Mat work;
+    d.convertTo(work, level.depth() == CV_64F ? CV_64F : CV_32F);
+    return work;
+}
+
+} // namespace
+
+Source readSource(const std::string& path) {
+    OIIO::TypeDesc format;
+    cv::mipwarp::io::ImageAlpha alpha;
+    std::vector<cv::Mat> levels = cv::mipwarp::io::readLevels(path, &format, &alpha);
+    const int depth = levels[0].depth(), count = (int)levels.size();
+    if (alpha.channel >= 0)
+        for (cv::Mat& level : levels) level = premultiplied(level, alpha.channel, alpha.unassociated);
+    return Source{cv::mipwarp::io::pyramidOf(levels, path), format, depth, alpha.channel, count};
+}
+
+cv::Mat warp(const Source& source, const cv::Matx33d& M, cv::Size size, const WarpOptions& o) {
+    cv::Scalar value = o.borderValue;
+    if (source.alpha >= 0 && source.alpha < 4)
+        for (int k = 0; k < 4; ++k)
+            if (k != source.alpha) value[k] = value[k] * value[source.alpha] / topOf(source.depth);
     // BORDER_TRANSPARENT keeps what dst held: start from zeros, not uninitialised memory.
-    cv::Mat dst = cv::Mat::zeros(size, pyramid.type());
+    cv::Mat dst = cv::Mat::zeros(size, source.pyramid.type());
     if (o.filter.mipwarp < 0) {
-        cv::warpPerspective(pyramid.level(0), dst, M, size, cv::INTER_LINEAR, o.border, o.borderValue);
+        cv::warpPerspective(source.pyramid.level(0), dst, M, size, cv::INTER_LINEAR, o.border, value);
     } else {
         cv::mipwarp::WarpParams params;
         params.filter = o.filter.mipwarp;
         params.texels = o.texels;
-        cv::mipwarp::warpPerspective(pyramid, dst, M, size, cv::INTER_LINEAR, o.border, o.borderValue, params);
+        cv::mipwarp::warpPerspective(source.pyramid, dst, M, size, cv::INTER_LINEAR, o.border, value, params);
     }
     return dst;
+}
+
+cv::Mat stored(const cv::Mat& warped, const Source& source, const std::string& output) {
+    if (source.alpha < 0) return warped;
+    cv::Mat d;
+    warped.convertTo(d, CV_64F);
+    const double top = topOf(source.depth);
+    const int cn = d.channels(), a = source.alpha;
+    const bool divide = cv::mipwarp::io::storesUnassociatedAlpha(output);
+    for (int y = 0; divide && y < d.rows; ++y) {
+        double* p = d.ptr<double>(y);
+        for (int x = 0; x < d.cols; ++x, p += cn)
+            for (int k = 0; k < cn; ++k)
+                if (k != a) p[k] = p[a] > 0 ? p[k] * top / p[a] : 0.0;
+    }
+    cv::Mat out;
+    d.convertTo(out, source.depth);
+    return out;
 }
 
 void startCommandLine(OIIO::ArgParse& ap, const std::string& tool, const std::string& intro, const std::string& usage,
@@ -224,8 +280,7 @@ void prepareOutput(const std::string& output, const std::string& input, bool ove
     cv::mipwarp::io::removeStaleTemporaries(output);
 }
 
-std::string mipLevelsInFile(const std::string& path) {
-    const int n = cv::mipwarp::io::mipLevels(path);
+std::string mipLevelsInFile(int n) {
     return std::to_string(n) + (n == 1 ? " MIP level" : " MIP levels") + " in the file";
 }
 

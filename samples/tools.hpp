@@ -78,14 +78,49 @@ struct WarpOptions {
     Filter filter{"gaussian", cv::mipwarp::FILTER_GAUSSIAN};
     int texels = 32;
     int border = cv::BORDER_CONSTANT;
-    cv::Scalar borderValue;
+    cv::Scalar borderValue; //!< in the source file's units, colour unassociated from alpha
 };
 
-/** @brief Warps with `M` (source to destination) into a new `size` image.
-`source` must be `pyramid.level(0)`; cv::warpPerspective reads it for the
-linear filter, mipwarp the pyramid otherwise. BORDER_TRANSPARENT leaves zeros.
+/** @brief An image a tool warps, as its filters must read it.
+
+Where the file has alpha, colour is filtered premultiplied (associated), so
+that colour under alpha 0 does not bleed into the pixels beside it: the
+pyramid holds c a / max and a, in CV_32F (CV_64F for a double file), computed
+in double and rounded once; a file that stores alpha premultiplied (OpenEXR)
+is only converted. Without alpha the pyramid holds the file's pixels.
 */
-cv::Mat warp(const cv::mipwarp::Mipmap& pyramid, const cv::Matx33d& M, cv::Size size, const WarpOptions& options);
+struct Source {
+    cv::mipwarp::Mipmap pyramid; //!< the file's own MIP levels, or built from level 0
+    OIIO::TypeDesc format;       //!< the file's pixel format
+    int depth = CV_8U;           //!< the depth the file's pixels read as (io::depthOf), the result's
+    int alpha = -1;              //!< the alpha channel, or -1
+    int levels = 1;              //!< MIP levels in the file
+};
+
+//! Reads `path` into a Source; throws as cv::mipwarp::io::readImage does.
+Source readSource(const std::string& path);
+
+/** @brief Warps with `M` (source to destination) into a new `size` image, in
+the pyramid's type (premultiplied where the source has alpha: see stored).
+cv::warpPerspective reads level 0 for the linear filter, mipwarp the pyramid
+otherwise. BORDER_TRANSPARENT leaves zeros; a constant border's colour is
+premultiplied by its alpha as the source is.
+*/
+cv::Mat warp(const Source& source, const cv::Matx33d& M, cv::Size size, const WarpOptions& options);
+
+/** @brief A warp's result as the file `output` stores it, in the source's depth.
+
+Premultiplied colour is divided by alpha for a format that stores it
+unassociated (cv::mipwarp::io::storesUnassociatedAlpha: PNG, TIFF, Targa), in
+double, and colour is 0 where alpha is 0, as OpenImageIO's unpremult and
+ImageMagick leave it; it stays premultiplied for the others (OpenEXR). Integers
+are rounded half to even and saturated. An identity warp of an 8- or 16-bit
+file thus gives back every pixel whose alpha is above 0, bit for bit.
+*/
+cv::Mat stored(const cv::Mat& warped, const Source& source, const std::string& output);
+
+//! The largest value of a depth's pixels as the tools read them: 255, 65535, or 1 for floats.
+double topOf(int depth);
 
 //! Scalar from a list of 1 to 4 numbers (a single one fills every channel).
 cv::Scalar parseScalar(const std::string& text);
@@ -115,8 +150,8 @@ run left for it. Call it before any work.
 */
 void prepareOutput(const std::string& output, const std::string& input, bool overwrite);
 
-//! The report's words for the MIP levels the file `path` holds, as the Python twins print them.
-std::string mipLevelsInFile(const std::string& path);
+//! The report's words for the `levels` MIP levels a file holds, as the Python twins print them.
+std::string mipLevelsInFile(int levels);
 //! The output's format for the report, saying so where the file format could not hold the one asked for.
 std::string formatWritten(OIIO::TypeDesc asked, OIIO::TypeDesc held);
 

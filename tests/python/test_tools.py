@@ -25,20 +25,25 @@ def pattern(h, w, c, dtype):
     return (v * top).round().astype(dtype) if top != 1.0 else v.astype(dtype)
 
 
-def expected_rectified(path, corners=CORNERS, **options):
-    """The tool's result for a plain image, from the library: the pyramid built from the file's pixels."""
-    source, _ = _io.read_image(path)
+def expected_rectified(path, output, corners=CORNERS, **options):
+    """The tool's result for `path` into `output`, from the library: the pyramid built from the file's pixels."""
+    source = _common.read_source(path)
     c = _common.parse_corners(corners)
     size = _common.rectified_size(c)
-    return _common.warp(mipwarp.Mipmap(source), source, _common.rectify_homography(c, size), size, **options)
+    return _common.stored(_common.warp(source, _common.rectify_homography(c, size), size, **options), source, output)
+
+
+def source8(pyramid, level0):
+    """A Source of a pyramid of 8-bit pixels without alpha."""
+    return _common.Source(pyramid, level0, "uint8", np.dtype(np.uint8))
 
 
 @pytest.mark.parametrize("name, channels, dtype, fmt, tolerance", [
     ("page.png", 3, np.uint8, "uint8", 0),
     ("page16.tif", 1, np.uint16, "uint16", 0),
     ("page.exr", 3, np.float32, "half", 1e-3),
-    # Alpha is premultiplied on reading and undone on writing: one 8-bit step.
-    ("rgba.png", 4, np.uint8, "uint8", 1),
+    # Filtered premultiplied, divided back for the file (stored).
+    ("rgba.png", 4, np.uint8, "uint8", 0),
 ])
 def test_rectify_keeps_type_channels_and_format(tmp_path, capsys, name, channels, dtype, fmt, tolerance):
     src, out = str(tmp_path / name), str(tmp_path / ("out_" + name))
@@ -46,7 +51,7 @@ def test_rectify_keeps_type_channels_and_format(tmp_path, capsys, name, channels
     assert rectify.main([src, out, "--corners", CORNERS]) == 0
     assert "homography" in capsys.readouterr().out
     got, got_fmt = _io.read_image(out)
-    want = expected_rectified(src)
+    want = expected_rectified(src, out)
     assert got_fmt == fmt
     assert got.dtype == dtype and got.shape == (22, 35, channels)  # the longer edges: 34.7 and 22.3 pixels
     assert np.abs(got.astype(np.float64) - want).max() <= tolerance
@@ -62,8 +67,7 @@ def test_rectify_options_reach_the_warp(tmp_path):
     got, fmt = _io.read_image(out)
     assert fmt == "float" and got.shape == (19, 30, 3)
     c = _common.parse_corners(CORNERS)
-    source, _ = _io.read_image(src)
-    want = _common.warp(mipwarp.Mipmap(source), source, _common.rectify_homography(c, (30, 19)), (30, 19),
+    want = _common.warp(_common.read_source(src), _common.rectify_homography(c, (30, 19)), (30, 19),
                         filter="ewa", border="replicate")
     assert np.abs(got - want / 255.0).max() <= 1e-6  # uint8 written as float is scaled to [0, 1]
 
@@ -89,7 +93,7 @@ def custom_tx(tmp_path):
 
 def test_rectify_reads_the_levels_of_a_tx(tmp_path, capsys, custom_tx):
     tx, levels = custom_tx
-    read, _ = _io.read_levels(tx)
+    read, _, _ = _io.read_levels(tx)
     assert len(read) == 7 and all(np.array_equal(a, b) for a, b in zip(read, levels))
     out = str(tmp_path / "out.png")
     corners, size = "2,1,60,3,55,30,1,25", (7, 4)  # an 8x shrink: 64 texels a pixel, read on level 1 or 2
@@ -97,8 +101,8 @@ def test_rectify_reads_the_levels_of_a_tx(tmp_path, capsys, custom_tx):
     assert "7 MIP levels" in capsys.readouterr().out
     got, _ = _io.read_image(out)
     M = _common.rectify_homography(_common.parse_corners(corners), size)
-    assert np.array_equal(got, _common.warp(mipwarp.Mipmap.fromLevels(levels), levels[0], M, size))
-    rebuilt = _common.warp(mipwarp.Mipmap(levels[0]), levels[0], M, size)
+    assert np.array_equal(got, _common.warp(source8(mipwarp.Mipmap.fromLevels(levels), levels[0]), M, size))
+    rebuilt = _common.warp(source8(mipwarp.Mipmap(levels[0]), levels[0]), M, size)
     assert np.abs(got.astype(int) - rebuilt).max() > 50  # the given levels are 30..90, the rebuilt ones about 128
 
 
@@ -110,9 +114,9 @@ def test_plane_reads_the_levels_of_a_tx(tmp_path, capsys, custom_tx):
     assert "7 MIP levels" in capsys.readouterr().out
     got, _ = _io.read_image(out)
     M = plane.groundPlaneHomography((64, 32), (80, 50), height=0.3, pitch=15, yaw=10)
-    want = _common.warp(mipwarp.Mipmap.fromLevels(levels), levels[0], M, (80, 50), border="wrap")
+    want = _common.warp(source8(mipwarp.Mipmap.fromLevels(levels), levels[0]), M, (80, 50), border="wrap")
     assert np.array_equal(got, want)
-    rebuilt = _common.warp(mipwarp.Mipmap(levels[0]), levels[0], M, (80, 50), border="wrap")
+    rebuilt = _common.warp(source8(mipwarp.Mipmap(levels[0]), levels[0]), M, (80, 50), border="wrap")
     assert np.abs(got.astype(int) - rebuilt).max() > 50
 
 
@@ -174,16 +178,15 @@ def test_plane_montage_holds_every_filter_as_the_library_renders_it(tmp_path):
     _io.write_image(tex, pattern(32, 32, 3, np.uint8))
     camera = ["--size", "80x50", "--height", "0.3", "--pitch", "15", "--yaw", "10"]
     assert plane.main([tex, one] + camera) == 0
-    source, _ = _io.read_image(tex)
-    pyramid = mipwarp.Mipmap(source)
+    source = _common.read_source(tex)
     M = plane.groundPlaneHomography((32, 32), (80, 50), height=0.3, pitch=15, yaw=10)
-    assert np.array_equal(_io.read_image(one)[0], _common.warp(pyramid, source, M, (80, 50), border="wrap"))
+    assert np.array_equal(_io.read_image(one)[0], _common.warp(source, M, (80, 50), border="wrap"))
 
     assert plane.main([tex, allv, "--filter", "all", "--depth", "half"] + camera) == 0
     montage, fmt = _io.read_image(allv)
     assert fmt == "half" and montage.shape == (50, 320, 3)
     for i, name in enumerate(_common.FILTERS):
-        want = _common.warp(pyramid, source, M, (80, 50), name, border="wrap") / 255.0
+        want = _common.warp(source, M, (80, 50), name, border="wrap") / 255.0
         # Below the label, the panel is the filter's own rendering.
         assert np.abs(montage[25:, 80 * i:80 * (i + 1)] - want[25:]).max() <= 1e-3, name
 

@@ -13,8 +13,7 @@ import sys
 import numpy as np
 import pytest
 
-import mipwarp
-from mipwarp.tools import _common, _dask, _io, _jobs, batch
+from mipwarp.tools import _common, _dask, _io, batch
 
 H = [0.5, 0.1, 2, -0.05, 0.6, 1, 0.001, 0.002, 1]
 
@@ -30,9 +29,9 @@ def make_inputs(folder, n=3):
 
 
 def expected(path, homography, size=None):
-    source, _ = _io.read_image(path)
-    size = size or (source.shape[1], source.shape[0])
-    return _common.warp(mipwarp.Mipmap(source), source, np.reshape(homography, (3, 3)), size)
+    source = _common.read_source(path)
+    size = size or (source.level0.shape[1], source.level0.shape[0])
+    return _common.warp(source, np.reshape(homography, (3, 3)), size)
 
 
 def test_one_homography_for_many_files_in_a_process_pool(tmp_path, capsys):
@@ -57,8 +56,8 @@ def test_a_json_list_shares_one_mipmap_per_source_and_failures_do_not_stop_the_r
     (tmp_path / "jobs.json").write_text(json.dumps(jobs))
 
     reads = []
-    read_mipmap = _jobs.read_mipmap
-    monkeypatch.setattr(_jobs, "read_mipmap", lambda p: reads.append(p) or read_mipmap(p))
+    read_source = _common.read_source
+    monkeypatch.setattr(_common, "read_source", lambda p: reads.append(p) or read_source(p))
     args = batch.parser().parse_args(["--list", str(tmp_path / "jobs.json")])
     options = batch.Options()
     results = [r for g in batch.plan(args) for r in batch.run_group(g, options)]

@@ -5,7 +5,7 @@
 find_package(GTest REQUIRED)
 find_program(MIPWARP_MAKETX maketx PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(MIPWARP_MAKETX maketx)
-add_executable(mipwarp_tools_test test_io.cpp test_tools.cpp test_command_line.cpp test_faults.cpp)
+add_executable(mipwarp_tools_test test_io.cpp test_tools.cpp test_command_line.cpp test_faults.cpp test_alpha.cpp)
 target_link_libraries(mipwarp_tools_test PRIVATE mipwarp_tools GTest::gtest_main)
 target_compile_options(mipwarp_tools_test PRIVATE -Wall -Wextra)
 target_compile_definitions(mipwarp_tools_test PRIVATE

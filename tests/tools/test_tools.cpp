@@ -10,12 +10,17 @@ namespace io = cv::mipwarp::io;
 
 const char* const kCorners = "6.5,4,40,9,37.5,30,3,26";
 
-// What the rectify tool must write for `input` with kCorners and `options`.
-cv::Mat expectedRectified(const Mipmap& pyramid, const WarpOptions& options = WarpOptions()) {
+// What the rectify tool must write for `input` into `output` with kCorners and `options`.
+cv::Mat expectedRectified(const std::string& input, const std::string& output,
+                          const WarpOptions& options = WarpOptions()) {
     const Corners corners = parseCorners(kCorners);
     const cv::Size size = rectifiedSize(corners);
-    return warp(pyramid, rectifyHomography(corners, size), size, options);
+    const Source source = readSource(input);
+    return stored(warp(source, rectifyHomography(corners, size), size, options), source, output);
 }
+
+// A Source of a pyramid of 8-bit pixels without alpha.
+Source source8(const Mipmap& pyramid) { return Source{pyramid, OIIO::TypeDesc::UINT8, CV_8U}; }
 
 class Rectify : public Scratch {};
 
@@ -29,8 +34,8 @@ TEST_F(Rectify, KeepsTypeChannelsAndFormatOfEveryKindOfFile) {
     const Case cases[] = {{"page.png", CV_8UC3, OIIO::TypeDesc::UINT8, 0},
                           {"page16.tif", CV_16UC1, OIIO::TypeDesc::UINT16, 0},
                           {"page.exr", CV_32FC3, OIIO::TypeDesc::HALF, 1e-3},
-                          // Alpha is premultiplied on reading and undone on writing: one 8-bit step.
-                          {"rgba.png", CV_8UC4, OIIO::TypeDesc::UINT8, 1}};
+                          // Filtered premultiplied, divided back for the file (stored).
+                          {"rgba.png", CV_8UC4, OIIO::TypeDesc::UINT8, 0}};
     for (const Case& c : cases) {
         io::writeImage(path(c.name), pattern({44, 34}, c.type), c.format);
         const std::string out = path(std::string("out_") + c.name);
@@ -39,7 +44,7 @@ TEST_F(Rectify, KeepsTypeChannelsAndFormatOfEveryKindOfFile) {
         EXPECT_NE(r.out.find("homography"), std::string::npos);
         OIIO::TypeDesc format;
         const cv::Mat got = io::readImage(out, &format);
-        const cv::Mat want = expectedRectified(Mipmap(io::readImage(path(c.name))));
+        const cv::Mat want = expectedRectified(path(c.name), out);
         EXPECT_EQ(format, c.format) << c.name;
         EXPECT_EQ(got.type(), c.type) << c.name;
         EXPECT_EQ(got.size(), cv::Size(35, 22)) << c.name; // the longer edges: 34.7 and 22.3 pixels
@@ -64,7 +69,7 @@ TEST_F(Rectify, OptionsReachTheWarp) {
     WarpOptions options;
     options.filter = parseFilter("ewa");
     options.border = cv::BORDER_REPLICATE;
-    cv::Mat want = warp(Mipmap(io::readImage(path("in.png"))), rectifyHomography(corners, size), size, options);
+    cv::Mat want = warp(readSource(path("in.png")), rectifyHomography(corners, size), size, options);
     want.convertTo(want, CV_32F, 1 / 255.0); // uint8 written as float is scaled to [0, 1]
     EXPECT_LE(maxDifference(got, want), 1e-6);
 }
@@ -90,9 +95,9 @@ TEST_F(Rectify, ReadsATxWithItsOwnLevels) {
     const cv::Size size(7, 4); // an 8x shrink: 64 texels a pixel, read on level 1 or 2
     const cv::Matx33d M = rectifyHomography(parseCorners("2,1,60,3,55,30,1,25"), size);
     const cv::Mat got = io::readImage(path("out.png"));
-    EXPECT_EQ(maxDifference(got, warp(Mipmap::fromLevels(levels), M, size, WarpOptions())), 0.0);
+    EXPECT_EQ(maxDifference(got, warp(source8(Mipmap::fromLevels(levels)), M, size, WarpOptions())), 0.0);
     // The given levels are 30..90, the rebuilt ones about 128.
-    EXPECT_GT(maxDifference(got, warp(Mipmap(levels[0]), M, size, WarpOptions())), 50.0);
+    EXPECT_GT(maxDifference(got, warp(source8(Mipmap(levels[0])), M, size, WarpOptions())), 50.0);
 }
 
 TEST_F(Rectify, ErrorsAreOneLineWithAFailingCodeAndNoOutput) {
@@ -166,11 +171,11 @@ TEST_F(Plane, MontageHoldsEveryFilterAsTheLibraryRendersIt) {
     ASSERT_EQ(r.code, 0) << r.err;
     GroundCamera cam;
     cam.height = 0.3, cam.pitch = 15, cam.yaw = 10;
-    const Mipmap pyramid(io::readImage(path("tex.png")));
+    const Source texture = readSource(path("tex.png"));
     const cv::Matx33d M = groundPlaneHomography({32, 32}, {80, 50}, cam);
     WarpOptions options;
     options.border = cv::BORDER_WRAP;
-    EXPECT_EQ(maxDifference(io::readImage(path("one.png")), warp(pyramid, M, {80, 50}, options)), 0.0);
+    EXPECT_EQ(maxDifference(io::readImage(path("one.png")), warp(texture, M, {80, 50}, options)), 0.0);
 
     const Outcome all = run(MIPWARP_PLANE,
                         path("tex.png") + " " + path("all.exr") + " --size 80x50 --height 0.3 --pitch 15 --yaw 10 "
@@ -184,7 +189,7 @@ TEST_F(Plane, MontageHoldsEveryFilterAsTheLibraryRendersIt) {
     for (size_t i = 0; i < filters().size(); ++i) {
         options.filter = filters()[i];
         cv::Mat want;
-        warp(pyramid, M, {80, 50}, options).convertTo(want, CV_32F, 1 / 255.0);
+        warp(texture, M, {80, 50}, options).convertTo(want, CV_32F, 1 / 255.0);
         // Below the label, the panel is the filter's own rendering.
         const cv::Rect below(0, 25, 80, 25);
         EXPECT_LE(maxDifference(montage.colRange(80 * (int)i, 80 * (int)(i + 1))(below), want(below)), 1e-3)

@@ -77,13 +77,17 @@ private:
     int saved_ = -1;
 };
 
+// Unassociated colour kept as the file stores it (PNG's), not premultiplied
+// in the file's 8 or 16 bits by OpenImageIO.
 std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) fail("cannot read '" + path + "': no such file");
     if (fs::is_directory(path, ec)) fail("cannot read '" + path + "': it is a folder");
     if (fs::is_regular_file(path, ec) && fs::file_size(path, ec) == 0)
         fail("cannot read '" + path + "': the file is empty (0 bytes)");
-    auto in = OIIO::ImageInput::open(path);
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(path, &config);
     if (!in) fail("cannot read '" + path + "': " + oiioError(OIIO::geterror()));
     if (in->spec().deep) fail("cannot read '" + path + "': deep images are not supported");
     return in;
@@ -102,6 +106,13 @@ Mat readLevel(OIIO::ImageInput& in, const std::string& path, int miplevel) {
         in.has_error())
         fail("cannot read '" + path + "': " + oiioError(in.geterror()));
     return m;
+}
+
+ImageAlpha alphaOf(const OIIO::ImageSpec& spec) {
+    ImageAlpha a;
+    a.channel = spec.alpha_channel;
+    a.unassociated = a.channel >= 0 && spec.get_int_attribute("oiio:UnassociatedAlpha") != 0;
+    return a;
 }
 
 // The temporary writeImage renames to `target`: hidden, unique per process,
@@ -204,11 +215,22 @@ OIIO::ImageBuf asImageBuf(const Mat& image) {
     return OIIO::ImageBuf(spec, image.data, (OIIO::stride_t)image.elemSize(), (OIIO::stride_t)image.step[0]);
 }
 
-Mat readImage(const std::string& path, OIIO::TypeDesc* format) {
+Mat readImage(const std::string& path, OIIO::TypeDesc* format, ImageAlpha* alpha) {
     const DecoderStderr quiet;
     auto in = openInput(path);
     if (format) *format = in->spec().format;
+    if (alpha) *alpha = alphaOf(in->spec());
     return readLevel(*in, path, 0);
+}
+
+std::vector<Mat> readLevels(const std::string& path, OIIO::TypeDesc* format, ImageAlpha* alpha) {
+    const DecoderStderr quiet;
+    auto in = openInput(path);
+    if (format) *format = in->spec().format;
+    if (alpha) *alpha = alphaOf(in->spec());
+    std::vector<Mat> levels{readLevel(*in, path, 0)};
+    while (in->seek_subimage(0, (int)levels.size())) levels.push_back(readLevel(*in, path, (int)levels.size()));
+    return levels;
 }
 
 int mipLevels(const std::string& path) {
@@ -219,12 +241,7 @@ int mipLevels(const std::string& path) {
     return n;
 }
 
-Mipmap readMipmap(const std::string& path, OIIO::TypeDesc* format) {
-    const DecoderStderr quiet;
-    auto in = openInput(path);
-    if (format) *format = in->spec().format;
-    std::vector<Mat> levels{readLevel(*in, path, 0)};
-    while (in->seek_subimage(0, (int)levels.size())) levels.push_back(readLevel(*in, path, (int)levels.size()));
+Mipmap pyramidOf(const std::vector<Mat>& levels, const std::string& path) {
     if (levels.size() == 1) return Mipmap(levels[0]);
     for (size_t k = 1; k < levels.size(); ++k) {
         const Size half((levels[k - 1].cols + 1) / 2, (levels[k - 1].rows + 1) / 2);
@@ -236,6 +253,14 @@ Mipmap readMipmap(const std::string& path, OIIO::TypeDesc* format) {
                         levels[k - 1].cols, levels[k - 1].rows));
     }
     return Mipmap::fromLevels(levels);
+}
+
+Mipmap readMipmap(const std::string& path, OIIO::TypeDesc* format) { return pyramidOf(readLevels(path, format), path); }
+
+bool storesUnassociatedAlpha(const std::string& path) {
+    const auto out = OIIO::ImageOutput::create(path);
+    const std::string name = out ? out->format_name() : "";
+    return name == "png" || name == "tiff" || name == "targa";
 }
 
 void checkWritable(const std::string& path) {
@@ -280,6 +305,7 @@ OIIO::TypeDesc writeImage(const std::string& path, const Mat& image, OIIO::TypeD
         spec.channelnames = {"Y", "A"};
         spec.alpha_channel = 1;
     }
+    if (storesUnassociatedAlpha(path)) spec.attribute("oiio:UnassociatedAlpha", 1); // stored as given
     auto out = OIIO::ImageOutput::create(path);
     OIIO::TypeDesc held;
     bool ok = out && out->open(temporary.string(), spec);

@@ -1,6 +1,7 @@
 """What the Python tools share, mirroring ``samples/tools.hpp``: the names on
-their command lines, the rectifying homography, the warp call and the way a
-tool fails (one line on stderr, exit code 1)."""
+their command lines, the rectifying homography, the source as the filters read
+it (premultiplied where it has alpha), the warp call and the way a tool fails
+(one line on stderr, exit code 1)."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ import math
 import os
 import re
 import sys
+from dataclasses import dataclass
 from typing import Callable, Sequence
 
 import numpy as np
@@ -16,7 +18,8 @@ import numpy as np
 import mipwarp
 
 from . import need
-from ._io import ToolError, ToolErrors, check_writable, remove_stale_temporaries
+from ._io import (ToolError, ToolErrors, check_writable, pyramid_of, read_levels, remove_stale_temporaries,
+                  stores_unassociated_alpha)
 
 cv2 = need("cv2")
 
@@ -183,19 +186,87 @@ def rectify_homography(c: np.ndarray, size: tuple[int, int]) -> np.ndarray:
     return cv2.getPerspectiveTransform(c.astype(np.float32), to, solveMethod=cv2.DECOMP_LU)
 
 
-def warp(pyramid: mipwarp.Mipmap, source: np.ndarray, M: np.ndarray, size: tuple[int, int], filter: str = "gaussian",
-         texels: int = 32, border: str = "constant", value: Sequence[float] = (0, 0, 0, 0)) -> np.ndarray:
-    """Warps with M (source to destination) into a new (h, w, c) array of `size` = (w, h).
-    `source` is pyramid.level(0): cv2 reads it for the linear filter, mipwarp the pyramid otherwise.
-    BORDER_TRANSPARENT leaves zeros."""
-    dst = np.zeros((size[1], size[0], source.shape[2]), source.dtype)
+def top_of(dtype: np.dtype) -> float:
+    """The largest value of a dtype's pixels as the tools read them: 255, 65535, or 1 for floats."""
+    return {np.dtype(np.uint8): 255.0, np.dtype(np.uint16): 65535.0}.get(np.dtype(dtype), 1.0)
+
+
+@dataclass
+class Source:
+    """An image a tool warps, as its filters must read it (samples/tools.hpp's Source).
+
+    Where the file has alpha, colour is filtered premultiplied (associated), so
+    that colour under alpha 0 does not bleed into the pixels beside it: the
+    pyramid holds c a / max and a in float32 (float64 for a float64 file),
+    computed in float64 and rounded once; a file that stores alpha
+    premultiplied (OpenEXR) is only converted. Without alpha the pyramid holds
+    the file's pixels."""
+    pyramid: mipwarp.Mipmap  # the file's own MIP levels, or built from level 0
+    level0: np.ndarray       # its level 0, which cv2 warps for the linear filter
+    format: str              # the file's pixel format
+    dtype: np.dtype          # the dtype the file's pixels read as, the result's
+    alpha: int = -1          # the alpha channel, or -1
+    levels: int = 1          # MIP levels in the file
+
+
+def _premultiplied(level: np.ndarray, alpha: int, multiply: bool) -> np.ndarray:
+    """Colour times alpha over the dtype's largest value, in float64, rounded
+    once to float32 (samples/tools.cpp's arithmetic, so both give the same bits)."""
+    d = level.astype(np.float64)
+    if multiply:
+        colour = [k for k in range(d.shape[2]) if k != alpha]
+        d[..., colour] = d[..., colour] * d[..., alpha:alpha + 1] / top_of(level.dtype)
+    return d.astype(np.float64 if level.dtype == np.float64 else np.float32)
+
+
+def read_source(path: str) -> Source:
+    """Reads `path` into a Source; raises ToolError as _io.read_image does."""
+    levels, fmt, alpha = read_levels(path)
+    dtype = levels[0].dtype
+    if alpha.channel >= 0:
+        levels = [_premultiplied(level, alpha.channel, alpha.unassociated) for level in levels]
+    return Source(pyramid_of(levels, path), levels[0], fmt, dtype, alpha.channel, len(levels))
+
+
+def warp(source: Source, M: np.ndarray, size: tuple[int, int], filter: str = "gaussian", texels: int = 32,
+         border: str = "constant", value: Sequence[float] = (0, 0, 0, 0)) -> np.ndarray:
+    """Warps with M (source to destination) into a new (h, w, c) array of `size` = (w, h), in the
+    pyramid's dtype (premultiplied where the source has alpha: see stored). cv2 warps level 0 for
+    the linear filter, mipwarp the pyramid otherwise. BORDER_TRANSPARENT leaves zeros; a constant
+    border's colour is premultiplied by its alpha as the source is."""
+    if 0 <= source.alpha < 4:
+        value = [v * value[source.alpha] / top_of(source.dtype) if k != source.alpha else v
+                 for k, v in enumerate(value)]
+    dst = np.zeros((size[1], size[0], source.level0.shape[2]), source.level0.dtype)
     if FILTERS[filter] is None:
-        out = cv2.warpPerspective(source, M, size, dst=dst.reshape(dst.shape[:2]) if dst.shape[2] == 1 else dst,
+        out = cv2.warpPerspective(source.level0, M, size, dst=dst.reshape(dst.shape[:2]) if dst.shape[2] == 1 else dst,
                                   flags=cv2.INTER_LINEAR, borderMode=BORDERS[border], borderValue=tuple(value))
         return out.reshape(dst.shape)
-    return mipwarp.warpPerspective(pyramid, M, size, dst=dst, flags=mipwarp.INTER_LINEAR,
+    return mipwarp.warpPerspective(source.pyramid, M, size, dst=dst, flags=mipwarp.INTER_LINEAR,
                                    borderMode=BORDERS[border], borderValue=tuple(value),
                                    filter=FILTERS[filter], texels=texels)
+
+
+def stored(warped: np.ndarray, source: Source, output: str) -> np.ndarray:
+    """A warp's result as the file `output` stores it, in the source's dtype.
+
+    Premultiplied colour is divided by alpha for a format that stores it
+    unassociated (PNG, TIFF, Targa: _io.stores_unassociated_alpha), in float64,
+    and colour is 0 where alpha is 0, as OpenImageIO's unpremult and ImageMagick
+    leave it; it stays premultiplied for the others (OpenEXR). Integers are
+    rounded half to even and saturated. An identity warp of an 8- or 16-bit
+    file thus gives back every pixel whose alpha is above 0, bit for bit."""
+    if source.alpha < 0:
+        return warped
+    d = warped.astype(np.float64)
+    if stores_unassociated_alpha(output):
+        colour = [k for k in range(d.shape[2]) if k != source.alpha]
+        a = d[..., source.alpha:source.alpha + 1]
+        d[..., colour] = np.divide(d[..., colour] * top_of(source.dtype), a, out=np.zeros_like(d[..., colour]),
+                                   where=a > 0)
+    if np.issubdtype(source.dtype, np.integer):
+        d = np.clip(np.rint(d), 0, top_of(source.dtype))
+    return d.astype(source.dtype)
 
 
 def format_matrix(M: np.ndarray) -> str:
@@ -222,13 +293,13 @@ def say(text: str) -> None:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
 
 
-def print_summary(role: str, path: str, source: np.ndarray, fmt: str, levels: int, output: str,
-                  size: tuple[int, int], held: str, detail: str, M: np.ndarray, times: str) -> None:
+def print_summary(role: str, path: str, source: Source, output: str, size: tuple[int, int], held: str, detail: str,
+                  M: np.ndarray, times: str) -> None:
     """What a warping tool says when done: the source (its `role`, "input" or
     "texture"), the output (`size` as (width, height), the format `held`), the
     tool's own `detail` line, the homography and the times."""
-    h, w, ch = source.shape
-    say(f"{role:<7} {path}: {w}x{h}, {ch} channels, {fmt}, {mip_levels(levels)}\n"
+    h, w, ch = source.level0.shape
+    say(f"{role:<7} {path}: {w}x{h}, {ch} channels, {source.format}, {mip_levels(source.levels)}\n"
         f"output  {output}: {size[0]}x{size[1]}, {held}\n"
         f"{detail}\n"
         f"homography ({role} to output pixels):\n{format_matrix(M)}\n"

@@ -3,8 +3,10 @@
 The Python twin of the C++ bridge ``modules/mipwarp_io``: pixels keep the
 file's channel order (RGB, RGBA: not cv2's BGR), a dtype that holds the file's
 format without loss (uint8, uint16, float32 for half and float, float64), and
-alpha is associated (premultiplied) as OpenImageIO reads it, which is what a
-filter must average.
+the values as the file stores them, both ways: alpha that a PNG keeps
+unassociated is read and written unassociated, not premultiplied in 8 bits by
+OpenImageIO (which loses colour where alpha is small); the tools premultiply
+in float themselves (_common.read_source).
 
 An input that decodes with an error, or with a decoder's warning of missing
 data (a truncated JPEG decodes to grey rows and a warning), fails with the
@@ -25,7 +27,7 @@ import stat
 import sys
 import tempfile
 import threading
-from typing import Iterator
+from typing import Iterator, NamedTuple
 
 import numpy as np
 
@@ -56,6 +58,12 @@ _FORMATS = {np.dtype(np.uint8): "uint8", np.dtype(np.uint16): "uint16", np.dtype
 def dtype_of(fmt: oiio.TypeDesc) -> np.dtype:
     """The numpy dtype that holds pixels of an OpenImageIO format (half and the rest become float32)."""
     return np.dtype(_DTYPES.get(fmt.basetype, np.float32))
+
+
+class ImageAlpha(NamedTuple):
+    """Where a file's alpha channel is, and whether the file keeps colour apart from it."""
+    channel: int = -1           # -1: no alpha
+    unassociated: bool = False  # colour stored unassociated (PNG, Targa, TIFF marked so), not premultiplied
 
 
 def _one_line(message: str) -> str:
@@ -96,7 +104,9 @@ def _open(path: str) -> oiio.ImageInput:
         raise ToolError(f"cannot read '{path}': it is a folder")
     if stat.S_ISREG(info.st_mode) and info.st_size == 0:
         raise ToolError(f"cannot read '{path}': the file is empty (0 bytes)")
-    inp = oiio.ImageInput.open(path)
+    config = oiio.ImageSpec()  # unassociated colour as the file stores it (PNG's), not premultiplied in its bits
+    config.attribute("oiio:UnassociatedAlpha", 1)
+    inp = oiio.ImageInput.open(path, config)
     if inp is None:
         raise ToolError(f"cannot read '{path}': {_one_line(oiio.geterror())}")
     if inp.spec().deep:
@@ -117,8 +127,13 @@ def _read_level(inp: oiio.ImageInput, path: str, miplevel: int) -> np.ndarray:
     return np.ascontiguousarray(pixels.reshape(spec.height, spec.width, spec.nchannels))
 
 
+def _alpha(spec: oiio.ImageSpec) -> ImageAlpha:
+    return ImageAlpha(spec.alpha_channel,
+                      spec.alpha_channel >= 0 and spec.get_int_attribute("oiio:UnassociatedAlpha", 0) != 0)
+
+
 def read_image(path: str) -> tuple[np.ndarray, str]:
-    """Level 0 of the file's first subimage as an (h, w, c) array, and the file's format name."""
+    """Level 0 of the file's first subimage as an (h, w, c) array, as stored, and the file's format name."""
     with _decoder_stderr():
         inp = _open(path)
         try:
@@ -127,22 +142,27 @@ def read_image(path: str) -> tuple[np.ndarray, str]:
             inp.close()
 
 
-def read_levels(path: str) -> tuple[list[np.ndarray], str]:
-    """Every MIP level of the file's first subimage (one for a plain image), and its format name."""
+def read_levels(path: str) -> tuple[list[np.ndarray], str, ImageAlpha]:
+    """Every MIP level of the file's first subimage (one for a plain image), as
+    read_image reads level 0, its format name and its alpha."""
     with _decoder_stderr():
         inp = _open(path)
         try:
-            fmt = str(inp.spec().format)
+            fmt, alpha = str(inp.spec().format), _alpha(inp.spec())
             levels = [_read_level(inp, path, 0)]
             while inp.seek_subimage(0, len(levels)):
                 levels.append(_read_level(inp, path, len(levels)))
-            return levels, fmt
+            return levels, fmt, alpha
         finally:
             inp.close()
 
 
-def check_levels(path: str, levels: list[np.ndarray]) -> None:
-    """Raises unless each level halves the one before rounding up, as mipwarp's pyramid does."""
+def pyramid_of(levels: list[np.ndarray], path: str) -> mipwarp.Mipmap:
+    """A pyramid of a file's levels: built from level 0 where there is one,
+    else the levels as they are, each of which must halve the one before
+    rounding up, as mipwarp's pyramid does (`path` names the file in the error)."""
+    if len(levels) == 1:
+        return mipwarp.Mipmap(levels[0])
     for k in range(1, len(levels)):
         h, w = levels[k - 1].shape[:2]
         want = ((w + 1) // 2, (h + 1) // 2)
@@ -152,19 +172,17 @@ def check_levels(path: str, levels: list[np.ndarray]) -> None:
                 f"cannot use the MIP levels of '{path}': level {k} is {got[0]}x{got[1]} where mipwarp needs "
                 f"{want[0]}x{want[1]} (half of {w}x{h} rounded up); maketx rounds down for sizes that are not "
                 "powers of two, so make it with 'maketx --resize', or read level 0 alone")
+    return mipwarp.Mipmap.fromLevels(levels)
 
 
-def read_mipmap(path: str) -> tuple[mipwarp.Mipmap, np.ndarray, int, str]:
-    """The file as a pyramid: its own MIP levels (a .tx made by maketx), or
-    built from level 0 where it holds one level.
-
-    Returns the Mipmap, level 0, the number of levels the file holds, and its format name.
-    """
-    levels, fmt = read_levels(path)
-    if len(levels) == 1:
-        return mipwarp.Mipmap(levels[0]), levels[0], 1, fmt
-    check_levels(path, levels)
-    return mipwarp.Mipmap.fromLevels(levels), levels[0], len(levels), fmt
+def stores_unassociated_alpha(path: str) -> bool:
+    """True where the format of `path` stores colour unassociated from alpha and
+    OpenImageIO's writer stores it as given when told so (PNG, TIFF, Targa):
+    write_image then writes the pixels as they are, so give it unassociated
+    colour. Other formats (OpenEXR) get the pixels as they are too,
+    premultiplied where the format says so; OpenImageIO converts for the rest."""
+    out = oiio.ImageOutput.create(path)
+    return out is not None and out.format_name() in ("png", "tiff", "targa")
 
 
 def check_writable(path: str) -> None:
@@ -252,6 +270,8 @@ def write_image(path: str, image: np.ndarray, fmt: str | None = None) -> str:
     if image.shape[2] == 2:  # grey and alpha, as OpenImageIO reads a two-channel file
         spec.channelnames = ("Y", "A")
         spec.alpha_channel = 1
+    if stores_unassociated_alpha(path):
+        spec.attribute("oiio:UnassociatedAlpha", 1)  # stored as given
     out = oiio.ImageOutput.create(path)
     try:
         ok = out.open(temporary, spec) and out.write_image(np.ascontiguousarray(image)) and out.close()

@@ -10,7 +10,7 @@ from typing import Iterator, NamedTuple
 import numpy as np
 
 from . import _common as c
-from ._io import ToolError, read_mipmap, write_image
+from ._io import ToolError, write_image
 
 
 @dataclass
@@ -48,7 +48,7 @@ def run_jobs(group: Group, options: Options) -> Iterator[JobResult]:
     A top-level function, so that process pools and Dask can ship it."""
     start = time.perf_counter()
     try:
-        pyramid, source, _, fmt = read_mipmap(group.input)
+        source = c.read_source(group.input)
     except (ToolError, ValueError, OSError) as e:
         why = " ".join(str(e).split())
         why = why if group.input in why else f"{group.input}: {why}"  # the input named once
@@ -58,9 +58,9 @@ def run_jobs(group: Group, options: Options) -> Iterator[JobResult]:
     for job in group.jobs:
         try:
             M = np.array(job.homography, dtype=np.float64).reshape(3, 3)
-            size = job.size if job.size != (0, 0) else (source.shape[1], source.shape[0])
-            result = c.warp(pyramid, source, M, size, options.filter, options.texels, options.border, options.value)
-            write_image(job.output, result, options.depth or fmt)
+            size = job.size if job.size != (0, 0) else (source.level0.shape[1], source.level0.shape[0])
+            result = c.warp(source, M, size, options.filter, options.texels, options.border, options.value)
+            write_image(job.output, c.stored(result, source, job.output), options.depth or source.format)
             error = None
         except (ToolError, ValueError, OSError) as e:
             error = " ".join(str(e).split())

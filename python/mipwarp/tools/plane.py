@@ -13,7 +13,7 @@ import numpy as np
 
 from . import _common as c
 from . import need
-from ._io import ToolError, read_mipmap, write_image
+from ._io import ToolError, write_image
 
 cv2 = need("cv2")
 
@@ -65,10 +65,11 @@ def groundPlaneHomography(texture: tuple[int, int], output: tuple[int, int], hei
     return K @ R @ G
 
 
-def label(panel: np.ndarray, text: str) -> None:
+def label(panel: np.ndarray, text: str, white: float) -> None:
     """The filter's name in the panel's top-left corner, light on a dark shadow;
-    alpha, if any, is opaque under the text (as the C++ tool draws it)."""
-    white = {np.dtype(np.uint8): 255.0, np.dtype(np.uint16): 65535.0}.get(panel.dtype, 1.0)
+    alpha, if any, is opaque under the text (as the C++ tool draws it). `white`
+    is the source's largest value (the panel may hold it premultiplied in
+    float, where antialiasing's blend is the text composited over the panel)."""
     scale = max(0.5, panel.shape[0] / 400.0)
     thickness = max(1, int(math.floor(scale * 2 + 0.5)))
     at = (int(10 * scale), int(30 * scale))
@@ -106,22 +107,22 @@ def plane(argv: list[str] | None) -> int:
     chosen = list(c.FILTERS) if a.filter == "all" else [a.filter]
     c.prepare_output(a.output, a.texture, a.overwrite)
 
-    pyramid, source, levels, fmt = read_mipmap(a.texture)
-    th, tw, ch = source.shape
+    source = c.read_source(a.texture)
+    th, tw, ch = source.level0.shape
     M = groundPlaneHomography((tw, th), size, a.height, a.pitch, a.yaw, a.fov)
-    result = np.empty((size[1], size[0] * len(chosen), ch), source.dtype)
+    result = np.empty((size[1], size[0] * len(chosen), ch), source.level0.dtype)
     times = []
     for i, name in enumerate(chosen):
         start = time.perf_counter()
         panel = result[:, i * size[0]:(i + 1) * size[0]]
-        panel[...] = c.warp(pyramid, source, M, size, name, a.texels, "wrap")
+        panel[...] = c.warp(source, M, size, name, a.texels, "wrap")
         times.append(f"{name} {1e3 * (time.perf_counter() - start):.1f} ms")
         if len(chosen) > 1:
-            label(panel, name)
-    out_fmt = c.DEPTHS[a.depth] or fmt
-    held = c.written_format(out_fmt, write_image(a.output, result, out_fmt))
+            label(panel, name, c.top_of(source.dtype))
+    out_fmt = c.DEPTHS[a.depth] or source.format
+    held = c.written_format(out_fmt, write_image(a.output, c.stored(result, source, a.output), out_fmt))
 
-    c.print_summary("texture", a.texture, source, fmt, levels, a.output, (result.shape[1], result.shape[0]), held,
+    c.print_summary("texture", a.texture, source, a.output, (result.shape[1], result.shape[0]), held,
                     f"camera  height {a.height:g}, pitch {a.pitch:g}, yaw {a.yaw:g}, fov {a.fov:g}", M,
                     ", ".join(times))
     return 0

@@ -11,7 +11,7 @@ import time
 
 
 from . import _common as c
-from ._io import ToolError, read_mipmap, write_image
+from ._io import ToolError, write_image
 
 
 def corners_from_json(path: str) -> str:
@@ -51,17 +51,17 @@ def rectify(argv: list[str] | None) -> int:
     c.prepare_output(a.output, a.input, a.overwrite)
 
     start = time.perf_counter()
-    pyramid, source, levels, fmt = read_mipmap(a.input)
+    source = c.read_source(a.input)
     read = time.perf_counter()
     size = c.rectified_size(corners, requested)
     M = c.rectify_homography(corners, size)
-    result = c.warp(pyramid, source, M, size, a.filter, a.texels, a.border, value)
+    result = c.stored(c.warp(source, M, size, a.filter, a.texels, a.border, value), source, a.output)
     warped = time.perf_counter()
-    out_fmt = c.DEPTHS[a.depth] or fmt
+    out_fmt = c.DEPTHS[a.depth] or source.format
     held = c.written_format(out_fmt, write_image(a.output, result, out_fmt))
     written = time.perf_counter()
 
-    c.print_summary("input", a.input, source, fmt, levels, a.output, size, held,
+    c.print_summary("input", a.input, source, a.output, size, held,
                     f"filter  {a.filter} (texels {a.texels})", M,
                     f"read and pyramid {1e3 * (read - start):.1f} ms, warp {1e3 * (warped - read):.1f} ms, "
                     f"write {1e3 * (written - warped):.1f} ms")

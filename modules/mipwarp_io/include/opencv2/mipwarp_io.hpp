@@ -4,6 +4,10 @@
 // alone, this library adds OpenImageIO. Pixels keep the file's channel order
 // (RGB, RGBA: not OpenCV's BGR) and a depth that holds the file's format
 // without loss, so a warp reads and writes 8-bit, 16-bit and float files alike.
+// Values are as the file stores them, both ways: alpha that a PNG keeps
+// unassociated is read and written unassociated, not premultiplied in 8 bits
+// by OpenImageIO (which loses colour where alpha is small); the tools
+// premultiply in float themselves (samples/tools.hpp).
 #ifndef OPENCV_MIPWARP_IO_HPP
 #define OPENCV_MIPWARP_IO_HPP
 
@@ -43,30 +47,47 @@ Mat asMat(OIIO::ImageBuf& buf);
 */
 OIIO::ImageBuf asImageBuf(const Mat& image);
 
+//! Where a file's alpha channel is, and whether the file keeps colour apart from it.
+struct ImageAlpha {
+    int channel = -1;          //!< the alpha channel's index, -1 for none
+    bool unassociated = false; //!< colour is stored unassociated (PNG, Targa, TIFF marked so), not premultiplied
+};
+
 /** @brief Reads level 0 of a file's first subimage straight into a new Mat.
 
 @param path any file OpenImageIO reads.
 @param format if given, receives the file's pixel format (to write results
 back in the same one: half stays half though it is read as CV_32F).
-@return all channels, in the file's order, with depth depthOf(file format).
-Alpha is associated (premultiplied), as OpenImageIO reads it, which is what a
-filter must average; writeImage undoes it for formats that store it unassociated.
+@param alpha if given, receives the alpha channel and how colour is stored with it.
+@return all channels, in the file's order, with depth depthOf(file format),
+the values as stored: colour unassociated where the file keeps it so (`alpha`
+says), premultiplied where the file stores it premultiplied (OpenEXR).
 @throws cv::Exception with a one-line message if the file is missing, empty or
 unreadable, or decodes with an error or a decoder's warning of missing data (a
 truncated JPEG, PNG or TIFF): the message carries the decoder's words. The
 decoder's own lines on stderr (libpng prints `libpng error: ...` as it reports
 the error to OpenImageIO) are not printed: the message has their words.
 */
-Mat readImage(const std::string& path, OIIO::TypeDesc* format = nullptr);
+Mat readImage(const std::string& path, OIIO::TypeDesc* format = nullptr, ImageAlpha* alpha = nullptr);
 
-/** @brief Reads a file as a pyramid: its own MIP levels if it has them, else built from level 0.
+/** @brief Every MIP level of a file's first subimage (one for a plain image), as readImage reads level 0. */
+std::vector<Mat> readLevels(const std::string& path, OIIO::TypeDesc* format = nullptr, ImageAlpha* alpha = nullptr);
+
+/** @brief A pyramid of a file's levels: built from level 0 where there is one,
+else the levels as they are (Mipmap::fromLevels).
+@param path the file the levels came from, for the message.
+@throws cv::Exception if the levels round odd sizes down, as maketx does for
+sizes that are not powers of two (make it with `maketx --resize`, or read
+level 0 alone with readImage).
+*/
+Mipmap pyramidOf(const std::vector<Mat>& levels, const std::string& path);
+
+/** @brief Reads a file as a pyramid: pyramidOf(readLevels(path)).
 
 A MIPmapped file (a `.tx` made by maketx, a tiled TIFF or EXR with MIP levels)
-gives its levels to Mipmap(const std::vector<Mat>&) as they are; a file with
-one level is read by readImage and the Mipmap built from it.
-@throws cv::Exception if the file's levels round odd sizes down, as maketx does
-for sizes that are not powers of two (make it with `maketx --resize`, or read
-level 0 alone with readImage).
+gives its levels to Mipmap::fromLevels as they are; a file with one level is
+read by readImage and the Mipmap built from it. Unassociated colour is
+filtered as it is stored: premultiply it first where alpha matters (the tools do).
 */
 Mipmap readMipmap(const std::string& path, OIIO::TypeDesc* format = nullptr);
 
@@ -78,6 +99,14 @@ extension exists and its folder does. Call it before long work.
 */
 void checkWritable(const std::string& path);
 
+/** @brief True where the format of `path` stores colour unassociated from alpha
+and OpenImageIO's writer stores it as given when told so (PNG, TIFF, Targa):
+writeImage then writes the pixels as they are, so give it unassociated colour.
+Other formats (OpenEXR) get the pixels as they are too, premultiplied where
+the format says so; OpenImageIO converts for the rest.
+*/
+bool storesUnassociatedAlpha(const std::string& path);
+
 /** @brief Writes an image file atomically and durably.
 
 The pixels go to a hidden temporary file beside `path` (.STEM.partPID.EXT),
@@ -85,7 +114,8 @@ flushed to disk (fsync), renamed to `path` and the folder flushed, so an
 output that exists is complete; on any failure the temporary is removed, so a
 failed write leaves no partial file.
 @param path the output; its extension chooses the format.
-@param image 2-D Mat, channels in file order (see readImage).
+@param image 2-D Mat, channels in file order (see readImage); alpha in the
+last channel, colour unassociated where storesUnassociatedAlpha(path).
 @param format the file's pixel format; TypeUnknown means formatOf(image.depth()).
 Values convert as OpenImageIO converts them (a CV_8U image written as float
 is scaled to [0, 1]).
