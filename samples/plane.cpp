@@ -75,7 +75,8 @@ int plane(int argc, const char** argv) {
     }
     const OIIO::TypeDesc outFormat = depth == OIIO::TypeUnknown ? source.format : depth;
     const std::string held =
-        formatWritten(outFormat, cv::mipwarp::io::writeImage(output, stored(result, source, output), outFormat));
+        formatWritten(outFormat, cv::mipwarp::io::writeImage(output, stored(result, source, output), outFormat)) +
+        alphaDropped(source, output);
 
     const cv::Mat& src = source.pyramid.level(0);
     std::cout << "texture " << input << ": " << src.cols << "x" << src.rows << ", " << src.channels() << " channels, "

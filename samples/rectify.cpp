@@ -67,7 +67,8 @@ int rectify(int argc, const char** argv) {
     const cv::Mat result = stored(warp(source, M, dsize, options), source, output);
     const auto warped = std::chrono::steady_clock::now();
     const OIIO::TypeDesc outFormat = depth == OIIO::TypeUnknown ? source.format : depth;
-    const std::string held = formatWritten(outFormat, cv::mipwarp::io::writeImage(output, result, outFormat));
+    const std::string held =
+        formatWritten(outFormat, cv::mipwarp::io::writeImage(output, result, outFormat)) + alphaDropped(source, output);
     const auto written = std::chrono::steady_clock::now();
 
     const auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };

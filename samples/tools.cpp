@@ -215,12 +215,12 @@ cv::Mat warp(const Source& source, const cv::Matx33d& M, cv::Size size, const Wa
 
 cv::Mat stored(const cv::Mat& warped, const Source& source, const std::string& output) {
     if (source.alpha < 0) return warped;
+    const cv::mipwarp::io::AlphaStorage storage = cv::mipwarp::io::alphaStorage(output);
     cv::Mat d;
     warped.convertTo(d, CV_64F);
     const double top = topOf(source.depth);
     const int cn = d.channels(), a = source.alpha;
-    const bool divide = cv::mipwarp::io::storesUnassociatedAlpha(output);
-    for (int y = 0; divide && y < d.rows; ++y) {
+    for (int y = 0; storage == cv::mipwarp::io::AlphaStorage::UNASSOCIATED && y < d.rows; ++y) {
         double* p = d.ptr<double>(y);
         for (int x = 0; x < d.cols; ++x, p += cn)
             for (int k = 0; k < cn; ++k)
@@ -228,7 +228,18 @@ cv::Mat stored(const cv::Mat& warped, const Source& source, const std::string& o
     }
     cv::Mat out;
     d.convertTo(out, source.depth);
+    if (storage != cv::mipwarp::io::AlphaStorage::NONE) return out;
+    std::vector<cv::Mat> channels;
+    cv::split(out, channels);
+    channels.erase(channels.begin() + a);
+    cv::merge(channels, out);
     return out;
+}
+
+std::string alphaDropped(const Source& source, const std::string& output) {
+    return source.alpha >= 0 && cv::mipwarp::io::alphaStorage(output) == cv::mipwarp::io::AlphaStorage::NONE
+               ? ", without alpha (the file format cannot hold it: colour over black)"
+               : "";
 }
 
 void startCommandLine(OIIO::ArgParse& ap, const std::string& tool, const std::string& intro, const std::string& usage,

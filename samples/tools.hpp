@@ -111,13 +111,17 @@ cv::Mat warp(const Source& source, const cv::Matx33d& M, cv::Size size, const Wa
 /** @brief A warp's result as the file `output` stores it, in the source's depth.
 
 Premultiplied colour is divided by alpha for a format that stores it
-unassociated (cv::mipwarp::io::storesUnassociatedAlpha: PNG, TIFF, Targa), in
-double, and colour is 0 where alpha is 0, as OpenImageIO's unpremult and
-ImageMagick leave it; it stays premultiplied for the others (OpenEXR). Integers
-are rounded half to even and saturated. An identity warp of an 8- or 16-bit
-file thus gives back every pixel whose alpha is above 0, bit for bit.
+unassociated (cv::mipwarp::io::alphaStorage: PNG, TIFF, Targa), in double, and
+colour is 0 where alpha is 0, as OpenImageIO's unpremult and ImageMagick
+leave it; it stays premultiplied for OpenEXR, and for a format without alpha
+(JPEG) the alpha channel is dropped: colour over black. Integers are rounded
+half to even and saturated. An identity warp of an 8- or 16-bit file thus
+gives back every pixel whose alpha is above 0, bit for bit.
 */
 cv::Mat stored(const cv::Mat& warped, const Source& source, const std::string& output);
+
+//! ", without alpha (...)" for the report where stored() dropped the source's alpha, else "".
+std::string alphaDropped(const Source& source, const std::string& output);
 
 //! The largest value of a depth's pixels as the tools read them: 255, 65535, or 1 for floats.
 double topOf(int depth);

@@ -127,6 +127,17 @@ def test_an_exr_output_keeps_colour_premultiplied(tmp_path):
     assert np.abs(got[..., 3:] - a).max() <= 1e-3
 
 
+def test_a_jpeg_output_holds_colour_over_black_and_says_so(tmp_path, capsys):
+    # JPEG holds no alpha (the read-back found 3 channels where 4 were written, and the tool failed).
+    src, out = str(tmp_path / "in.png"), str(tmp_path / "out.jpg")
+    write_raw(src, np.full((24, 32, 4), (200, 100, 50, 128), np.uint8))
+    assert rectify.main([src, out, "--corners", "1,0,30,1,29,20,1,21", "--border", "replicate"]) == 0
+    assert "out.jpg: 29x21, uint8, without alpha (the file format cannot hold it: colour over black)\n" in \
+        capsys.readouterr().out
+    got, _ = read_raw(out)
+    assert got.shape == (21, 29, 3) and (got == (100, 50, 25)).all()  # c 128 / 255, rounded
+
+
 @pytest.mark.skipif(not os.access(CPP_RECTIFY, os.X_OK), reason="the C++ tools are not built in build/")
 @pytest.mark.parametrize("dtype, fmt", [(np.uint8, "uint8"), (np.uint16, "uint16")])
 @pytest.mark.parametrize("filter", MIPWARP_FILTERS)

@@ -151,5 +151,19 @@ TEST_F(Alpha, AnExrOutputKeepsColourPremultiplied) {
     EXPECT_LE(worst, 1e-3); // the file's halves
 }
 
+// JPEG holds no alpha: the tool writes colour over black and says so (it
+// failed before, the read-back finding 3 channels where 4 were written).
+TEST_F(Alpha, AJpegOutputHoldsColourOverBlackAndSaysSo) {
+    writeRaw(path("in.png"), cv::Mat(24, 32, CV_8UC4, cv::Scalar(200, 100, 50, 128)), OIIO::TypeDesc::UINT8);
+    const Outcome r = run(MIPWARP_RECTIFY, path("in.png") + " " + path("out.jpg") + " --border replicate" +
+                                               " --corners 1,0,30,1,29,20,1,21", dir_);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("out.jpg: 29x21, uint8, without alpha (the file format cannot hold it: colour over black)\n"),
+              std::string::npos) << r.out;
+    const cv::Mat got = readRaw(path("out.jpg"), CV_8UC3);
+    ASSERT_FALSE(got.empty());
+    EXPECT_EQ(maxDifference(got, cv::Mat(got.size(), CV_8UC3, cv::Scalar(100, 50, 25))), 0.0); // c 128 / 255, rounded
+}
+
 } // namespace
 } // namespace mipwarp_tools

@@ -257,10 +257,11 @@ Mipmap pyramidOf(const std::vector<Mat>& levels, const std::string& path) {
 
 Mipmap readMipmap(const std::string& path, OIIO::TypeDesc* format) { return pyramidOf(readLevels(path, format), path); }
 
-bool storesUnassociatedAlpha(const std::string& path) {
+AlphaStorage alphaStorage(const std::string& path) {
     const auto out = OIIO::ImageOutput::create(path);
     const std::string name = out ? out->format_name() : "";
-    return name == "png" || name == "tiff" || name == "targa";
+    if (name == "png" || name == "tiff" || name == "targa") return AlphaStorage::UNASSOCIATED;
+    return out && !out->supports("alpha") ? AlphaStorage::NONE : AlphaStorage::ASSOCIATED;
 }
 
 void checkWritable(const std::string& path) {
@@ -305,7 +306,7 @@ OIIO::TypeDesc writeImage(const std::string& path, const Mat& image, OIIO::TypeD
         spec.channelnames = {"Y", "A"};
         spec.alpha_channel = 1;
     }
-    if (storesUnassociatedAlpha(path)) spec.attribute("oiio:UnassociatedAlpha", 1); // stored as given
+    if (alphaStorage(path) == AlphaStorage::UNASSOCIATED) spec.attribute("oiio:UnassociatedAlpha", 1); // as given
     auto out = OIIO::ImageOutput::create(path);
     OIIO::TypeDesc held;
     bool ok = out && out->open(temporary.string(), spec);

@@ -18,8 +18,8 @@ import numpy as np
 import mipwarp
 
 from . import need
-from ._io import (ToolError, ToolErrors, check_writable, pyramid_of, read_levels, remove_stale_temporaries,
-                  stores_unassociated_alpha)
+from ._io import (NO_ALPHA, UNASSOCIATED, ToolError, ToolErrors, alpha_storage, check_writable, pyramid_of,
+                  read_levels, remove_stale_temporaries)
 
 cv2 = need("cv2")
 
@@ -251,22 +251,30 @@ def stored(warped: np.ndarray, source: Source, output: str) -> np.ndarray:
     """A warp's result as the file `output` stores it, in the source's dtype.
 
     Premultiplied colour is divided by alpha for a format that stores it
-    unassociated (PNG, TIFF, Targa: _io.stores_unassociated_alpha), in float64,
-    and colour is 0 where alpha is 0, as OpenImageIO's unpremult and ImageMagick
-    leave it; it stays premultiplied for the others (OpenEXR). Integers are
-    rounded half to even and saturated. An identity warp of an 8- or 16-bit
-    file thus gives back every pixel whose alpha is above 0, bit for bit."""
+    unassociated (PNG, TIFF, Targa: _io.alpha_storage), in float64, and colour
+    is 0 where alpha is 0, as OpenImageIO's unpremult and ImageMagick leave it;
+    it stays premultiplied for OpenEXR, and for a format without alpha (JPEG)
+    the alpha channel is dropped: colour over black. Integers are rounded half
+    to even and saturated. An identity warp of an 8- or 16-bit file thus gives
+    back every pixel whose alpha is above 0, bit for bit."""
     if source.alpha < 0:
         return warped
+    storage = alpha_storage(output)
     d = warped.astype(np.float64)
-    if stores_unassociated_alpha(output):
+    if storage == UNASSOCIATED:
         colour = [k for k in range(d.shape[2]) if k != source.alpha]
         a = d[..., source.alpha:source.alpha + 1]
         d[..., colour] = np.divide(d[..., colour] * top_of(source.dtype), a, out=np.zeros_like(d[..., colour]),
                                    where=a > 0)
     if np.issubdtype(source.dtype, np.integer):
         d = np.clip(np.rint(d), 0, top_of(source.dtype))
-    return d.astype(source.dtype)
+    return np.delete(d, source.alpha, axis=2).astype(source.dtype) if storage == NO_ALPHA else d.astype(source.dtype)
+
+
+def alpha_dropped(source: Source, output: str) -> str:
+    """", without alpha (...)" for the report where stored dropped the source's alpha, else ""."""
+    return (", without alpha (the file format cannot hold it: colour over black)"
+            if source.alpha >= 0 and alpha_storage(output) == NO_ALPHA else "")
 
 
 def format_matrix(M: np.ndarray) -> str:

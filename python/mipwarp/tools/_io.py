@@ -175,14 +175,21 @@ def pyramid_of(levels: list[np.ndarray], path: str) -> mipwarp.Mipmap:
     return mipwarp.Mipmap.fromLevels(levels)
 
 
-def stores_unassociated_alpha(path: str) -> bool:
-    """True where the format of `path` stores colour unassociated from alpha and
-    OpenImageIO's writer stores it as given when told so (PNG, TIFF, Targa):
-    write_image then writes the pixels as they are, so give it unassociated
-    colour. Other formats (OpenEXR) get the pixels as they are too,
-    premultiplied where the format says so; OpenImageIO converts for the rest."""
+#: How a file format keeps alpha (alpha_storage), as modules/mipwarp_io's AlphaStorage.
+NO_ALPHA, ASSOCIATED, UNASSOCIATED = "none", "associated", "unassociated"
+
+
+def alpha_storage(path: str) -> str:
+    """How the format of `path` keeps alpha: UNASSOCIATED where the file stores
+    colour apart from alpha and OpenImageIO's writer stores it as given when
+    told so (PNG, TIFF, Targa): hand write_image unassociated colour; NO_ALPHA
+    where the writer has no alpha (JPEG): hand it colour alone; ASSOCIATED
+    otherwise (OpenEXR; OpenImageIO converts for the formats it knows to store
+    colour unassociated): hand it premultiplied. write_image writes the pixels as they are."""
     out = oiio.ImageOutput.create(path)
-    return out is not None and out.format_name() in ("png", "tiff", "targa")
+    if out is not None and out.format_name() in ("png", "tiff", "targa"):
+        return UNASSOCIATED
+    return NO_ALPHA if out is not None and not out.supports("alpha") else ASSOCIATED
 
 
 def check_writable(path: str) -> None:
@@ -270,7 +277,7 @@ def write_image(path: str, image: np.ndarray, fmt: str | None = None) -> str:
     if image.shape[2] == 2:  # grey and alpha, as OpenImageIO reads a two-channel file
         spec.channelnames = ("Y", "A")
         spec.alpha_channel = 1
-    if stores_unassociated_alpha(path):
+    if alpha_storage(path) == UNASSOCIATED:
         spec.attribute("oiio:UnassociatedAlpha", 1)  # stored as given
     out = oiio.ImageOutput.create(path)
     try:

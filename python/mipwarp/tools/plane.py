@@ -120,7 +120,8 @@ def plane(argv: list[str] | None) -> int:
         if len(chosen) > 1:
             label(panel, name, c.top_of(source.dtype))
     out_fmt = c.DEPTHS[a.depth] or source.format
-    held = c.written_format(out_fmt, write_image(a.output, c.stored(result, source, a.output), out_fmt))
+    held = (c.written_format(out_fmt, write_image(a.output, c.stored(result, source, a.output), out_fmt))
+            + c.alpha_dropped(source, a.output))
 
     c.print_summary("texture", a.texture, source, a.output, (result.shape[1], result.shape[0]), held,
                     f"camera  height {a.height:g}, pitch {a.pitch:g}, yaw {a.yaw:g}, fov {a.fov:g}", M,

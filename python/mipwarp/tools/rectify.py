@@ -58,7 +58,7 @@ def rectify(argv: list[str] | None) -> int:
     result = c.stored(c.warp(source, M, size, a.filter, a.texels, a.border, value), source, a.output)
     warped = time.perf_counter()
     out_fmt = c.DEPTHS[a.depth] or source.format
-    held = c.written_format(out_fmt, write_image(a.output, result, out_fmt))
+    held = c.written_format(out_fmt, write_image(a.output, result, out_fmt)) + c.alpha_dropped(source, a.output)
     written = time.perf_counter()
 
     c.print_summary("input", a.input, source, a.output, size, held,

@@ -99,13 +99,20 @@ extension exists and its folder does. Call it before long work.
 */
 void checkWritable(const std::string& path);
 
-/** @brief True where the format of `path` stores colour unassociated from alpha
-and OpenImageIO's writer stores it as given when told so (PNG, TIFF, Targa):
-writeImage then writes the pixels as they are, so give it unassociated colour.
-Other formats (OpenEXR) get the pixels as they are too, premultiplied where
-the format says so; OpenImageIO converts for the rest.
+//! How a file format keeps alpha (alphaStorage).
+enum class AlphaStorage {
+    NONE,         //!< no alpha channel (JPEG): hand writeImage colour alone
+    ASSOCIATED,   //!< colour premultiplied (OpenEXR), or converted by OpenImageIO's writer: hand it premultiplied
+    UNASSOCIATED  //!< colour apart from alpha, stored as given (PNG, TIFF, Targa): hand it unassociated
+};
+
+/** @brief How the format of `path` keeps alpha: UNASSOCIATED where the file
+stores colour apart from alpha and OpenImageIO's writer stores it as given
+when told so (PNG, TIFF, Targa), NONE where the writer has no alpha (JPEG),
+ASSOCIATED otherwise (OpenEXR; OpenImageIO converts for the formats it knows
+to store colour unassociated). writeImage writes the pixels as they are.
 */
-bool storesUnassociatedAlpha(const std::string& path);
+AlphaStorage alphaStorage(const std::string& path);
 
 /** @brief Writes an image file atomically and durably.
 
@@ -115,7 +122,7 @@ output that exists is complete; on any failure the temporary is removed, so a
 failed write leaves no partial file.
 @param path the output; its extension chooses the format.
 @param image 2-D Mat, channels in file order (see readImage); alpha in the
-last channel, colour unassociated where storesUnassociatedAlpha(path).
+last channel, colour as alphaStorage(path) says.
 @param format the file's pixel format; TypeUnknown means formatOf(image.depth()).
 Values convert as OpenImageIO converts them (a CV_8U image written as float
 is scaled to [0, 1]).
