@@ -70,6 +70,9 @@ def test_the_plane_example_shows_a_plane(tmp_path):
     width = int(example[example.index("--size") + 1].split("x")[0])
     gaussian = image[image.shape[0] // 2:, :width].astype(float)
     assert gaussian.std() > 40, gaussian.std()  # a checker's grey levels spread: 0 to 255, std 127
+    # The README shows the same example.
+    readme = open(os.path.join(os.path.dirname(__file__), "..", "..", "README.md")).read()
+    assert f"\nmipwarp-plane {' '.join(example)}\n" in readme
 
 
 def test_a_value_may_start_with_a_minus_sign_or_join_its_option(tmp_path):

@@ -50,6 +50,38 @@ TEST_F(CommandLine, VersionNamesTheToolAndTheProjectVersion) {
     }
 }
 
+// The example of --help (as the README's and the Python twin's) once had
+// --height 40: every footprint covered many squares of the texture, and every
+// panel was a flat grey. On a checker of 16-texel squares the lower half of the
+// gaussian panel must hold the checker's spread of grey levels.
+TEST_F(CommandLine, ThePlaneExampleShowsAPlane) {
+    const Outcome help = run(MIPWARP_PLANE, "--help", dir_);
+    const std::string lead = "Example:\n  mipwarp_plane ";
+    const size_t at = help.out.find(lead);
+    ASSERT_NE(at, std::string::npos) << help.out;
+    std::stringstream example(help.out.substr(at + lead.size(), help.out.find('\n', at + lead.size()) - at - lead.size()));
+    std::vector<std::string> words;
+    for (std::string word; example >> word;) words.push_back(word);
+    std::string args;
+    int width = 0;
+    for (size_t i = 0; i < words.size(); ++i) {
+        if (i > 0 && words[i - 1] == "--size") width = std::stoi(words[i]);
+        const bool file = words[i].size() > 4 && words[i].substr(words[i].size() - 4) == ".png";
+        args += (file ? path(words[i]) : words[i]) + " ";
+    }
+    cv::Mat checker(128, 128, CV_8UC3);
+    for (int y = 0; y < 128; ++y)
+        for (int x = 0; x < 128; ++x) checker.at<cv::Vec3b>(y, x) = cv::Vec3b::all((x / 16 + y / 16) % 2 * 255);
+    cv::mipwarp::io::writeImage(path("texture.png"), checker);
+    const Outcome r = run(MIPWARP_PLANE, args, dir_);
+    ASSERT_EQ(r.code, 0) << args << r.err;
+    const cv::Mat plane = cv::mipwarp::io::readImage(path("plane.png"));
+    ASSERT_GT(width, 0);
+    cv::Scalar mean, deviation;
+    cv::meanStdDev(plane(cv::Rect(0, plane.rows / 2, width, plane.rows - plane.rows / 2)), mean, deviation);
+    EXPECT_GT(deviation[0], 40) << args; // a checker's grey levels spread: 0 to 255, std 127
+}
+
 // fisheye_rectify once took --help for its output folder and ran the whole comparison.
 TEST_F(CommandLine, FisheyeHelpPrintsHelpAndUnknownOptionsFail) {
     const Outcome help = run(MIPWARP_FISHEYE, "--help", dir_);
