@@ -116,6 +116,30 @@ TEST_F(Faults, TheReportSaysTheLevelsInTheFileAndTheFormatWritten) {
     EXPECT_NE(r.out.find("out.jpg: 29x20, uint8 (the file format cannot hold float)\n"), std::string::npos) << r.out;
 }
 
+// A reader that left (`| head -0`) before the report: the image is written, the
+// exit code 0, nothing on stderr. The pipe's read end is closed before the
+// tool starts, so every write to stdout fails (EPIPE), whatever the timing.
+TEST_F(Faults, AReaderThatLeavesIsNoError) {
+    io::writeImage(path("in.png"), pattern({32, 24}, CV_8UC3));
+    int ends[2];
+    ASSERT_EQ(pipe(ends), 0);
+    close(ends[0]);
+    const std::string command = std::string(MIPWARP_RECTIFY) + " " + path("in.png") + " " + path("out.png") + kCorners +
+                                " 2>" + path("stderr.txt");
+    const pid_t child = fork();
+    if (child == 0) {
+        dup2(ends[1], 1);
+        execl("/bin/sh", "sh", "-c", command.c_str(), (char*)nullptr);
+        _exit(127);
+    }
+    close(ends[1]);
+    int status = 0;
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status; // not killed by SIGPIPE
+    EXPECT_EQ(slurp(path("stderr.txt")), "");
+    EXPECT_EQ(io::readImage(path("out.png")).size(), cv::Size(29, 20));
+}
+
 // A disk that fills: a tmpfs of two pages in a mount namespace of the test's
 // own (root only, as .ci/wheel-test.sh hides libraries), one page taken.
 TEST_F(Faults, AFullDiskFailsTheWriteAndLeavesNothing) {
