@@ -165,22 +165,32 @@ double topOf(int depth) { return depth == CV_8U ? 255.0 : depth == CV_16U ? 6553
 
 namespace {
 
-// Colour times alpha over the depth's largest value, in double, rounded once
-// to float (the Python twin's arithmetic, so both give the same bits).
-cv::Mat premultiplied(const cv::Mat& level, int alpha, bool multiply) {
-    cv::Mat d;
-    level.convertTo(d, CV_64F);
-    const double top = topOf(level.depth());
-    const int cn = d.channels();
-    for (int y = 0; multiply && y < d.rows; ++y) {
-        double* p = d.ptr<double>(y);
-        for (int x = 0; x < d.cols; ++x, p += cn)
-            for (int k = 0; k < cn; ++k)
-                if (k != alpha) p[k] = p[k] * p[alpha] / top;
+// `op` on each pixel's channels in double, a row at a time (no image-sized
+// copy in double), into a new Mat of `depth`: convertTo rounds half to even
+// and saturates. The Python twin (_common._in_float64) does the same.
+template <class Op>
+cv::Mat inDouble(const cv::Mat& src, int depth, Op op) {
+    cv::Mat dst(src.size(), CV_MAKETYPE(depth, src.channels())), row;
+    const int cn = src.channels();
+    for (int y = 0; y < src.rows; ++y) {
+        src.row(y).convertTo(row, CV_64F);
+        double* p = row.ptr<double>();
+        for (int x = 0; x < src.cols; ++x, p += cn) op(p);
+        cv::Mat out = dst.row(y);
+        row.convertTo(out, depth);
     }
-    cv::Mat work;
-    d.convertTo(work, level.depth() == CV_64F ? CV_64F : CV_32F);
-    return work;
+    return dst;
+}
+
+// Colour times alpha over the depth's largest value, rounded once to float
+// (double for a double file): what the filters average where there is alpha.
+cv::Mat premultiplied(const cv::Mat& level, int alpha, bool multiply) {
+    const double top = topOf(level.depth());
+    const int cn = level.channels();
+    return inDouble(level, level.depth() == CV_64F ? CV_64F : CV_32F, [&](double* p) {
+        for (int k = 0; multiply && k < cn; ++k)
+            if (k != alpha) p[k] = p[k] * p[alpha] / top;
+    });
 }
 
 } // namespace
@@ -216,18 +226,13 @@ cv::Mat warp(const Source& source, const cv::Matx33d& M, cv::Size size, const Wa
 cv::Mat stored(const cv::Mat& warped, const Source& source, const std::string& output) {
     if (source.alpha < 0) return warped;
     const cv::mipwarp::io::AlphaStorage storage = cv::mipwarp::io::alphaStorage(output);
-    cv::Mat d;
-    warped.convertTo(d, CV_64F);
+    const bool divide = storage == cv::mipwarp::io::AlphaStorage::UNASSOCIATED;
     const double top = topOf(source.depth);
-    const int cn = d.channels(), a = source.alpha;
-    for (int y = 0; storage == cv::mipwarp::io::AlphaStorage::UNASSOCIATED && y < d.rows; ++y) {
-        double* p = d.ptr<double>(y);
-        for (int x = 0; x < d.cols; ++x, p += cn)
-            for (int k = 0; k < cn; ++k)
-                if (k != a) p[k] = p[a] > 0 ? p[k] * top / p[a] : 0.0;
-    }
-    cv::Mat out;
-    d.convertTo(out, source.depth);
+    const int cn = warped.channels(), a = source.alpha;
+    cv::Mat out = inDouble(warped, source.depth, [&](double* p) {
+        for (int k = 0; divide && k < cn; ++k)
+            if (k != a) p[k] = p[a] > 0 ? p[k] * top / p[a] : 0.0;
+    });
     if (storage != cv::mipwarp::io::AlphaStorage::NONE) return out;
     std::vector<cv::Mat> channels;
     cv::split(out, channels);

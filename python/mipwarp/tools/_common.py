@@ -209,14 +209,33 @@ class Source:
     levels: int = 1          # MIP levels in the file
 
 
+#: Rows of an image converted to float64 at a time (_in_float64): no image-sized float64 copy.
+_ROWS = 64
+
+
+def _in_float64(src: np.ndarray, dtype: np.dtype, op: Callable[[np.ndarray], None]) -> np.ndarray:
+    """op(block) on float64 blocks of rows of `src`, each then converted to
+    `dtype` (integers rounded half to even and saturated): samples/tools.cpp's
+    inDouble, whose convertTo rounds so, and the same operations in the same order."""
+    out = np.empty(src.shape, dtype)
+    for y in range(0, src.shape[0], _ROWS):
+        d = src[y:y + _ROWS].astype(np.float64)
+        op(d)
+        if np.issubdtype(dtype, np.integer):
+            np.clip(np.rint(d, out=d), 0, np.iinfo(dtype).max, out=d)
+        out[y:y + _ROWS] = d
+    return out
+
+
 def _premultiplied(level: np.ndarray, alpha: int, multiply: bool) -> np.ndarray:
-    """Colour times alpha over the dtype's largest value, in float64, rounded
-    once to float32 (samples/tools.cpp's arithmetic, so both give the same bits)."""
-    d = level.astype(np.float64)
-    if multiply:
-        colour = [k for k in range(d.shape[2]) if k != alpha]
-        d[..., colour] = d[..., colour] * d[..., alpha:alpha + 1] / top_of(level.dtype)
-    return d.astype(np.float64 if level.dtype == np.float64 else np.float32)
+    """Colour times alpha over the dtype's largest value, rounded once to
+    float32 (float64 for a float64 file): what the filters average where there is alpha."""
+    colour, top = [k for k in range(level.shape[2]) if k != alpha], top_of(level.dtype)
+
+    def multiplied(d: np.ndarray) -> None:
+        if multiply:
+            d[..., colour] = d[..., colour] * d[..., alpha:alpha + 1] / top
+    return _in_float64(level, np.float64 if level.dtype == np.float64 else np.float32, multiplied)
 
 
 def read_source(path: str) -> Source:
@@ -260,15 +279,15 @@ def stored(warped: np.ndarray, source: Source, output: str) -> np.ndarray:
     if source.alpha < 0:
         return warped
     storage = alpha_storage(output)
-    d = warped.astype(np.float64)
-    if storage == UNASSOCIATED:
-        colour = [k for k in range(d.shape[2]) if k != source.alpha]
-        a = d[..., source.alpha:source.alpha + 1]
-        d[..., colour] = np.divide(d[..., colour] * top_of(source.dtype), a, out=np.zeros_like(d[..., colour]),
-                                   where=a > 0)
-    if np.issubdtype(source.dtype, np.integer):
-        d = np.clip(np.rint(d), 0, top_of(source.dtype))
-    return np.delete(d, source.alpha, axis=2).astype(source.dtype) if storage == NO_ALPHA else d.astype(source.dtype)
+    colour, top = [k for k in range(warped.shape[2]) if k != source.alpha], top_of(source.dtype)
+
+    def divided(d: np.ndarray) -> None:
+        if storage == UNASSOCIATED:
+            a = d[..., source.alpha:source.alpha + 1]
+            d[..., colour] = np.divide(d[..., colour] * top, a, out=np.zeros(a.shape[:2] + (len(colour),)),
+                                       where=a > 0)
+    out = _in_float64(warped, source.dtype, divided)
+    return np.delete(out, source.alpha, axis=2) if storage == NO_ALPHA else out
 
 
 def alpha_dropped(source: Source, output: str) -> str:
