@@ -11,16 +11,28 @@ namespace {
 using namespace mipwarp_tools;
 
 // The filter's name in the panel's top-left corner, light on a dark shadow so
-// it reads on any texture; alpha, if any, is opaque under the text. `white`
-// is the source's largest value (the panel may hold it premultiplied in
-// float, where antialiasing's blend is the text composited over the panel).
-void label(cv::Mat& panel, const std::string& text, double white) {
+// it reads on any texture; alpha (channel `alpha`, if any) is opaque under the
+// text. `white` is the source's largest value. Each is drawn as a coverage
+// mask on 8 bits (cv2 5 draws text on 8-bit images only; the Python twin does
+// the same) and composited over the panel: panel (1 - k) + colour k, which on
+// a premultiplied panel is the text over the image.
+void label(cv::Mat& panel, const std::string& text, double white, int alpha) {
     const double scale = std::max(0.5, panel.rows / 400.0);
     const int thickness = std::max(1, (int)std::lround(scale * 2));
     const cv::Point at(int(10 * scale), int(30 * scale));
-    cv::putText(panel, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0, white), thickness + 3,
-                cv::LINE_AA);
-    cv::putText(panel, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar::all(white), thickness, cv::LINE_AA);
+    cv::Scalar shadow;
+    if (alpha >= 0 && alpha < 4) shadow[alpha] = white;
+    const int cn = panel.channels();
+    const std::pair<cv::Scalar, int> strokes[] = {{shadow, thickness + 3}, {cv::Scalar::all(white), thickness}};
+    for (const auto& [colour, width] : strokes) {
+        cv::Mat cover = cv::Mat::zeros(panel.size(), CV_8U), k, p;
+        cv::putText(cover, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(255), width, cv::LINE_AA);
+        cover.convertTo(k, CV_64F, 1 / 255.0);
+        cv::merge(std::vector<cv::Mat>(cn, k), k);
+        panel.convertTo(p, CV_64F);
+        p = p.mul(cv::Scalar::all(1) - k) + cv::Mat(panel.size(), CV_64FC(cn), colour).mul(k);
+        p.convertTo(panel, panel.depth());
+    }
 }
 
 // ArgParse keeps its numbers as float; the camera is read at full precision.
@@ -71,7 +83,7 @@ int plane(int argc, const char** argv) {
         warp(source, M, size, options).copyTo(panel);
         times += cv::format(" %s %.1f ms", chosen[i].name.c_str(),
                             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-        if (chosen.size() > 1) label(panel, chosen[i].name, topOf(source.depth));
+        if (chosen.size() > 1) label(panel, chosen[i].name, topOf(source.depth), source.alpha);
     }
     const OIIO::TypeDesc outFormat = depth == OIIO::TypeUnknown ? source.format : depth;
     const std::string held =

@@ -191,6 +191,20 @@ def test_plane_montage_holds_every_filter_as_the_library_renders_it(tmp_path):
         assert np.abs(montage[25:, 80 * i:80 * (i + 1)] - want[25:]).max() <= 1e-3, name
 
 
+@pytest.mark.parametrize("name, dtype, fmt", [("tex16.tif", np.uint16, "uint16"), ("tex.exr", np.float32, "float")])
+def test_plane_labels_a_montage_of_any_depth(tmp_path, name, dtype, fmt):
+    # cv2 5 draws text on 8-bit images only: a 16-bit or float montage once ended in its traceback.
+    tex, allv = str(tmp_path / name), str(tmp_path / ("all_" + name))
+    _io.write_image(tex, pattern(32, 32, 3, dtype), fmt)
+    assert plane.main([tex, allv, "--size", "80x50", "--filter", "all"]) == 0
+    montage, _ = _io.read_image(allv)
+    M = plane.groundPlaneHomography((32, 32), (80, 50))
+    want = _common.warp(_common.read_source(tex), M, (80, 50), border="wrap")
+    assert np.array_equal(montage[25:, :80], want[25:])  # below the label, the filter's own rendering
+    white = _common.top_of(dtype)
+    assert (montage[:25, :80] == white).all(axis=2).any() and (montage[:25, :80] == 0).all(axis=2).any()  # text, shadow
+
+
 def test_plane_rejects_a_bad_camera(tmp_path, capsys):
     tex = str(tmp_path / "tex.png")
     _io.write_image(tex, pattern(8, 8, 1, np.uint8))

@@ -9,7 +9,7 @@ import numpy as np
 import OpenImageIO as oiio
 import pytest
 
-from mipwarp.tools import _common, batch, rectify
+from mipwarp.tools import _common, batch, plane, rectify
 
 #: The C++ twin, where the build tree of tests/run_all.sh holds it.
 CPP_RECTIFY = os.path.join(os.path.dirname(__file__), "..", "..", "build", "samples", "mipwarp_rectify")
@@ -136,6 +136,17 @@ def test_a_jpeg_output_holds_colour_over_black_and_says_so(tmp_path, capsys):
         capsys.readouterr().out
     got, _ = read_raw(out)
     assert got.shape == (21, 29, 3) and (got == (100, 50, 25)).all()  # c 128 / 255, rounded
+
+
+def test_the_plane_labels_are_opaque_on_a_grey_and_alpha_texture(tmp_path):
+    # The labels' shadow was drawn (0, 0, 0, max): on grey and alpha, (0, 0), a transparent hole.
+    src, out = str(tmp_path / "ga.png"), str(tmp_path / "all.png")
+    texture = np.full((32, 32, 2), 255, np.uint8)
+    texture[..., 0] = (np.indices((32, 32)).sum(axis=0) // 4 % 2) * 255
+    write_raw(src, texture)
+    assert plane.main([src, out, "--size", "160x100", "--filter", "all"]) == 0
+    got, _ = read_raw(out)
+    assert got.shape == (100, 640, 2) and (got[..., 1] == 255).all()
 
 
 @pytest.mark.skipif(not os.access(CPP_RECTIFY, os.X_OK), reason="the C++ tools are not built in build/")

@@ -165,5 +165,20 @@ TEST_F(Alpha, AJpegOutputHoldsColourOverBlackAndSaysSo) {
     EXPECT_EQ(maxDifference(got, cv::Mat(got.size(), CV_8UC3, cv::Scalar(100, 50, 25))), 0.0); // c 128 / 255, rounded
 }
 
+// The labels' shadow was drawn (0, 0, 0, max): on grey and alpha, (0, 0), a transparent hole.
+TEST_F(Alpha, ThePlaneLabelsAreOpaqueOnAGreyAndAlphaTexture) {
+    cv::Mat texture(32, 32, CV_8UC2);
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x) texture.at<cv::Vec2b>(y, x) = cv::Vec2b((x / 4 + y / 4) % 2 * 255, 255);
+    writeRaw(path("ga.png"), texture, OIIO::TypeDesc::UINT8);
+    const Outcome r = run(MIPWARP_PLANE, path("ga.png") + " " + path("all.png") + " --size 160x100 --filter all", dir_);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const cv::Mat got = readRaw(path("all.png"), CV_8UC2);
+    ASSERT_EQ(got.size(), cv::Size(640, 100));
+    cv::Mat alpha;
+    cv::extractChannel(got, alpha, 1);
+    EXPECT_EQ(cv::countNonZero(alpha != 255), 0);
+}
+
 } // namespace
 } // namespace mipwarp_tools

@@ -65,17 +65,25 @@ def groundPlaneHomography(texture: tuple[int, int], output: tuple[int, int], hei
     return K @ R @ G
 
 
-def label(panel: np.ndarray, text: str, white: float) -> None:
+def label(panel: np.ndarray, text: str, white: float, alpha: int) -> None:
     """The filter's name in the panel's top-left corner, light on a dark shadow;
-    alpha, if any, is opaque under the text (as the C++ tool draws it). `white`
-    is the source's largest value (the panel may hold it premultiplied in
-    float, where antialiasing's blend is the text composited over the panel)."""
+    alpha (channel `alpha`, if any) is opaque under the text. `white` is the
+    source's largest value. Each is drawn as a coverage mask on 8 bits (cv2 5
+    draws text on 8-bit images only) and composited over the panel: panel
+    (1 - k) + colour k, which on a premultiplied panel is the text over the
+    image (as the C++ tool draws it)."""
     scale = max(0.5, panel.shape[0] / 400.0)
     thickness = max(1, int(math.floor(scale * 2 + 0.5)))
     at = (int(10 * scale), int(30 * scale))
-    view = panel[..., 0] if panel.shape[2] == 1 else panel
-    cv2.putText(view, text, at, cv2.FONT_HERSHEY_SIMPLEX, scale, (0, 0, 0, white), thickness + 3, cv2.LINE_AA)
-    cv2.putText(view, text, at, cv2.FONT_HERSHEY_SIMPLEX, scale, (white,) * 4, thickness, cv2.LINE_AA)
+    shadow = [0.0] * panel.shape[2]
+    if 0 <= alpha < len(shadow):
+        shadow[alpha] = white
+    for colour, width in ((shadow, thickness + 3), ([white] * panel.shape[2], thickness)):
+        cover = np.zeros(panel.shape[:2], np.uint8)
+        cv2.putText(cover, text, at, cv2.FONT_HERSHEY_SIMPLEX, scale, 255, width, cv2.LINE_AA)
+        k = cover[..., None] / 255.0
+        p = panel * (1 - k) + np.array(colour) * k
+        panel[...] = np.clip(np.rint(p), 0, white) if np.issubdtype(panel.dtype, np.integer) else p
 
 
 def parser() -> c.Parser:
@@ -118,7 +126,7 @@ def plane(argv: list[str] | None) -> int:
         panel[...] = c.warp(source, M, size, name, a.texels, "wrap")
         times.append(f"{name} {1e3 * (time.perf_counter() - start):.1f} ms")
         if len(chosen) > 1:
-            label(panel, name, c.top_of(source.dtype))
+            label(panel, name, c.top_of(source.dtype), source.alpha)
     out_fmt = c.DEPTHS[a.depth] or source.format
     held = (c.written_format(out_fmt, write_image(a.output, c.stored(result, source, a.output), out_fmt))
             + c.alpha_dropped(source, a.output))
