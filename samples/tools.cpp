@@ -161,18 +161,90 @@ cv::Matx33d groundPlaneHomography(cv::Size texture, cv::Size output, const Groun
     return K * R * G;
 }
 
-cv::Mat warp(const cv::mipwarp::Mipmap& pyramid, const cv::Matx33d& M, cv::Size size, const WarpOptions& o) {
+double topOf(int depth) { return depth == CV_8U ? 255.0 : depth == CV_16U ? 65535.0 : 1.0; }
+
+namespace {
+
+// `op` on each pixel's channels in double, a row at a time (no image-sized
+// copy in double), into a new Mat of `depth`: convertTo rounds half to even
+// and saturates. The Python twin (_common._in_float64) does the same.
+template <class Op>
+cv::Mat inDouble(const cv::Mat& src, int depth, Op op) {
+    cv::Mat dst(src.size(), CV_MAKETYPE(depth, src.channels())), row;
+    const int cn = src.channels();
+    for (int y = 0; y < src.rows; ++y) {
+        src.row(y).convertTo(row, CV_64F);
+        double* p = row.ptr<double>();
+        for (int x = 0; x < src.cols; ++x, p += cn) op(p);
+        cv::Mat out = dst.row(y);
+        row.convertTo(out, depth);
+    }
+    return dst;
+}
+
+// Colour times alpha over the depth's largest value, rounded once to float
+// (double for a double file): what the filters average where there is alpha.
+cv::Mat premultiplied(const cv::Mat& level, int alpha, bool multiply) {
+    const double top = topOf(level.depth());
+    const int cn = level.channels();
+    return inDouble(level, level.depth() == CV_64F ? CV_64F : CV_32F, [&](double* p) {
+        for (int k = 0; multiply && k < cn; ++k)
+            if (k != alpha) p[k] = p[k] * p[alpha] / top;
+    });
+}
+
+} // namespace
+
+Source readSource(const std::string& path) {
+    OIIO::TypeDesc format;
+    cv::mipwarp::io::ImageAlpha alpha;
+    std::vector<cv::Mat> levels = cv::mipwarp::io::readLevels(path, &format, &alpha);
+    const int depth = levels[0].depth(), count = (int)levels.size();
+    if (alpha.channel >= 0)
+        for (cv::Mat& level : levels) level = premultiplied(level, alpha.channel, alpha.unassociated);
+    return Source{cv::mipwarp::io::pyramidOf(levels, path), format, depth, alpha.channel, count};
+}
+
+cv::Mat warp(const Source& source, const cv::Matx33d& M, cv::Size size, const WarpOptions& o) {
+    cv::Scalar value = o.borderValue;
+    if (source.alpha >= 0 && source.alpha < 4)
+        for (int k = 0; k < 4; ++k)
+            if (k != source.alpha) value[k] = value[k] * value[source.alpha] / topOf(source.depth);
     // BORDER_TRANSPARENT keeps what dst held: start from zeros, not uninitialised memory.
-    cv::Mat dst = cv::Mat::zeros(size, pyramid.type());
+    cv::Mat dst = cv::Mat::zeros(size, source.pyramid.type());
     if (o.filter.mipwarp < 0) {
-        cv::warpPerspective(pyramid.level(0), dst, M, size, cv::INTER_LINEAR, o.border, o.borderValue);
+        cv::warpPerspective(source.pyramid.level(0), dst, M, size, cv::INTER_LINEAR, o.border, value);
     } else {
         cv::mipwarp::WarpParams params;
         params.filter = o.filter.mipwarp;
         params.texels = o.texels;
-        cv::mipwarp::warpPerspective(pyramid, dst, M, size, cv::INTER_LINEAR, o.border, o.borderValue, params);
+        cv::mipwarp::warpPerspective(source.pyramid, dst, M, size, cv::INTER_LINEAR, o.border, value, params);
     }
     return dst;
+}
+
+cv::Mat stored(const cv::Mat& warped, const Source& source, const std::string& output) {
+    if (source.alpha < 0) return warped;
+    const cv::mipwarp::io::AlphaStorage storage = cv::mipwarp::io::alphaStorage(output);
+    const bool divide = storage == cv::mipwarp::io::AlphaStorage::UNASSOCIATED;
+    const double top = topOf(source.depth);
+    const int cn = warped.channels(), a = source.alpha;
+    cv::Mat out = inDouble(warped, source.depth, [&](double* p) {
+        for (int k = 0; divide && k < cn; ++k)
+            if (k != a) p[k] = p[a] > 0 ? p[k] * top / p[a] : 0.0;
+    });
+    if (storage != cv::mipwarp::io::AlphaStorage::NONE) return out;
+    std::vector<cv::Mat> channels;
+    cv::split(out, channels);
+    channels.erase(channels.begin() + a);
+    cv::merge(channels, out);
+    return out;
+}
+
+std::string alphaDropped(const Source& source, const std::string& output) {
+    return source.alpha >= 0 && cv::mipwarp::io::alphaStorage(output) == cv::mipwarp::io::AlphaStorage::NONE
+               ? ", without alpha (the file format cannot hold it: colour over black)"
+               : "";
 }
 
 void startCommandLine(OIIO::ArgParse& ap, const std::string& tool, const std::string& intro, const std::string& usage,
@@ -224,8 +296,7 @@ void prepareOutput(const std::string& output, const std::string& input, bool ove
     cv::mipwarp::io::removeStaleTemporaries(output);
 }
 
-std::string mipLevelsInFile(const std::string& path) {
-    const int n = cv::mipwarp::io::mipLevels(path);
+std::string mipLevelsInFile(int n) {
     return std::to_string(n) + (n == 1 ? " MIP level" : " MIP levels") + " in the file";
 }
 

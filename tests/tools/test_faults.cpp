@@ -29,18 +29,28 @@ TEST_F(Faults, AnInputCutShortFailsInTheDecodersWordsAndWritesNothing) {
     truncated("cut.png");
     truncated("cut.tif");
     truncated("empty.png", 0);
+    // A flipped byte in a PNG's pixels: a bad CRC. Noise, so that the middle of the file is in them.
+    cv::Mat noise(24, 32, CV_8UC3);
+    cv::RNG(7).fill(noise, cv::RNG::UNIFORM, 0, 256);
+    io::writeImage(path("whole.png"), noise);
+    std::string bytes = slurp(path("whole.png"));
+    std::filesystem::remove(path("whole.png"));
+    bytes[bytes.size() / 2] ^= 0xFF;
+    std::ofstream(path("crc.png"), std::ios::binary) << bytes;
     const std::pair<const char*, const char*> cases[] = {{"cut.jpg", "Premature end of JPEG file"},
                                                          {"cut.png", "hit end of file"},
+                                                         {"crc.png", "PNG read error: IDAT: "},
                                                          {"cut.tif", "Read error"},
                                                          {"empty.png", "the file is empty (0 bytes)"}};
     for (const auto& c : cases) {
         const Outcome r = run(MIPWARP_RECTIFY, path(c.first) + " " + path("out.png") + kCorners, dir_);
         EXPECT_EQ(r.code, 1) << c.first;
-        EXPECT_NE(r.err.find("mipwarp_rectify: error: cannot read '" + path(c.first) + "': "), std::string::npos)
-            << r.err;
+        EXPECT_EQ(r.err.rfind("mipwarp_rectify: error: cannot read '" + path(c.first) + "': ", 0), 0u) << r.err;
         EXPECT_NE(r.err.find(c.second), std::string::npos) << r.err;
+        // Once, in the tool's words: not also libpng's own "libpng error: ..." line.
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     }
-    EXPECT_EQ(listing(), (std::vector<std::string>{"cut.jpg", "cut.png", "cut.tif", "empty.png"}));
+    EXPECT_EQ(listing(), (std::vector<std::string>{"crc.png", "cut.jpg", "cut.png", "cut.tif", "empty.png"}));
 }
 
 TEST_F(Faults, TheInputIsNeverTheOutputAndAnExistingOutputNeedsOverwrite) {
@@ -104,6 +114,30 @@ TEST_F(Faults, TheReportSaysTheLevelsInTheFileAndTheFormatWritten) {
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("3 channels, uint8, 1 MIP level in the file\n"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("out.jpg: 29x20, uint8 (the file format cannot hold float)\n"), std::string::npos) << r.out;
+}
+
+// A reader that left (`| head -0`) before the report: the image is written, the
+// exit code 0, nothing on stderr. The pipe's read end is closed before the
+// tool starts, so every write to stdout fails (EPIPE), whatever the timing.
+TEST_F(Faults, AReaderThatLeavesIsNoError) {
+    io::writeImage(path("in.png"), pattern({32, 24}, CV_8UC3));
+    int ends[2];
+    ASSERT_EQ(pipe(ends), 0);
+    close(ends[0]);
+    const std::string command = std::string(MIPWARP_RECTIFY) + " " + path("in.png") + " " + path("out.png") + kCorners +
+                                " 2>" + path("stderr.txt");
+    const pid_t child = fork();
+    if (child == 0) {
+        dup2(ends[1], 1);
+        execl("/bin/sh", "sh", "-c", command.c_str(), (char*)nullptr);
+        _exit(127);
+    }
+    close(ends[1]);
+    int status = 0;
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status; // not killed by SIGPIPE
+    EXPECT_EQ(slurp(path("stderr.txt")), "");
+    EXPECT_EQ(io::readImage(path("out.png")).size(), cv::Size(29, 20));
 }
 
 // A disk that fills: a tmpfs of two pages in a mount namespace of the test's

@@ -6,9 +6,12 @@
 
 #include <cerrno>
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <regex>
+#include <sstream>
 #include <vector>
 
 #include <fcntl.h>
@@ -33,13 +36,58 @@ std::string oiioError(const std::string& message) {
     return s;
 }
 
+// libpng hands an error to OpenImageIO's handler, which returns, so libpng's
+// default handler prints it too ("libpng error: IDAT: CRC error") on stderr:
+// a stray line beside the tool's own message, which carries the same words.
+// While a file is decoded, stderr goes to a temporary file; afterwards those
+// lines are dropped and anything else is written back. One decode at a time
+// per process: fd 2 is the process's.
+class DecoderStderr {
+public:
+    DecoderStderr() : lock_(mutex()) {
+        std::fflush(stderr);
+        file_ = std::tmpfile();
+        saved_ = file_ ? ::dup(2) : -1;
+        if (saved_ >= 0) ::dup2(fileno(file_), 2);
+    }
+    ~DecoderStderr() {
+        if (saved_ >= 0) {
+            std::fflush(stderr);
+            ::dup2(saved_, 2);
+            ::close(saved_);
+            std::rewind(file_);
+            std::stringstream kept;
+            char line[4096];
+            while (std::fgets(line, sizeof line, file_))
+                if (std::string(line).rfind("libpng error: ", 0) != 0) kept << line;
+            std::fputs(kept.str().c_str(), stderr);
+        }
+        if (file_) std::fclose(file_);
+    }
+    DecoderStderr(const DecoderStderr&) = delete;
+    DecoderStderr& operator=(const DecoderStderr&) = delete;
+
+private:
+    static std::recursive_mutex& mutex() {
+        static std::recursive_mutex m;
+        return m;
+    }
+    std::lock_guard<std::recursive_mutex> lock_;
+    std::FILE* file_ = nullptr;
+    int saved_ = -1;
+};
+
+// Unassociated colour kept as the file stores it (PNG's), not premultiplied
+// in the file's 8 or 16 bits by OpenImageIO.
 std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) fail("cannot read '" + path + "': no such file");
     if (fs::is_directory(path, ec)) fail("cannot read '" + path + "': it is a folder");
     if (fs::is_regular_file(path, ec) && fs::file_size(path, ec) == 0)
         fail("cannot read '" + path + "': the file is empty (0 bytes)");
-    auto in = OIIO::ImageInput::open(path);
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(path, &config);
     if (!in) fail("cannot read '" + path + "': " + oiioError(OIIO::geterror()));
     if (in->spec().deep) fail("cannot read '" + path + "': deep images are not supported");
     return in;
@@ -58,6 +106,13 @@ Mat readLevel(OIIO::ImageInput& in, const std::string& path, int miplevel) {
         in.has_error())
         fail("cannot read '" + path + "': " + oiioError(in.geterror()));
     return m;
+}
+
+ImageAlpha alphaOf(const OIIO::ImageSpec& spec) {
+    ImageAlpha a;
+    a.channel = spec.alpha_channel;
+    a.unassociated = a.channel >= 0 && spec.get_int_attribute("oiio:UnassociatedAlpha") != 0;
+    return a;
 }
 
 // The temporary writeImage renames to `target`: hidden, unique per process,
@@ -89,6 +144,7 @@ std::string fullNote(const fs::path& folder) {
 std::string readsBack(const fs::path& temporary, const fs::path& folder, const Mat& image, OIIO::TypeDesc& held) {
     std::string why;
     try {
+        const DecoderStderr quiet;
         auto in = openInput(temporary.string());
         held = in->spec().format;
         const Mat back = readLevel(*in, temporary.string(), 0);
@@ -159,24 +215,33 @@ OIIO::ImageBuf asImageBuf(const Mat& image) {
     return OIIO::ImageBuf(spec, image.data, (OIIO::stride_t)image.elemSize(), (OIIO::stride_t)image.step[0]);
 }
 
-Mat readImage(const std::string& path, OIIO::TypeDesc* format) {
+Mat readImage(const std::string& path, OIIO::TypeDesc* format, ImageAlpha* alpha) {
+    const DecoderStderr quiet;
     auto in = openInput(path);
     if (format) *format = in->spec().format;
+    if (alpha) *alpha = alphaOf(in->spec());
     return readLevel(*in, path, 0);
 }
 
+std::vector<Mat> readLevels(const std::string& path, OIIO::TypeDesc* format, ImageAlpha* alpha) {
+    const DecoderStderr quiet;
+    auto in = openInput(path);
+    if (format) *format = in->spec().format;
+    if (alpha) *alpha = alphaOf(in->spec());
+    std::vector<Mat> levels{readLevel(*in, path, 0)};
+    while (in->seek_subimage(0, (int)levels.size())) levels.push_back(readLevel(*in, path, (int)levels.size()));
+    return levels;
+}
+
 int mipLevels(const std::string& path) {
+    const DecoderStderr quiet;
     auto in = openInput(path);
     int n = 1;
     while (in->seek_subimage(0, n)) ++n;
     return n;
 }
 
-Mipmap readMipmap(const std::string& path, OIIO::TypeDesc* format) {
-    auto in = openInput(path);
-    if (format) *format = in->spec().format;
-    std::vector<Mat> levels{readLevel(*in, path, 0)};
-    while (in->seek_subimage(0, (int)levels.size())) levels.push_back(readLevel(*in, path, (int)levels.size()));
+Mipmap pyramidOf(const std::vector<Mat>& levels, const std::string& path) {
     if (levels.size() == 1) return Mipmap(levels[0]);
     for (size_t k = 1; k < levels.size(); ++k) {
         const Size half((levels[k - 1].cols + 1) / 2, (levels[k - 1].rows + 1) / 2);
@@ -188,6 +253,15 @@ Mipmap readMipmap(const std::string& path, OIIO::TypeDesc* format) {
                         levels[k - 1].cols, levels[k - 1].rows));
     }
     return Mipmap::fromLevels(levels);
+}
+
+Mipmap readMipmap(const std::string& path, OIIO::TypeDesc* format) { return pyramidOf(readLevels(path, format), path); }
+
+AlphaStorage alphaStorage(const std::string& path) {
+    const auto out = OIIO::ImageOutput::create(path);
+    const std::string name = out ? out->format_name() : "";
+    if (name == "png" || name == "tiff" || name == "targa") return AlphaStorage::UNASSOCIATED;
+    return out && !out->supports("alpha") ? AlphaStorage::NONE : AlphaStorage::ASSOCIATED;
 }
 
 void checkWritable(const std::string& path) {
@@ -232,6 +306,7 @@ OIIO::TypeDesc writeImage(const std::string& path, const Mat& image, OIIO::TypeD
         spec.channelnames = {"Y", "A"};
         spec.alpha_channel = 1;
     }
+    if (alphaStorage(path) == AlphaStorage::UNASSOCIATED) spec.attribute("oiio:UnassociatedAlpha", 1); // as given
     auto out = OIIO::ImageOutput::create(path);
     OIIO::TypeDesc held;
     bool ok = out && out->open(temporary.string(), spec);
