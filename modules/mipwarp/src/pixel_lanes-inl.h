@@ -160,6 +160,15 @@ HWY_INLINE hn::Mask<LaneD> readableLanes(const Mat& level, LaneVI i0, LaneVI i1,
     return hn::RebindMask(LaneD(), hn::And(lows, highs));
 }
 
+//! readableLanes, and the window at most kLaneWindow texels square.
+template <int CN>
+HWY_INLINE hn::Mask<LaneD> windowInside(const Mat& level, LaneVI i0, LaneVI i1, LaneVI j0, LaneVI j1) {
+    const LaneDI di;
+    const LaneVI most = hn::Set(di, kLaneWindow);
+    const auto fits = hn::And(hn::Lt(hn::Sub(i1, i0), most), hn::Lt(hn::Sub(j1, j0), most));
+    return hn::And(hn::RebindMask(LaneD(), fits), readableLanes<CN>(level, i0, i1, j0, j1));
+}
+
 //! The texels at byte offsets `at` from the level's first, channel c in
 //! byte c of a lane's word; the caller checked readableLanes and that
 //! offsets fit int32 (fitsOffsets).
@@ -238,12 +247,119 @@ LanePlains<CN> bilinearLanes(const Texture<uchar, CN>& tex, const LaneQuads& q, 
     return p;
 }
 
-//! The footprints of `q` to be filtered that hold more than a texel (the
-//! hand-over interpolates the rest), filtered on the level that the first of
-//! them reads, where their windows lie inside it: values[l CN + c], with
-//! LANE_FILTERED in done[l], and LANE_FINAL where the value is the pixel's,
-//! the hand-over done with `plains` (a footprint of at least kHandoverEnd^2
-//! texels needs none); the others are left to the per-pixel kernel.
+//! ceilLog2 in every lane: ceil(log2(x)) of max(x, 1e-30) from its exponent bits.
+HWY_INLINE LaneVI ceilLog2Lanes(LaneV x) {
+    const LaneDI di;
+    const LaneVI bits = hn::BitCast(di, hn::Max(x, hn::Set(LaneD(), 1e-30f)));
+    return hn::Sub(hn::ShiftRight<23>(hn::Add(bits, hn::Set(di, 0x7fffff))), hn::Set(di, 127));
+}
+
+//! The level of the first lane in `take`, levelOf each lane's lambda, and
+//! `take` narrowed to the lanes on it: a pixel on another takes the
+//! per-pixel kernel.
+HWY_INLINE int oneLevel(LaneVI lambda, int top, hn::Mask<LaneD>& take) {
+    const LaneDI di;
+    const LaneVI level = hn::Min(hn::Max(lambda, hn::Zero(di)), hn::Set(di, top));
+    int32_t levels[kLanes];
+    hn::StoreU(level, di, levels);
+    const int k = levels[hn::FindFirstTrue(LaneD(), take)];
+    take = hn::And(take, hn::RebindMask(LaneD(), hn::Eq(level, hn::Set(di, k))));
+    return k;
+}
+
+//! The lanes' common window of texels on a level: each lane's own [i0, i1]
+//! x [j0, j1] (lanes not taken the first taken one's), and what its rows
+//! share per column: the texel's byte offset in its row (clamped to the
+//! lane's last column) and whether the lane weighs it.
+struct LaneWindow {
+    LaneVI u0, u1, v0, v1;
+    int width, height;
+    hn::Mask<LaneD> take;
+    LaneVI columnAt[kLaneWindow];
+    LaneV columnIn[kLaneWindow];
+
+    //! `take` has a lane, and every window it takes is at most kLaneWindow square.
+    LaneWindow(hn::Mask<LaneD> taken, LaneVI i0, LaneVI i1, LaneVI j0, LaneVI j1, int channels) : take(taken) {
+        const LaneD d;
+        const LaneDI di;
+        int32_t bounds[4][kLanes];
+        hn::StoreU(i0, di, bounds[0]), hn::StoreU(j0, di, bounds[1]);
+        hn::StoreU(i1, di, bounds[2]), hn::StoreU(j1, di, bounds[3]);
+        const intptr_t first = hn::FindFirstTrue(d, take);
+        const auto keep = [&](LaneVI v, int which) {
+            return hn::IfThenElse(hn::RebindMask(di, take), v, hn::Set(di, bounds[which][first]));
+        };
+        u0 = keep(i0, 0), v0 = keep(j0, 1), u1 = keep(i1, 2), v1 = keep(j1, 3);
+        int32_t extent[2][kLanes];
+        hn::StoreU(hn::Sub(u1, u0), di, extent[0]);
+        hn::StoreU(hn::Sub(v1, v0), di, extent[1]);
+        width = 1 + *std::max_element(extent[0], extent[0] + kLanes);
+        height = 1 + *std::max_element(extent[1], extent[1] + kLanes);
+        const LaneV takeV = hn::VecFromMask(d, take);
+        for (int du = 0; du < width; ++du) {
+            const LaneVI u = hn::Add(u0, hn::Set(di, du));
+            columnAt[du] = hn::Mul(hn::Min(u, u1), hn::Set(di, channels));
+            columnIn[du] = hn::And(takeV, hn::VecFromMask(d, hn::RebindMask(d, hn::Lt(u, hn::Add(u1, hn::Set(di, 1))))));
+        }
+    }
+
+    //! Texel column du of the window, as floats.
+    LaneV column(int du) const { return hn::ConvertTo(LaneD(), hn::Add(u0, hn::Set(LaneDI(), du))); }
+
+    //! The window's texels of `image` summed per channel into sum[] with
+    //! their weights into `weight`: rowWeights(v, vf) for each row v (vf as
+    //! floats) returns the row's weightOf(du), the weight of its texel in
+    //! column du (zero past the lane's own window, where the masks clear it).
+    template <int CN, class RowWeights>
+    HWY_INLINE void sum(const Mat& image, RowWeights&& rowWeights, LaneV* sums, LaneV& weight) const {
+        const LaneD d;
+        const LaneDI di;
+        const LaneVI step = hn::Set(di, (int32_t)image.step[0]);
+        for (int dv = 0; dv < height; ++dv) {
+            const LaneVI v = hn::Add(v0, hn::Set(di, dv));
+            const auto weightOf = rowWeights(v, hn::ConvertTo(d, v));
+            const LaneV rowIn = hn::VecFromMask(d, hn::RebindMask(d, hn::Lt(v, hn::Add(v1, hn::Set(di, 1)))));
+            const LaneVI rowAt = hn::Mul(hn::Min(v, v1), step);
+            for (int du = 0; du < width; ++du) {
+                const LaneV w = hn::And(weightOf(du), hn::And(rowIn, columnIn[du]));
+                const LaneVI word = gatherTexels(image, hn::Add(rowAt, columnAt[du]));
+                weight = hn::Add(weight, w);
+                for (int ch = 0; ch < CN; ++ch) sums[ch] = hn::MulAdd(w, channelOf(word, ch), sums[ch]);
+            }
+        }
+    }
+};
+
+//! Eq. 2's normalisation of the sums, as Accumulator::result (a pixel whose
+//! texels all weigh nothing takes the per-pixel kernel's fallback), then the
+//! hand-over's blend with `plains` in the band (WarpRows::shade): values[l
+//! CN + c] with LANE_FILTERED in done[l], and LANE_FINAL where the value is
+//! the pixel's (a footprint of at least kHandoverEnd^2 texels needs no blend).
+template <int CN>
+void finishLanes(const LaneV* sums, LaneV weight, hn::Mask<LaneD> take, LaneV area, const LanePlains<CN>& plains,
+                 int n, float* values, uchar* done) {
+    const LaneD d;
+    const LaneV one = hn::Set(d, 1.0f);
+    take = hn::And(take, hn::Gt(weight, hn::Zero(d)));
+    const LaneV norm = hn::Div(one, weight);
+    const auto band = hn::Lt(area, hn::Set(d, kHandoverEnd * kHandoverEnd));
+    const LaneV t = hn::Div(hn::Sub(hn::Sqrt(area), one), hn::Set(d, kHandoverEnd - 1.0f));
+    const auto blended = hn::And(band, plains.taken);
+    LaneV value[CN];
+    for (int ch = 0; ch < CN; ++ch) {
+        const LaneV filtered = hn::Mul(sums[ch], norm), plain = plains.value[ch];
+        value[ch] = hn::IfThenElse(blended, hn::Add(plain, hn::Mul(t, hn::Sub(filtered, plain))), filtered);
+    }
+    const auto whole = hn::And(take, hn::Or(hn::Not(band), blended));
+    storeLanes<CN>(value, whole, uchar(LANE_FILTERED | LANE_FINAL), n, values, done);
+    // In the band without the hand-over's interpolation: the filter's part only.
+    storeLanes<CN>(value, hn::AndNot(whole, take), LANE_FILTERED, n, values, done);
+}
+
+//! FILTER_GAUSSIAN (GaussianFilter::scan's block kernel) for the footprints
+//! of `q` to be filtered that hold more than a texel (the hand-over
+//! interpolates the rest), on the level that the first of them reads, where
+//! their windows lie inside it; the others are left to the per-pixel kernel.
 template <bool kFlat, int CN>
 void filterLanes(const Texture<uchar, CN>& tex, const LaneLimits& limits, const WeightTable& profile,
                  const LaneQuads& q, const LanePlains<CN>& plains, int n, float* values, uchar* done) {
@@ -252,32 +368,21 @@ void filterLanes(const Texture<uchar, CN>& tex, const LaneLimits& limits, const 
     const LaneV zero = hn::Zero(d), one = hn::Set(d, 1.0f);
     LaneV cx = q.cx, cy = q.cy, px[4], py[4];
     for (int c = 0; c < 4; ++c) px[c] = q.px[c], py[c] = q.py[c];
-
-    // The hand-over's test of the area (WarpRows::shade).
     const LaneV area = q.area;
     auto take = hn::And(q.filter, hn::Gt(area, one));
     if (hn::AllFalse(d, take)) return;
 
-    // boundingBox, then lodArea's level (the area rule) from exponent bits, as ceilLog2.
+    // boundingBox, then lodArea's level (the area rule).
     LaneV loX = px[0], loY = py[0], hiX = px[0], hiY = py[0];
     for (int c = 1; c < 4; ++c) {
         loX = hn::Min(loX, px[c]), loY = hn::Min(loY, py[c]);
         hiX = hn::Max(hiX, px[c]), hiY = hn::Max(hiY, py[c]);
     }
-    const auto ceilLog2 = [&](LaneV x) {
-        const LaneVI bits = hn::BitCast(di, hn::Max(x, hn::Set(d, 1e-30f)));
-        return hn::Sub(hn::ShiftRight<23>(hn::Add(bits, hn::Set(di, 0x7fffff))), hn::Set(di, 127));
-    };
     const LaneV side0 = hn::Max(hn::Sub(hiX, loX), hn::Sub(hiY, loY));
     const LaneVI byArea =
-        hn::ShiftRight<1>(hn::Add(ceilLog2(hn::Div(area, hn::Set(d, (float)limits.texels))), hn::Set(di, 1)));
-    const LaneVI bySide = ceilLog2(hn::Div(side0, hn::Set(d, limits.maxSide)));
-    const LaneVI level = hn::Min(hn::Max(hn::Max(byArea, bySide), hn::Zero(di)), hn::Set(di, tex.top()));
-    // One level for the lanes: the first pixel's; a pixel on another takes the per-pixel kernel.
-    int32_t levels[kLanes];
-    hn::StoreU(level, di, levels);
-    const int k = levels[hn::FindFirstTrue(d, take)];
-    take = hn::And(take, hn::RebindMask(d, hn::Eq(level, hn::Set(di, k))));
+        hn::ShiftRight<1>(hn::Add(ceilLog2Lanes(hn::Div(area, hn::Set(d, (float)limits.texels))), hn::Set(di, 1)));
+    const LaneVI bySide = ceilLog2Lanes(hn::Div(side0, hn::Set(d, limits.maxSide)));
+    const int k = oneLevel(hn::Max(byArea, bySide), tex.top(), take);
 
     // quadAtLevel and boxAtLevel.
     if (k > 0) {
@@ -312,79 +417,28 @@ void filterLanes(const Texture<uchar, CN>& tex, const LaneLimits& limits, const 
     const LaneV side = hn::Max(hn::Sub(hiX, loX), hn::Sub(hiY, loY));
     take = hn::And(take, hn::Not(hn::Gt(side, hn::Set(d, limits.maxSide))));
     take = hn::And(take, hn::Le(hn::ConvertTo(d, hn::Mul(cols, rows)), hn::Set(d, (float)limits.budget)));
-    const auto fits = hn::And(hn::Lt(cols, hn::Set(di, kLaneWindow + 1)), hn::Lt(rows, hn::Set(di, kLaneWindow + 1)));
     const Mat& image = tex.level(k);
-    take = hn::And(take, hn::And(hn::RebindMask(d, fits), readableLanes<CN>(image, i0, i1, j0, j1)));
+    take = hn::And(take, windowInside<CN>(image, i0, i1, j0, j1));
     if (hn::AllFalse(d, take) || !fitsOffsets(image)) return;
 
-    // The lanes' common window; lanes not taken read the first taken one's
-    // texels and weigh nothing.
-    int32_t bounds[4][kLanes];
-    hn::StoreU(i0, di, bounds[0]), hn::StoreU(j0, di, bounds[1]);
-    hn::StoreU(i1, di, bounds[2]), hn::StoreU(j1, di, bounds[3]);
-    const intptr_t first = hn::FindFirstTrue(d, take);
-    const auto keep = [&](LaneVI v, int which) {
-        return hn::IfThenElse(hn::RebindMask(di, take), v, hn::Set(di, bounds[which][first]));
-    };
-    const LaneVI u0 = keep(i0, 0), v0 = keep(j0, 1), u1 = keep(i1, 2), v1 = keep(j1, 3);
-    int32_t extent[2][kLanes];
-    hn::StoreU(hn::Sub(u1, u0), di, extent[0]);
-    hn::StoreU(hn::Sub(v1, v0), di, extent[1]);
-    const int width = 1 + *std::max_element(extent[0], extent[0] + kLanes);
-    const int height = 1 + *std::max_element(extent[1], extent[1] + kLanes);
-
-    // What every row of the window shares per column: the edges' a_e u, the
-    // texel's byte offset in its row (the lane's last column past its own)
-    // and whether the lane weighs it.
-    LaneV columnAu[kLaneWindow][4], columnIn[kLaneWindow];
-    LaneVI columnAt[kLaneWindow];
-    const LaneV takeV = hn::VecFromMask(d, take);
-    for (int du = 0; du < width; ++du) {
-        const LaneVI u = hn::Add(u0, hn::Set(di, du));
-        const LaneV uf = hn::ConvertTo(d, u);
-        for (int e = 0; e < 4; ++e) columnAu[du][e] = hn::Mul(a[e], uf);
-        columnAt[du] = hn::Mul(hn::Min(u, u1), hn::Set(di, CN));
-        columnIn[du] = hn::And(takeV, hn::VecFromMask(d, hn::RebindMask(d, hn::Lt(u, hn::Add(u1, hn::Set(di, 1))))));
-    }
-    const LaneVI step = hn::Set(di, (int32_t)image.step[0]);
-    LaneV sum[CN], weight = zero;
-    for (int ch = 0; ch < CN; ++ch) sum[ch] = zero;
-    for (int dv = 0; dv < height; ++dv) {
-        const LaneVI v = hn::Add(v0, hn::Set(di, dv));
-        const LaneV vf = hn::ConvertTo(d, v);
-        // The edges' b_e v + c_e on the row (Terms::setRow).
-        LaneV offset[4];
+    // Each texel's weight from its edges' distances a_e u + (b_e v + c_e),
+    // a_e u once per column of the window (as the block kernel per group).
+    const LaneWindow window(take, i0, i1, j0, j1, CN);
+    LaneV columnAu[kLaneWindow][4];
+    for (int du = 0; du < window.width; ++du)
+        for (int e = 0; e < 4; ++e) columnAu[du][e] = hn::Mul(a[e], window.column(du));
+    LaneV sums[CN], weight = zero;
+    for (int ch = 0; ch < CN; ++ch) sums[ch] = zero;
+    window.sum<CN>(image, [&](LaneVI, LaneV vf) {
+        LaneV offset[4]; // Terms::setRow
         for (int e = 0; e < 4; ++e) offset[e] = hn::Add(hn::Mul(b[e], vf), c[e]);
-        const LaneV rowIn = hn::VecFromMask(d, hn::RebindMask(d, hn::Lt(v, hn::Add(v1, hn::Set(di, 1)))));
-        const LaneVI rowAt = hn::Mul(hn::Min(v, v1), step);
-        for (int du = 0; du < width; ++du) {
+        return [&, offset](int du) {
             const LaneV dist[4] = {hn::Add(columnAu[du][0], offset[0]), hn::Add(columnAu[du][1], offset[1]),
                                    hn::Add(columnAu[du][2], offset[2]), hn::Add(columnAu[du][3], offset[3])};
-            const LaneV w = hn::And(EdgeCoverage<float>::weightsAt<kFlat>(dist, invCentre, profile),
-                                    hn::And(rowIn, columnIn[du]));
-            const LaneVI word = gatherTexels(image, hn::Add(rowAt, columnAt[du]));
-            weight = hn::Add(weight, w);
-            for (int ch = 0; ch < CN; ++ch) sum[ch] = hn::MulAdd(w, channelOf(word, ch), sum[ch]);
-        }
-    }
-    // Eq. 2's normalisation, as Accumulator::result; a pixel whose texels all
-    // weigh nothing takes the per-pixel kernel's fallback.
-    take = hn::And(take, hn::Gt(weight, zero));
-    const LaneV norm = hn::Div(one, weight);
-    LaneV value[CN];
-    for (int ch = 0; ch < CN; ++ch) value[ch] = hn::Mul(sum[ch], norm);
-    // The hand-over's blend in the band, as WarpRows::shade does it.
-    const auto band = hn::Lt(area, hn::Set(d, kHandoverEnd * kHandoverEnd));
-    const LaneV t = hn::Div(hn::Sub(hn::Sqrt(area), one), hn::Set(d, kHandoverEnd - 1.0f));
-    const auto blended = hn::And(band, plains.taken);
-    for (int ch = 0; ch < CN; ++ch) {
-        const LaneV plain = plains.value[ch];
-        value[ch] = hn::IfThenElse(blended, hn::Add(plain, hn::Mul(t, hn::Sub(value[ch], plain))), value[ch]);
-    }
-    const auto whole = hn::And(take, hn::Or(hn::Not(band), blended));
-    storeLanes<CN>(value, whole, uchar(LANE_FILTERED | LANE_FINAL), n, values, done);
-    // In the band without the hand-over's interpolation: the filter's part only.
-    storeLanes<CN>(value, hn::AndNot(whole, take), LANE_FILTERED, n, values, done);
+            return EdgeCoverage<float>::weightsAt<kFlat>(dist, invCentre, profile);
+        };
+    }, sums, weight);
+    finishLanes<CN>(sums, weight, take, area, plains, n, values, done);
 }
 
 MIPWARP_SIMD_END
