@@ -198,12 +198,13 @@ TEST(FastPaths, GaussianBlocksMatchTheRowScan) {
 // same texels and weights in another order of the sums; the hand-over's bilinear value to the bit, and
 // its blend of the two in the band.
 template <int CN>
-void expectLanesMatchRows(float alpha) {
+void expectLanesMatchRows(float alpha, int filter = mw::FILTER_GAUSSIAN) {
     cv::Mat src(97, 131, CV_8UC(CN));
     cv::randu(src, 0, 255);
     const mw::Mipmap pyramid(src);
     mw::WarpParams params;
     params.alpha = alpha;
+    params.filter = filter;
     const mw::FilterSetup setup(params, cv::INTER_LINEAR);
     cv::RNG rng(12);
     // In order of area, as a row's neighbours, so that most runs of them read one level.
@@ -238,7 +239,7 @@ void expectLanesMatchRows(float alpha) {
                     ASSERT_EQ(plains[i * CN + c], interpolated[i * CN + c]) << build.name << " footprint " << i;
             }
         }
-        EXPECT_LE(largest, 3e-5f * 255) << build.name << " CN " << CN << " alpha " << alpha;
+        EXPECT_LE(largest, 3e-5f * 255) << build.name << " CN " << CN << " alpha " << alpha << " filter " << filter;
         // About half the footprints hold 1 to 36 texels inside the image; the
         // hand-over band (1 to 1.5625 texels) a few percent.
         EXPECT_GE(filtered, n / 4) << build.name << " CN " << CN;
@@ -253,6 +254,14 @@ TEST(FastPaths, GaussianLanesMatchTheRowScan) {
         expectLanesMatchRows<3>(alpha);
         expectLanesMatchRows<4>(alpha);
     }
+}
+
+// FILTER_EWA's lanes likewise: the same spans and weights exp(-2 Q) as its row scan.
+TEST(FastPaths, EwaLanesMatchTheRowScan) {
+    expectLanesMatchRows<1>(0.0f, mw::FILTER_EWA);
+    expectLanesMatchRows<2>(0.0f, mw::FILTER_EWA);
+    expectLanesMatchRows<3>(0.0f, mw::FILTER_EWA);
+    expectLanesMatchRows<4>(0.0f, mw::FILTER_EWA);
 }
 
 } // namespace

@@ -4,12 +4,14 @@
 // by the bilinear tent's variance, cut at its edge and read on one level, the
 // finest where it holds at most 4 M texels (docs/quality.md, "The smooth
 // mode"); ellipses inside the level in groups of texels as wide as the
-// build's vectors (block_sums-inl.h).
+// build's vectors (block_sums-inl.h), and 8-bit pixels a row's lanes at a
+// time (pixel_lanes-inl.h).
 #include "block_sums-inl.h"
 #include "filter_setup.hpp"
 #include "filters-inl.h"
 #include "footprint_source.hpp"
 #include "pixel_ellipse-inl.h"
+#include "pixel_lanes-inl.h"
 #include "reconstruction-inl.h"
 
 #if defined(MIPWARP_FILTER_EWA_INL_H) == defined(HWY_TARGET_TOGGLE)
@@ -29,6 +31,77 @@ inline BlockV expMinus2(BlockV q) {
     return p;
 }
 
+//! FILTER_EWA for the footprints of `q` to be filtered that hold more than a
+//! texel (the hand-over interpolates the rest), lanes = pixels, on the level
+//! that the first of them reads, where their ellipses' boxes lie inside it:
+//! PixelEllipse, its level and LevelEllipse lane by lane, each row's span
+//! and each texel's exp(-2 Q) as EwaFilter's row scan computes them; the
+//! others are left to the per-pixel kernel.
+template <int CN>
+void ewaLanes(const Texture<uchar, CN>& tex, float maxTexels, float widening, const LaneQuads& q,
+              const LanePlains<CN>& plains, int n, float* values, uchar* done) {
+    const LaneD d;
+    const LaneDI di;
+    const LaneV zero = hn::Zero(d), one = hn::Set(d, 1.0f), half = hn::Set(d, 0.5f), w = hn::Set(d, widening);
+    auto take = hn::And(q.filter, hn::Gt(q.area, one));
+    if (hn::AllFalse(d, take)) return;
+    // PixelEllipse: quadJacobian's columns, then J J^T.
+    const LaneV jx0 = hn::Mul(half, hn::Sub(hn::Add(hn::Sub(q.px[1], q.px[0]), q.px[2]), q.px[3]));
+    const LaneV jy0 = hn::Mul(half, hn::Sub(hn::Add(hn::Sub(q.py[1], q.py[0]), q.py[2]), q.py[3]));
+    const LaneV jx1 = hn::Mul(half, hn::Sub(hn::Add(hn::Sub(q.px[3], q.px[0]), q.px[2]), q.px[1]));
+    const LaneV jy1 = hn::Mul(half, hn::Sub(hn::Add(hn::Sub(q.py[3], q.py[0]), q.py[2]), q.py[1]));
+    const LaneV xx = hn::Add(hn::Mul(jx0, jx0), hn::Mul(jx1, jx1));
+    const LaneV xy = hn::Add(hn::Mul(jx0, jy0), hn::Mul(jx1, jy1));
+    const LaneV yy = hn::Add(hn::Mul(jy0, jy0), hn::Mul(jy1, jy1));
+    // PixelEllipse::level.
+    const LaneV D = hn::Max(hn::Sub(hn::Mul(xx, yy), hn::Mul(xy, xy)), zero), T = hn::Add(xx, yy);
+    const float L = (maxTexels * maxTexels) / (float)(CV_PI * CV_PI) - widening * widening;
+    const LaneV root = hn::Sqrt(hn::Add(hn::Mul(hn::Mul(hn::Set(d, widening * widening), T), T),
+                                        hn::Mul(hn::Mul(hn::Set(d, 4.0f), D), hn::Set(d, L))));
+    const LaneV x = hn::Div(hn::Set(d, 2 * L), hn::Add(hn::Mul(w, T), root));
+    const LaneVI lambda = hn::ShiftRight<1>(hn::Add(ceilLog2Lanes(hn::Div(one, x)), hn::Set(di, 1)));
+    const int k = oneLevel(lambda, tex.top(), take);
+    // LevelEllipse.
+    const float s = levelScale(k);
+    const LaneV s2 = hn::Set(d, s * s), sk = hn::Set(d, s);
+    const LaneV cx = hn::Sub(hn::Mul(hn::Add(q.cx, half), sk), half), cy = hn::Sub(hn::Mul(hn::Add(q.cy, half), sk), half);
+    const LaneV a = hn::Add(hn::Mul(xx, s2), w), b = hn::Mul(xy, s2), c = hn::Add(hn::Mul(yy, s2), w);
+    const LaneV det = hn::Sub(hn::Mul(a, c), hn::Mul(b, b));
+    take = hn::And(take, hn::Gt(det, zero));
+    const LaneV qa = hn::Div(c, det), invC = hn::Div(one, c);
+    const LaneV slope = hn::Mul(b, invC), widthScale = hn::Mul(hn::Sqrt(det), invC);
+    const LaneV halfW = hn::Sqrt(a), halfH = hn::Sqrt(c);
+    const LaneVI i0 = hn::ConvertTo(di, hn::Ceil(hn::Sub(cx, halfW))), i1 = hn::ConvertTo(di, hn::Floor(hn::Add(cx, halfW)));
+    const LaneVI j0 = hn::ConvertTo(di, hn::Ceil(hn::Sub(cy, halfH))), j1 = hn::ConvertTo(di, hn::Floor(hn::Add(cy, halfH)));
+    // Stride 1: the ellipse holds at most twice the budget (EwaFilter::filter).
+    const LaneV ellipseArea = hn::Mul(hn::Set(d, (float)CV_PI), hn::Sqrt(det));
+    take = hn::And(take, hn::Not(hn::Gt(ellipseArea, hn::Set(d, 2 * maxTexels))));
+    const Mat& image = tex.level(k);
+    take = hn::And(take, windowInside<CN>(image, i0, i1, j0, j1));
+    if (hn::AllFalse(d, take) || !fitsOffsets(image)) return;
+
+    const LaneWindow window(take, i0, i1, j0, j1, CN);
+    LaneV column[kLaneWindow];
+    for (int du = 0; du < window.width; ++du) column[du] = window.column(du);
+    LaneV sums[CN], weight = zero;
+    for (int ch = 0; ch < CN; ++ch) sums[ch] = zero;
+    window.sum<CN>(image, [&](LaneVI, LaneV vf) {
+        // LevelEllipse::row: the span [from, to] of the row's texels inside the ellipse.
+        const LaneV dv = hn::Sub(vf, cy), rest = hn::Sub(c, hn::Mul(dv, dv));
+        const LaneV mid = hn::Add(cx, hn::Mul(slope, dv)), qMin = hn::Mul(hn::Mul(dv, dv), invC);
+        const LaneV halfSpan = hn::Mul(hn::Sqrt(hn::Max(rest, zero)), widthScale);
+        const LaneV from = hn::ConvertTo(d, hn::Max(i0, hn::ConvertTo(di, hn::Ceil(hn::Sub(mid, halfSpan)))));
+        const LaneV to = hn::ConvertTo(d, hn::Min(i1, hn::ConvertTo(di, hn::Floor(hn::Add(mid, halfSpan)))));
+        const LaneV rowIn = hn::VecFromMask(d, hn::Ge(rest, zero));
+        return [&, mid, qMin, from, to, rowIn](int du) {
+            const LaneV u = column[du], offset = hn::Sub(u, mid);
+            const LaneV in = hn::And(rowIn, hn::VecFromMask(d, hn::And(hn::Ge(u, from), hn::Le(u, to))));
+            return hn::And(in, expMinus2(hn::Add(hn::Mul(hn::Mul(qa, offset), offset), qMin)));
+        };
+    }, sums, weight);
+    finishLanes<CN>(sums, weight, take, q.area, plains, n, values, done);
+}
+
 template <typename T, int CN>
 class Filters<T, CN>::EwaFilter : public FilterHooks<T, CN> {
 public:
@@ -44,14 +117,38 @@ public:
     //! The budget: the disc's area is pi pixels, so 4 M texels read it at
     //! about the density at which FILTER_GAUSSIAN reads the pixel's square.
     EwaFilter(const Texture<T, CN>& tex, const FilterSetup& setup)
-        : tex_(tex), maxTexels_(4.0f * (float)setup.params.texels) {}
+        : tex_(tex), maxTexels_(4.0f * (float)setup.params.texels), linear_(setup.interpolation == INTER_LINEAR) {}
 
     void apply(const Quad_<R>& q, WT* out) const { filter(q, true, out); }
     //! apply() through the per-texel row scan alone: the reference that the
     //! block kernel is tested against.
     void applyByRows(const Quad_<R>& q, WT* out) const { filter(q, false, out); }
+    //! FilterHooks::filterRun: 8-bit footprints kLanes at a time (ewaLanes),
+    //! and their bilinear hand-over.
+    void filterRun(const Quad_<R>* quads, const uchar* status, int n, WT* values, WT* plains, uchar* done) const {
+        if constexpr (kLanesOf8Bits) return filterRunInLanes(tex_, linear_, quads, status, n, values, plains, done, group());
+        FilterHooks<T, CN>::filterRun(quads, status, n, values, plains, done);
+    }
+    //! FilterHooks::takesMatrix: 8-bit images on a build of more than one lane.
+    bool takesMatrix() const { return kLanesOf8Bits && HWY_TARGET != HWY_SCALAR; }
+    //! FilterHooks::filterMatrixRun, the footprints from the matrix in the lanes (LaneQuads).
+    void filterMatrixRun(const glm::dmat3& toSource, int y, Range xs, Quad_<R>* quads, uchar* status, WT* values,
+                         WT* plains, uchar* done) const {
+        if constexpr (kLanesOf8Bits)
+            return filterMatrixRunInLanes(tex_, linear_, toSource, y, xs, quads, status, values, plains, done, group());
+        FilterHooks<T, CN>::filterMatrixRun(toSource, y, xs, quads, status, values, plains, done);
+    }
 
 private:
+    static constexpr bool kLanesOf8Bits = std::is_same<T, uchar>::value;
+
+    //! ewaLanes of up to kLanes pixels, for filterRunInLanes.
+    auto group() const {
+        return [this](const LaneQuads& lanes, const LanePlains<CN>& plains, int n, WT* values, uchar* done) {
+            ewaLanes(tex_, maxTexels_, kWidening, lanes, plains, n, values, done);
+        };
+    }
+
     void filter(const Quad_<R>& q, bool blocks, WT* out) const {
         const PixelEllipse<R> pixel(q);
         const int k = levelOf(pixel.level((R)kWidening, (R)maxTexels_), tex_.top());
@@ -121,6 +218,7 @@ private:
 
     const Texture<T, CN>& tex_;
     float maxTexels_; //!< texels the chosen level's ellipse may hold
+    bool linear_;     //!< the hand-over interpolates bilinearly (INTER_LINEAR)
 };
 
 MIPWARP_SIMD_END

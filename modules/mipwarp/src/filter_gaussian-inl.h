@@ -67,14 +67,10 @@ public:
     //! FilterHooks::filterRun: 8-bit footprints under LOD_AREA, kLanes at a
     //! time (pixel_lanes-inl.h), and their bilinear hand-over.
     void filterRun(const Quad_<R>* quads, const uchar* status, int n, WT* values, WT* plains, uchar* done) const {
-        std::fill(done, done + n, uchar(0));
         if constexpr (kLanesOf8Bits) {
-            if (paperLod_) return;
-            for (int x = 0; x < n; x += kLanes) {
-                const int m = std::min(kLanes, n - x);
-                filterGroup(LaneQuads(quads + x, status + x, m), m, values + x * CN, plains + x * CN, done + x);
-            }
+            if (!paperLod_) return filterRunInLanes(tex_, linear_, quads, status, n, values, plains, done, group());
         }
+        FilterHooks<T, CN>::filterRun(quads, status, n, values, plains, done);
     }
     //! FilterHooks::takesMatrix: where filterRun takes pixels together, on a
     //! build of more than one lane.
@@ -82,19 +78,8 @@ public:
     //! FilterHooks::filterMatrixRun, the footprints from the matrix in the lanes (LaneQuads).
     void filterMatrixRun(const glm::dmat3& toSource, int y, Range xs, Quad_<R>* quads, uchar* status, WT* values,
                          WT* plains, uchar* done) const {
-#if HWY_TARGET != HWY_SCALAR
-        if constexpr (kLanesOf8Bits) {
-            std::fill(status + xs.start, status + xs.end, uchar(FOOTPRINT_FILTER));
-            std::fill(done + xs.start, done + xs.end, uchar(0));
-            for (int x = xs.start; x < xs.end; x += kLanes) {
-                const int m = std::min(kLanes, xs.end - x);
-                const LaneQuads lanes(toSource, y, x, m);
-                filterGroup(lanes, m, values + x * CN, plains + x * CN, done + x);
-                lanes.store(done + x, m, quads + x);
-            }
-            return;
-        }
-#endif
+        if constexpr (kLanesOf8Bits)
+            return filterMatrixRunInLanes(tex_, linear_, toSource, y, xs, quads, status, values, plains, done, group());
         FilterHooks<T, CN>::filterMatrixRun(toSource, y, xs, quads, status, values, plains, done);
     }
 
@@ -216,14 +201,13 @@ private:
 
     static constexpr bool kLanesOf8Bits = std::is_same<T, uchar>::value;
 
-    //! Up to kLanes pixels taken together: the hand-over's interpolation, then the filter.
-    void filterGroup(const LaneQuads& lanes, int n, WT* values, WT* plains, uchar* done) const {
-        if constexpr (kLanesOf8Bits) {
+    //! filterLanes of up to kLanes pixels, for filterRunInLanes.
+    auto group() const {
+        return [this](const LaneQuads& lanes, const LanePlains<CN>& plains, int n, WT* values, uchar* done) {
             const LaneLimits limits{texels_, maxSide_, budget_};
-            const LanePlains<CN> interpolated = linear_ ? bilinearLanes(tex_, lanes, n, plains, done) : LanePlains<CN>();
-            if (flat_) filterLanes<true>(tex_, limits, weights_, lanes, interpolated, n, values, done);
-            else filterLanes<false>(tex_, limits, weights_, lanes, interpolated, n, values, done);
-        }
+            if (flat_) filterLanes<true>(tex_, limits, weights_, lanes, plains, n, values, done);
+            else filterLanes<false>(tex_, limits, weights_, lanes, plains, n, values, done);
+        };
     }
 
     void finish(const Accumulator<T, CN>& acc, const Quad_<R>& q, int k, WT* out) const {

@@ -39,7 +39,8 @@ struct KernelProbes {
     //! setup.params.filter, FILTER_GAUSSIAN or FILTER_EWA, on each footprint.
     void (*blocksAndRows)(const Mipmap& pyramid, const FilterSetup& setup, const Quad* footprints, int count,
                           float* blocks, float* rows);
-    //! FILTER_GAUSSIAN's filterRun (lanes = pixels, 8-bit pyramids) on the
+    //! The filterRun (lanes = pixels, 8-bit pyramids) of setup.params.filter,
+    //! FILTER_GAUSSIAN or FILTER_EWA, on the
     //! footprints, each with status FOOTPRINT_FILTER: values, plains and done
     //! as FilterHooks::filterRun says; and `interpolated`, the bilinear
     //! reconstruction that plains must reproduce, at every footprint's centre.

@@ -441,6 +441,45 @@ void filterLanes(const Texture<uchar, CN>& tex, const LaneLimits& limits, const 
     finishLanes<CN>(sums, weight, take, area, plains, n, values, done);
 }
 
+//! FilterHooks::filterRun for a filter whose group(lanes, plains, n, values,
+//! done) takes up to kLanes pixels (filterLanes, ewaLanes), with the
+//! hand-over's bilinear interpolation (bilinearLanes) where `linear`.
+template <int CN, class Group>
+void filterRunInLanes(const Texture<uchar, CN>& tex, bool linear, const Quad* quads, const uchar* status, int n,
+                      float* values, float* plains, uchar* done, Group&& group) {
+    std::fill(done, done + n, uchar(0));
+    for (int x = 0; x < n; x += kLanes) {
+        const int m = std::min(kLanes, n - x);
+        const LaneQuads lanes(quads + x, status + x, m);
+        const LanePlains<CN> interpolated = linear ? bilinearLanes(tex, lanes, m, plains + x * CN, done + x)
+                                                   : LanePlains<CN>();
+        group(lanes, interpolated, m, values + x * CN, done + x);
+    }
+}
+
+//! FilterHooks::filterMatrixRun likewise, the footprints from the matrix
+//! (LaneQuads), and their quads stored for the pixels the driver still shades.
+template <int CN, class Group>
+void filterMatrixRunInLanes(const Texture<uchar, CN>& tex, bool linear, const glm::dmat3& toSource, int y, Range xs,
+                            Quad* quads, uchar* status, float* values, float* plains, uchar* done, Group&& group) {
+#if HWY_TARGET != HWY_SCALAR
+    std::fill(status + xs.start, status + xs.end, uchar(FOOTPRINT_FILTER));
+    std::fill(done + xs.start, done + xs.end, uchar(0));
+    for (int x = xs.start; x < xs.end; x += kLanes) {
+        const int m = std::min(kLanes, xs.end - x);
+        const LaneQuads lanes(toSource, y, x, m);
+        const LanePlains<CN> interpolated = linear ? bilinearLanes(tex, lanes, m, plains + x * CN, done + x)
+                                                   : LanePlains<CN>();
+        group(lanes, interpolated, m, values + x * CN, done + x);
+        lanes.store(done + x, m, quads + x);
+    }
+#else
+    (void)tex, (void)linear, (void)toSource, (void)y, (void)xs, (void)quads, (void)status, (void)values,
+        (void)plains, (void)done, (void)group;
+    CV_Error(Error::StsInternal, "no matrix runs in lanes on SCALAR (takesMatrix)");
+#endif
+}
+
 MIPWARP_SIMD_END
 
 #endif

@@ -276,7 +276,9 @@ void probeLanes(const Mipmap& pyramid, const FilterSetup& setup, const Quad* foo
         if constexpr (std::is_same<T, uchar>::value) {
             const Texture<T, CN> tex(pyramid, BORDER_REPLICATE, Scalar());
             const std::vector<uchar> status(count, FOOTPRINT_FILTER);
-            GaussianFilter<T, CN>(tex, setup).filterRun(footprints, status.data(), count, values, plains, done);
+            if (setup.params.filter == FILTER_EWA)
+                EwaFilter<T, CN>(tex, setup).filterRun(footprints, status.data(), count, values, plains, done);
+            else GaussianFilter<T, CN>(tex, setup).filterRun(footprints, status.data(), count, values, plains, done);
             for (int i = 0; i < count; ++i)
                 interpolate(tex, INTER_LINEAR, footprints[i].centre.x, footprints[i].centre.y, interpolated + i * CN);
         }
