@@ -431,7 +431,7 @@ std::vector<std::string> pathsOf(const std::string& name, const GoldenRecord& re
 }
 
 //! The hashes hold on CPUs with AVX2, where OpenCV's own kernels (the
-//! pyramid's cv::resize, the sources' conversions) take their AVX2 code:
+//! sources' conversions, the levels a case makes itself) take their AVX2 code:
 //! without it (OPENCV_CPU_DISABLE=AVX2 shows) some float sums round otherwise.
 constexpr int kRecordedOn = CV_CPU_AVX2;
 constexpr int kSkipped = 77; //!< the exit status that ctest reads as a skipped test (bench/CMakeLists.txt)

@@ -1,7 +1,11 @@
 // The pyramid: sizes, types, exact area weights at odd sizes.
 #include "test_util.hpp"
 
+#include "kernel_builds.hpp"
+
 #include <opencv2/imgproc.hpp>
+
+#include <string>
 
 using namespace mipwarp_test;
 namespace mw = cv::mipwarp;
@@ -43,44 +47,117 @@ TEST(Mipmap, EightBitLevelRoundsTheMean) {
         }
 }
 
-// Every channel count on both paths of a level, cv::resize's exact 2x (1, 3
-// and 4 channels, level 1 here) and mipwarp's loop (2 channels, and small
-// integer levels: level 2 but for 4 channels), wide enough for vector loops
-// and their tails; at 75x17 all but the last column and row of levels 1 and 2
-// have four equal children.
-TEST(Mipmap, EightBitLevelRoundsTheMeanInEveryChannelCount) {
-    for (int cn = 1; cn <= 4; ++cn) {
-        const mw::Mipmap pyr(randomImage(cv::Size(75, 17), CV_8UC(cn)));
-        for (int k = 1; k <= 2; ++k) {
-            const cv::Mat &below = pyr.level(k - 1), &level = pyr.level(k);
-            for (int y = 0; y < level.rows - 1; ++y)
-                for (int x = 0; x < level.cols - 1; ++x)
-                    for (int c = 0; c < cn; ++c) {
-                        const auto at = [&](int r, int col) { return (int)below.ptr<uchar>(r)[col * cn + c]; };
-                        const int sum = at(2 * y, 2 * x) + at(2 * y, 2 * x + 1) + at(2 * y + 1, 2 * x) +
-                                        at(2 * y + 1, 2 * x + 1);
-                        ASSERT_EQ((int)level.ptr<uchar>(y)[x * cn + c], (sum + 2) / 4)
-                            << cn << " channels, level " << k << ", texel " << x << ", " << y << " channel " << c;
-                    }
+//! The mean of a texel's four equal children, as a level holds it: integers
+//! rounded half up, floats summed in pairs (so that equal children give
+//! exactly their value).
+template <typename T>
+T meanOfFour(T a, T b, T c, T d) {
+    if constexpr (std::is_integral<T>::value) return (T)((a + b + c + d + 2) >> 2);
+    else return ((a + b) + (c + d)) * T(0.25);
+}
+
+//! Every texel of levels 1 and up whose four children cover equal areas (all
+//! but the last column and row of a level whose level below is odd or cut
+//! short by the image's end) equals meanOfFour of them, to the bit; the
+//! first mismatch, or "".
+template <typename T>
+std::string firstTexelNotTheMean(const mw::Mipmap& pyr) {
+    const int cn = pyr.level(0).channels();
+    for (int k = 1; k < pyr.levels(); ++k) {
+        const cv::Mat &below = pyr.level(k - 1), &level = pyr.level(k);
+        // Children cover equal areas where both exist and the second is not cut short by the image's end.
+        const int span = 1 << (k - 1);
+        const auto even = [&](int n, int full) { return n % 2 == 0 && full - (n - 1) * span < span ? n / 2 - 1 : n / 2; };
+        const int rows = even(below.rows, pyr.size().height), cols = even(below.cols, pyr.size().width);
+        for (int y = 0; y < rows; ++y)
+            for (int x = 0; x < cols; ++x)
+                for (int c = 0; c < cn; ++c) {
+                    const auto at = [&](int r, int col) { return below.ptr<T>(r)[col * cn + c]; };
+                    const T mean = meanOfFour<T>(at(2 * y, 2 * x), at(2 * y, 2 * x + 1), at(2 * y + 1, 2 * x),
+                                                 at(2 * y + 1, 2 * x + 1));
+                    if (!(level.ptr<T>(y)[x * cn + c] == mean))
+                        return cv::format("level %d, texel %d, %d, channel %d: %g, the mean %g", k, x, y, c,
+                                          (double)level.ptr<T>(y)[x * cn + c], (double)mean);
+                }
+    }
+    return "";
+}
+
+// Every channel count, 8-bit and float, at sizes wide enough for every
+// build's vectors and their tails (75 = 64 + 11) and tall enough for several
+// of the bands the pyramid is built in (300 rows: 9 bands of 32, and the
+// levels above them): every texel with four equal children is their mean,
+// the same bits on every level.
+TEST(Mipmap, EveryTexelWithEqualChildrenIsTheirMean) {
+    for (const cv::Size size : {cv::Size(75, 17), cv::Size(45, 300), cv::Size(131, 64)})
+        for (int cn = 1; cn <= 5; ++cn) {
+            const mw::Mipmap bytes(randomImage(size, CV_8UC(cn)));
+            EXPECT_EQ(firstTexelNotTheMean<uchar>(bytes), "") << size << ", 8-bit, " << cn << " channels";
+            const mw::Mipmap floats(randomImage(size, CV_32FC(cn)));
+            EXPECT_EQ(firstTexelNotTheMean<float>(floats), "") << size << ", float, " << cn << " channels";
         }
+    cv::RNG rng(3);
+    for (const int type : {CV_16UC3, CV_16SC1, CV_64FC3}) {
+        const int depth = CV_MAT_DEPTH(type);
+        cv::Mat src(70, 45, type);
+        rng.fill(src, cv::RNG::UNIFORM, depth == CV_16S ? -32768 : 0, depth == CV_64F ? 1 : 65536);
+        const mw::Mipmap pyr(src);
+        const std::string bad = depth == CV_16U   ? firstTexelNotTheMean<ushort>(pyr)
+                                : depth == CV_16S ? firstTexelNotTheMean<short>(pyr)
+                                                  : firstTexelNotTheMean<double>(pyr);
+        EXPECT_EQ(bad, "") << cv::typeToString(type);
     }
 }
 
-// Float levels in every channel count (cv::resize for 1, 3 and 4 channels,
-// mipwarp's loop for 2), wide enough for vector loops and their tails: every
-// texel with four equal children is their mean.
-TEST(Mipmap, FloatLevelIsTheMeanInEveryChannelCount) {
-    for (int cn = 1; cn <= 4; ++cn) {
-        const mw::Mipmap pyr(randomImage(cv::Size(75, 17), CV_32FC(cn)));
-        const cv::Mat &below = pyr.level(0), &level = pyr.level(1);
-        for (int y = 0; y < level.rows - 1; ++y)
-            for (int x = 0; x < level.cols - 1; ++x)
-                for (int c = 0; c < cn; ++c) {
-                    const auto at = [&](int r, int col) { return below.ptr<float>(r)[col * cn + c]; };
-                    const float mean = (at(2 * y, 2 * x) + at(2 * y, 2 * x + 1) + at(2 * y + 1, 2 * x) +
-                                        at(2 * y + 1, 2 * x + 1)) / 4;
-                    ASSERT_NEAR(level.ptr<float>(y)[x * cn + c], mean, 1e-6 * (1 + std::abs(mean)))
-                        << cn << " channels, texel " << x << ", " << y << " channel " << c;
+// The bands of rows run on parallel_for_: any thread count gives the same levels.
+TEST(Mipmap, LevelsAreTheSameOnAnyNumberOfThreads) {
+    const cv::Mat src = randomImage(cv::Size(333, 1000), CV_32FC3);
+    const int threads = cv::getNumThreads();
+    cv::setNumThreads(1);
+    const mw::Mipmap one(src);
+    cv::setNumThreads(2);
+    const mw::Mipmap two(src);
+    cv::setNumThreads(threads);
+    for (int k = 1; k < one.levels(); ++k) EXPECT_EQ(cv::norm(one.level(k), two.level(k), cv::NORM_INF), 0) << k;
+}
+
+// Each build's row of parents (KernelBuild::reduceRow) against the mean of
+// four, to the bit, in every depth and channel count, at every length up to
+// past a vector of AVX-512's (64 bytes): the vector loops and their tails.
+TEST(Mipmap, EveryBuildReducesARowAsTheMeanOfFour) {
+    cv::RNG rng(5);
+    for (const mw::KernelBuild& build : mw::kernelBuilds()) {
+        if (!build.supported) continue;
+        for (const int depth : {CV_8U, CV_16U, CV_16S, CV_32F, CV_64F})
+            for (int cn = 1; cn <= 5; ++cn)
+                for (int n = 0; n <= 70; ++n) {
+                    const int type = CV_MAKETYPE(depth, cn);
+                    cv::Mat children(2, std::max(2 * n, 1), type), parents(1, std::max(n, 1), type);
+                    rng.fill(children, cv::RNG::UNIFORM, depth == CV_16S ? -32768 : 0,
+                             depth == CV_8U ? 256 : depth == CV_32F || depth == CV_64F ? 1 : 65536);
+                    const cv::Mat sentinel = parents.clone();
+                    build.reduceRow(type, children.ptr(0), children.ptr(1), parents.ptr(), n);
+                    cv::Mat expected = sentinel.clone();
+                    const auto reference = [&](auto t) {
+                        using T = decltype(t);
+                        const T *top = children.ptr<T>(0), *bottom = children.ptr<T>(1);
+                        for (int i = 0; i < n * cn; ++i) {
+                            const int j = 2 * i - i % cn;
+                            expected.ptr<T>()[i] = meanOfFour<T>(top[j], top[j + cn], bottom[j], bottom[j + cn]);
+                        }
+                    };
+                    switch (depth) {
+                    case CV_8U: reference(uchar()); break;
+                    case CV_16U: reference(ushort()); break;
+                    case CV_16S: reference(short()); break;
+                    case CV_32F: reference(float()); break;
+                    default: reference(double()); break;
+                    }
+                    // Compared as bytes: the parents, and nothing written past them.
+                    const cv::Mat a(1, (int)(parents.total() * parents.elemSize()), CV_8U, parents.data);
+                    const cv::Mat b(1, (int)(expected.total() * expected.elemSize()), CV_8U, expected.data);
+                    ASSERT_EQ(cv::norm(a, b, cv::NORM_INF), 0)
+                        << build.name << ", " << cv::typeToString(type) << ", " << n << " parents";
                 }
     }
 }

@@ -21,6 +21,11 @@ struct FilterSetup;
 using RunWarp = void (*)(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst, int borderMode,
                          const Scalar& borderValue, const FilterSetup& setup);
 
+//! The pyramid's 2x2 mean of a row (pyramid_reduce-inl.h): parents 0 .. n - 1
+//! of `type` into `out` from their children in rows `top` and `bottom`, where
+//! all four children of each cover equal areas; every build gives the same.
+using ReduceRow = void (*)(int type, const uchar* top, const uchar* bottom, uchar* out, int n);
+
 //! Test-only entries into one build's kernels: the vector kernels beside the
 //! scalar references they must reproduce, so that the tests hold the
 //! library's own compiled code, never a second compilation of its headers.
@@ -55,6 +60,7 @@ struct KernelProbes {
 struct KernelBuild {
     const char* name; //!< Highway's name of its target: SCALAR (the fallback), SSE4, AVX2, AVX3
     RunWarp runWarp;
+    ReduceRow reduceRow; //!< for Mipmap
     bool supported; //!< this CPU runs it, as cv::checkHardwareSupport says (OPENCV_CPU_DISABLE turns it off)
     const KernelProbes* probes; //!< for the tests
 };

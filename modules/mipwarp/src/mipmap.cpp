@@ -3,9 +3,12 @@
 // the level-0 pixels it covers: at an odd size the last child covers less of
 // the image than the others, so children are weighted by the level-0 area they
 // cover. The top level (1x1) is then exactly the mean of the image, which is
-// what an ever larger footprint must converge to.
+// what an ever larger footprint must converge to. The plain means are the
+// kernels' build's (pyramid_reduce-inl.h), the odd edges are here.
 #include "arguments.hpp"
-#include "channels.hpp"
+#include "kernel_builds.hpp"
+
+#include <vector>
 
 namespace cv {
 namespace mipwarp {
@@ -44,81 +47,65 @@ void weightedTexel(const Mat& src, Mat& dst, int x, int y, int span, Size full) 
     }
 }
 
-// The plain mean of four equal children, rounded half up for integer types as
-// cv::resize rounds it; summed in pairs, so that equal children give their value.
-template <typename T>
-inline T mean4(T a, T b, T c, T d) {
-    if constexpr (std::is_integral<T>::value) return (T)((a + b + c + d + 2) >> 2);
-    else return ((a + b) + (c + d)) * T(0.25);
-}
+// The levels built in one pass over bands of the source's rows: each row of
+// level k, once made, makes the row of level k + 1 that it completes, while
+// its children are still in cache, so that the source is read once and no
+// level is read back from memory. A band of 2^kBandLevels source rows makes
+// whole rows of the levels up to kBandLevels, independently of the other
+// bands (parallel_for_); the small levels above are made from the last one.
+// Each texel is computed alike whatever the band or thread.
+constexpr int kBandLevels = 5;
 
-// The equal-children block in a plain loop: for two channels, which
-// cv::resize's exact 2x path leaves out (it falls back to generic area weights
-// that round differently), and for small integer levels, where a call of
-// cv::resize costs more than its texels (about 2000 instructions, callgrind).
 template <typename T>
-void equalBlock(const Mat& src, Mat& dst, int evenCols, int evenRows) {
-    const int cn = src.channels();
-    for (int y = 0; y < evenRows; ++y) {
-        const T* s0 = src.ptr<T>(2 * y);
-        const T* s1 = src.ptr<T>(2 * y + 1);
-        T* d = dst.ptr<T>(y);
-        for (int i = 0; i < cn * evenCols; ++i) {
-            const int j = 2 * i - i % cn; // first child's element of output element i
-            d[i] = mean4<T>(s0[j], s0[j + cn], s1[j], s1[j + cn]);
+class LevelRows {
+public:
+    LevelRows(std::vector<Mat>& levels, Size full, ReduceRow reduce) : levels_(levels), full_(full), reduce_(reduce) {
+        for (size_t k = 1; k < levels.size(); ++k) {
+            const Mat& below = levels[k - 1];
+            const int span = 1 << (k - 1);
+            const int evenRows = evenParents(below.rows, span, full.height);
+            evenRows_.push_back(evenRows);
+            evenCols_.push_back(evenRows > 0 ? evenParents(below.cols, span, full.width) : 0);
         }
     }
-}
 
-//! Below this many elements (parents times channels) an integer level takes equalBlock.
-constexpr int kSmallLevel = 256;
+    //! Row y of level k is complete: makes the rows above it that it
+    //! completes, up to level `last`.
+    void rowDone(int k, int y, int last) const {
+        for (; k < last; ++k, y /= 2) {
+            if (y % 2 == 0 && y + 1 < levels_[k].rows) return; // its pair is still to come
+            makeRow(k + 1, y / 2);
+        }
+    }
+
+private:
+    //! Row y of level k from level k - 1: the plain means by the kernels'
+    //! build, the odd edges weighted by area.
+    void makeRow(int k, int y) const {
+        const Mat& below = levels_[k - 1];
+        Mat& level = levels_[k];
+        const int evenCols = y < evenRows_[k - 1] ? evenCols_[k - 1] : 0;
+        if (evenCols > 0) reduce_(level.type(), below.ptr(2 * y), below.ptr(2 * y + 1), level.ptr(y), evenCols);
+        for (int x = evenCols; x < level.cols; ++x) weightedTexel<T>(below, level, x, y, 1 << (k - 1), full_);
+    }
+
+    std::vector<Mat>& levels_;
+    Size full_;
+    ReduceRow reduce_;
+    std::vector<int> evenRows_, evenCols_; //!< of level k + 1 at k: parents whose four children cover equal areas
+};
 
 template <typename T>
-void finishLevel(const Mat& src, Mat& dst, int evenCols, int evenRows, int span, Size full, bool byResize) {
-    if (!byResize) equalBlock<T>(src, dst, evenCols, evenRows);
-    for (int y = 0; y < dst.rows; ++y)
-        for (int x = y < evenRows ? evenCols : 0; x < dst.cols; ++x) weightedTexel<T>(src, dst, x, y, span, full);
-}
-
-void downsample(const Mat& src, Mat& dst, int span, Size full);
-
-// More than 4 channels: each channel downsampled as a one-channel image, so
-// that its levels are those of the channel alone (cv::resize may sum other
-// channel counts in another order, which moves a float's last place).
-void downsampleByChannel(const Mat& src, Mat& dst, int span, Size full) {
-    dst.create((src.rows + 1) / 2, (src.cols + 1) / 2, src.type());
-    Mat channel(src.size(), src.depth()), reduced;
-    for (int c = 0; c < src.channels(); ++c) {
-        copyChannels(src, c, channel, 0, 1);
-        downsample(channel, reduced, span, full);
-        copyChannels(reduced, 0, dst, c, 1);
-    }
-}
-
-// One level from the one below: `span` is the level-0 extent of a child texel.
-// Where a parent's four children cover equal areas its texel is their plain
-// mean, which is what cv::resize computes with INTER_AREA at an exact 2x
-// (vectorised, and for integer types rounded as (a + b + c + d + 2) >> 2);
-// the odd last column and row weigh their children by area. Two-channel
-// images and small integer levels take equalBlock.
-void downsample(const Mat& src, Mat& dst, int span, Size full) {
-    if (src.channels() > 4) return downsampleByChannel(src, dst, span, full);
-    dst.create((src.rows + 1) / 2, (src.cols + 1) / 2, src.type());
-    const int evenRows = evenParents(src.rows, span, full.height);
-    const int evenCols = evenRows > 0 ? evenParents(src.cols, span, full.width) : 0;
-    const bool integer = src.depth() == CV_8U || src.depth() == CV_16U || src.depth() == CV_16S;
-    const bool byResize = src.channels() != 2 && !(integer && evenCols * evenRows * src.channels() < kSmallLevel);
-    if (byResize && evenCols > 0) {
-        Mat inner = dst(Rect(0, 0, evenCols, evenRows));
-        resize(src(Rect(0, 0, 2 * evenCols, 2 * evenRows)), inner, inner.size(), 0, 0, INTER_AREA);
-    }
-    switch (src.depth()) {
-    case CV_8U: return finishLevel<uchar>(src, dst, evenCols, evenRows, span, full, byResize);
-    case CV_16U: return finishLevel<ushort>(src, dst, evenCols, evenRows, span, full, byResize);
-    case CV_16S: return finishLevel<short>(src, dst, evenCols, evenRows, span, full, byResize);
-    case CV_32F: return finishLevel<float>(src, dst, evenCols, evenRows, span, full, byResize);
-    default: return finishLevel<double>(src, dst, evenCols, evenRows, span, full, byResize);
-    }
+void buildLevels(std::vector<Mat>& levels, Size full, ReduceRow reduce) {
+    const LevelRows<T> rows(levels, full, reduce);
+    const int top = (int)levels.size() - 1;
+    const int banded = std::min(top, kBandLevels);
+    const int bandRows = 1 << banded;
+    const int bands = (levels[0].rows + bandRows - 1) / bandRows;
+    parallel_for_(Range(0, bands), [&](const Range& r) {
+        for (int y = r.start * bandRows; y < std::min(r.end * bandRows, levels[0].rows); ++y) rows.rowDone(0, y, banded);
+    });
+    for (int y = 0; y < levels[banded].rows; ++y) rows.rowDone(banded, y, top);
 }
 
 } // namespace
@@ -126,14 +113,18 @@ void downsample(const Mat& src, Mat& dst, int span, Size full) {
 Mipmap::Mipmap(InputArray src) {
     checkSource(src, "Mipmap: src");
     const Size full = src.size();
-    int count = 1; // levels down to 1x1
-    for (int side = std::max(full.width, full.height); side > 1; side = (side + 1) / 2) ++count;
-    levels_.reserve(count);
     levels_.push_back(src.getMat());
-    for (int span = 1; levels_.back().cols > 1 || levels_.back().rows > 1; span *= 2) {
-        Mat next;
-        downsample(levels_.back(), next, span, full);
-        levels_.push_back(next);
+    while (levels_.back().cols > 1 || levels_.back().rows > 1) {
+        const Mat& below = levels_.back();
+        levels_.push_back(Mat((below.rows + 1) / 2, (below.cols + 1) / 2, below.type()));
+    }
+    const ReduceRow reduce = chooseKernels().reduceRow;
+    switch (levels_[0].depth()) {
+    case CV_8U: buildLevels<uchar>(levels_, full, reduce); break;
+    case CV_16U: buildLevels<ushort>(levels_, full, reduce); break;
+    case CV_16S: buildLevels<short>(levels_, full, reduce); break;
+    case CV_32F: buildLevels<float>(levels_, full, reduce); break;
+    default: buildLevels<double>(levels_, full, reduce); break;
     }
 }
 

@@ -3,8 +3,9 @@
 // filter (a filter's row kernel where it offers one, then per pixel its
 // status, the hand-over between interpolation and footprint filtering, and
 // the saturating store), instantiated for every type, channel count and
-// filter, and the tests' probes into the kernels; and, once, the table of the
-// builds and chooseKernels, which picks one.
+// filter, the pyramid's row of 2x2 means (pyramid_reduce-inl.h, for
+// mipmap.cpp), and the tests' probes into the kernels; and, once, the table
+// of the builds and chooseKernels, which picks one.
 
 // The builds: what Highway compiles (HWY_TARGETS), less SSSE3 (SSE4's twin)
 // and AVX3_DL; on x86-64 SCALAR, SSE4, AVX2 and AVX3 (AVX-512 F/BW/DQ/VL).
@@ -29,6 +30,7 @@
 #include "filter_ewa-inl.h"
 #include "filter_gaussian-inl.h"
 #include "filter_trilinear-inl.h"
+#include "pyramid_reduce-inl.h"
 
 #include <algorithm>
 #include <string>
@@ -346,6 +348,7 @@ constexpr const TargetCheck* checkOf(int64_t target) {
 // HWY_MAX_DYNAMIC_TARGETS + i, best first, nullptr where not compiled, then
 // the fallback (SCALAR, or the static target again where no SCALAR is compiled).
 constexpr RunWarp kRunWarps[] = {HWY_CHOOSE_TARGET_LIST(runWarp), HWY_CHOOSE_FALLBACK(runWarp)};
+constexpr ReduceRow kReduceRows[] = {HWY_CHOOSE_TARGET_LIST(reduceRow), HWY_CHOOSE_FALLBACK(reduceRow)};
 constexpr const KernelProbes* kProbeTable[] = {HWY_CHOOSE_TARGET_LIST(kProbes), HWY_CHOOSE_FALLBACK(kProbes)};
 constexpr int kListed = HWY_MAX_DYNAMIC_TARGETS;
 constexpr int64_t kFallback = HWY_TARGETS & HWY_SCALAR; //!< 0 where the static target is in the list
@@ -384,7 +387,8 @@ std::vector<KernelBuild> compiledBuilds() {
     for (int i = 0; i <= kListed; ++i)
         if (listed(i))
             builds.push_back(
-                KernelBuild{hwy::TargetName(targetOf(i)), kRunWarps[i], runsTarget(targetOf(i)), kProbeTable[i]});
+                KernelBuild{hwy::TargetName(targetOf(i)), kRunWarps[i], kReduceRows[i], runsTarget(targetOf(i)),
+                            kProbeTable[i]});
     return builds;
 }
 

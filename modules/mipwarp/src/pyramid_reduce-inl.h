@@ -1,0 +1,154 @@
+// The pyramid's 2x2 box (mipmap.cpp), a row of parents at a time: each parent
+// the plain mean of its four children, which is what a texel of level k + 1
+// is wherever its children cover equal areas (Williams 1983; the odd edges
+// stay in mipmap.cpp). Integer texels round as cv::resize's exact 2x
+// INTER_AREA rounds them, (a + b + c + d + 2) >> 2; float texels are summed in
+// pairs, ((a + b) + (c + d)) / 4, so that four equal children give exactly
+// their value. Every build computes each parent by the same operations, so
+// every build gives the same pyramid: the vector loops (8-bit and float
+// texels, 1 to 4 channels; Highway's interleaved loads split the channels)
+// only do many parents at once, and reduceParents, one element at a time, is
+// the rest and the reference (tests/test_mipmap.cpp).
+#include "precomp.hpp"
+
+#if defined(MIPWARP_PYRAMID_REDUCE_INL_H) == defined(HWY_TARGET_TOGGLE)
+#ifdef MIPWARP_PYRAMID_REDUCE_INL_H
+#undef MIPWARP_PYRAMID_REDUCE_INL_H
+#else
+#define MIPWARP_PYRAMID_REDUCE_INL_H
+#endif
+
+MIPWARP_SIMD_BEGIN
+
+namespace reduce {
+
+namespace hn = ::hwy::HWY_NAMESPACE;
+
+//! The mean of four children that cover equal areas.
+template <typename T>
+inline T mean4(T a, T b, T c, T d) {
+    if constexpr (std::is_integral<T>::value) return (T)((a + b + c + d + 2) >> 2);
+    else return ((a + b) + (c + d)) * T(0.25);
+}
+
+//! Parents from .. n - 1 of rows `top` and `bottom`, `cn` channels, one element at a time.
+template <typename T>
+void reduceParents(const T* top, const T* bottom, T* out, int cn, int from, int n) {
+    for (int i = from * cn; i < n * cn; ++i) {
+        const int j = 2 * i - i % cn; // the first child's element of parent element i
+        out[i] = mean4<T>(top[j], top[j + cn], bottom[j], bottom[j + cn]);
+    }
+}
+
+#if HWY_TARGET != HWY_SCALAR
+//! Lanes(d) pixels of CN channels at p, channel c in v[c].
+template <int CN, class D>
+void loadPixels(D d, const hn::TFromD<D>* p, hn::Vec<D>* v) {
+    if constexpr (CN == 1) v[0] = hn::LoadU(d, p);
+    else if constexpr (CN == 2) hn::LoadInterleaved2(d, p, v[0], v[1]);
+    else if constexpr (CN == 3) hn::LoadInterleaved3(d, p, v[0], v[1], v[2]);
+    else hn::LoadInterleaved4(d, p, v[0], v[1], v[2], v[3]);
+}
+
+template <int CN, class D>
+void storePixels(D d, const hn::Vec<D>* v, hn::TFromD<D>* p) {
+    if constexpr (CN == 1) hn::StoreU(v[0], d, p);
+    else if constexpr (CN == 2) hn::StoreInterleaved2(v[0], v[1], d, p);
+    else if constexpr (CN == 3) hn::StoreInterleaved3(v[0], v[1], v[2], d, p);
+    else hn::StoreInterleaved4(v[0], v[1], v[2], v[3], d, p);
+}
+
+//! 8-bit parents, half a vector of them per step: the children of each
+//! channel in bytes, whose pairs are the 16-bit lanes of the same vector, so
+//! that each lane's low and high byte sum to the pair. Returns the parents done.
+template <int CN>
+int reduce8(const uint8_t* top, const uint8_t* bottom, uint8_t* out, int n) {
+    const hn::ScalableTag<uint8_t> d8;
+    const hn::Repartition<uint16_t, decltype(d8)> d16;
+    const hn::Rebind<int16_t, decltype(d16)> di16;
+    const hn::Rebind<uint8_t, decltype(d16)> dParents;
+    const int step = (int)hn::Lanes(d16);
+    const auto pairs = [&](hn::Vec<decltype(d8)> v) {
+        const auto w = hn::BitCast(d16, v);
+        return hn::Add(hn::And(w, hn::Set(d16, 0xff)), hn::ShiftRight<8>(w));
+    };
+    int x = 0;
+    for (; x + step <= n; x += step) {
+        hn::Vec<decltype(d8)> a[CN], b[CN];
+        loadPixels<CN>(d8, top + 2 * x * CN, a);
+        loadPixels<CN>(d8, bottom + 2 * x * CN, b);
+        hn::Vec<decltype(dParents)> parents[CN];
+        for (int c = 0; c < CN; ++c) {
+            const auto sum = hn::Add(hn::Add(pairs(a[c]), pairs(b[c])), hn::Set(d16, 2));
+            parents[c] = hn::DemoteTo(dParents, hn::BitCast(di16, hn::ShiftRight<2>(sum)));
+        }
+        storePixels<CN>(dParents, parents, out + x * CN);
+    }
+    return x;
+}
+
+//! Float parents, a vector of them per step: the even and the odd children
+//! of each channel gathered from two vectors of children.
+template <int CN>
+int reduceFloat(const float* top, const float* bottom, float* out, int n) {
+    const hn::ScalableTag<float> d;
+    const int step = (int)hn::Lanes(d);
+    const auto pairs = [&](const float* row, hn::Vec<decltype(d)>* sums) {
+        hn::Vec<decltype(d)> lo[CN], hi[CN];
+        loadPixels<CN>(d, row, lo);
+        loadPixels<CN>(d, row + step * CN, hi);
+        for (int c = 0; c < CN; ++c) sums[c] = hn::Add(hn::ConcatEven(d, hi[c], lo[c]), hn::ConcatOdd(d, hi[c], lo[c]));
+    };
+    int x = 0;
+    for (; x + step <= n; x += step) {
+        hn::Vec<decltype(d)> a[CN], b[CN];
+        pairs(top + 2 * x * CN, a);
+        pairs(bottom + 2 * x * CN, b);
+        for (int c = 0; c < CN; ++c) a[c] = hn::Mul(hn::Add(a[c], b[c]), hn::Set(d, 0.25f));
+        storePixels<CN>(d, a, out + x * CN);
+    }
+    return x;
+}
+
+//! The parents a vector loop does of a row of `type`, from 0 on.
+inline int reduceByVectors(int type, const uchar* top, const uchar* bottom, uchar* out, int n) {
+    const auto f = [](const uchar* p) { return (const float*)p; };
+    switch (type) {
+    case CV_8UC1: return reduce8<1>(top, bottom, out, n);
+    case CV_8UC2: return reduce8<2>(top, bottom, out, n);
+    case CV_8UC3: return reduce8<3>(top, bottom, out, n);
+    case CV_8UC4: return reduce8<4>(top, bottom, out, n);
+    case CV_32FC1: return reduceFloat<1>(f(top), f(bottom), (float*)out, n);
+    case CV_32FC2: return reduceFloat<2>(f(top), f(bottom), (float*)out, n);
+    case CV_32FC3: return reduceFloat<3>(f(top), f(bottom), (float*)out, n);
+    case CV_32FC4: return reduceFloat<4>(f(top), f(bottom), (float*)out, n);
+    default: return 0;
+    }
+}
+#endif
+
+} // namespace reduce
+
+//! This build's ReduceRow (kernel_builds.hpp).
+inline void reduceRow(int type, const uchar* top, const uchar* bottom, uchar* out, int n) {
+    int done = 0;
+#if HWY_TARGET != HWY_SCALAR
+    done = reduce::reduceByVectors(type, top, bottom, out, n);
+#endif
+    const int cn = CV_MAT_CN(type);
+    const auto rest = [&](auto t) {
+        using T = decltype(t);
+        reduce::reduceParents<T>((const T*)top, (const T*)bottom, (T*)out, cn, done, n);
+    };
+    switch (CV_MAT_DEPTH(type)) {
+    case CV_8U: return rest(uchar());
+    case CV_16U: return rest(ushort());
+    case CV_16S: return rest(short());
+    case CV_32F: return rest(float());
+    default: return rest(double());
+    }
+}
+
+MIPWARP_SIMD_END
+
+#endif
