@@ -8,6 +8,8 @@
 #include "reconstruction-inl.h"
 #include "trilinear_rows-inl.h"
 
+#include <memory>
+
 #if defined(MIPWARP_FILTER_TRILINEAR_INL_H) == defined(HWY_TARGET_TOGGLE)
 #ifdef MIPWARP_FILTER_TRILINEAR_INL_H
 #undef MIPWARP_FILTER_TRILINEAR_INL_H
@@ -37,24 +39,59 @@ public:
     }
 
     //! The row-kernel hook (WarpRows): 8-bit and float images shade the
-    //! projective run of row y with TrilinearRows and return it; other types
-    //! take apply().
+    //! projective run of row y with TrilinearRows and return it (under
+    //! BORDER_WRAP, the periodic run); other types take apply().
     Range shadeRun(const FootprintSource& footprints, int y, Range xs, T* out) const {
         if constexpr (!kRowKernel) {
             return Range(xs.start, xs.start);
         } else {
             const ProjectiveRun run = footprints.projectiveRun(y, xs);
-            if (run.xs.empty()) return run.xs;
-            rows_.shade(run.toSource, y, run.xs, out, [this](float u, float v, float lambda, T* pixel) {
+            const Range shaded = rows_.periodic() && run.wholeRow ? periodicRun(footprints, run.toSource, y, xs) : run.xs;
+            if (shaded.empty()) return shaded;
+            rows_.shade(run.toSource, y, shaded, out, [this](float u, float v, float lambda, T* pixel) {
                 WT value[CN];
                 sample(u, v, lambda, value);
                 for (int c = 0; c < CN; ++c) pixel[c] = saturate_cast<T>(value[c]);
             });
-            return run.xs;
+            return shaded;
         }
     }
 
 private:
+    //! Under BORDER_WRAP a homography's footprint is FOOTPRINT_FILTER, moved
+    //! by whole periods, wherever its corners lie in front of the camera and
+    //! it is bounded (footprint_classifier.cpp); the row kernel moves it
+    //! itself. The pixels of xs whose corners have w >= kFlat (|a| + |b|),
+    //! found in closed form (w = a X + b Y + c is affine in the destination),
+    //! less those at the run's ends that the classifier does not filter (a
+    //! footprint grows as w falls, so the unbounded ones lie at the ends).
+    //! Nearer the horizon w changes by more than 1/32 across the pixel, its
+    //! quad is no longer the parallelogram of the Jacobian at its centre, and
+    //! the kernel's lambda (docs/derivations.md) would leave apply()'s.
+    Range periodicRun(const FootprintSource& footprints, const glm::dmat3& H, int y, Range xs) const {
+        constexpr double kFlat = 16;
+        const Range none(xs.start, xs.start);
+        // w's least over pixel x's corners (x +- 1/2, y +- 1/2) is a x + b y + c - (|a| + |b|) / 2.
+        const double a = H[0].z, b = H[1].z;
+        const double lowest = b * y + H[2].z - (0.5 + kFlat) * (std::abs(a) + std::abs(b));
+        double first = xs.start, last = xs.end - 1;
+        if (a > 0) first = std::max(first, std::floor(-lowest / a) + 1);
+        else if (a < 0) last = std::min(last, std::ceil(-lowest / a) - 1);
+        else if (!(lowest > 0)) return none;
+        if (!(first <= last)) return none;
+        Range run((int)first, (int)last + 1);
+        // Room for footprints.row's indices, which are the row's own.
+        std::unique_ptr<Quad_<R>[]> quads(new Quad_<R>[run.end]);
+        std::unique_ptr<uchar[]> status(new uchar[run.end]);
+        const auto filtered = [&](int x) {
+            footprints.row(y, Range(x, x + 1), quads.get(), status.get());
+            return status[x] == FOOTPRINT_FILTER;
+        };
+        while (!run.empty() && !filtered(run.start)) ++run.start;
+        while (!run.empty() && !filtered(run.end - 1)) --run.end;
+        return run;
+    }
+
     static constexpr bool kRowKernel = std::is_same<T, uchar>::value || std::is_same<T, float>::value;
     //! The row kernel, for the types it reads; an empty stand-in for the others.
     struct NoRows {

@@ -23,6 +23,10 @@ enum FootprintStatus : uchar {
 struct ProjectiveRun {
     Range xs;             //!< empty where no such run is known
     glm::dmat3 toSource;  //!< destination to source
+    //! toSource maps every pixel of the row, inside xs or not, to its
+    //! footprint's centre and corners (a homography's footprints, before
+    //! the classifier's statuses and whole-period moves).
+    bool wholeRow = true;
 };
 
 //! Pixels of a row that may read the source: those outside `xs` all have the
@@ -42,7 +46,7 @@ public:
     virtual void row(int y, Range xs, Quad_<double>* quads, uchar* status) const = 0;
     //! The ProjectiveRun of `xs` on row y; an empty one where not known.
     virtual ProjectiveRun projectiveRun(int /*y*/, Range xs) const {
-        return ProjectiveRun{Range(xs.start, xs.start), glm::dmat3(1.0)};
+        return ProjectiveRun{Range(xs.start, xs.start), glm::dmat3(1.0), false};
     }
     //! The SourceRun of `xs` on row y, known without projecting a footprint;
     //! all of xs where not known.

@@ -30,7 +30,7 @@ using ReduceRow = void (*)(int type, const uchar* top, const uchar* bottom, ucha
 //! scalar references they must reproduce, so that the tests hold the
 //! library's own compiled code, never a second compilation of its headers.
 //! Pyramids of depth CV_8U, CV_16U or CV_32F, 1 to 4 channels, read under
-//! BORDER_REPLICATE; each footprint's result is CN floats.
+//! BORDER_REPLICATE unless said; each footprint's result is CN floats.
 struct KernelProbes {
     bool fusesMultiplyAdd; //!< hn::MulAdd rounds once (FMA) on this build: HWY_NATIVE_FMA
 
@@ -52,9 +52,10 @@ struct KernelProbes {
     void (*lanes)(const Mipmap& pyramid, const FilterSetup& setup, const Quad* footprints, int count, float* values,
                   float* plains, uchar* done, float* interpolated);
     //! TrilinearFilter::apply, the quad-based reference that FILTER_TRILINEAR's
-    //! row kernel stands in for, and the footprint's level (lodJacobian).
-    void (*trilinear)(const Mipmap& pyramid, const FilterSetup& setup, const Quad* footprints, int count,
-                      float* values, float* lambdas);
+    //! row kernel stands in for, and the footprint's level (lodJacobian),
+    //! the texture read under `borderMode`.
+    void (*trilinear)(const Mipmap& pyramid, const FilterSetup& setup, int borderMode, const Quad* footprints,
+                      int count, float* values, float* lambdas);
 };
 
 struct KernelBuild {

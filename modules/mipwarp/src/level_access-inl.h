@@ -44,6 +44,7 @@ public:
         const Mat& m = levels_[k];
         return i0 >= 0 && j0 >= 0 && i1 + kReadMargin < m.cols && j1 < m.rows;
     }
+    int borderMode() const { return mode_; }
     const WT* borderValue() const { return border_; }
     //! The mean of the whole image: the top level's single texel.
     const WT* mean() const { return mean_; }

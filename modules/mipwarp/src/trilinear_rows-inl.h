@@ -63,10 +63,12 @@ inline RowVI roundNonNegative(RowV x) {
 //! the analytic Jacobian) of the pixels of row y under the
 //! destination-to-source matrix (docs/derivations.md). The matrix is scaled
 //! by a power of two to entries near 1, which changes no rounding and keeps
-//! float in range.
+//! float in range. A centre moves by whole periods (`period`, 0 for none)
+//! into [-1/2, period - 1/2), in double, as the footprint classifier moves it
+//! (footprint_classifier.cpp), so that float keeps it precise.
 class RowGeometry {
 public:
-    RowGeometry(const glm::dmat3& toSource, int y) {
+    RowGeometry(const glm::dmat3& toSource, int y, const glm::dvec2& period) : period_(period) {
         double largest = 0; // cv::norm(NORM_INF)
         for (int c = 0; c < 3; ++c)
             for (int r = 0; r < 3; ++r) largest = std::max(largest, std::abs(toSource[c][r]));
@@ -89,19 +91,11 @@ public:
     //! `capacity`): their centres h.xy / h.z, with h = H (X, y, 1) from X
     //! itself, and lambda.
     void compute(int x, int n, float* u, float* v, float* lambda) const {
-        const RowDD dd;
-        const hn::Rebind<float, RowDD> dh;
         alignas(64) float rz[kCapacity];
-        for (int i = 0; i < n; i += (int)hn::Lanes(dd)) {
-            const auto X = hn::Iota(dd, (double)(x + i));
-            const auto hx = hn::Add(hn::Set(dd, cx_), hn::Mul(X, hn::Set(dd, h0x_)));
-            const auto hy = hn::Add(hn::Set(dd, cy_), hn::Mul(X, hn::Set(dd, h0y_)));
-            const auto hz = hn::Add(hn::Set(dd, cz_), hn::Mul(X, hn::Set(dd, h0z_)));
-            const auto r = hn::Div(hn::Set(dd, 1.0), hz);
-            hn::StoreU(hn::DemoteTo(dh, hn::Mul(hx, r)), dh, u + i);
-            hn::StoreU(hn::DemoteTo(dh, hn::Mul(hy, r)), dh, v + i);
-            hn::StoreU(hn::DemoteTo(dh, r), dh, rz + i);
-        }
+        // The choice made once, outside the vector loop: GCC 12 at -O3
+        // if-converts a test inside it into an AVX-512 mask of one lane.
+        if (period_.x > 0) centres<true>(x, n, u, v, rz);
+        else centres<false>(x, n, u, v, rz);
         const RowD d;
         for (int i = 0; i < n; i += (int)hn::Lanes(d)) {
             const RowV X = hn::Iota(d, (float)(x + i));
@@ -121,6 +115,30 @@ public:
     static constexpr int kCapacity = 64;
 
 private:
+    //! The centres of pixels x .. x + n - 1 and 1 / h.z, moved by whole periods where kPeriodic.
+    template <bool kPeriodic>
+    void centres(int x, int n, float* u, float* v, float* rz) const {
+        const RowDD dd;
+        const hn::Rebind<float, RowDD> dh;
+        // c less floor((c + 1/2) / period) periods.
+        const auto moved = [&](hn::Vec<RowDD> c, double period) {
+            if constexpr (!kPeriodic) return c;
+            const auto p = hn::Set(dd, period);
+            return hn::Sub(c, hn::Mul(hn::Floor(hn::Div(hn::Add(c, hn::Set(dd, 0.5)), p)), p));
+        };
+        for (int i = 0; i < n; i += (int)hn::Lanes(dd)) {
+            const auto X = hn::Iota(dd, (double)(x + i));
+            const auto hx = hn::Add(hn::Set(dd, cx_), hn::Mul(X, hn::Set(dd, h0x_)));
+            const auto hy = hn::Add(hn::Set(dd, cy_), hn::Mul(X, hn::Set(dd, h0y_)));
+            const auto hz = hn::Add(hn::Set(dd, cz_), hn::Mul(X, hn::Set(dd, h0z_)));
+            const auto r = hn::Div(hn::Set(dd, 1.0), hz);
+            hn::StoreU(hn::DemoteTo(dh, moved(hn::Mul(hx, r), period_.x)), dh, u + i);
+            hn::StoreU(hn::DemoteTo(dh, moved(hn::Mul(hy, r), period_.y)), dh, v + i);
+            hn::StoreU(hn::DemoteTo(dh, r), dh, rz + i);
+        }
+    }
+
+    glm::dvec2 period_;
     double cx_, cy_, cz_;    //!< h at X = 0
     double h0x_, h0y_, h0z_; //!< h's change per pixel
     float dx2_;              //!< |numerator of d(u, v)/dX|^2
@@ -178,10 +196,16 @@ public:
         const bool exact = std::max(base.cols, base.rows) <= (1 << 24);
         width_ = exact ? (float)base.cols : 0.f;
         height_ = exact ? (float)base.rows : 0.f;
+        if (tex.borderMode() == BORDER_WRAP) period_ = glm::dvec2(base.cols, base.rows);
     }
 
-    //! Pixels `xs` of row y, whose footprints under H lie inside the source,
-    //! into `out`, the destination row. A pixel whose taps the kernel does not
+    //! Under BORDER_WRAP the kernel moves each centre by whole periods itself,
+    //! so it may shade any footprint the classifier would filter.
+    bool periodic() const { return period_.x > 0; }
+
+    //! Pixels `xs` of row y, whose footprints under H lie inside the source
+    //! (or, where periodic(), anywhere the classifier filters them), into
+    //! `out`, the destination row. A pixel whose taps the kernel does not
     //! read straight from the levels' rows (near their edges, or magnified
     //! under another interpolation than INTER_LINEAR) goes to reference(u, v,
     //! lambda, pixel): TrilinearFilter::sample, saturated into the pixel. So
@@ -191,7 +215,7 @@ public:
     //! so that a NaN or an infinity reaches only the pixels that weigh it.
     template <class Reference>
     void shade(const glm::dmat3& H, int y, Range xs, T* out, Reference&& reference) const {
-        const RowGeometry geometry(H, y);
+        const RowGeometry geometry(H, y, period_);
         // Locals, which the stores through `out` cannot alias.
         const uchar* const* data = data_.data();
         const ptrdiff_t* steps = steps_.data();
@@ -435,6 +459,7 @@ private:
     std::vector<const uchar*> data_; //!< each level's first row
     std::vector<ptrdiff_t> steps_;   //!< and its bytes per row
     float width_, height_;           //!< level 0's extent
+    glm::dvec2 period_{0.0, 0.0};    //!< the centres' period under BORDER_WRAP, 0 otherwise
 };
 
 MIPWARP_SIMD_END

@@ -241,15 +241,15 @@ bool probeCoverageRow(const Quad& q, float v, int u0, int stride, int n, const W
 }
 
 //! f(texture, T(), std::integral_constant<int, CN>()) for the pyramid's
-//! Texture<T, CN> under BORDER_REPLICATE, where its work type is float.
+//! Texture<T, CN> under `borderMode`, where its work type is float.
 template <class F>
-void withFloatTexture(const Mipmap& pyramid, F&& f) {
+void withFloatTexture(const Mipmap& pyramid, F&& f, int borderMode = BORDER_REPLICATE) {
     const int depth = CV_MAT_DEPTH(pyramid.type());
     CV_CheckDepth(depth, depth == CV_8U || depth == CV_16U || depth == CV_32F, "the probes take 8U, 16U or 32F");
     withType(pyramid.type(), [&](auto t, auto cn) {
         using T = decltype(t);
         if constexpr (std::is_same<WorkType<T>, float>::value)
-            f(Texture<T, decltype(cn)::value>(pyramid, BORDER_REPLICATE, Scalar()), t, cn);
+            f(Texture<T, decltype(cn)::value>(pyramid, borderMode, Scalar()), t, cn);
     });
 }
 
@@ -287,16 +287,19 @@ void probeLanes(const Mipmap& pyramid, const FilterSetup& setup, const Quad* foo
     });
 }
 
-void probeTrilinear(const Mipmap& pyramid, const FilterSetup& setup, const Quad* footprints, int count,
-                    float* values, float* lambdas) {
-    withFloatTexture(pyramid, [&](const auto& tex, auto t, auto cn) {
-        constexpr int CN = decltype(cn)::value;
-        const TrilinearFilter<decltype(t), CN> filter(tex, setup);
-        for (int i = 0; i < count; ++i) {
-            filter.apply(footprints[i], values + i * CN);
-            lambdas[i] = lodJacobian(footprints[i]);
-        }
-    });
+void probeTrilinear(const Mipmap& pyramid, const FilterSetup& setup, int borderMode, const Quad* footprints,
+                    int count, float* values, float* lambdas) {
+    withFloatTexture(
+        pyramid,
+        [&](const auto& tex, auto t, auto cn) {
+            constexpr int CN = decltype(cn)::value;
+            const TrilinearFilter<decltype(t), CN> filter(tex, setup);
+            for (int i = 0; i < count; ++i) {
+                filter.apply(footprints[i], values + i * CN);
+                lambdas[i] = lodJacobian(footprints[i]);
+            }
+        },
+        borderMode);
 }
 
 } // namespace
