@@ -1,6 +1,7 @@
 """Issue 25's two pyramid targets against cv2 in one process: the Mipmap build
 against a cv2.pyrDown chain of the same levels (target <= 0.5x, 8UC3 and
-32FC1), and FILTER_TRILINEAR one-shot (the pyramid built inside the call)
+32FC1; from a read-only array, which the Mipmap shares, and from a writable
+one, which it copies first), and FILTER_TRILINEAR one-shot (the pyramid built inside the call)
 against cv2.warpPerspective INTER_LINEAR of the same call (target <= 1.3x),
 on bench/quality's minification scenes (float32, one channel, as there) and
 on the same scenes in 8UC3.
@@ -61,12 +62,18 @@ def pyramid_rows(sizes, reps):
     for n in sizes:
         for name, shape, dtype in (("8UC3", (n, n, 3), np.uint8), ("32FC1", (n, n), np.float32)):
             image = texture(shape, dtype)
+            # Mipmap copies a writable source (its levels stay those of the
+            # pixels it was given) and shares a read-only one: the build alone.
+            shared = image.copy()
+            shared.setflags(write=False)
             levels = mipwarp.Mipmap(image).levels
-            t = cpu_medians({"mipmap": lambda: mipwarp.Mipmap(image),
+            t = cpu_medians({"mipmap": lambda: mipwarp.Mipmap(shared),
+                             "mipmap_copied": lambda: mipwarp.Mipmap(image),
                              "pyrDown": lambda: pyrdown_chain(image, levels)}, reps)
             rows.append({"kind": "pyramid", "size": n, "type": name, "levels": levels,
-                         "mipmap_ms": 1e3 * t["mipmap"], "pyrdown_ms": 1e3 * t["pyrDown"],
-                         "ratio": t["mipmap"] / t["pyrDown"]})
+                         "mipmap_ms": 1e3 * t["mipmap"], "mipmap_copied_ms": 1e3 * t["mipmap_copied"],
+                         "pyrdown_ms": 1e3 * t["pyrDown"], "ratio": t["mipmap"] / t["pyrDown"],
+                         "copied_ratio": t["mipmap_copied"] / t["pyrDown"]})
     return rows
 
 
@@ -118,11 +125,12 @@ def main():
     rows = []
     if args.skip != "pyramid":
         rows += pyramid_rows([int(s) for s in args.sizes.split(",") if s], args.reps)
-        print("| size | type | levels | Mipmap ms | pyrDown chain ms | ratio |")
-        print("|---|---|---|---|---|---|")
+        print("| size | type | levels | pyrDown chain ms | Mipmap ms (read-only source) | ratio "
+              "| Mipmap ms (writable source, copied) | ratio |")
+        print("|---|---|---|---|---|---|---|---|")
         for r in rows:
-            print(f"| {r['size']}^2 | {r['type']} | {r['levels']} | {r['mipmap_ms']:.3f} | {r['pyrdown_ms']:.3f} "
-                  f"| {r['ratio']:.2f}x |")
+            print(f"| {r['size']}^2 | {r['type']} | {r['levels']} | {r['pyrdown_ms']:.3f} | {r['mipmap_ms']:.3f} "
+                  f"| {r['ratio']:.2f}x | {r['mipmap_copied_ms']:.3f} | {r['copied_ratio']:.2f}x |")
     if args.skip != "trilinear":
         tri = trilinear_rows(args.reps)
         rows += tri

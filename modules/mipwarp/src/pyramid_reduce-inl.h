@@ -60,10 +60,13 @@ void storePixels(D d, const hn::Vec<D>* v, hn::TFromD<D>* p) {
 
 //! 8-bit parents, half a vector of them per step: the children of each
 //! channel in bytes, whose pairs are the 16-bit lanes of the same vector, so
-//! that each lane's low and high byte sum to the pair. Returns the parents done.
+//! that each lane's low and high byte sum to the pair. At most 256 bits: on
+//! AVX3 the 512-bit deinterleaving loads took 1.7x the time of 256-bit ones
+//! for a 4096^2 8UC3 source (from memory), and the same at 1024^2 (Zen 4).
+//! Returns the parents done.
 template <int CN>
 int reduce8(const uint8_t* top, const uint8_t* bottom, uint8_t* out, int n) {
-    const hn::ScalableTag<uint8_t> d8;
+    const hn::CappedTag<uint8_t, 32> d8;
     const hn::Repartition<uint16_t, decltype(d8)> d16;
     const hn::Rebind<int16_t, decltype(d16)> di16;
     const hn::Rebind<uint8_t, decltype(d16)> dParents;
