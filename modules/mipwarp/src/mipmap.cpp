@@ -63,9 +63,8 @@ public:
         for (size_t k = 1; k < levels.size(); ++k) {
             const Mat& below = levels[k - 1];
             const int span = 1 << (k - 1);
-            const int evenRows = evenParents(below.rows, span, full.height);
-            evenRows_.push_back(evenRows);
-            evenCols_.push_back(evenRows > 0 ? evenParents(below.cols, span, full.width) : 0);
+            evenRows_[k - 1] = evenParents(below.rows, span, full.height);
+            evenCols_[k - 1] = evenRows_[k - 1] > 0 ? evenParents(below.cols, span, full.width) : 0;
         }
     }
 
@@ -92,7 +91,9 @@ private:
     std::vector<Mat>& levels_;
     Size full_;
     ReduceRow reduce_;
-    std::vector<int> evenRows_, evenCols_; //!< of level k + 1 at k: parents whose four children cover equal areas
+    //! Of level k + 1 at k: parents whose four children cover equal areas
+    //! (an int's sides make at most 32 levels).
+    int evenRows_[32], evenCols_[32];
 };
 
 template <typename T>
@@ -102,9 +103,12 @@ void buildLevels(std::vector<Mat>& levels, Size full, ReduceRow reduce) {
     const int banded = std::min(top, kBandLevels);
     const int bandRows = 1 << banded;
     const int bands = (levels[0].rows + bandRows - 1) / bandRows;
-    parallel_for_(Range(0, bands), [&](const Range& r) {
+    const auto band = [&](const Range& r) {
         for (int y = r.start * bandRows; y < std::min(r.end * bandRows, levels[0].rows); ++y) rows.rowDone(0, y, banded);
-    });
+    };
+    // parallel_for_'s own cost is a third of a small image's pyramid.
+    if (bands > 1) parallel_for_(Range(0, bands), band);
+    else band(Range(0, 1));
     for (int y = 0; y < levels[banded].rows; ++y) rows.rowDone(banded, y, top);
 }
 
@@ -113,6 +117,9 @@ void buildLevels(std::vector<Mat>& levels, Size full, ReduceRow reduce) {
 Mipmap::Mipmap(InputArray src) {
     checkSource(src, "Mipmap: src");
     const Size full = src.size();
+    int count = 1; // levels down to 1x1
+    for (int side = std::max(full.width, full.height); side > 1; side = (side + 1) / 2) ++count;
+    levels_.reserve(count);
     levels_.push_back(src.getMat());
     while (levels_.back().cols > 1 || levels_.back().rows > 1) {
         const Mat& below = levels_.back();
