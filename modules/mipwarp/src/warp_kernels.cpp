@@ -107,7 +107,7 @@ private:
         // The footprints of the row's projective run from the matrix, where
         // the filter takes them so; the others from the source.
         const ProjectiveRun run =
-            filter_.takesMatrix() ? footprints_.projectiveRun(y, xs) : ProjectiveRun{Range(xs.end, xs.end), {}};
+            filter_.takesMatrix() ? footprints_.projectiveRun(y, xs) : ProjectiveRun{Range(xs.end, xs.end), {}, false};
         const Range from(run.xs.empty() ? xs.end : run.xs.start, run.xs.empty() ? xs.end : run.xs.end);
         for (const Range part : {Range(xs.start, from.start), Range(from.end, xs.end)}) {
             if (part.empty()) continue;
