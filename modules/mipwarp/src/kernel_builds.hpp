@@ -46,14 +46,14 @@ struct KernelProbes {
 };
 
 struct KernelBuild {
-    const char* name; //!< Highway's name of its target: SCALAR (the fallback), SSE4, AVX2, AVX3
+    const char* name; //!< Highway's name of its target: SCALAR (the fallback), SSE4, AVX2, AVX3, NEON
     RunWarp runWarp;
     bool supported; //!< this CPU runs it, as cv::checkHardwareSupport says (OPENCV_CPU_DISABLE turns it off)
     const KernelProbes* probes; //!< for the tests
 };
 
 //! Every build Highway compiled (HWY_TARGETS), best first, the last one the
-//! fallback that any CPU of the compiler's baseline runs (SCALAR on x86-64):
+//! fallback that any CPU runs (SCALAR, on x86-64 and aarch64 alike):
 //! the tests run each one this CPU supports.
 const std::vector<KernelBuild>& kernelBuilds();
 

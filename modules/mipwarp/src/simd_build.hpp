@@ -27,7 +27,7 @@
 #ifndef MIPWARP_SIMD_BUILD_HPP
 #define MIPWARP_SIMD_BUILD_HPP
 
-//! The build's namespace (N_SCALAR, N_SSE4, N_AVX2, N_AVX3 on x86-64).
+//! The build's namespace (N_SCALAR, N_SSE4, N_AVX2, N_AVX3 on x86-64; N_SCALAR, N_NEON on aarch64).
 #define MIPWARP_SIMD HWY_NAMESPACE
 
 //! Opens and closes cv::mipwarp::MIPWARP_SIMD, compiled for the build's

@@ -7,10 +7,16 @@
 // builds and chooseKernels, which picks one.
 
 // The builds: what Highway compiles (HWY_TARGETS), less SSSE3 (SSE4's twin)
-// and AVX3_DL; on x86-64 SCALAR, SSE4, AVX2 and AVX3 (AVX-512 F/BW/DQ/VL).
-// The SVE targets wait for their CPU check (kTargetChecks below).
+// and AVX3_DL; on x86-64 SCALAR, SSE4, AVX2 and AVX3 (AVX-512 F/BW/DQ/VL), on
+// aarch64 SCALAR and NEON. Every attainable target, the compiler's baseline
+// included: SCALAR is the reference build on aarch64 too, where Highway's
+// default would compile NEON (the baseline) alone. The SVE targets stay off:
+// OpenCV 4.6 has no CV_CPU_* feature for SVE to check (kTargetChecks below).
 #ifndef HWY_DISABLED_TARGETS
 #define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_AVX3_DL | HWY_SVE | HWY_SVE2 | HWY_SVE_256 | HWY_SVE2_128)
+#endif
+#ifndef HWY_COMPILE_ALL_ATTAINABLE
+#define HWY_COMPILE_ALL_ATTAINABLE
 #endif
 // One fallback under every compiler: HWY_SCALAR, one lane. Highway 1.0.3
 // makes it the fallback under GCC before 12.3 (Debian 12's 12.2), whose
@@ -265,8 +271,11 @@ static_assert(!(HWY_TARGETS & HWY_EMU128), "the fallback is HWY_SCALAR under eve
 //! OPENCV_CPU_DISABLE turns builds off: each may use what its target compiles
 //! for (hwy/ops/set_macros-inl.h): SSE4 also SSSE3 and SSE4.2, AVX2 also AVX,
 //! FMA and F16C (and BMI1/2, which every AVX2 CPU has), AVX3 AVX-512
-//! F/BW/DQ/VL, which OpenCV's Skylake-X group holds. The only per-target code:
-//! a target without a check here fails to compile (kEveryTargetChecked).
+//! F/BW/DQ/VL, which OpenCV's Skylake-X group holds. NEON is compiled with
+//! +crypto too, but the kernels use no AES or PMULL (.ci/arm.sh checks the
+//! library's code for them), so CPUs without it (Cortex-A72 in the Raspberry
+//! Pi 4) run the build. The only per-target code: a target without a check
+//! here fails to compile (kEveryTargetChecked).
 struct TargetCheck {
     int64_t target;
     int features[8]; //!< CV_CPU_*, 0 past the last
@@ -277,10 +286,10 @@ constexpr TargetCheck kTargetChecks[] = {
       CV_CPU_AVX512_SKX}},
     {HWY_AVX2, {CV_CPU_SSSE3, CV_CPU_SSE4_1, CV_CPU_SSE4_2, CV_CPU_AVX, CV_CPU_AVX2, CV_CPU_FMA3, CV_CPU_FP16}},
     {HWY_SSE4, {CV_CPU_SSSE3, CV_CPU_SSE4_1, CV_CPU_SSE4_2}},
+    {HWY_NEON, {CV_CPU_NEON}},
 };
 
-//! The check of `target`; none for the static target, which any CPU of the
-//! compiler's baseline runs (SCALAR on x86-64, NEON on aarch64).
+//! The check of `target`; none for SCALAR, the fallback, which any CPU runs.
 constexpr const TargetCheck* checkOf(int64_t target) {
     for (const TargetCheck& c : kTargetChecks)
         if (c.target == target) return &c;
@@ -312,14 +321,14 @@ static_assert(listedTargets() == HWY_TARGETS, "a target Highway compiles that th
 
 constexpr bool everyTargetChecked() {
     for (int i = 0; i <= kListed; ++i)
-        if (listed(i) && targetOf(i) != HWY_STATIC_TARGET && !checkOf(targetOf(i))) return false;
+        if (listed(i) && targetOf(i) != HWY_SCALAR && !checkOf(targetOf(i))) return false;
     return true;
 }
 static_assert(everyTargetChecked(),
               "a compiled target without its CPU check: add it to kTargetChecks, or to HWY_DISABLED_TARGETS");
 
 bool runsTarget(int64_t target) {
-    if (target == HWY_STATIC_TARGET) return true;
+    if (target == HWY_SCALAR) return true;
     for (const int f : checkOf(target)->features)
         if (f && !checkHardwareSupport(f)) return false;
     return true;
