@@ -24,7 +24,9 @@ include(GoogleTest)
 gtest_discover_tests(mipwarp_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 # find_package(mipwarp) from another project (tests/consumer), as the README
-# says: from an install into a scratch prefix, and from this build tree.
+# says: from an install into a scratch prefix, and from this build tree; a
+# cross build's consumer with the same toolchain, run by its emulator.
+string(REPLACE ";" " " emulator "${CMAKE_CROSSCOMPILING_EMULATOR}")
 foreach(from install build-tree)
   string(MAKE_C_IDENTIFIER ${from} name)
   add_test(NAME Consumer.FindPackageAndLink.${name}
@@ -33,6 +35,8 @@ foreach(from install build-tree)
       -DBUILD_DIR=${PROJECT_BINARY_DIR}
       -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-${from}
+      -DTOOLCHAIN=${CMAKE_TOOLCHAIN_FILE}
+      "-DEMULATOR=${emulator}"
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_consumer.cmake)
   set_tests_properties(Consumer.FindPackageAndLink.${name} PROPERTIES TIMEOUT 300)
 endforeach()

@@ -3,6 +3,8 @@
 # WORK_DIR/prefix, found through CMAKE_PREFIX_PATH; FROM=build-tree: the build
 # tree itself, -Dmipwarp_DIR=BUILD_DIR/modules/mipwarp. Either way the consumer
 # must have found mipwarp where it was pointed, not elsewhere on the machine.
+# TOOLCHAIN and EMULATOR: a cross build's (its CMAKE_TOOLCHAIN_FILE, and its
+# CMAKE_CROSSCOMPILING_EMULATOR as one string), empty for a native one.
 file(REMOVE_RECURSE ${WORK_DIR})
 function(run)
   execute_process(COMMAND ${ARGV} RESULT_VARIABLE rc)
@@ -20,6 +22,9 @@ elseif(FROM STREQUAL "build-tree")
 else()
   message(FATAL_ERROR "FROM must be install or build-tree, not '${FROM}'")
 endif()
+if(TOOLCHAIN)
+  list(APPEND where --toolchain ${TOOLCHAIN})
+endif()
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR}/build -G Ninja ${where})
 file(STRINGS ${WORK_DIR}/build/CMakeCache.txt found REGEX "^mipwarp_DIR:")
 string(REGEX REPLACE "^mipwarp_DIR:[A-Z]+=" "" found "${found}")
@@ -29,4 +34,5 @@ if(NOT found STREQUAL expected)
   message(FATAL_ERROR "the consumer found mipwarp at ${found}, not at ${expected}")
 endif()
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
-run(${WORK_DIR}/build/consumer)
+separate_arguments(emulator UNIX_COMMAND "${EMULATOR}")
+run(${emulator} ${WORK_DIR}/build/consumer)
