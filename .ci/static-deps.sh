@@ -6,7 +6,8 @@
 # A dependency is a recipe below (its Debian source package, CMake flags and
 # licence files) and a name in `deps`; the wheel's CMake finds each one through
 # CMAKE_PREFIX_PATH and ships its share/licenses/.
-# The compilers are CC and CXX (.ci/release-wheel.sh sets zig's), part of the hash.
+# The compilers are CC and CXX (.ci/release-wheel.sh sets zig's), part of the hash, as
+# is the CMake toolchain of a cross build (CMAKE_TOOLCHAIN_FILE in the environment).
 # Usage: .ci/static-deps.sh   (MIPWARP_CACHE moves the cache, MIPWARP_JOBS sets -j)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -27,7 +28,7 @@ build() { # name: appends its prefix to `prefixes`, building it unless it is the
   licenses="${name}_licenses[@]" && licenses=("${!licenses}")
   version=$(deb_source_version "$package")
   key=$(printf '%s\n' "$flags" "${licenses[@]}" "$(sha256sum "$(command -v "${CC:-cc}")" "$(command -v "${CXX:-c++}")")" \
-        "$("${CXX:-c++}" --version | head -1)" | sha256sum | cut -c1-12)
+        "$("${CXX:-c++}" --version | head -1)" ${CMAKE_TOOLCHAIN_FILE:+"$(cat "$CMAKE_TOOLCHAIN_FILE")"} | sha256sum | cut -c1-12)
   prefix="$cache/$name-$version-$key"
   if [ ! -f "$prefix/.complete" ]; then
     src=$(deb_source "$package" "$version")
