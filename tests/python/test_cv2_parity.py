@@ -6,6 +6,8 @@ against the OpenCV the C++ library links; docs/cv2_parity.md says how cv2
 computes each of them. Deterministic: fixed seeds, no hypothesis.
 """
 
+import platform
+
 import cv2
 import numpy as np
 import pytest
@@ -178,6 +180,8 @@ def test_nearest_is_cv2s_with_ipp_but_where_ipp_rounds_a_tie(dtype):
     # that precision, and it rounds exact halves up where OpenCV rounds them to
     # even (measured on 44 random warps: 4.9e-5 of the pixels differ, at most
     # 9.0e-4 from a half; on tie-heavy warps 18% of the pixels).
+    if platform.machine() not in ("x86_64", "AMD64"):
+        pytest.skip(f"cv2 has IPP on x86-64 only, not on {platform.machine()}")
     ties, rotations = nearest_matrices()
     assert cv2.ipp.useIPP()
     for channels in (1, 3, 4, 6):
