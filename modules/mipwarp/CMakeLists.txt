@@ -8,8 +8,14 @@
 # so: every build then does the arithmetic its source states (the scalar
 # references' order), whichever instruction set compiles it. cv2's
 # INTER_NEAREST points are plain float arithmetic: a contracted multiply-add
-# (-march with FMA) would move its ties.
-set_source_files_properties(src/warp_kernels.cpp src/nearest_points.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# (-march with FMA) would move its ties. Every source, not the kernels alone:
+# aarch64's baseline has FMA, and GCC's default would fuse the footprints',
+# the pyramid's and the sources' arithmetic there, which x86-64's baseline
+# computes unfused (with it, 37% of the golden corpus's filtered cases differ
+# between the two SCALAR builds; without, 19%, cases that pass through
+# OpenCV's own arm64 arithmetic: docs/architecture.md, the no-change check).
+file(GLOB mipwarp_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/src/*.cpp)
+set_source_files_properties(${mipwarp_sources} PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 if(DEFINED OPENCV_INITIAL_PASS) # inside OpenCV's build (cmake/OpenCVModule.cmake runs this file twice)
   set(missing "")
