@@ -15,9 +15,14 @@ target_compile_options(mipwarp_golden PRIVATE -Wall -Wextra)
 # The no-change check in the test suite: every build this CPU runs against
 # the record, the builds it lacks said and skipped (the whole check on a CPU
 # without AVX2, whose OpenCV rounds some sums otherwise: golden.cpp).
+# aarch64 has a record of its own: its OpenCV rounds otherwise (golden.cpp).
 if(MIPWARP_BUILD_TESTS)
+  set(golden_record hashes.txt)
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+    set(golden_record hashes-aarch64.txt)
+  endif()
   add_test(NAME Golden.EveryBuildThisCpuRunsMatchesTheRecord
-    COMMAND mipwarp_golden --check ${CMAKE_CURRENT_SOURCE_DIR}/golden/hashes.txt)
+    COMMAND mipwarp_golden --check ${CMAKE_CURRENT_SOURCE_DIR}/golden/${golden_record})
   set_tests_properties(Golden.EveryBuildThisCpuRunsMatchesTheRecord PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 endif()
 

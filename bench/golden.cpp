@@ -430,10 +430,21 @@ std::vector<std::string> pathsOf(const std::string& name, const GoldenRecord& re
     return paths;
 }
 
-//! The hashes hold on CPUs with AVX2, where OpenCV's own kernels (the
-//! pyramid's cv::resize, the sources' conversions) take their AVX2 code:
-//! without it (OPENCV_CPU_DISABLE=AVX2 shows) some float sums round otherwise.
+//! The hashes hold where OpenCV's own kernels (the pyramid's cv::resize, the
+//! sources' conversions) round as they did for the record. On x86-64, CPUs
+//! with AVX2, whose AVX2 code they take: without it (OPENCV_CPU_DISABLE=AVX2
+//! shows) some float sums round otherwise. On aarch64, every CPU: Debian's
+//! arm64 OpenCV has NEON as its baseline and dispatches nothing, but rounds
+//! otherwise than x86-64's, so aarch64 has a record of its own
+//! (bench/golden/hashes-aarch64.txt, recorded under qemu, which computes
+//! ARM floating point as the architecture defines it).
+#if defined(__aarch64__)
+constexpr int kRecordedOn = CV_CPU_NEON;
+constexpr const char* kRecordedOnName = "NEON";
+#else
 constexpr int kRecordedOn = CV_CPU_AVX2;
+constexpr const char* kRecordedOnName = "AVX2";
+#endif
 constexpr int kSkipped = 77; //!< the exit status that ctest reads as a skipped test (bench/CMakeLists.txt)
 
 int list(const Corpus& corpus) {
@@ -445,7 +456,8 @@ int list(const Corpus& corpus) {
 
 int write(const Corpus& corpus, const std::string& file) {
     if (!cv::checkHardwareSupport(kRecordedOn)) {
-        std::fprintf(stderr, "mipwarp_golden: record on a CPU with AVX2 (OpenCV's own kernels round otherwise)\n");
+        std::fprintf(stderr, "mipwarp_golden: record on a CPU with %s (OpenCV's own kernels round otherwise)\n",
+                     kRecordedOnName);
         return 2;
     }
     GoldenRecord record = GoldenRecord::read(file);
@@ -462,7 +474,8 @@ int write(const Corpus& corpus, const std::string& file) {
 
 int check(const Corpus& corpus, const std::string& file) {
     if (!cv::checkHardwareSupport(kRecordedOn)) {
-        std::printf("skipped: the record holds the hashes of CPUs with AVX2, whose OpenCV kernels round otherwise\n");
+        std::printf("skipped: the record holds the hashes of CPUs with %s, whose OpenCV kernels round otherwise\n",
+                    kRecordedOnName);
         return kSkipped;
     }
     const GoldenRecord record = GoldenRecord::read(file);
