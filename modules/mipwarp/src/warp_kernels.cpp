@@ -11,7 +11,9 @@
 // aarch64 SCALAR and NEON. Every attainable target, the compiler's baseline
 // included: SCALAR is the reference build on aarch64 too, where Highway's
 // default would compile NEON (the baseline) alone. The SVE targets stay off:
-// OpenCV 4.6 has no CV_CPU_* feature for SVE to check (kTargetChecks below).
+// OpenCV 4.6 has no CV_CPU_* feature for SVE to check (kTargetChecks below),
+// and SVE's vectors are sizeless, which the kernels' structs and arrays of
+// vectors cannot hold (GCC 12: "member variables cannot have SVE type").
 #ifndef HWY_DISABLED_TARGETS
 #define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_AVX3_DL | HWY_SVE | HWY_SVE2 | HWY_SVE_256 | HWY_SVE2_128)
 #endif
