@@ -11,9 +11,9 @@
 # (-march with FMA) would move its ties. Every source, not the kernels alone:
 # aarch64's baseline has FMA, and GCC's default would fuse the footprints',
 # the pyramid's and the sources' arithmetic there, which x86-64's baseline
-# computes unfused (with it, 37% of the golden corpus's filtered cases differ
-# between the two SCALAR builds; without, 19%, cases that pass through
-# OpenCV's own arm64 arithmetic: docs/architecture.md, the no-change check).
+# computes unfused: the aarch64 SCALAR build gives x86-64's hashes on 6167
+# of the golden corpus's 9737 filtered cases with it, 7020 without (the rest
+# pass through OpenCV's own arm64 arithmetic: docs/architecture.md).
 file(GLOB mipwarp_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/src/*.cpp)
 set_source_files_properties(${mipwarp_sources} PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
