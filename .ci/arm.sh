@@ -17,7 +17,7 @@
 #      import beside cv2 in both orders, and the Python suite under emulation.
 # Instruction counts or times under emulation say nothing of ARM's speed.
 # Usage: .ci/arm.sh [--if-warm]   (--if-warm: the wheel only where its static
-# OpenCV for aarch64 is cached, since building it takes about 20 min here)
+# OpenCV for aarch64 is cached, since building it takes 17 min here)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -89,19 +89,7 @@ trap 'rm -rf "$work"' EXIT
 python3 -m pip install -q --disable-pip-version-check --no-deps --only-binary=:all: --platform manylinux2014_aarch64 \
   --python-version 3.11 --implementation cp --target "$work/site" "$wheel"
 export PYTHONPATH="$work/site"
-for order in "cv2, mipwarp" "mipwarp, cv2"; do
-  "$python" - "$order" <<'EOF'
-import sys
-exec(f"import {sys.argv[1]}")
-import platform
-import numpy as np
-img = np.arange(64 * 48 * 3, dtype=np.uint8).reshape(48, 64, 3)
-assert (mipwarp.warpPerspective(img, np.eye(3), (64, 48)) == cv2.warpPerspective(img, np.eye(3), (64, 48))).all()
-maps = open("/proc/self/maps").read()
-assert "libopencv" not in maps, "a system OpenCV was loaded"
-print(f"{platform.machine()}, import {sys.argv[1]}: cv2 {cv2.__version__}, mipwarp {mipwarp.__version__} from {mipwarp.__file__}")
-EOF
-done
+for order in "cv2, mipwarp" "mipwarp, cv2"; do "$python" "$root/.ci/import-beside-cv2.py" "$order"; done
 echo "== the Python suite under emulation"
 # Left out, each for its reason:
 #  the tools' tests: they need OpenImageIO's Python package (not installed
@@ -110,19 +98,21 @@ echo "== the Python suite under emulation"
 #  the tests that start the interpreter again (sys.executable, an aarch64
 #    program: "Exec format error" without binfmt);
 #  on aarch64 as such (they fail under emulation, left open as the C++ one
-#    above): mipwarp's own INTER_NEAREST in cv2.remap's and singular warps'
-#    cases is not cv2 5.1's aarch64 build to the bit, and the grid-elastic
+#    above): mipwarp's own INTER_NEAREST in some of cv2.remap's and singular
+#    warps' cases (1- and 2-channel 8U and 16U remaps, 8U and 32F singular
+#    warps) is not cv2 5.1's aarch64 build to the bit, and the grid-elastic
 #    test's own region (cv2.invert of a singular matrix) is one pixel there.
-t=$root/tests/python
+# (Node ids from the repository's root, pyproject.toml's pytest section.)
+t=tests/python
 deselect=(
-  --ignore="$t/test_tools.py" --ignore="$t/test_tools_batch.py" --ignore="$t/test_tools_cli.py"
-  --ignore="$t/test_tools_faults.py"
-  --deselect="$t/test_package.py::test_imports_beside_cv2" --deselect="$t/test_package.py::test_no_instance_leaks_at_exit"
-  --deselect="$t/test_mipmap_ownership.py::test_a_client_that_puts_mipwarp_in_cv2s_place_gets_cv2s_pixels"
+  --ignore="$root/$t/test_tools.py" --ignore="$root/$t/test_tools_batch.py" --ignore="$root/$t/test_tools_cli.py"
+  --ignore="$root/$t/test_tools_faults.py"
+  --deselect="$t/test_package.py::test_imports_beside_cv2" --deselect="$t/test_mipmap_ownership.py::test_no_instance_leaks_at_exit"
+  --deselect="$t/test_cv2_path.py::test_a_client_that_puts_mipwarp_in_cv2s_place_gets_cv2s_pixels"
   --deselect="$t/test_cv2_path.py::test_without_cv2_the_own_build_agrees_within_the_grid"
-  --deselect="$t/test_cv2_parity.py::test_nearest_remap_is_cv2s_to_the_bit"
-  --deselect="$t/test_cv2_parity.py::test_singular_matrix_is_warped_as_cv2_warps_it"
-  --deselect="$t/test_cv2_parity.py::test_grid_elastic_cell_matches_cv2_inside_its_quad"
 )
-(cd "$work" && "$python" -m pytest "$t" -q -rs -p no:cacheprovider "${deselect[@]}")
+for id in 1-uint8 1-uint16 2-uint8 2-uint16; do deselect+=(--deselect="$t/test_cv2_parity.py::test_nearest_remap_is_cv2s_to_the_bit[$id]"); done
+for id in uint8 float32; do deselect+=(--deselect="$t/test_cv2_parity.py::test_singular_matrix_is_warped_as_cv2_warps_it[$id]"); done
+deselect+=(--deselect="$t/test_cv2_parity.py::test_grid_elastic_cell_matches_cv2_inside_its_quad")
+(cd "$work" && "$python" -m pytest "$root/$t" -q -rs -p no:cacheprovider "${deselect[@]}")
 echo "aarch64 passed"

@@ -50,20 +50,7 @@ echo "== with opencv-python-headless and the extras"
 # hypothesis at the version of the default suite (.ci/install-deps.sh), whose examples the suite derives.
 "$py" -m pip install -q --disable-pip-version-check "$wheel[tools,dask,test]" \
   "hypothesis==$(python3 -c 'import hypothesis; print(hypothesis.__version__)')"
-for order in "cv2, mipwarp" "mipwarp, cv2"; do
-  "$py" - "$order" <<'EOF'
-import sys
-exec(f"import {sys.argv[1]}")
-import numpy as np
-img = np.arange(64 * 48 * 3, dtype=np.uint8).reshape(48, 64, 3)
-assert (mipwarp.warpPerspective(img, np.eye(3), (64, 48)) == cv2.warpPerspective(img, np.eye(3), (64, 48))).all()
-maps = open("/proc/self/maps").read()
-system = sorted({line.split()[-1] for line in maps.splitlines() if "/usr/lib/x86_64-linux-gnu/libopencv" in line})
-assert not system, f"system OpenCV loaded: {system}"
-print(f"import {sys.argv[1]}: cv2 {cv2.__version__} from {cv2.__file__}, mipwarp {mipwarp.__version__} from "
-      f"{mipwarp.__file__}; no system OpenCV in /proc/self/maps")
-EOF
-done
+for order in "cv2, mipwarp" "mipwarp, cv2"; do "$py" "$root/.ci/import-beside-cv2.py" "$order"; done
 "$work/venv/bin/mipwarp-rectify" --version
 
 echo "== the Python test suite"
