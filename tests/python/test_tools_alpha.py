@@ -14,6 +14,17 @@ from mipwarp.tools import _common, batch, plane, rectify
 #: The C++ twin, where the build tree of tests/run_all.sh holds it.
 CPP_RECTIFY = os.path.join(os.path.dirname(__file__), "..", "..", "build", "samples", "mipwarp_rectify")
 
+
+def cpp_twin_runs():
+    """Whether the C++ twin is built and starts here: .ci/wheel-test.sh runs
+    this suite where Debian's OpenCV, which the build links, is hidden."""
+    if not os.access(CPP_RECTIFY, os.X_OK):
+        return False
+    try:
+        return subprocess.run([CPP_RECTIFY, "--help"], capture_output=True, timeout=120).returncode == 0
+    except (OSError, subprocess.TimeoutExpired):
+        return False
+
 MIPWARP_FILTERS = ["gaussian", "trilinear", "ewa"]
 
 
@@ -149,7 +160,7 @@ def test_the_plane_labels_are_opaque_on_a_grey_and_alpha_texture(tmp_path):
     assert got.shape == (100, 640, 2) and (got[..., 1] == 255).all()
 
 
-@pytest.mark.skipif(not os.access(CPP_RECTIFY, os.X_OK), reason="the C++ tools are not built in build/")
+@pytest.mark.skipif(not cpp_twin_runs(), reason="the C++ tools are not built in build/, or do not start here")
 @pytest.mark.parametrize("dtype, fmt", [(np.uint8, "uint8"), (np.uint16, "uint16")])
 @pytest.mark.parametrize("filter", MIPWARP_FILTERS)
 def test_the_twins_write_the_same_pixels_for_an_image_with_alpha(tmp_path, dtype, fmt, filter):
