@@ -78,8 +78,10 @@ public:
                                    ? Range(std::max(interpolated.x, near.xs.start),
                                            std::min(interpolated.x + interpolated.width, near.xs.end))
                                    : Range(0, 0);
+            // (Where the region and the pixels near the source do not meet,
+            // kept is reversed: none.)
             const Range magnified =
-                kept.empty() ? Range(near.xs.start, near.xs.start) : footprints_.atMostOneTexel(y, kept);
+                kept.size() <= 0 ? Range(near.xs.start, near.xs.start) : footprints_.atMostOneTexel(y, kept);
             shadeRow(y, Range(near.xs.start, magnified.start), kept, quads.data(), status.data(), filtered, out);
             shadeRow(y, Range(magnified.end, near.xs.end), kept, quads.data(), status.data(), filtered, out);
         }
@@ -111,7 +113,7 @@ private:
     //! `kept`: the pixels of the row that hold OpenCV's interpolation, left
     //! as they are where their footprints hold at most a texel.
     void shadePixels(int y, Range xs, Range kept, Quad_<R>* quads, uchar* status, Filtered& filtered, T* out) const {
-        if (xs.empty()) return;
+        if (xs.size() <= 0) return;
         // The footprints of the row's projective run from the matrix, where
         // the filter takes them so; the others from the source.
         const ProjectiveRun run =
