@@ -130,11 +130,11 @@ public:
         FilterHooks<T, CN>::filterRun(quads, status, n, values, plains, done);
     }
     //! FilterHooks::takesMatrix: 8-bit images on a build of more than one lane.
-    bool takesMatrix() const { return kLanesOf8Bits && HWY_TARGET != HWY_SCALAR; }
+    bool takesMatrix() const { return kLanesOf8Bits && kMatrixInLanes; }
     //! FilterHooks::filterMatrixRun, the footprints from the matrix in the lanes (LaneQuads).
     void filterMatrixRun(const glm::dmat3& toSource, int y, Range xs, Quad_<R>* quads, uchar* status, WT* values,
                          WT* plains, uchar* done) const {
-        if constexpr (kLanesOf8Bits)
+        if constexpr (kLanesOf8Bits && kMatrixInLanes)
             return filterMatrixRunInLanes(tex_, linear_, toSource, y, xs, quads, status, values, plains, done, group());
         FilterHooks<T, CN>::filterMatrixRun(toSource, y, xs, quads, status, values, plains, done);
     }

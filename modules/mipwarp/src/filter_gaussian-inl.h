@@ -74,11 +74,11 @@ public:
     }
     //! FilterHooks::takesMatrix: where filterRun takes pixels together, on a
     //! build of more than one lane.
-    bool takesMatrix() const { return kLanesOf8Bits && !paperLod_ && HWY_TARGET != HWY_SCALAR; }
+    bool takesMatrix() const { return kLanesOf8Bits && kMatrixInLanes && !paperLod_; }
     //! FilterHooks::filterMatrixRun, the footprints from the matrix in the lanes (LaneQuads).
     void filterMatrixRun(const glm::dmat3& toSource, int y, Range xs, Quad_<R>* quads, uchar* status, WT* values,
                          WT* plains, uchar* done) const {
-        if constexpr (kLanesOf8Bits)
+        if constexpr (kLanesOf8Bits && kMatrixInLanes)
             return filterMatrixRunInLanes(tex_, linear_, toSource, y, xs, quads, status, values, plains, done, group());
         FilterHooks<T, CN>::filterMatrixRun(toSource, y, xs, quads, status, values, plains, done);
     }

@@ -31,6 +31,10 @@
 
 MIPWARP_SIMD_BEGIN
 
+//! Whether a row's projective run is projected in the lanes (LaneQuads from
+//! the matrix, two halves of doubles): on every build of more than one lane.
+constexpr bool kMatrixInLanes = HWY_TARGET != HWY_SCALAR;
+
 //! What a lane's pixel got (FilterHooks::filterRun's done[x]).
 enum LaneResult : uchar {
     LANE_FILTERED = 1,     //!< values: the footprint filter's
@@ -274,12 +278,11 @@ HWY_INLINE int oneLevel(LaneVI lambda, int top, hn::Mask<LaneD>& take) {
 struct LaneWindow {
     LaneVI u0, u1, v0, v1;
     int width, height;
-    hn::Mask<LaneD> take;
     LaneVI columnAt[kLaneWindow];
     LaneV columnIn[kLaneWindow];
 
     //! `take` has a lane, and every window it takes is at most kLaneWindow square.
-    LaneWindow(hn::Mask<LaneD> taken, LaneVI i0, LaneVI i1, LaneVI j0, LaneVI j1, int channels) : take(taken) {
+    LaneWindow(hn::Mask<LaneD> take, LaneVI i0, LaneVI i1, LaneVI j0, LaneVI j1, int channels) {
         const LaneD d;
         const LaneDI di;
         int32_t bounds[4][kLanes];
@@ -457,12 +460,12 @@ void filterRunInLanes(const Texture<uchar, CN>& tex, bool linear, const Quad* qu
     }
 }
 
+#if HWY_TARGET != HWY_SCALAR
 //! FilterHooks::filterMatrixRun likewise, the footprints from the matrix
 //! (LaneQuads), and their quads stored for the pixels the driver still shades.
 template <int CN, class Group>
 void filterMatrixRunInLanes(const Texture<uchar, CN>& tex, bool linear, const glm::dmat3& toSource, int y, Range xs,
                             Quad* quads, uchar* status, float* values, float* plains, uchar* done, Group&& group) {
-#if HWY_TARGET != HWY_SCALAR
     std::fill(status + xs.start, status + xs.end, uchar(FOOTPRINT_FILTER));
     std::fill(done + xs.start, done + xs.end, uchar(0));
     for (int x = xs.start; x < xs.end; x += kLanes) {
@@ -473,12 +476,8 @@ void filterMatrixRunInLanes(const Texture<uchar, CN>& tex, bool linear, const gl
         group(lanes, interpolated, m, values + x * CN, done + x);
         lanes.store(done + x, m, quads + x);
     }
-#else
-    (void)tex, (void)linear, (void)toSource, (void)y, (void)xs, (void)quads, (void)status, (void)values,
-        (void)plains, (void)done, (void)group;
-    CV_Error(Error::StsInternal, "no matrix runs in lanes on SCALAR (takesMatrix)");
-#endif
 }
+#endif
 
 MIPWARP_SIMD_END
 

@@ -118,7 +118,7 @@ private:
         // the filter takes them so; the others from the source.
         const ProjectiveRun run =
             filter_.takesMatrix() ? footprints_.projectiveRun(y, xs) : ProjectiveRun{Range(xs.end, xs.end), {}, false};
-        const Range from(run.xs.empty() ? xs.end : run.xs.start, run.xs.empty() ? xs.end : run.xs.end);
+        const Range from = run.xs.empty() ? Range(xs.end, xs.end) : run.xs;
         for (const Range part : {Range(xs.start, from.start), Range(from.end, xs.end)}) {
             if (part.empty()) continue;
             footprints_.row(y, part, quads, status);
