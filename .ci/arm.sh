@@ -92,7 +92,7 @@ export PYTHONPATH="$work/site"
 for order in "cv2, mipwarp" "mipwarp, cv2"; do "$python" "$root/.ci/import-beside-cv2.py" "$order"; done
 echo "== the Python suite under emulation"
 # Left out, each for its reason:
-#  the tools' tests: they need OpenImageIO's Python package (not installed
+#  the tools' tests (test_tools*.py, every one): they need OpenImageIO's Python package (not installed
 #    here) and run the tools as programs, which qemu-aarch64 without binfmt
 #    cannot start;
 #  the tests that start the interpreter again (sys.executable, an aarch64
@@ -105,8 +105,7 @@ echo "== the Python suite under emulation"
 # (Node ids from the repository's root, pyproject.toml's pytest section.)
 t=tests/python
 deselect=(
-  --ignore="$root/$t/test_tools.py" --ignore="$root/$t/test_tools_batch.py" --ignore="$root/$t/test_tools_cli.py"
-  --ignore="$root/$t/test_tools_faults.py"
+  --ignore-glob="$root/$t/test_tools*.py"
   --deselect="$t/test_package.py::test_imports_beside_cv2" --deselect="$t/test_mipmap_ownership.py::test_no_instance_leaks_at_exit"
   --deselect="$t/test_cv2_path.py::test_a_client_that_puts_mipwarp_in_cv2s_place_gets_cv2s_pixels"
   --deselect="$t/test_cv2_path.py::test_without_cv2_the_own_build_agrees_within_the_grid"
