@@ -94,23 +94,22 @@ TEST(OpenCVInterpolation, ReturnsOpenCVWarpOnlyWhereNothingIsFiltered) {
     EXPECT_FALSE(says(CV_8UC1, far, cv::INTER_LINEAR, cv::BORDER_WRAP));
 }
 
-TEST(OpenCVInterpolation, PartlyMagnifyingHomographyIsOpenCVsWhereMagnifiedAndFilteredElsewhere) {
-    // The destination's top row takes the source's 96 columns, its bottom
-    // row 25: footprints from 7.4 texels down to 0.13.
-    const cv::Size srcSize(96, 96), dsize(80, 60);
-    const std::vector<cv::Point2f> srcQuad = {{0, 0}, {95, 0}, {60, 95}, {35, 95}};
-    const std::vector<cv::Point2f> dstQuad = {{0, 0}, {79, 0}, {79, 59}, {0, 59}};
-    const cv::Matx33d toSource(cv::getPerspectiveTransform(dstQuad, srcQuad));
-    const cv::Mat src = randomImage(srcSize, CV_8UC3, 3);
+namespace {
+
+//! Warps 8-bit `src` by destination-to-source `toSource` with every flag:
+//! the magnified pixels must be OpenCV's to the bit, the minified ones the
+//! filter's (the float path's, which has no OpenCV part, within a grey level).
+//! Counts the pixels checked of each kind.
+void expectOpenCVsWhereMagnifiedAndFilteredElsewhere(const cv::Mat& src, const cv::Matx33d& toSource, cv::Size dsize,
+                                                     int border, int& magnified, int& filtered) {
     cv::Mat srcFloat;
     src.convertTo(srcFloat, CV_32F);
-    int magnified = 0, filtered = 0;
     for (const int flags : kFlags) {
         cv::Mat ours, theirs, floatPath;
         const int inverse = flags | cv::WARP_INVERSE_MAP;
-        mw::warpPerspective(src, ours, toSource, dsize, inverse, cv::BORDER_REFLECT_101);
-        cv::warpPerspective(src, theirs, toSource, dsize, inverse, cv::BORDER_REFLECT_101);
-        mw::warpPerspective(srcFloat, floatPath, toSource, dsize, inverse, cv::BORDER_REFLECT_101); // no OpenCV part
+        mw::warpPerspective(src, ours, toSource, dsize, inverse, border);
+        cv::warpPerspective(src, theirs, toSource, dsize, inverse, border);
+        mw::warpPerspective(srcFloat, floatPath, toSource, dsize, inverse, border);
         floatPath.convertTo(floatPath, CV_8U);
         for (int y = 0; y < dsize.height; ++y)
             for (int x = 0; x < dsize.width; ++x) {
@@ -122,12 +121,44 @@ TEST(OpenCVInterpolation, PartlyMagnifyingHomographyIsOpenCVsWhereMagnifiedAndFi
                 } else if (area > 1.001) {
                     ++filtered;
                     ASSERT_LE(cv::norm(cv::Vec3d(o) - cv::Vec3d(floatPath.at<cv::Vec3b>(y, x)), cv::NORM_INF), 1)
-                        << "filtered pixel " << x << "," << y;
+                        << "filtered pixel " << x << "," << y << " flags " << flags;
                 }
             }
     }
+}
+
+} // namespace
+
+TEST(OpenCVInterpolation, PartlyMagnifyingHomographyIsOpenCVsWhereMagnifiedAndFilteredElsewhere) {
+    // The destination's top row takes the source's 96 columns, its bottom
+    // row 25: footprints from 7.4 texels down to 0.13.
+    const cv::Size srcSize(96, 96), dsize(80, 60);
+    const std::vector<cv::Point2f> srcQuad = {{0, 0}, {95, 0}, {60, 95}, {35, 95}};
+    const std::vector<cv::Point2f> dstQuad = {{0, 0}, {79, 0}, {79, 59}, {0, 59}};
+    const cv::Matx33d toSource(cv::getPerspectiveTransform(dstQuad, srcQuad));
+    int magnified = 0, filtered = 0;
+    expectOpenCVsWhereMagnifiedAndFilteredElsewhere(randomImage(srcSize, CV_8UC3, 3), toSource, dsize,
+                                                    cv::BORDER_REFLECT_101, magnified, filtered);
     EXPECT_EQ(magnified, 3 * 3200);
     EXPECT_EQ(filtered, 3 * 1600);
+}
+
+TEST(OpenCVInterpolation, MinifiedCornerAmongMagnifiedRowsIsFiltered) {
+    // A cell of albumentations' GridElasticDeform: the top-left corner shrinks
+    // the source 1.4x, the rest magnifies. The rows' magnified runs span the
+    // whole destination between them, though the corner's pixels are not
+    // among them: the call is not OpenCV's whole (it was, and the uint8 image
+    // came out aliased where float32 was filtered).
+    const cv::Size size(99, 101);
+    const cv::Matx33d toDestination(0.7307692307692308, 0, 0, 0, 0.6538461538461539, 0, -0.02692307692307692,
+                                    -0.03461538461538462, 1);
+    const cv::Matx33d toSource = toDestination.inv();
+    EXPECT_FALSE(mw::returnsOpenCVWarp(size, CV_8UC3, cv::Mat(toDestination), size, cv::INTER_LINEAR));
+    int magnified = 0, filtered = 0;
+    expectOpenCVsWhereMagnifiedAndFilteredElsewhere(randomImage(size, CV_8UC3, 4), toSource, size,
+                                                    cv::BORDER_CONSTANT, magnified, filtered);
+    EXPECT_EQ(filtered, 3 * 27) << magnified; // the corner's 27 pixels, for each flag
+    EXPECT_GT(magnified, 3 * 9000);
 }
 
 TEST(OpenCVInterpolation, WholeCallLeavesADestinationThatSharesTheSource) {

@@ -52,23 +52,31 @@ OpenCVInterpolation::OpenCVInterpolation(const Matx33d& toSource, bool affine, c
                                          Size dsize, Size srcSize, int type, int interpolation, int borderMode,
                                          const Scalar& borderValue, int filter)
     : toSource_(toSource), affine_(affine), dsize_(dsize), interpolation_(interpolation), borderMode_(borderMode),
-      borderValue_(borderValue), region_(regionOf(areas, type, interpolation, filter, srcSize)) {}
+      borderValue_(borderValue) {
+    const Part part = partOf(areas, type, interpolation, filter, srcSize);
+    region_ = part.region;
+    whole_ = part.whole;
+}
 
-Rect OpenCVInterpolation::regionOf(const FootprintAreas& areas, int type, int interpolation, int filter,
-                                   Size srcSize) const {
-    const Rect all(Point(), dsize_), none;
+OpenCVInterpolation::Part OpenCVInterpolation::partOf(const FootprintAreas& areas, int type, int interpolation,
+                                                      int filter, Size srcSize) const {
+    const Rect all(Point(), dsize_);
+    const Part none{Rect(), false}, whole{all, true};
     if (!openCVMatches(type, interpolation, borderMode_) || !openCVReaches(toSource_, dsize_, srcSize, borderMode_))
         return none;
-    if (filter == FILTER_TRILINEAR) return affine_ && trilinearMagnifies(toSource_) ? all : none;
-    if (areas.allAtMostOneTexel(all)) return all;
+    if (filter == FILTER_TRILINEAR) return affine_ && trilinearMagnifies(toSource_) ? whole : none;
+    if (areas.allAtMostOneTexel(all)) return whole;
     // Part of the destination: the filter renders groups of channels apart.
     if (affine_ || CV_MAT_CN(type) > 4) return none;
+    // The rows' runs of pixels that may be magnified, bounded by a rectangle
+    // (which may be all of the destination): the filter still shades the
+    // pixels in it whose footprints hold more than a texel.
     Rect region;
     for (int y = 0; y < dsize_.height; ++y) {
         const Range run = areas.mayHoldAtMostOneTexel(y, Range(0, dsize_.width));
         if (!run.empty()) region |= Rect(run.start, y, run.size(), 1);
     }
-    return !region.empty() && areas.inFront(region) ? region : none;
+    return !region.empty() && areas.inFront(region) ? Part{region, false} : none;
 }
 
 void OpenCVInterpolation::render(const Mat& src, Mat& dst) const {

@@ -20,14 +20,21 @@ public:
                         int type, int interpolation, int borderMode, const Scalar& borderValue, int filter);
 
     //! Every pixel of the destination is OpenCV's: the call needs no pyramid.
-    bool whole() const { return !region_.empty() && region_.size() == dsize_; }
+    //! (Not the same as a region of the destination's size: a region bounds
+    //! rows of magnified pixels, and may hold minified ones between them.)
+    bool whole() const { return whole_; }
     //! The destination's pixels that render() fills; empty for none.
     const Rect& region() const { return region_; }
     //! OpenCV's warp of `src` (level 0) into region() of `dst`.
     void render(const Mat& src, Mat& dst) const;
 
 private:
-    Rect regionOf(const FootprintAreas& areas, int type, int interpolation, int filter, Size srcSize) const;
+    //! The destination's pixels OpenCV's warp takes, and whether those are all of them.
+    struct Part {
+        Rect region;
+        bool whole;
+    };
+    Part partOf(const FootprintAreas& areas, int type, int interpolation, int filter, Size srcSize) const;
 
     Matx33d toSource_;
     bool affine_;
@@ -35,6 +42,7 @@ private:
     int interpolation_, borderMode_;
     Scalar borderValue_;
     Rect region_;
+    bool whole_ = false;
 };
 
 } // namespace mipwarp
