@@ -40,7 +40,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 echo "== the aarch64 build"
-cmake -S . -B "$build" -G Ninja --toolchain cmake/aarch64-linux-gnu.cmake -DCMAKE_BUILD_TYPE=Release \
+cmake -S . -B "$build" -G Ninja --toolchain "$PWD/cmake/aarch64-linux-gnu.cmake" -DCMAKE_BUILD_TYPE=Release \
   -DMIPWARP_BUILD_TESTS=ON -DMIPWARP_BUILD_SAMPLES=OFF -DMIPWARP_BUILD_BENCH=ON >/dev/null
 cmake --build "$build" -j"$jobs"
 # Highway compiles its NEON target with +crypto; the kernels must not use it.
