@@ -175,3 +175,58 @@ TEST(OpenCVInterpolation, WholeCallLeavesADestinationThatSharesTheSource) {
     mw::warpPerspective(big.rowRange(0, 30), overlapping, turn, src.size());
     EXPECT_EQ(maxDiff(overlapping, expected), 0);
 }
+
+namespace {
+
+//! A caller's OpenCV warp that writes 77 everywhere and counts its calls.
+int callsOfTheCallersWarp = 0;
+bool fillWith77(const cv::Mat& src, cv::Mat& dst, const cv::Matx33d&, bool, int flags, int, const cv::Scalar&) {
+    ++callsOfTheCallersWarp;
+    EXPECT_TRUE(flags & cv::WARP_INVERSE_MAP);
+    EXPECT_EQ(dst.type(), src.type());
+    dst.setTo(77);
+    return true;
+}
+bool declines(const cv::Mat&, cv::Mat&, const cv::Matx33d&, bool, int, int, const cv::Scalar&) {
+    ++callsOfTheCallersWarp;
+    return false;
+}
+
+} // namespace
+
+TEST(OpenCVInterpolation, CallersWarpRendersOpenCVsPartAndMayDecline) {
+    // The ground plane of the test above: its magnified pixels are the
+    // caller's warp's, the minified ones the filter's.
+    const cv::Size srcSize(96, 96), dsize(80, 60);
+    const std::vector<cv::Point2f> srcQuad = {{0, 0}, {95, 0}, {60, 95}, {35, 95}};
+    const std::vector<cv::Point2f> dstQuad = {{0, 0}, {79, 0}, {79, 59}, {0, 59}};
+    const cv::Matx33d toSource(cv::getPerspectiveTransform(dstQuad, srcQuad));
+    const cv::Mat src = randomImage(srcSize, CV_8UC1, 9);
+    const int flags = cv::INTER_LINEAR | cv::WARP_INVERSE_MAP;
+    cv::Mat linked, caller, declined;
+    mw::warpPerspective(src, linked, toSource, dsize, flags);
+    mw::setOpenCVWarp(fillWith77);
+    mw::warpPerspective(src, caller, toSource, dsize, flags);
+    mw::setOpenCVWarp(declines);
+    mw::warpPerspective(src, declined, toSource, dsize, flags);
+    mw::setOpenCVWarp(nullptr);
+    EXPECT_EQ(callsOfTheCallersWarp, 2);
+    EXPECT_EQ(maxDiff(declined, linked), 0);
+    int magnified = 0;
+    for (int y = 0; y < dsize.height; ++y)
+        for (int x = 0; x < dsize.width; ++x) {
+            const double area = footprintArea(toSource, x, y);
+            if (area <= 0.999) {
+                ++magnified;
+                ASSERT_EQ(caller.at<uchar>(y, x), 77) << x << "," << y;
+            }
+            if (area > 1.001) ASSERT_EQ(caller.at<uchar>(y, x), linked.at<uchar>(y, x)) << x << "," << y;
+        }
+    EXPECT_EQ(magnified, 3200);
+    // A whole call too.
+    cv::Mat turnedByCaller;
+    mw::setOpenCVWarp(fillWith77);
+    mw::warpPerspective(src, turnedByCaller, turned(srcSize, 30, 1.0), srcSize);
+    mw::setOpenCVWarp(nullptr);
+    EXPECT_EQ(cv::countNonZero(turnedByCaller != 77), 0);
+}

@@ -514,6 +514,34 @@ nb::object warpByCv2(nb::handle src, const Matrix &matrix, cv::Size dsize, nb::h
     }
 }
 
+//! cv2's own warp for the pixels a partly minified call leaves to OpenCV
+//! (mw::setOpenCVWarp: the rectangle of magnified pixels of a homography that
+//! shrinks elsewhere), so that they are cv2's pixels as in a whole call, not
+//! those of the OpenCV build linked here (OpenCV 4.6 rounds every point to
+//! 1/32 texel where cv2 5.1's 8-bit kernels interpolate at the float point).
+//! Called inside the warp, which runs without the GIL; false (the linked
+//! OpenCV warps) where cv2 is not there or raises.
+bool warpRegionByCv2(const cv::Mat &src, cv::Mat &dst, const cv::Matx33d &M, bool affine, int flags,
+                     int borderMode, const cv::Scalar &borderValue) {
+    PyObject *function = affine ? cv2Warps().affine : cv2Warps().perspective;
+    if (!function) return false;
+    nb::gil_scoped_acquire acquire;
+    try {
+        // A view of the source for the call's length (no owner: not copied).
+        const nb::object from = toArray<nb::ro>(src, src.channels() > 1, nb::handle());
+        const nb::object matrix = ownedArray(cv::Mat(M).rowRange(0, affine ? 2 : 3).clone());
+        const nb::object warped = nb::borrow(function)(
+            from, matrix, nb::make_tuple(dst.cols, dst.rows), nb::none(), flags, borderMode,
+            nb::make_tuple(borderValue[0], borderValue[1], borderValue[2], borderValue[3]));
+        const Image image = readImage(warped, "cv2's warp");
+        if (image.mat.size() != dst.size() || image.mat.type() != dst.type()) return false;
+        image.mat.copyTo(dst);
+        return true;
+    } catch (const std::exception &) { // cv2 raised, or returned what is not a warp of dst's kind
+        return false;
+    }
+}
+
 template <Transform transform>
 nb::object warp(nb::handle src, nb::handle M, nb::handle dsizeArg, nb::handle dst, nb::handle flagsArg,
                 nb::handle borderModeArg, nb::handle borderValueArg, const nb::kwargs &kwargs) {
@@ -718,6 +746,7 @@ std::string pythonMessage(const std::string &err) {
 NB_MODULE(_mipwarp, m) {
     m.doc() = "The compiled core of mipwarp; import mipwarp instead.";
     cv2Warps() = Cv2Warps::load(); // before any client can put mipwarp's warps in cv2's place
+    if (cv2Warps().perspective && cv2Warps().affine) mw::setOpenCVWarp(warpRegionByCv2);
 
     // Type problems are caught above, before the core runs; what the core
     // rejects is a value (flags, border, M not finite, an option out of range),

@@ -1,8 +1,10 @@
 """Where no footprint is filtered (INTER_NEAREST, or every footprint at most a
 texel in the types whose interpolation OpenCV computes as mipwarp promises)
 the Python call is the caller's cv2 call itself: cv2's pixels to the bit, its
-IPP kernels included, and its dst rules. MIPWARP_CV2=0 keeps mipwarp's own
-build of the warp, which agrees with cv2 within its 1/32-texel grid."""
+IPP kernels included, and its dst rules; and the magnified part of a call
+that shrinks elsewhere is cv2's warp of that part. MIPWARP_CV2=0 keeps
+mipwarp's own build of the warp, which agrees with cv2 within its 1/32-texel
+grid."""
 
 import os
 import subprocess
@@ -83,6 +85,30 @@ def test_without_cv2_the_own_build_agrees_within_the_grid():
     env = dict(os.environ, MIPWARP_CV2="0")
     result = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True)
     assert int(result.stdout) <= 1
+
+
+@pytest.mark.parametrize("flags", FLAGS[1:])
+def test_magnified_pixels_of_a_partly_shrinking_call_are_cv2s(flags):
+    # A ground plane: the destination's top row takes the source's 96 columns,
+    # its bottom row 25 (footprints from 7.4 texels down to 0.13). The
+    # magnified pixels are cv2's warp of their rectangle: cv2 5.1's float-point
+    # interpolation, where the linked OpenCV 4.6 rounds points to 1/32 texel
+    # (6 levels off cv2 on noise). The rectangle's own origin moves cv2's
+    # float arithmetic by an ulp, so a pixel may round the other way.
+    src = random_image((96, 96, 3), np.uint8, seed=8)
+    dsize = (80, 60)
+    src_quad = np.float32([[0, 0], [95, 0], [60, 95], [35, 95]])
+    dst_quad = np.float32([[0, 0], [79, 0], [79, 59], [0, 59]])
+    to_source = cv2.getPerspectiveTransform(dst_quad, src_quad)
+    flags |= cv2.WARP_INVERSE_MAP
+    ours = mipwarp.warpPerspective(src, to_source, dsize, flags=flags, borderMode=cv2.BORDER_REFLECT_101)
+    theirs = cv2.warpPerspective(src, to_source, dsize, flags=flags, borderMode=cv2.BORDER_REFLECT_101)
+    y, x = np.mgrid[0 : dsize[1], 0 : dsize[0]]
+    w = to_source[2, 0] * x + to_source[2, 1] * y + to_source[2, 2]
+    magnified = abs(np.linalg.det(to_source)) / w**3 < 0.99
+    assert magnified.sum() > 2000 and (~magnified).sum() > 1000
+    diff = np.abs(ours.astype(int) - theirs)[magnified]
+    assert diff.max() <= 1 and np.mean(diff == 0) > 0.99
 
 
 def test_a_client_that_puts_mipwarp_in_cv2s_place_gets_cv2s_pixels():

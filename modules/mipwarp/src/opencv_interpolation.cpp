@@ -46,7 +46,12 @@ bool trilinearMagnifies(const Matx33d& A) {
     return std::hypot(A(0, 0), A(1, 0)) <= kOne && std::hypot(A(0, 1), A(1, 1)) <= kOne;
 }
 
+//! The caller's OpenCV warp (setOpenCVWarp), or null for the linked OpenCV's.
+OpenCVWarpFunction callersWarp = nullptr;
+
 } // namespace
+
+void setOpenCVWarp(OpenCVWarpFunction warp) { callersWarp = warp; }
 
 OpenCVInterpolation::OpenCVInterpolation(const Matx33d& toSource, bool affine, const FootprintAreas& areas,
                                          Size dsize, Size srcSize, int type, int interpolation, int borderMode,
@@ -87,6 +92,7 @@ void OpenCVInterpolation::render(const Mat& src, Mat& dst) const {
     const Matx33d& M = region_.tl() == Point() ? toSource_ : shifted;
     Mat target = dst(region_);
     const int flags = interpolation_ | WARP_INVERSE_MAP;
+    if (callersWarp && callersWarp(src, target, M, affine_, flags, borderMode_, borderValue_)) return;
     if (affine_) cv::warpAffine(src, target, Mat(M).rowRange(0, 2), region_.size(), flags, borderMode_, borderValue_);
     else cv::warpPerspective(src, target, Mat(M), region_.size(), flags, borderMode_, borderValue_);
 }

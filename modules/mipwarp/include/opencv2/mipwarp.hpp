@@ -210,6 +210,24 @@ CV_EXPORTS bool returnsOpenCVWarp(Size srcSize, int srcType, InputArray M, Size 
                                   int borderMode = BORDER_CONSTANT, const WarpParams& params = WarpParams(),
                                   bool affine = false);
 
+/** @brief OpenCV's own warp as the caller takes it, for the pixels no footprint filter touches.
+
+Where every footprint of a call holds at most a texel (returnsOpenCVWarp), and
+in a homography's rectangle of magnified pixels otherwise, the warp's pixels
+are OpenCV's interpolation: cv::warpPerspective or cv::warpAffine of the
+OpenCV linked here, unless a function is set. A caller that holds another
+build of OpenCV (Python's package sets cv2's) makes them that build's pixels.
+The function warps `src` into `dst`, allocated (the region's size and the
+source's type, possibly a view into a larger image), with `M` mapping the
+destination to the source (`flags` hold WARP_INVERSE_MAP; `M`'s last row is
+(0, 0, 1) where `affine`), and returns false, `dst` untouched, to leave the
+warp to the linked OpenCV. Null restores the linked
+OpenCV. Set it before warps run: the setting is not synchronised with them.
+*/
+typedef bool (*OpenCVWarpFunction)(const Mat& src, Mat& dst, const Matx33d& M, bool affine, int flags,
+                                   int borderMode, const Scalar& borderValue);
+CV_EXPORTS void setOpenCVWarp(OpenCVWarpFunction warp);
+
 /** @brief Applies a generic geometrical transformation with footprint filtering.
 
 Same arguments and conventions as cv::remap, \f$dst(x, y) = src(map_x(x, y), map_y(x, y))\f$,
