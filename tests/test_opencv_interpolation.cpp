@@ -29,6 +29,16 @@ double footprintArea(const cv::Matx33d& H, int x, int y) {
     return 0.5 * std::abs(a.x * b.y - a.y * b.x);
 }
 
+//! A ground plane of a 96x96 source in an 80x60 destination (destination to
+//! source): the top row takes the source's 96 columns, the bottom row 25, so
+//! footprints run from 7.4 texels down to 0.13, a third of them minified.
+const cv::Size kPlaneSource(96, 96), kPlaneDestination(80, 60);
+cv::Matx33d groundPlane() {
+    const std::vector<cv::Point2f> srcQuad = {{0, 0}, {95, 0}, {60, 95}, {35, 95}};
+    const std::vector<cv::Point2f> dstQuad = {{0, 0}, {79, 0}, {79, 59}, {0, 59}};
+    return cv::Matx33d(cv::getPerspectiveTransform(dstQuad, srcQuad));
+}
+
 const int kFlags[] = {cv::INTER_LINEAR, cv::INTER_CUBIC, cv::INTER_LANCZOS4};
 const int kBorders[] = {cv::BORDER_CONSTANT, cv::BORDER_REPLICATE, cv::BORDER_REFLECT, cv::BORDER_REFLECT_101,
                         cv::BORDER_WRAP};
@@ -130,15 +140,9 @@ void expectOpenCVsWhereMagnifiedAndFilteredElsewhere(const cv::Mat& src, const c
 } // namespace
 
 TEST(OpenCVInterpolation, PartlyMagnifyingHomographyIsOpenCVsWhereMagnifiedAndFilteredElsewhere) {
-    // The destination's top row takes the source's 96 columns, its bottom
-    // row 25: footprints from 7.4 texels down to 0.13.
-    const cv::Size srcSize(96, 96), dsize(80, 60);
-    const std::vector<cv::Point2f> srcQuad = {{0, 0}, {95, 0}, {60, 95}, {35, 95}};
-    const std::vector<cv::Point2f> dstQuad = {{0, 0}, {79, 0}, {79, 59}, {0, 59}};
-    const cv::Matx33d toSource(cv::getPerspectiveTransform(dstQuad, srcQuad));
     int magnified = 0, filtered = 0;
-    expectOpenCVsWhereMagnifiedAndFilteredElsewhere(randomImage(srcSize, CV_8UC3, 3), toSource, dsize,
-                                                    cv::BORDER_REFLECT_101, magnified, filtered);
+    expectOpenCVsWhereMagnifiedAndFilteredElsewhere(randomImage(kPlaneSource, CV_8UC3, 3), groundPlane(),
+                                                    kPlaneDestination, cv::BORDER_REFLECT_101, magnified, filtered);
     EXPECT_EQ(magnified, 3 * 3200);
     EXPECT_EQ(filtered, 3 * 1600);
 }
@@ -195,12 +199,10 @@ bool declines(const cv::Mat&, cv::Mat&, const cv::Matx33d&, bool, int, int, cons
 } // namespace
 
 TEST(OpenCVInterpolation, CallersWarpRendersOpenCVsPartAndMayDecline) {
-    // The ground plane of the test above: its magnified pixels are the
-    // caller's warp's, the minified ones the filter's.
-    const cv::Size srcSize(96, 96), dsize(80, 60);
-    const std::vector<cv::Point2f> srcQuad = {{0, 0}, {95, 0}, {60, 95}, {35, 95}};
-    const std::vector<cv::Point2f> dstQuad = {{0, 0}, {79, 0}, {79, 59}, {0, 59}};
-    const cv::Matx33d toSource(cv::getPerspectiveTransform(dstQuad, srcQuad));
+    // On the ground plane the magnified pixels are the caller's warp's, the
+    // minified ones the filter's.
+    const cv::Size srcSize = kPlaneSource, dsize = kPlaneDestination;
+    const cv::Matx33d toSource = groundPlane();
     const cv::Mat src = randomImage(srcSize, CV_8UC1, 9);
     const int flags = cv::INTER_LINEAR | cv::WARP_INVERSE_MAP;
     cv::Mat linked, caller, declined;
