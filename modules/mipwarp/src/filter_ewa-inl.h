@@ -103,7 +103,7 @@ void ewaLanes(const Texture<uchar, CN>& tex, float maxTexels, float widening, co
 }
 
 template <typename T, int CN>
-class Filters<T, CN>::EwaFilter : public FilterHooks<T, CN> {
+class Filters<T, CN>::EwaFilter : public LaneHooks<T, CN, EwaFilter> {
 public:
     //! Magnified pixels are the flags' interpolation, as cv2's (WarpRows).
     static constexpr bool kHandover = true;
@@ -123,26 +123,12 @@ public:
     //! apply() through the per-texel row scan alone: the reference that the
     //! block kernel is tested against.
     void applyByRows(const Quad_<R>& q, WT* out) const { filter(q, false, out); }
-    //! FilterHooks::filterRun: 8-bit footprints kLanes at a time (ewaLanes),
-    //! and their bilinear hand-over.
-    void filterRun(const Quad_<R>* quads, const uchar* status, int n, WT* values, WT* plains, uchar* done) const {
-        if constexpr (kLanesOf8Bits) return filterRunInLanes(tex_, linear_, quads, status, n, values, plains, done, group());
-        FilterHooks<T, CN>::filterRun(quads, status, n, values, plains, done);
-    }
-    //! FilterHooks::takesMatrix: 8-bit images on a build of more than one lane.
-    bool takesMatrix() const { return kLanesOf8Bits && kMatrixInLanes; }
-    //! FilterHooks::filterMatrixRun, the footprints from the matrix in the lanes (LaneQuads).
-    void filterMatrixRun(const glm::dmat3& toSource, int y, Range xs, Quad_<R>* quads, uchar* status, WT* values,
-                         WT* plains, uchar* done) const {
-        if constexpr (kLanesOf8Bits && kMatrixInLanes)
-            return filterMatrixRunInLanes(tex_, linear_, toSource, y, xs, quads, status, values, plains, done, group());
-        FilterHooks<T, CN>::filterMatrixRun(toSource, y, xs, quads, status, values, plains, done);
-    }
 
 private:
-    static constexpr bool kLanesOf8Bits = std::is_same<T, uchar>::value;
-
-    //! ewaLanes of up to kLanes pixels, for filterRunInLanes.
+    friend class LaneHooks<T, CN, EwaFilter>;
+    //! LaneHooks: every 8-bit pixel goes to the lanes (ewaLanes).
+    static constexpr bool takesLanes() { return true; }
+    //! ewaLanes of up to kLanes pixels, for LaneHooks.
     auto group() const {
         return [this](const LaneQuads& lanes, const LanePlains<CN>& plains, int n, WT* values, uchar* done) {
             ewaLanes(tex_, maxTexels_, kWidening, lanes, plains, n, values, done);

@@ -47,7 +47,7 @@ inline void texelBounds(const Box_<R>& b, R reach, int& i0, int& i1, int& j0, in
 }
 
 template <typename T, int CN>
-class Filters<T, CN>::GaussianFilter : public FilterHooks<T, CN> {
+class Filters<T, CN>::GaussianFilter : public LaneHooks<T, CN, GaussianFilter> {
 public:
     //! Below a texel per pixel the driver hands over to interpolation, so that
     //! a 1:1 warp reproduces the source (the tent cover would blur it).
@@ -64,24 +64,6 @@ public:
     //! apply() through the general row scan alone: the reference that the
     //! block kernel is tested against.
     void applyByRows(const Quad_<R>& footprint, WT* out) const { filter(footprint, false, out); }
-    //! FilterHooks::filterRun: 8-bit footprints under LOD_AREA, kLanes at a
-    //! time (pixel_lanes-inl.h), and their bilinear hand-over.
-    void filterRun(const Quad_<R>* quads, const uchar* status, int n, WT* values, WT* plains, uchar* done) const {
-        if constexpr (kLanesOf8Bits) {
-            if (!paperLod_) return filterRunInLanes(tex_, linear_, quads, status, n, values, plains, done, group());
-        }
-        FilterHooks<T, CN>::filterRun(quads, status, n, values, plains, done);
-    }
-    //! FilterHooks::takesMatrix: where filterRun takes pixels together, on a
-    //! build of more than one lane.
-    bool takesMatrix() const { return kLanesOf8Bits && kMatrixInLanes && !paperLod_; }
-    //! FilterHooks::filterMatrixRun, the footprints from the matrix in the lanes (LaneQuads).
-    void filterMatrixRun(const glm::dmat3& toSource, int y, Range xs, Quad_<R>* quads, uchar* status, WT* values,
-                         WT* plains, uchar* done) const {
-        if constexpr (kLanesOf8Bits && kMatrixInLanes)
-            return filterMatrixRunInLanes(tex_, linear_, toSource, y, xs, quads, status, values, plains, done, group());
-        FilterHooks<T, CN>::filterMatrixRun(toSource, y, xs, quads, status, values, plains, done);
-    }
 
 private:
     void filter(const Quad_<R>& footprint, bool blocks, WT* out) const {
@@ -199,9 +181,10 @@ private:
     //! [i0, i1], which Texture::readable takes as the last one read.
     static int blockEnd(int i0, int i1) { return i0 + kBlockLanes * ((i1 - i0) / kBlockLanes + 1); }
 
-    static constexpr bool kLanesOf8Bits = std::is_same<T, uchar>::value;
-
-    //! filterLanes of up to kLanes pixels, for filterRunInLanes.
+    friend class LaneHooks<T, CN, GaussianFilter>;
+    //! LaneHooks: 8-bit pixels under LOD_AREA go to the lanes (filterLanes).
+    bool takesLanes() const { return !paperLod_; }
+    //! filterLanes of up to kLanes pixels, for LaneHooks.
     auto group() const {
         return [this](const LaneQuads& lanes, const LanePlains<CN>& plains, int n, WT* values, uchar* done) {
             const LaneLimits limits{texels_, maxSide_, budget_};

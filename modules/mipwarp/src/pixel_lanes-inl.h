@@ -17,6 +17,7 @@
 // The bilinear value is bilinear()'s to the bit, and the footprints from
 // the matrix HomographyFootprints::rows's.
 #include "edge_functions-inl.h"
+#include "filters-inl.h"
 #include "footprint_source.hpp"
 #include "level_of_detail-inl.h"
 
@@ -478,6 +479,39 @@ void filterMatrixRunInLanes(const Texture<uchar, CN>& tex, bool linear, const gl
     }
 }
 #endif
+
+//! The FilterHooks of a filter whose 8-bit pixels the lanes take (FILTER_GAUSSIAN,
+//! FILTER_EWA), said once: Filter (deriving from this, and a friend of it)
+//! offers takesLanes(), whether they do in this call, group(), its kernel of
+//! up to kLanes pixels, and its texture tex_ and hand-over flag linear_.
+template <typename T, int CN, class Filter>
+class LaneHooks : public FilterHooks<T, CN> {
+public:
+    //! FilterHooks::filterRun: kLanes footprints at a time, and their bilinear hand-over.
+    void filterRun(const Quad_<WorkType<T>>* quads, const uchar* status, int n, WorkType<T>* values, WorkType<T>* plains,
+                   uchar* done) const {
+        if constexpr (k8Bits) {
+            if (self().takesLanes())
+                return filterRunInLanes(self().tex_, self().linear_, quads, status, n, values, plains, done,
+                                        self().group());
+        }
+        FilterHooks<T, CN>::filterRun(quads, status, n, values, plains, done);
+    }
+    //! FilterHooks::takesMatrix: where filterRun takes the pixels, on a build of more than one lane.
+    bool takesMatrix() const { return k8Bits && kMatrixInLanes && self().takesLanes(); }
+    //! FilterHooks::filterMatrixRun, the footprints from the matrix in the lanes (LaneQuads).
+    void filterMatrixRun(const glm::dmat3& toSource, int y, Range xs, Quad_<WorkType<T>>* quads, uchar* status, WorkType<T>* values,
+                         WorkType<T>* plains, uchar* done) const {
+        if constexpr (k8Bits && kMatrixInLanes)
+            return filterMatrixRunInLanes(self().tex_, self().linear_, toSource, y, xs, quads, status, values, plains,
+                                          done, self().group());
+        FilterHooks<T, CN>::filterMatrixRun(toSource, y, xs, quads, status, values, plains, done);
+    }
+
+private:
+    static constexpr bool k8Bits = std::is_same<T, uchar>::value;
+    const Filter& self() const { return static_cast<const Filter&>(*this); }
+};
 
 MIPWARP_SIMD_END
 
