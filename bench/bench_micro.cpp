@@ -45,28 +45,22 @@ void warpWith(Method m, const Src& src, cv::Mat& dst, const cv::Matx33d& H, cv::
                         paramsOf(m));
 }
 
-//! The fixed cost of a call: one warp of workload (t), an 8x8 8UC3 source to 4x4.
-void BM_TinyCall(benchmark::State& state) {
+//! One warp of workload (t), an 8x8 8UC3 source to 4x4, from a `Source`
+//! made of the image: the image itself (the fixed cost of a call), or a Mipmap
+//! built beforehand (the call without the pyramid).
+template <class Source>
+void tinyCall(benchmark::State& state) {
     cv::setNumThreads(1);
     const Method m = (Method)state.range(0);
     const bench::Workload w = bench::workload('t', 0);
-    const cv::Mat tex = bench::makeTexture(w.texture, CV_8UC3);
+    const Source source(bench::makeTexture(w.texture, CV_8UC3));
     cv::Mat dst;
-    for (auto _ : state) warpWith(m, tex, dst, w.H[0], w.dst);
+    for (auto _ : state) warpWith(m, source, dst, w.H[0], w.dst);
     state.SetLabel(kMethodNames[m]);
 }
+void BM_TinyCall(benchmark::State& state) { tinyCall<cv::Mat>(state); }
 BENCHMARK(BM_TinyCall)->DenseRange(CV_LINEAR, MW_EWA);
-
-//! The same from a Mipmap built beforehand: the call without the pyramid.
-void BM_TinyCallPrebuilt(benchmark::State& state) {
-    cv::setNumThreads(1);
-    const Method m = (Method)state.range(0);
-    const bench::Workload w = bench::workload('t', 0);
-    const mw::Mipmap pyramid(bench::makeTexture(w.texture, CV_8UC3));
-    cv::Mat dst;
-    for (auto _ : state) warpWith(m, pyramid, dst, w.H[0], w.dst);
-    state.SetLabel(kMethodNames[m]);
-}
+void BM_TinyCallPrebuilt(benchmark::State& state) { tinyCall<mw::Mipmap>(state); }
 BENCHMARK(BM_TinyCallPrebuilt)->DenseRange(MW_GAUSS32, MW_EWA);
 
 //! The pyramid of an n x n 8UC3 image, down to 1x1.

@@ -350,6 +350,18 @@ def readme_table(headline, profile):
     return L
 
 
+def write_count_table(w, profile, counted, pixels, count_format, ratio_format):
+    """A table of the methods' instruction counts (`counted` heads the column),
+    per destination pixel of `pixels`, and as a ratio to cv2's INTER_LINEAR."""
+    w(f"| method | {counted} | per destination pixel | / INTER_LINEAR |")
+    w("|---|---|---|---|")
+    lin = next((ir for m, ir, _, _ in profile if m == "cv_linear"), None)
+    for m, ir, _, _ in profile:
+        w(f"| {m} | {ir:{count_format}} | {ir / pixels:.0f} | {ir / lin:{ratio_format}} |" if ir and lin
+          else f"| {m} | n/a | | |")
+    w("")
+
+
 def write_spending(w, top, heading, unit, per, spec):
     """A method's callgrind functions as a table: instructions per `unit` (the count over `per`), share, name."""
     w(heading)
@@ -652,12 +664,7 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
           f"the `{info.get('callgrind_kernels', 'baseline')}` path (the CPU it emulates has no AVX-512), so "
           "every instruction count on this page is of that path.")
         w("")
-        w("| method | instructions | per destination pixel | / INTER_LINEAR |")
-        w("|---|---|---|---|")
-        lin = next((ir for m, ir, _, _ in profile if m == "cv_linear"), None)
-        for m, ir, _, _ in profile:
-            w(f"| {m} | {ir:,} | {ir / (1920 * 1080):.0f} | {ir / lin:.1f} |" if ir and lin else f"| {m} | n/a | | |")
-        w("")
+        write_count_table(w, profile, "instructions", 1920 * 1080, ",", ".1f")
         for m, ir, _, top in profile:
             if m.startswith("mw") and ir:
                 write_spending(w, top, f"Where {m} spends its instructions (own instructions per function; inlined "
@@ -671,12 +678,7 @@ def write_report(args, info, headline, matrix, pyramid, memory, python_rows, pyt
           f"`cv::mipwarp::warpPerspective`, so mipwarp's include its validation, pyramid and set-up), the first "
           f"{AUGMENT_CALLGRIND_WARPS} of (c)'s matrices, 8UC3, one thread; `_pre` warps a Mipmap built beforehand.")
         w("")
-        w("| method | instructions per warp | per destination pixel | / INTER_LINEAR |")
-        w("|---|---|---|---|")
-        lin = next((ir for m, ir, _, _ in augment_profile if m == "cv_linear"), None)
-        for m, ir, _, _ in augment_profile:
-            w(f"| {m} | {ir:,.0f} | {ir / 224 ** 2:.0f} | {ir / lin:.2f} |" if ir and lin else f"| {m} | n/a | | |")
-        w("")
+        write_count_table(w, augment_profile, "instructions per warp", 224**2, ",.0f", ".2f")
         for m, ir, _, top in augment_profile:
             if m in ("mw_gauss32", "mw_trilinear") and ir:
                 write_spending(w, top, f"Where {m} spends its instructions on (c) (own instructions per function, "
