@@ -61,6 +61,14 @@ class Parser(argparse.ArgumentParser):
         self.exit(1, f"{self.prog}: error: {message} (see --help)\n")
 
 
+def add_image_arguments(p: argparse.ArgumentParser, name: str, what: str) -> None:
+    """The two positional arguments of a one-image tool: the source (`name`,
+    shown in capitals; `what` it is), then OUTPUT."""
+    p.add_argument(name, metavar=name.upper(),
+                   help=f"{what}: any file OpenImageIO reads (a .tx uses its MIP levels)")
+    p.add_argument("output", metavar="OUTPUT", help="the result; its extension chooses the format")
+
+
 def add_filter(p: argparse.ArgumentParser, montage: bool = False) -> None:
     """--filter: one of FILTERS, or with `montage` also "all"."""
     names = "gaussian, trilinear, ewa, linear (cv2's warp, unfiltered)"

@@ -90,8 +90,7 @@ def parser() -> c.Parser:
     p = c.Parser(prog="mipwarp-plane",
                  description="A texture tiled on an infinite ground plane, filtered by mipwarp.",
                  example="texture.png plane.png --size 480x300 --height 0.2 --pitch 12 --yaw 25 --filter all")
-    p.add_argument("texture", metavar="TEXTURE", help="any file OpenImageIO reads (a .tx uses its MIP levels)")
-    p.add_argument("output", metavar="OUTPUT", help="the result; its extension chooses the format")
+    c.add_image_arguments(p, "texture", "the texture")
     p.add_argument("--size", default="640x400", metavar="WxH", help="output size of each view; default %(default)s")
     p.add_argument("--height", type=float, default=0.25, metavar="H",
                    help="camera height above the plane, in texture widths; default %(default)s")

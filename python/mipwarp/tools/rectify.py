@@ -29,8 +29,7 @@ def parser() -> c.Parser:
     p = c.Parser(prog="mipwarp-rectify",
                  description="A fronto-parallel image of a planar object in a photo, filtered by mipwarp.",
                  example="photo.jpg page.png --corners 300,120,820,190,900,860,180,820 --size 850x1100")
-    p.add_argument("input", metavar="INPUT", help="the photo: any file OpenImageIO reads (a .tx uses its MIP levels)")
-    p.add_argument("output", metavar="OUTPUT", help="the result; its extension chooses the format")
+    c.add_image_arguments(p, "input", "the photo")
     p.add_argument("--corners", required=True, metavar="CORNERS",
                    help="the object's corners clockwise from top-left, in pixel coordinates of INPUT: "
                         "x0,y0,x1,y1,x2,y2,x3,y3, or a JSON file {\"corners\": [[x0, y0], ...]}")
