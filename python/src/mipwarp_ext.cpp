@@ -495,16 +495,17 @@ Cv2Warps &cv2Warps() {
     return warps;
 }
 
+//! cv2 5.1 crashes (a segmentation fault) on a destination 10^9 pixels wide:
+//! a side beyond OpenCV's short coordinates stays mipwarp's own warp.
+constexpr int kCv2Widest = 32767;
+
 //! cv2's own warp on the call's arguments, or an invalid object where cv2 is
 //! not there or raises (mipwarp then warps, and reports, itself).
 template <Transform transform>
 nb::object warpByCv2(nb::handle src, const Matrix &matrix, cv::Size dsize, nb::handle dst, int flags, int borderMode,
                      const cv::Scalar &borderValue) {
     PyObject *function = transform == Transform::Perspective ? cv2Warps().perspective : cv2Warps().affine;
-    // cv2 5.1 crashes (a segmentation fault) on a destination 10^9 pixels wide:
-    // a side beyond OpenCV's short coordinates stays mipwarp's own call.
-    constexpr int kWidest = 32767;
-    if (!function || dsize.width > kWidest || dsize.height > kWidest) return nb::object();
+    if (!function || dsize.width > kCv2Widest || dsize.height > kCv2Widest) return nb::object();
     try {
         return nb::borrow(function)(src, matrix.array, nb::make_tuple(dsize.width, dsize.height), dst, flags,
                                     borderMode,
@@ -524,7 +525,7 @@ nb::object warpByCv2(nb::handle src, const Matrix &matrix, cv::Size dsize, nb::h
 bool warpRegionByCv2(const cv::Mat &src, cv::Mat &dst, const cv::Matx33d &M, bool affine, int flags,
                      int borderMode, const cv::Scalar &borderValue) {
     PyObject *function = affine ? cv2Warps().affine : cv2Warps().perspective;
-    if (!function) return false;
+    if (!function || dst.cols > kCv2Widest || dst.rows > kCv2Widest) return false;
     nb::gil_scoped_acquire acquire;
     try {
         // A view of the source for the call's length (no owner: not copied).
