@@ -56,17 +56,11 @@ builds=$( (MIPWARP_KERNELS=none emulate "$build/bench/mipwarp_golden" --list 2>&
          sed -n 's/.*the builds: \(.*\) in function.*/\1/p')
 [ "$builds" = "NEON, SCALAR" ] || { echo "the aarch64 builds are '$builds', not NEON, SCALAR" >&2 && exit 1; }
 
-# Excluded from the emulated suite:
-#  Cv2Parity.NearestIsOpenCVsToTheBit: mipwarp's INTER_NEAREST points are
-#    OpenCV's as its x86-64 build computes them; Debian's arm64 OpenCV moves
-#    some of them to the neighbouring texel (8UC2, scale 1.2 about 10, first),
-#    likely its GCC-fused multiply-adds (not traced): left open, with the
-#    Python suite's nearest cases below.
-excluded='^Cv2Parity\.NearestIsOpenCVsToTheBit$'
-# Each build in turn, the golden check (Golden.*, bench/golden/hashes-aarch64.txt) included.
+# Each build in turn, the whole suite, the golden check (Golden.*,
+# bench/golden/hashes-aarch64.txt) included.
 for kernels in NEON SCALAR; do
-  echo "== CTest under emulation, MIPWARP_KERNELS=$kernels (excluded: $excluded)"
-  MIPWARP_KERNELS=$kernels ctest --test-dir "$build" -j"$jobs" --output-on-failure -E "$excluded" \
+  echo "== CTest under emulation, MIPWARP_KERNELS=$kernels"
+  MIPWARP_KERNELS=$kernels ctest --test-dir "$build" -j"$jobs" --output-on-failure \
     >"$build/ctest-$kernels.log" || { cat "$build/ctest-$kernels.log" && exit 1; }
   grep -E "tests passed|Golden" "$build/ctest-$kernels.log"
 done
@@ -97,11 +91,15 @@ echo "== the Python suite under emulation"
 #    cannot start;
 #  the tests that start the interpreter again (sys.executable, an aarch64
 #    program: "Exec format error" without binfmt);
-#  on aarch64 as such (they fail under emulation, left open as the C++ one
-#    above): mipwarp's own INTER_NEAREST in some of cv2.remap's and singular
-#    warps' cases (1- and 2-channel 8U and 16U remaps, 8U and 32F singular
-#    warps) is not cv2 5.1's aarch64 build to the bit, and the grid-elastic
-#    test's own region (cv2.invert of a singular matrix) is one pixel there.
+#  on aarch64 as such (they fail under emulation, left open): cv2 5.1's
+#    aarch64 wheel hands some calls to its KleidiCV HAL ("Custom HAL: YES
+#    (carotene, KleidiCV (ver 26.09))" in its build information), whose
+#    nearest points round ties upward where OpenCV's own code rounds them to
+#    even: cv2.remap of 1- and 2-channel 8U and 16U images through planar
+#    float maps (20.5 -> 21 there; packed maps, which the HAL does not take,
+#    agree), and likely the 8U and 32F singular warps (not traced); mipwarp
+#    follows OpenCV's own arithmetic. The grid-elastic test's own
+#    region (cv2.invert of a singular matrix) is one pixel there.
 # (Node ids from the repository's root, pyproject.toml's pytest section.)
 t=tests/python
 deselect=(

@@ -37,6 +37,19 @@ inline int roundToInt(double v) {
 #endif
 }
 
+//! OpenCV's v_round of doubles, which rounds the 16-pixel vector blocks of
+//! its double-precision perspective kernel: cvRound's ties to even on x86
+//! (cvtpd2dq), away from zero on aarch64 (NEON's vcvtaq_s64_f64), where
+//! cvRound, and so the block's scalar tail, rounds them to even (fcvtns).
+//! `v` is clamped to int's range.
+inline int roundVectorLane(double v) {
+#if defined(__aarch64__)
+    return (int)std::round(v);
+#else
+    return roundToInt(v);
+#endif
+}
+
 //! The float kernels' rounding: the point clamped to the floats that int
 //! holds, NaN to the top (as cv2 5.1 does), then rounded half to even
 //! (cvRound of a float in int's range is exactly that).
@@ -118,7 +131,8 @@ private:
 
 //! warpPerspective in double: blocks of up to 32 x 32 pixels, each block's
 //! row starting from h(x0, y) and adding M[0] (x - x0); 1 / w, with 0 for
-//! w = 0; the point clamped to int, then saturated to 16 bits.
+//! w = 0; the point clamped to int, rounded (the block's whole groups of 16
+//! as its vector code, the rest as cvRound), then saturated to 16 bits.
 class DoublePerspectivePoints : public NearestPoints {
 public:
     DoublePerspectivePoints(const Matx33d& toSource, Size dsize) : m_(toSource) {
@@ -132,13 +146,14 @@ public:
         for (int x0 = 0; x0 < width; x0 += blockWidth_) {
             const double X0 = M[0] * x0 + M[1] * y + M[2], Y0 = M[3] * x0 + M[4] * y + M[5];
             const double W0 = M[6] * x0 + M[7] * y + M[8];
-            for (int x1 = 0; x1 < blockWidth_ && x0 + x1 < width; ++x1) {
+            const int blockWidth = std::min(blockWidth_, width - x0), vectorEnd = blockWidth - blockWidth % 16;
+            for (int x1 = 0; x1 < blockWidth; ++x1) {
                 double W = W0 + M[6] * x1;
                 W = W ? 1. / W : 0;
                 const double fX = std::max((double)INT_MIN, std::min((double)INT_MAX, (X0 + M[0] * x1) * W));
                 const double fY = std::max((double)INT_MIN, std::min((double)INT_MAX, (Y0 + M[3] * x1) * W));
-                ix[x0 + x1] = toShort(roundToInt(fX));
-                iy[x0 + x1] = toShort(roundToInt(fY));
+                ix[x0 + x1] = toShort(x1 < vectorEnd ? roundVectorLane(fX) : roundToInt(fX));
+                iy[x0 + x1] = toShort(x1 < vectorEnd ? roundVectorLane(fY) : roundToInt(fY));
             }
         }
     }
