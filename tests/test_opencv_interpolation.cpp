@@ -108,7 +108,9 @@ namespace {
 
 //! Warps 8-bit `src` by destination-to-source `toSource` with every flag:
 //! the magnified pixels must be OpenCV's to the bit, the minified ones the
-//! filter's (the float path's, which has no OpenCV part, within a grey level).
+//! filter's (the float path's, which has no OpenCV part, within a grey level;
+//! under cubic and Lanczos-4 beyond the hand-over band, whose partner is
+//! OpenCV's interpolation there: BandUnderCubicBlendsTheFilterWithOpenCVs).
 //! Counts the pixels checked of each kind.
 void expectOpenCVsWhereMagnifiedAndFilteredElsewhere(const cv::Mat& src, const cv::Matx33d& toSource, cv::Size dsize,
                                                      int border, int& magnified, int& filtered) {
@@ -128,7 +130,7 @@ void expectOpenCVsWhereMagnifiedAndFilteredElsewhere(const cv::Mat& src, const c
                 if (area <= 0.999) {
                     ++magnified;
                     ASSERT_EQ(o, theirs.at<cv::Vec3b>(y, x)) << "magnified pixel " << x << "," << y;
-                } else if (area > 1.001) {
+                } else if (area > (flags == cv::INTER_LINEAR ? 1.001 : 1.001 * 1.5625)) {
                     ++filtered;
                     ASSERT_LE(cv::norm(cv::Vec3d(o) - cv::Vec3d(floatPath.at<cv::Vec3b>(y, x)), cv::NORM_INF), 1)
                         << "filtered pixel " << x << "," << y << " flags " << flags;
@@ -144,7 +146,7 @@ TEST(OpenCVInterpolation, PartlyMagnifyingHomographyIsOpenCVsWhereMagnifiedAndFi
     expectOpenCVsWhereMagnifiedAndFilteredElsewhere(randomImage(kPlaneSource, CV_8UC3, 3), groundPlane(),
                                                     kPlaneDestination, cv::BORDER_REFLECT_101, magnified, filtered);
     EXPECT_EQ(magnified, 3 * 3200);
-    EXPECT_EQ(filtered, 3 * 1600);
+    EXPECT_EQ(filtered, 1600 + 2 * 1200); // cubic and Lanczos-4 beyond the band
 }
 
 TEST(OpenCVInterpolation, MinifiedCornerAmongMagnifiedRowsIsFiltered) {
@@ -161,8 +163,68 @@ TEST(OpenCVInterpolation, MinifiedCornerAmongMagnifiedRowsIsFiltered) {
     int magnified = 0, filtered = 0;
     expectOpenCVsWhereMagnifiedAndFilteredElsewhere(randomImage(size, CV_8UC3, 4), toSource, size,
                                                     cv::BORDER_CONSTANT, magnified, filtered);
-    EXPECT_EQ(filtered, 3 * 27) << magnified; // the corner's 27 pixels, for each flag
+    EXPECT_EQ(filtered, 27 + 2 * 5) << magnified; // the corner's 27 pixels; 5 beyond the band
     EXPECT_GT(magnified, 3 * 9000);
+}
+
+namespace {
+
+//! OpenCV's cubic interpolation (A = -0.75) of channel c of 8-bit `src` at
+//! the exact point (x, y) under BORDER_REPLICATE, in double.
+double cubicAt(const cv::Mat& src, double x, double y, int c) {
+    const auto weights = [](double t, double* k) {
+        constexpr double A = -0.75;
+        k[0] = ((A * (t + 1) - 5 * A) * (t + 1) + 8 * A) * (t + 1) - 4 * A;
+        k[1] = ((A + 2) * t - (A + 3)) * t * t + 1;
+        k[2] = ((A + 2) * (1 - t) - (A + 3)) * (1 - t) * (1 - t) + 1;
+        k[3] = 1 - k[0] - k[1] - k[2];
+    };
+    const int x0 = (int)std::floor(x), y0 = (int)std::floor(y);
+    double kx[4], ky[4];
+    weights(x - x0, kx);
+    weights(y - y0, ky);
+    double sum = 0;
+    for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 4; ++i) {
+            const int u = std::clamp(x0 - 1 + i, 0, src.cols - 1), v = std::clamp(y0 - 1 + j, 0, src.rows - 1);
+            sum += ky[j] * kx[i] * src.ptr<uchar>(v)[u * src.channels() + c];
+        }
+    return sum;
+}
+
+} // namespace
+
+TEST(OpenCVInterpolation, BandUnderCubicBlendsTheFilterWithOpenCVs) {
+    // A 0.9 shrink: every footprint holds 1.23 texels, in the hand-over band,
+    // where a pixel is t F + (1 - t) P, t = (1 / 0.9 - 1) / 0.25. Under
+    // INTER_CUBIC the partner P of an 8-bit image is OpenCV's interpolation
+    // (its warp, on its 1/32-texel grid), where the float path's is mipwarp's
+    // own at the exact point; the filter F is the same. So the 8-bit pixel is
+    // the float path's moved by (1 - t) (OpenCV's - the exact cubic).
+    const cv::Size size(64, 64), dsize(56, 56);
+    const cv::Mat src = randomImage(size, CV_8UC3, 11);
+    cv::Mat srcFloat;
+    src.convertTo(srcFloat, CV_32F);
+    const cv::Matx33d toSource = turned(dsize, 0, 0.9).inv() * cv::Matx33d(1, 0, 4, 0, 1, 4, 0, 0, 1).inv();
+    const int flags = cv::INTER_CUBIC | cv::WARP_INVERSE_MAP;
+    cv::Mat ours, theirs, floatPath;
+    mw::warpPerspective(src, ours, toSource, dsize, flags, cv::BORDER_REPLICATE);
+    cv::warpPerspective(src, theirs, toSource, dsize, flags, cv::BORDER_REPLICATE);
+    mw::warpPerspective(srcFloat, floatPath, toSource, dsize, flags, cv::BORDER_REPLICATE);
+    const double t = (1 / 0.9 - 1) / 0.25;
+    double worst = 0, moved = 0;
+    for (int y = 0; y < dsize.height; ++y)
+        for (int x = 0; x < dsize.width; ++x) {
+            const cv::Vec3d p = toSource * cv::Vec3d(x, y, 1);
+            for (int c = 0; c < 3; ++c) {
+                const double openCVs = theirs.at<cv::Vec3b>(y, x)[c], exact = cubicAt(src, p[0] / p[2], p[1] / p[2], c);
+                const double expected = floatPath.at<cv::Vec3f>(y, x)[c] + (1 - t) * (openCVs - exact);
+                worst = std::max(worst, std::abs(ours.at<cv::Vec3b>(y, x)[c] - std::clamp(expected, 0.0, 255.0)));
+                moved = std::max(moved, std::abs(openCVs - exact));
+            }
+        }
+    EXPECT_LE(worst, 1.0);
+    EXPECT_GT(moved, 3.0); // the grid moves noise's cubic by several levels: the test tells the partners apart
 }
 
 TEST(OpenCVInterpolation, WholeCallLeavesADestinationThatSharesTheSource) {
@@ -222,7 +284,9 @@ TEST(OpenCVInterpolation, CallersWarpRendersOpenCVsPartAndMayDecline) {
                 ++magnified;
                 ASSERT_EQ(caller.at<uchar>(y, x), 77) << x << "," << y;
             }
-            if (area > 1.001) ASSERT_EQ(caller.at<uchar>(y, x), linked.at<uchar>(y, x)) << x << "," << y;
+            if (area > 1.001) {
+                ASSERT_EQ(caller.at<uchar>(y, x), linked.at<uchar>(y, x)) << x << "," << y;
+            }
         }
     EXPECT_EQ(magnified, 3200);
     // A whole call too.

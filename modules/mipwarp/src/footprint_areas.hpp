@@ -14,6 +14,11 @@
 namespace cv {
 namespace mipwarp {
 
+//! The hand-over (WarpRows::shade, docs/quality.md): interpolation up to a
+//! footprint of one texel, the filter from a side of kHandoverEnd texels,
+//! linear in the side between.
+constexpr float kHandoverEnd = 1.25f;
+
 class FootprintAreas {
 public:
     //! Areas past one texel by at most this much count as one: the hand-over
@@ -37,10 +42,13 @@ public:
     //! pixel of it lies at or behind the line at infinity.
     bool inFront(const Rect& r) const { return lowestW(r) > 0; }
 
-    //! The pixels of xs on row y whose footprints may hold at most
-    //! kOneTexel^2 texels (their largest corner w reaches wOne / cbrt(kOneTexel)):
-    //! a margin wide enough for any rounding of a quad's area in float.
-    Range mayHoldAtMostOneTexel(int y, Range xs) const { return wAtLeast(y, xs, wOne_ / std::cbrt(kOneTexel) - reach_); }
+    //! The pixels of xs on row y whose footprints may hold at most `texels`
+    //! times kOneTexel^2 texels (their largest corner w reaches
+    //! wOne / cbrt(texels kOneTexel)): a margin wide enough for any rounding
+    //! of a quad's area in float.
+    Range mayHoldAtMost(int y, Range xs, double texels) const {
+        return wAtLeast(y, xs, wOne_ / std::cbrt(texels * kOneTexel) - reach_);
+    }
 
 private:
     double w(double X, double Y) const { return dw_.x * X + dw_.y * Y + w0_; }

@@ -72,13 +72,22 @@ OpenCVInterpolation::Part OpenCVInterpolation::partOf(const FootprintAreas& area
     if (filter == FILTER_TRILINEAR) return affine_ && trilinearMagnifies(toSource_) ? whole : none;
     if (areas.allAtMostOneTexel(all)) return whole;
     // Part of the destination: the filter renders groups of channels apart.
-    if (affine_ || CV_MAT_CN(type) > 4) return none;
-    // The rows' runs of pixels that may be magnified, bounded by a rectangle
-    // (which may be all of the destination): the filter still shades the
-    // pixels in it whose footprints hold more than a texel.
+    if (CV_MAT_CN(type) > 4) return none;
+    // The pixels whose values OpenCV's interpolation makes or takes part in:
+    // the magnified ones, which the filter leaves as they are (an affine map
+    // has none unless all are), and under INTER_CUBIC and INTER_LANCZOS4 the
+    // hand-over band's, whose blend takes it as the partner of the filter
+    // (WarpRows::shade): OpenCV's vector code interpolates them at a
+    // fraction of the cost of one pixel at a time.
+    const bool band = interpolation != INTER_LINEAR;
+    if (affine_ && !band) return none;
+    const double texels = band ? (double)kHandoverEnd * kHandoverEnd : 1.0;
+    // The rows' runs of those pixels, bounded by a rectangle (which may be
+    // all of the destination): the filter still shades the pixels in it
+    // whose footprints hold more than a texel.
     Rect region;
     for (int y = 0; y < dsize_.height; ++y) {
-        const Range run = areas.mayHoldAtMostOneTexel(y, Range(0, dsize_.width));
+        const Range run = areas.mayHoldAtMost(y, Range(0, dsize_.width), texels);
         if (!run.empty()) region |= Rect(run.start, y, run.size(), 1);
     }
     return !region.empty() && areas.inFront(region) ? Part{region, false} : none;

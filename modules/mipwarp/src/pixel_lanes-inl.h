@@ -18,6 +18,7 @@
 // the matrix HomographyFootprints::rows's.
 #include "edge_functions-inl.h"
 #include "filters-inl.h"
+#include "footprint_areas.hpp"
 #include "footprint_source.hpp"
 #include "level_of_detail-inl.h"
 
@@ -65,10 +66,6 @@ using LaneDI = hn::RebindToSigned<LaneD>;
 using LaneVI = hn::Vec<LaneDI>;
 constexpr int kLanes = kBlockLanes;
 
-//! The hand-over (WarpRows::shade, docs/quality.md): interpolation up to a
-//! footprint of one texel, the filter from a side of kHandoverEnd texels,
-//! linear in the side between.
-constexpr float kHandoverEnd = 1.25f;
 
 //! Up to kLanes footprints of a row, one per lane: corners, centres, areas
 //! (quadArea) and which are to be filtered (FOOTPRINT_FILTER); past n the

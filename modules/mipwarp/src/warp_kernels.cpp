@@ -129,6 +129,9 @@ private:
         if (!from.empty())
             filter_.filterMatrixRun(run.toSource, y, from, quads, status, filtered.values.data(), filtered.plains.data(),
                                     filtered.done.data());
+        // Under cubic and Lanczos-4 OpenCV interpolated the band's pixels too
+        // (OpenCVInterpolation): the hand-over's partner there.
+        const bool bandByOpenCV = setup_.interpolation != INTER_LINEAR;
         for (int x = xs.start; x < xs.end; ++x) {
             const uchar done = filtered.done[x];
             if (done & LANE_FINAL) {
@@ -139,7 +142,9 @@ private:
             WT value[CN];
             const WT* value0 = done & LANE_FILTERED ? filtered.values.data() + x * CN : nullptr;
             const WT* plain0 = done & LANE_INTERPOLATED ? filtered.plains.data() + x * CN : nullptr;
-            if (!shade(quads[x], status[x], x >= kept.start && x < kept.end, value0, plain0, value)) continue;
+            const bool interpolated = x >= kept.start && x < kept.end;
+            const T* openCVs = interpolated && bandByOpenCV ? out + x * CN : nullptr;
+            if (!shade(quads[x], status[x], interpolated, value0, plain0, openCVs, value)) continue;
             for (int c = 0; c < CN; ++c) out[x * CN + c] = saturate_cast<T>(value[c]);
         }
     }
@@ -147,9 +152,11 @@ private:
     //! The pixel's value from its footprint; false where it is to stay as it
     //! is (`interpolated`: it holds OpenCV's interpolation, which a footprint
     //! of at most a texel keeps). `filtered` and `plain`: the filter's value
-    //! and the interpolation where filterRun computed them, else null.
+    //! and the interpolation where filterRun computed them, else null;
+    //! `openCVs`: the pixel as OpenCV interpolated it, where that is the
+    //! hand-over's partner, else null.
     bool shade(const Quad_<R>& q, uchar status, bool interpolated, const WT* filtered, const WT* plain,
-               WT* value) const {
+               const T* openCVs, WT* value) const {
         if (status != FOOTPRINT_FILTER) {
             const WT* fill = status == FOOTPRINT_BORDER ? tex_.borderValue() : tex_.mean();
             for (int c = 0; c < CN; ++c) value[c] = fill[c];
@@ -160,7 +167,9 @@ private:
         };
         const auto filter = [&](WT* v) { return filtered ? take(filtered, v) : filter_.apply(q, v); };
         const auto interpolation = [&](WT* v) {
-            return plain ? take(plain, v) : interpolate(tex_, setup_.interpolation, q.centre.x, q.centre.y, v);
+            if (plain) return take(plain, v);
+            if (!openCVs) return interpolate(tex_, setup_.interpolation, q.centre.x, q.centre.y, v);
+            for (int c = 0; c < CN; ++c) v[c] = (WT)openCVs[c];
         };
         if (!Filter<T, CN>::kHandover) return filter(value), true;
         // The hand-over (kHandoverEnd).
