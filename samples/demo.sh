@@ -2,8 +2,9 @@
 # The sample tools' main job: make a page photographed at an angle and a
 # checker-and-text texture (generated, nothing downloaded), rectify the page,
 # render the texture on a ground plane with every filter, and write it all to
-# out/. Installs what it needs first (idempotently), then uses the tools in
-# $BUILD_DIR (default build/), building them if needed.
+# out/ (replacing what an earlier run wrote there: --overwrite). Installs what
+# it needs first (idempotently), then uses the tools in $BUILD_DIR (default
+# build/), building them if needed.
 #
 #   samples/demo.sh            # C++ tools
 #   samples/demo.sh --python   # the Python twins (installs the package first)
@@ -54,8 +55,8 @@ corners=$(for c in "${corners_im[@]}"; do echo "$c" | awk -F, '{printf "%g,%g,",
 corners=${corners%,}
 
 echo "== rectify: the page back from the photo (corners $corners)"
-"${rectify[@]}" "$out/photo.jpg" "$out/page_rectified.png" --corners "$corners" --size 850x1100
-"${rectify[@]}" "$out/photo.jpg" "$out/page_rectified_linear.png" --corners "$corners" --size 850x1100 --filter linear
+"${rectify[@]}" "$out/photo.jpg" "$out/page_rectified.png" --corners "$corners" --size 850x1100 --overwrite
+"${rectify[@]}" "$out/photo.jpg" "$out/page_rectified_linear.png" --corners "$corners" --size 850x1100 --filter linear --overwrite
 
 # A texture with every frequency: a 32-pixel checker with text over it.
 oiiotool --pattern checker:width=32:height=32:color1=0.1,0.1,0.1:color2=0.9,0.9,0.85 256x256 3 \
@@ -64,13 +65,13 @@ convert "$out/checker.png" "${font[@]}" -fill '#c03020' -pointsize 44 -annotate 
   PNG24:"$out/texture.png"
 
 echo "== plane: the texture tiled to the horizon, every filter side by side"
-"${plane[@]}" "$out/texture.png" "$out/plane_all.png" --filter all --size 480x300 --height 0.2 --pitch 12 --yaw 25
+"${plane[@]}" "$out/texture.png" "$out/plane_all.png" --filter all --size 480x300 --height 0.2 --pitch 12 --yaw 25 --overwrite
 
 # The same through a MIPmapped .tx, its levels read from the file.
 if command -v maketx >/dev/null; then
   maketx "$out/texture.png" -o "$out/texture.tx" >/dev/null
   echo "== plane: from the .tx made by maketx"
-  "${plane[@]}" "$out/texture.tx" "$out/plane_tx.png" --size 480x300 --height 0.2 --pitch 12 --yaw 25
+  "${plane[@]}" "$out/texture.tx" "$out/plane_tx.png" --size 480x300 --height 0.2 --pitch 12 --yaw 25 --overwrite
 fi
 echo "== results in $out"
 ls "$out"
