@@ -10,6 +10,7 @@
 // only do many parents at once, and reduceParents, one element at a time, is
 // the rest and the reference (tests/test_mipmap.cpp).
 #include "precomp.hpp"
+#include "work_type.hpp"
 
 #if defined(MIPWARP_PYRAMID_REDUCE_INL_H) == defined(HWY_TARGET_TOGGLE)
 #ifdef MIPWARP_PYRAMID_REDUCE_INL_H
@@ -143,13 +144,7 @@ inline void reduceRow(int type, const uchar* top, const uchar* bottom, uchar* ou
         using T = decltype(t);
         reduce::reduceParents<T>((const T*)top, (const T*)bottom, (T*)out, cn, done, n);
     };
-    switch (CV_MAT_DEPTH(type)) {
-    case CV_8U: return rest(uchar());
-    case CV_16U: return rest(ushort());
-    case CV_16S: return rest(short());
-    case CV_32F: return rest(float());
-    default: return rest(double());
-    }
+    withDepth(CV_MAT_DEPTH(type), rest);
 }
 
 MIPWARP_SIMD_END

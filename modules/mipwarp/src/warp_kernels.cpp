@@ -228,13 +228,7 @@ void withType(int type, F&& f) {
         default: return f(t, std::integral_constant<int, 4>());
         }
     };
-    switch (CV_MAT_DEPTH(type)) {
-    case CV_8U: return withChannels(uchar());
-    case CV_16U: return withChannels(ushort());
-    case CV_16S: return withChannels(short());
-    case CV_32F: return withChannels(float());
-    default: return withChannels(double());
-    }
+    withDepth(CV_MAT_DEPTH(type), withChannels);
 }
 
 } // namespace
