@@ -57,11 +57,7 @@ OpenCVInterpolation::OpenCVInterpolation(const Matx33d& toSource, bool affine, c
                                          Size dsize, Size srcSize, int type, int interpolation, int borderMode,
                                          const Scalar& borderValue, int filter)
     : toSource_(toSource), affine_(affine), dsize_(dsize), interpolation_(interpolation), borderMode_(borderMode),
-      borderValue_(borderValue) {
-    const Part part = partOf(areas, type, interpolation, filter, srcSize);
-    region_ = part.region;
-    whole_ = part.whole;
-}
+      borderValue_(borderValue), part_(partOf(areas, type, interpolation, filter, srcSize)) {}
 
 OpenCVInterpolation::Part OpenCVInterpolation::partOf(const FootprintAreas& areas, int type, int interpolation,
                                                       int filter, Size srcSize) const {
@@ -94,16 +90,17 @@ OpenCVInterpolation::Part OpenCVInterpolation::partOf(const FootprintAreas& area
 }
 
 void OpenCVInterpolation::render(const Mat& src, Mat& dst) const {
-    if (region_.empty()) return;
+    const Rect& region = part_.region;
+    if (region.empty()) return;
     // The region's own origin: destination point (x, y) of the region is
     // (x + x0, y + y0) of the call's.
-    const Matx33d shifted = toSource_ * Matx33d(1, 0, region_.x, 0, 1, region_.y, 0, 0, 1);
-    const Matx33d& M = region_.tl() == Point() ? toSource_ : shifted;
-    Mat target = dst(region_);
+    const Matx33d shifted = toSource_ * Matx33d(1, 0, region.x, 0, 1, region.y, 0, 0, 1);
+    const Matx33d& M = region.tl() == Point() ? toSource_ : shifted;
+    Mat target = dst(region);
     const int flags = interpolation_ | WARP_INVERSE_MAP;
     if (callersWarp && callersWarp(src, target, M, affine_, flags, borderMode_, borderValue_)) return;
-    if (affine_) cv::warpAffine(src, target, Mat(M).rowRange(0, 2), region_.size(), flags, borderMode_, borderValue_);
-    else cv::warpPerspective(src, target, Mat(M), region_.size(), flags, borderMode_, borderValue_);
+    if (affine_) cv::warpAffine(src, target, Mat(M).rowRange(0, 2), region.size(), flags, borderMode_, borderValue_);
+    else cv::warpPerspective(src, target, Mat(M), region.size(), flags, borderMode_, borderValue_);
 }
 
 } // namespace mipwarp

@@ -22,9 +22,9 @@ public:
     //! Every pixel of the destination is OpenCV's: the call needs no pyramid.
     //! (Not the same as a region of the destination's size: a region bounds
     //! rows of magnified pixels, and may hold minified ones between them.)
-    bool whole() const { return whole_; }
+    bool whole() const { return part_.whole; }
     //! The destination's pixels that render() fills; empty for none.
-    const Rect& region() const { return region_; }
+    const Rect& region() const { return part_.region; }
     //! OpenCV's warp of `src` (level 0) into region() of `dst`.
     void render(const Mat& src, Mat& dst) const;
 
@@ -41,8 +41,7 @@ private:
     Size dsize_;
     int interpolation_, borderMode_;
     Scalar borderValue_;
-    Rect region_;
-    bool whole_ = false;
+    Part part_; //!< after the members partOf reads
 };
 
 } // namespace mipwarp
