@@ -66,7 +66,6 @@ using LaneDI = hn::RebindToSigned<LaneD>;
 using LaneVI = hn::Vec<LaneDI>;
 constexpr int kLanes = kBlockLanes;
 
-
 //! Up to kLanes footprints of a row, one per lane: corners, centres, areas
 //! (quadArea) and which are to be filtered (FOOTPRINT_FILTER); past n the
 //! last repeated, so that every lane holds a quad.
@@ -483,10 +482,11 @@ void filterMatrixRunInLanes(const Texture<uchar, CN>& tex, bool linear, const gl
 //! up to kLanes pixels, and its texture tex_ and hand-over flag linear_.
 template <typename T, int CN, class Filter>
 class LaneHooks : public FilterHooks<T, CN> {
+    using WT = WorkType<T>;
+
 public:
     //! FilterHooks::filterRun: kLanes footprints at a time, and their bilinear hand-over.
-    void filterRun(const Quad_<WorkType<T>>* quads, const uchar* status, int n, WorkType<T>* values, WorkType<T>* plains,
-                   uchar* done) const {
+    void filterRun(const Quad_<WT>* quads, const uchar* status, int n, WT* values, WT* plains, uchar* done) const {
         if constexpr (k8Bits) {
             if (self().takesLanes())
                 return filterRunInLanes(self().tex_, self().linear_, quads, status, n, values, plains, done,
@@ -497,8 +497,8 @@ public:
     //! FilterHooks::takesMatrix: where filterRun takes the pixels, on a build of more than one lane.
     bool takesMatrix() const { return k8Bits && kMatrixInLanes && self().takesLanes(); }
     //! FilterHooks::filterMatrixRun, the footprints from the matrix in the lanes (LaneQuads).
-    void filterMatrixRun(const glm::dmat3& toSource, int y, Range xs, Quad_<WorkType<T>>* quads, uchar* status, WorkType<T>* values,
-                         WorkType<T>* plains, uchar* done) const {
+    void filterMatrixRun(const glm::dmat3& toSource, int y, Range xs, Quad_<WT>* quads, uchar* status, WT* values,
+                         WT* plains, uchar* done) const {
         if constexpr (k8Bits && kMatrixInLanes)
             return filterMatrixRunInLanes(self().tex_, self().linear_, toSource, y, xs, quads, status, values, plains,
                                           done, self().group());
