@@ -499,16 +499,15 @@ Cv2Warps &cv2Warps() {
 //! a side beyond OpenCV's short coordinates stays mipwarp's own warp.
 constexpr int kCv2Widest = 32767;
 
-//! cv2's own warp on the call's arguments, or an invalid object where cv2 is
-//! not there or raises (mipwarp then warps, and reports, itself).
-template <Transform transform>
-nb::object warpByCv2(nb::handle src, const Matrix &matrix, cv::Size dsize, nb::handle dst, int flags, int borderMode,
-                     const cv::Scalar &borderValue) {
-    PyObject *function = transform == Transform::Perspective ? cv2Warps().perspective : cv2Warps().affine;
+//! cv2's warpAffine (`affine`) or warpPerspective on these arguments, or an
+//! invalid object where cv2 is not there, the destination is too large for
+//! it, or it raises.
+nb::object callCv2(bool affine, nb::handle src, nb::handle M, cv::Size dsize, nb::handle dst, int flags,
+                   int borderMode, const cv::Scalar &borderValue) {
+    PyObject *function = affine ? cv2Warps().affine : cv2Warps().perspective;
     if (!function || dsize.width > kCv2Widest || dsize.height > kCv2Widest) return nb::object();
     try {
-        return nb::borrow(function)(src, matrix.array, nb::make_tuple(dsize.width, dsize.height), dst, flags,
-                                    borderMode,
+        return nb::borrow(function)(src, M, nb::make_tuple(dsize.width, dsize.height), dst, flags, borderMode,
                                     nb::make_tuple(borderValue[0], borderValue[1], borderValue[2], borderValue[3]));
     } catch (nb::python_error &) {
         return nb::object();
@@ -524,21 +523,18 @@ nb::object warpByCv2(nb::handle src, const Matrix &matrix, cv::Size dsize, nb::h
 //! OpenCV warps) where cv2 is not there or raises.
 bool warpRegionByCv2(const cv::Mat &src, cv::Mat &dst, const cv::Matx33d &M, bool affine, int flags,
                      int borderMode, const cv::Scalar &borderValue) {
-    PyObject *function = affine ? cv2Warps().affine : cv2Warps().perspective;
-    if (!function || dst.cols > kCv2Widest || dst.rows > kCv2Widest) return false;
     nb::gil_scoped_acquire acquire;
     try {
         // A view of the source for the call's length (no owner: not copied).
         const nb::object from = toArray<nb::ro>(src, src.channels() > 1, nb::handle());
         const nb::object matrix = ownedArray(cv::Mat(M).rowRange(0, affine ? 2 : 3).clone());
-        const nb::object warped = nb::borrow(function)(
-            from, matrix, nb::make_tuple(dst.cols, dst.rows), nb::none(), flags, borderMode,
-            nb::make_tuple(borderValue[0], borderValue[1], borderValue[2], borderValue[3]));
+        const nb::object warped = callCv2(affine, from, matrix, dst.size(), nb::none(), flags, borderMode, borderValue);
+        if (!warped.is_valid()) return false;
         const Image image = readImage(warped, "cv2's warp");
         if (image.mat.size() != dst.size() || image.mat.type() != dst.type()) return false;
         image.mat.copyTo(dst);
         return true;
-    } catch (const std::exception &) { // cv2 raised, or returned what is not a warp of dst's kind
+    } catch (const std::exception &) { // the result not an array readImage takes
         return false;
     }
 }
@@ -566,7 +562,9 @@ nb::object warp(nb::handle src, nb::handle M, nb::handle dsizeArg, nb::handle ds
         // a pyramid and its array give the same pixels.
         const nb::object from = pyramid ? toArray<nb::ro>(pyramid->mipmap.level(0), source.hasChannelAxis, src)
                                         : nb::borrow(src);
-        if (nb::object result = warpByCv2<transform>(from, matrix, size, dst, flags, borderMode, borderValue))
+        // Where cv2 does not take it, mipwarp warps (and reports) itself.
+        if (nb::object result = callCv2(transform == Transform::Affine, from, matrix.array, size, dst, flags,
+                                        borderMode, borderValue))
             return result;
     }
     Output out = outputFor(dst, source, size, borderMode);
