@@ -19,6 +19,7 @@ largest difference between the two outputs' pixels. Both backends must be
 handed the same matrices in every round (the run stops otherwise).
 """
 import argparse
+import functools
 import platform
 import time
 
@@ -29,16 +30,24 @@ import numpy as np
 import mipwarp
 
 WARPS = ("warpAffine", "warpPerspective")
+REFLECT = dict(border_mode=cv2.BORDER_REFLECT_101)
+#: The footprint filters beside cv2: the default, and the cheap filter where this mipwarp has it.
+FILTERS = {"mipwarp": {}, **({"mipwarp cheap": {"filter": mipwarp.FILTER_BOX}} if hasattr(mipwarp, "FILTER_BOX")
+                            else {})}
 BACKENDS = {"cv2": {name: getattr(cv2, name) for name in WARPS},
-            "mipwarp": {name: getattr(mipwarp, name) for name in WARPS}}
-# (label, transform, target for mipwarp / cv2): <= 1.5x rotations and perspectives,
-# <= 2x the hand-over band (scale 0.9-1.1), <= 3x the shrinks.
+            **{label: {name: functools.partial(getattr(mipwarp, name), **params) for name in WARPS}
+               for label, params in FILTERS.items()}}
+# (label, transform, targets for mipwarp / cv2: the default's, the cheap filter's), issue 30:
+# <= 1.5x the rotations and perspectives, <= 4x (cheap: 2x) the shrinking transforms.
+SHRINKS = [("Affine(scale=(0.5, 0.9))", dict(scale=(0.5, 0.9))),
+           ("Affine(scale=(0.9, 1.1), shear=(-10, 10))", dict(scale=(0.9, 1.1), shear=(-10, 10)))]
 TRANSFORMS = [
-    ("Affine(rotate=(-30, 30))", A.Affine(rotate=(-30, 30), p=1), 1.5),
-    ("Affine(scale=(0.9, 1.1), shear=(-10, 10))", A.Affine(scale=(0.9, 1.1), shear=(-10, 10), p=1), 2.0),
-    ("Perspective(scale=(0.05, 0.1))", A.Perspective(scale=(0.05, 0.1), p=1), 1.5),
-    ("SafeRotate(limit=45)", A.SafeRotate(limit=45, p=1), 1.5),
-    ("Affine(scale=(0.5, 0.9))", A.Affine(scale=(0.5, 0.9), p=1), 3.0),
+    ("Affine(rotate=(-30, 30))", A.Affine(rotate=(-30, 30), p=1), (1.5, 1.5)),
+    ("Perspective(scale=(0.05, 0.1))", A.Perspective(scale=(0.05, 0.1), p=1), (1.5, 1.5)),
+    *[(label, A.Affine(**kw, p=1), (4.0, 2.0)) for label, kw in SHRINKS],
+    *[(label[:-1] + ", border_mode=REFLECT_101)", A.Affine(**kw, **REFLECT, p=1), (4.0, 2.0)) for label, kw in SHRINKS],
+    ("SafeRotate(limit=45)", A.SafeRotate(limit=45, p=1), (4.0, 2.0)),
+    ("SafeRotate(limit=45, border_mode=REFLECT_101)", A.SafeRotate(limit=45, **REFLECT, p=1), (4.0, 2.0)),
 ]
 
 
@@ -75,7 +84,7 @@ def measure(transform, image, repeats, warmup):
     clock = Clock()
     total = {b: [] for b in BACKENDS}
     warps = {b: [] for b in BACKENDS}
-    largest = 0
+    largest = {}
     for r in range(warmup + repeats):
         outputs, matrices = {}, {}
         for backend in (list(BACKENDS) if r % 2 == 0 else list(BACKENDS)[::-1]):
@@ -89,11 +98,12 @@ def measure(transform, image, repeats, warmup):
             if r >= warmup:
                 total[backend].append(elapsed)
                 warps[backend].append(clock.seconds)
-        first, second = matrices.values()
-        assert len(first) == len(second) and all(np.array_equal(m, n) for m, n in zip(first, second)), \
-            f"round {r}: the backends were handed different matrices"
-        a, b = (outputs[k].astype(np.int16) for k in BACKENDS)
-        largest = max(largest, int(np.abs(a - b).max()))
+        first = matrices["cv2"]
+        for backend, given in matrices.items():
+            assert len(first) == len(given) and all(np.array_equal(m, n) for m, n in zip(first, given)), \
+                f"round {r}: {backend} was handed other matrices than cv2"
+            largest[backend] = max(largest.get(backend, 0),
+                                   int(np.abs(outputs[backend].astype(np.int16) - outputs["cv2"]).max()))
     use("cv2", Clock())
     return total, warps, largest
 
@@ -117,16 +127,17 @@ def main():
     print(f"albumentations {A.__version__}, cv2 {cv2.__version__}, mipwarp {mipwarp.__version__} "
           f"({mipwarp.__file__}); {cpu()}; one thread; {args.size}x{args.size} RGB uint8, "
           f"medians of {args.repeats} interleaved rounds\n")
-    print("| transform | cv2 ms | mipwarp ms | ratio | target | met | warps alone: cv2 ms "
-          "| mipwarp ms | ratio | max \\|difference\\| |")
-    print("|---" * 10 + "|")
-    for label, transform, target in TRANSFORMS:
+    print("| transform | backend | ms | ratio to cv2 | target | met | warps alone ms | ratio | max \\|difference\\| |")
+    print("|---" * 9 + "|")
+    for label, transform, targets in TRANSFORMS:
         total, warps, largest = measure(transform, image, args.repeats, args.warmup)
-        cv, mw = (np.median(total[b]) for b in BACKENDS)
-        cv_warps, mw_warps = (np.median(warps[b]) for b in BACKENDS)
-        print(f"| `{label}` | {cv * 1e3:.3f} | {mw * 1e3:.3f} | {mw / cv:.2f}x | <= {target:g}x | "
-              f"{'yes' if mw / cv <= target else 'no'} | {cv_warps * 1e3:.3f} | {mw_warps * 1e3:.3f} | "
-              f"{mw_warps / cv_warps:.2f}x | {largest} |", flush=True)
+        cv, cv_warps = np.median(total["cv2"]), np.median(warps["cv2"])
+        print(f"| `{label}` | cv2 | {cv * 1e3:.3f} | | | | {cv_warps * 1e3:.3f} | | |")
+        for backend, target in zip(FILTERS, targets):
+            mw, mw_warps = np.median(total[backend]), np.median(warps[backend])
+            print(f"| | {backend} | {mw * 1e3:.3f} | {mw / cv:.2f}x | <= {target:g}x | "
+                  f"{'yes' if mw / cv <= target else 'no'} | {mw_warps * 1e3:.3f} | {mw_warps / cv_warps:.2f}x | "
+                  f"{largest[backend]} |", flush=True)
 
 
 if __name__ == "__main__":

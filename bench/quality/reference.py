@@ -25,22 +25,41 @@ import numpy as np
 SPACING = 0.5
 
 
+def border_index(i, n, border):
+    """Indices i of a side of n texels after cv2's border extrapolation
+    (cv2.borderInterpolate, vectorised); -1 where BORDER_CONSTANT reads the border value."""
+    if border == cv2.BORDER_CONSTANT:
+        return np.where((i >= 0) & (i < n), i, -1)
+    if border == cv2.BORDER_REPLICATE:
+        return np.clip(i, 0, n - 1)
+    if border == cv2.BORDER_WRAP:
+        return np.mod(i, n)
+    if n == 1:
+        return np.zeros_like(i)
+    # The mirrors: period 2n (REFLECT, edge texels repeated) or 2n - 2 (REFLECT_101).
+    period = 2 * n if border == cv2.BORDER_REFLECT else 2 * n - 2
+    p = np.mod(i, period)
+    return np.where(p < n, p, period - 1 - p if border == cv2.BORDER_REFLECT else period - p)
+
+
 def bilinear(texture, u, v, border):
-    """Bilinear reconstruction at float64 coordinates with pixel centres at integers."""
-    h, w = texture.shape
+    """Bilinear reconstruction at float64 coordinates with pixel centres at
+    integers, under any of cv2's border modes (BORDER_CONSTANT with value 0);
+    a texture of H x W x C gives C values per point."""
+    h, w = texture.shape[:2]
     x0, y0 = np.floor(u), np.floor(v)
     fx, fy = (u - x0).astype(np.float32), (v - y0).astype(np.float32)
+    if texture.ndim == 3:
+        fx, fy = fx[..., None], fy[..., None]
     x0, y0 = x0.astype(np.int64), y0.astype(np.int64)
-    out = np.zeros(u.shape, np.float32)
+    out = np.zeros(u.shape + texture.shape[2:], np.float32)
     for dy, wy in ((0, 1 - fy), (1, fy)):
+        yi = border_index(y0 + dy, h, border)
         for dx, wx in ((0, 1 - fx), (1, fx)):
-            xi, yi = x0 + dx, y0 + dy
-            if border == cv2.BORDER_WRAP:
-                val = texture[yi % h, xi % w]
-            else:  # BORDER_CONSTANT with value 0
-                inside = (xi >= 0) & (xi < w) & (yi >= 0) & (yi < h)
-                val = np.where(inside, texture[np.clip(yi, 0, h - 1), np.clip(xi, 0, w - 1)], 0)
-            out += wx * wy * val
+            xi = border_index(x0 + dx, w, border)
+            val = texture[np.maximum(yi, 0), np.maximum(xi, 0)]
+            inside = (xi >= 0) & (yi >= 0)
+            out += wx * wy * np.where(inside[..., None] if texture.ndim == 3 else inside, val, 0)
     return out
 
 
@@ -53,9 +72,11 @@ def render(scene, kind, S=32, seed=0, spacing=SPACING):
     w, h = scene.dsize
     to_source = np.linalg.inv(scene.M)
     ys, xs = np.mgrid[0:h, 0:w].astype(np.float64)
-    fill = float(scene.texture.mean()) if scene.border == cv2.BORDER_WRAP else 0.0
+    extends = scene.border not in (cv2.BORDER_CONSTANT, cv2.BORDER_TRANSPARENT)
+    channels = scene.texture.shape[2:]
+    fill = scene.texture.mean(axis=(0, 1)) if extends else np.zeros(channels)
     half = 0.5 if kind == "box" else 1.0
-    acc = np.zeros((h, w), np.float64)
+    acc = np.zeros((h, w) + channels, np.float64)
     total = np.zeros((h, w), np.float64)
     for j in range(S):
         for i in range(S):
@@ -70,9 +91,10 @@ def render(scene, kind, S=32, seed=0, spacing=SPACING):
             front = W > 0
             Wsafe = np.where(front, W, 1.0)
             value = bilinear(scene.texture, U / Wsafe, V / Wsafe, scene.border)
-            acc += weight * np.where(front, value, fill)
+            per_channel = (...,) + (None,) * len(channels)
+            acc += weight[per_channel] * np.where(front[per_channel], value, fill)
             total += weight
-    return (acc / total).astype(np.float32)
+    return (acc / total[(...,) + (None,) * len(channels)]).astype(np.float32)
 
 
 @numba.njit(cache=True, inline="always")
