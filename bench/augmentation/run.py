@@ -274,6 +274,7 @@ def main():
     ap.add_argument("--out", default=None, help="markdown table")
     ap.add_argument("--plot", default=None, help="PNG of quality against time")
     ap.add_argument("--json", default=None)
+    ap.add_argument("--json-lines", action="store_true", help="one JSON object per case on stdout (run_perf.py)")
     args = ap.parse_args()
     if args.quick:
         args.repeats, args.samples = 4, 8
@@ -304,6 +305,9 @@ def main():
     if args.json:
         with open(args.json, "w") as f:
             json.dump(dict(cpu=cpu, cv2=cv2.__version__, results=results), f, indent=1)
+    if args.json_lines:
+        for key, r in results.items():
+            print(json.dumps(dict(kind="augmentation", key=key, cv2=cv2.__version__, **r)))
 
 
 if __name__ == "__main__":
