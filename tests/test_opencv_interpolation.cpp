@@ -1,6 +1,7 @@
 // Where no footprint is filtered the warp is OpenCV's own: to the bit the
 // linked cv::warpPerspective / cv::warpAffine wherever every footprint holds
-// at most a texel, and returnsOpenCVWarp says so in closed form.
+// at most a texel, and the call's WarpPlan says so in closed form; the
+// hand-over band continues OpenCV's magnified pixels under every flag.
 #include "test_util.hpp"
 
 using namespace mipwarp_test;
@@ -67,8 +68,8 @@ TEST(OpenCVInterpolation, MagnifyingCallsAreOpenCVsWarpToTheBit) {
                             mw::warpPerspective(src, ours, m, size, flags, border, value);
                             cv::warpPerspective(src, theirs, m, size, flags, border, value);
                         }
-                        EXPECT_TRUE(mw::returnsOpenCVWarp(size, type, affine ? rows2(m) : cv::Mat(m), size, flags,
-                                                          border, mw::WarpParams(), affine));
+                        EXPECT_TRUE(mw::WarpPlan(size, type, affine ? rows2(m) : cv::Mat(m), size, flags,
+                                                          border, mw::WarpParams(), affine).byOpenCV());
                         EXPECT_EQ(maxDiff(ours, theirs), 0) << "type " << type << " flags " << flags << " border "
                                                             << border << " affine " << affine << " M " << m;
                     }
@@ -77,11 +78,11 @@ TEST(OpenCVInterpolation, MagnifyingCallsAreOpenCVsWarpToTheBit) {
         }
 }
 
-TEST(OpenCVInterpolation, ReturnsOpenCVWarpOnlyWhereNothingIsFiltered) {
+TEST(OpenCVInterpolation, PlanIsOpenCVsOnlyWhereNothingIsFiltered) {
     const cv::Size size(64, 48);
     const auto says = [&](int type, const cv::Matx33d& M, int flags, int border = cv::BORDER_REPLICATE,
                           int filter = mw::FILTER_GAUSSIAN) {
-        return mw::returnsOpenCVWarp(size, type, cv::Mat(M), size, flags, border, withFilter(filter), false);
+        return mw::WarpPlan(size, type, cv::Mat(M), size, flags, border, withFilter(filter), false).byOpenCV();
     };
     const cv::Matx33d turn = turned(size, 20, 1.0), shrink = turned(size, 20, 0.95);
     EXPECT_TRUE(says(CV_8UC3, turn, cv::INTER_LINEAR));
@@ -93,8 +94,8 @@ TEST(OpenCVInterpolation, ReturnsOpenCVWarpOnlyWhereNothingIsFiltered) {
     EXPECT_FALSE(says(CV_8UC(5), turn, cv::INTER_CUBIC)); // OpenCV refuses cubic beyond 4 channels
     EXPECT_TRUE(says(CV_8UC(5), turn, cv::INTER_LINEAR));
     // FILTER_TRILINEAR decides by its Jacobian, and under affine maps only.
-    EXPECT_TRUE(mw::returnsOpenCVWarp(size, CV_8UC1, rows2(turn), size, cv::INTER_LINEAR, cv::BORDER_REPLICATE,
-                                      withFilter(mw::FILTER_TRILINEAR), true));
+    EXPECT_TRUE(mw::WarpPlan(size, CV_8UC1, rows2(turn), size, cv::INTER_LINEAR, cv::BORDER_REPLICATE,
+                                      withFilter(mw::FILTER_TRILINEAR), true).byOpenCV());
     EXPECT_FALSE(says(CV_8UC1, turn, cv::INTER_LINEAR, cv::BORDER_REPLICATE, mw::FILTER_TRILINEAR));
     // A ground plane: near rows magnified, far rows shrunk.
     EXPECT_FALSE(says(CV_8UC1, groundPlane(size, 10, 15, 50), cv::INTER_LINEAR));
@@ -108,9 +109,9 @@ namespace {
 
 //! Warps 8-bit `src` by destination-to-source `toSource` with every flag:
 //! the magnified pixels must be OpenCV's to the bit, the minified ones the
-//! filter's (the float path's, which has no OpenCV part, within a grey level;
-//! under cubic and Lanczos-4 beyond the hand-over band, whose partner is
-//! OpenCV's interpolation there: BandUnderCubicBlendsTheFilterWithOpenCVs).
+//! filter's (the float path's, which has no OpenCV part, within a grey level)
+//! beyond the hand-over band, whose partner is OpenCV's interpolation under
+//! every flag (BandUnderCubicBlendsTheFilterWithOpenCVs).
 //! Counts the pixels checked of each kind.
 void expectOpenCVsWhereMagnifiedAndFilteredElsewhere(const cv::Mat& src, const cv::Matx33d& toSource, cv::Size dsize,
                                                      int border, int& magnified, int& filtered) {
@@ -130,7 +131,7 @@ void expectOpenCVsWhereMagnifiedAndFilteredElsewhere(const cv::Mat& src, const c
                 if (area <= 0.999) {
                     ++magnified;
                     ASSERT_EQ(o, theirs.at<cv::Vec3b>(y, x)) << "magnified pixel " << x << "," << y;
-                } else if (area > (flags == cv::INTER_LINEAR ? 1.001 : 1.001 * 1.5625)) {
+                } else if (area > 1.001 * 1.5625) {
                     ++filtered;
                     ASSERT_LE(cv::norm(cv::Vec3d(o) - cv::Vec3d(floatPath.at<cv::Vec3b>(y, x)), cv::NORM_INF), 1)
                         << "filtered pixel " << x << "," << y << " flags " << flags;
@@ -146,7 +147,7 @@ TEST(OpenCVInterpolation, PartlyMagnifyingHomographyIsOpenCVsWhereMagnifiedAndFi
     expectOpenCVsWhereMagnifiedAndFilteredElsewhere(randomImage(kPlaneSource, CV_8UC3, 3), groundPlane(),
                                                     kPlaneDestination, cv::BORDER_REFLECT_101, magnified, filtered);
     EXPECT_EQ(magnified, 3 * 3200);
-    EXPECT_EQ(filtered, 1600 + 2 * 1200); // cubic and Lanczos-4 beyond the band
+    EXPECT_EQ(filtered, 3 * 1200); // beyond the band
 }
 
 TEST(OpenCVInterpolation, MinifiedCornerAmongMagnifiedRowsIsFiltered) {
@@ -159,11 +160,11 @@ TEST(OpenCVInterpolation, MinifiedCornerAmongMagnifiedRowsIsFiltered) {
     const cv::Matx33d toDestination(0.7307692307692308, 0, 0, 0, 0.6538461538461539, 0, -0.02692307692307692,
                                     -0.03461538461538462, 1);
     const cv::Matx33d toSource = toDestination.inv();
-    EXPECT_FALSE(mw::returnsOpenCVWarp(size, CV_8UC3, cv::Mat(toDestination), size, cv::INTER_LINEAR));
+    EXPECT_FALSE(mw::WarpPlan(size, CV_8UC3, cv::Mat(toDestination), size, cv::INTER_LINEAR).byOpenCV());
     int magnified = 0, filtered = 0;
     expectOpenCVsWhereMagnifiedAndFilteredElsewhere(randomImage(size, CV_8UC3, 4), toSource, size,
                                                     cv::BORDER_CONSTANT, magnified, filtered);
-    EXPECT_EQ(filtered, 27 + 2 * 5) << magnified; // the corner's 27 pixels; 5 beyond the band
+    EXPECT_EQ(filtered, 3 * 5) << magnified; // 5 of the corner's 27 pixels lie beyond the band
     EXPECT_GT(magnified, 3 * 9000);
 }
 
@@ -242,57 +243,116 @@ TEST(OpenCVInterpolation, WholeCallLeavesADestinationThatSharesTheSource) {
     EXPECT_EQ(maxDiff(overlapping, expected), 0);
 }
 
-namespace {
-
-//! A caller's OpenCV warp that writes 77 everywhere and counts its calls.
-int callsOfTheCallersWarp = 0;
-bool fillWith77(const cv::Mat& src, cv::Mat& dst, const cv::Matx33d&, bool, int flags, int, const cv::Scalar&) {
-    ++callsOfTheCallersWarp;
-    EXPECT_TRUE(flags & cv::WARP_INVERSE_MAP);
-    EXPECT_EQ(dst.type(), src.type());
-    dst.setTo(77);
-    return true;
+TEST(OpenCVInterpolation, BandUnderLinearContinuesOpenCVsMagnifiedPixels) {
+    // A ramp of shrink across one texel: w = 1 + g x, each footprint
+    // holding 1.0015 / w^3 texels, from 1.0015 at the left to 0.9985 at the
+    // right. Just past one texel the hand-over's t = (sqrt(area) - 1) / 0.25
+    // is at most 0.002 (area <= 1.001), so a pixel there is its partner
+    // within t 255 + rounding, one level: the partner must be OpenCV's own
+    // interpolation, as for the magnified pixels beside it, not mipwarp's
+    // exact bilinear, which OpenCV's 1/32-texel grid moves by up to
+    // (|Ix| + |Iy|) / 64, several levels on noise (the seam at area 1).
+    const cv::Size srcSize(220, 60), dsize(200, 40);
+    const double s = std::sqrt(1.0015), g = 0.001 / 199;
+    const cv::Matx33d toSource(s, 0, 5, 0, s, 5, g, 0, 1);
+    const cv::Mat src = randomImage(srcSize, CV_8UC1, 21);
+    const int flags = cv::INTER_LINEAR | cv::WARP_INVERSE_MAP;
+    cv::Mat ours, theirs;
+    mw::warpPerspective(src, ours, toSource, dsize, flags, cv::BORDER_REPLICATE);
+    cv::warpPerspective(src, theirs, toSource, dsize, flags, cv::BORDER_REPLICATE);
+    const auto bilinearAt = [&](double x, double y) {
+        const int x0 = (int)std::floor(x), y0 = (int)std::floor(y);
+        const double fx = x - x0, fy = y - y0;
+        const auto at = [&](int u, int v) {
+            return (double)src.at<uchar>(std::clamp(v, 0, src.rows - 1), std::clamp(u, 0, src.cols - 1));
+        };
+        return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
+               fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
+    };
+    int band = 0, magnified = 0;
+    double moved = 0;
+    for (int y = 0; y < dsize.height; ++y)
+        for (int x = 0; x < dsize.width; ++x) {
+            const double area = footprintArea(toSource, x, y);
+            const int o = ours.at<uchar>(y, x), t = theirs.at<uchar>(y, x);
+            if (area <= 0.999) {
+                ++magnified;
+                ASSERT_EQ(o, t) << "magnified pixel " << x << "," << y;
+            } else if (area > 1.0 && area <= 1.001) {
+                ++band;
+                ASSERT_LE(std::abs(o - t), 1) << "band pixel " << x << "," << y << " area " << area;
+                const cv::Vec3d p = toSource * cv::Vec3d(x, y, 1);
+                moved = std::max(moved, std::abs(t - bilinearAt(p[0] / p[2], p[1] / p[2])));
+            }
+        }
+    EXPECT_GT(band, 2000);
+    EXPECT_GT(magnified, 1000);
+    EXPECT_GT(moved, 3.0); // the grid moves noise by several levels there: the test tells the partners apart
 }
-bool declines(const cv::Mat&, cv::Mat&, const cv::Matx33d&, bool, int, int, const cv::Scalar&) {
-    ++callsOfTheCallersWarp;
-    return false;
-}
 
-} // namespace
-
-TEST(OpenCVInterpolation, CallersWarpRendersOpenCVsPartAndMayDecline) {
-    // On the ground plane the magnified pixels are the caller's warp's, the
-    // minified ones the filter's.
+TEST(OpenCVInterpolation, PlanRunsTheFilterAroundARegionTheCallerFilled) {
+    // On the ground plane the plan's region holds the magnified pixels and the
+    // band: a caller that filled it with its own OpenCV's warp (here, 77
+    // everywhere) finds it left where magnified, blended into in the band, and
+    // the pixels beyond the band the filter's alone, as in a call of its own.
     const cv::Size srcSize = kPlaneSource, dsize = kPlaneDestination;
     const cv::Matx33d toSource = groundPlane();
     const cv::Mat src = randomImage(srcSize, CV_8UC1, 9);
     const int flags = cv::INTER_LINEAR | cv::WARP_INVERSE_MAP;
-    cv::Mat linked, caller, declined;
+    const mw::WarpPlan plan(srcSize, src.type(), toSource, dsize, flags);
+    ASSERT_EQ(plan.path(), mw::WarpPlan::PATH_FILTER);
+    const cv::Rect region = plan.openCVRegion();
+    ASSERT_FALSE(region.empty());
+    cv::Mat linked, caller(dsize, src.type(), cv::Scalar(0));
     mw::warpPerspective(src, linked, toSource, dsize, flags);
-    mw::setOpenCVWarp(fillWith77);
-    mw::warpPerspective(src, caller, toSource, dsize, flags);
-    mw::setOpenCVWarp(declines);
-    mw::warpPerspective(src, declined, toSource, dsize, flags);
-    mw::setOpenCVWarp(nullptr);
-    EXPECT_EQ(callsOfTheCallersWarp, 2);
-    EXPECT_EQ(maxDiff(declined, linked), 0);
+    caller(region).setTo(77);
+    mw::warpPlanned(src, caller, plan, cv::Scalar(), true);
     int magnified = 0;
     for (int y = 0; y < dsize.height; ++y)
         for (int x = 0; x < dsize.width; ++x) {
             const double area = footprintArea(toSource, x, y);
             if (area <= 0.999) {
                 ++magnified;
+                ASSERT_TRUE(region.contains(cv::Point(x, y)));
                 ASSERT_EQ(caller.at<uchar>(y, x), 77) << x << "," << y;
             }
-            if (area > 1.001) {
+            if (area > 1.001 * 1.5625) {
                 ASSERT_EQ(caller.at<uchar>(y, x), linked.at<uchar>(y, x)) << x << "," << y;
             }
         }
     EXPECT_EQ(magnified, 3200);
-    // A whole call too.
-    cv::Mat turnedByCaller;
-    mw::setOpenCVWarp(fillWith77);
-    mw::warpPerspective(src, turnedByCaller, turned(srcSize, 30, 1.0), srcSize);
-    mw::setOpenCVWarp(nullptr);
-    EXPECT_EQ(cv::countNonZero(turnedByCaller != 77), 0);
+    // The region's own warp, as the plan states it, is the call's there.
+    cv::Mat regionWarp;
+    cv::warpPerspective(src, regionWarp, plan.openCVMatrix(), region.size(), plan.openCVFlags(), plan.borderMode());
+    cv::Mat byItself;
+    mw::warpPerspective(src, byItself, toSource, dsize, flags);
+    int equal = 0;
+    for (int y = 0; y < region.height; ++y)
+        for (int x = 0; x < region.width; ++x)
+            if (footprintArea(toSource, x + region.x, y + region.y) <= 0.999)
+                equal += regionWarp.at<uchar>(y, x) == byItself.at<uchar>(y + region.y, x + region.x);
+    EXPECT_EQ(equal, 3200);
+    // A filled region needs a destination of the call's size and type.
+    cv::Mat wrong;
+    EXPECT_THROW(mw::warpPlanned(src, wrong, plan, cv::Scalar(), true), cv::Exception);
+}
+
+TEST(OpenCVInterpolation, NewDestinationUnderTransparentStartsAtZero) {
+    // BORDER_TRANSPARENT leaves the pixels mapped outside the source: in a
+    // destination made by the call they are 0, not the memory's old contents,
+    // on every path (INTER_NEAREST's copy, the filter). The heap is primed
+    // with freed images of 0xAB so that a missing clear shows every time.
+    const cv::Mat src = randomImage(cv::Size(40, 30), CV_8UC3, 2);
+    const cv::Matx33d shift(1, 0, 20, 0, 1, 0, 0, 0, 1); // the left 20 columns map outside
+    for (const int flags : {cv::INTER_NEAREST, cv::INTER_LINEAR, cv::INTER_CUBIC})
+        for (const bool affine : {false, true})
+            for (int attempt = 0; attempt < 8; ++attempt) {
+                { std::vector<cv::Mat> primed(4, cv::Mat(src.size(), src.type(), cv::Scalar::all(0xAB))); }
+                for (int i = 0; i < 4; ++i) cv::Mat(src.size(), src.type(), cv::Scalar::all(0xAB)).release();
+                cv::Mat out;
+                if (affine) mw::warpAffine(src, out, rows2(shift), src.size(), flags, cv::BORDER_TRANSPARENT);
+                else mw::warpPerspective(src, out, shift, src.size(), flags, cv::BORDER_TRANSPARENT);
+                ASSERT_EQ(cv::countNonZero(out.colRange(0, 19).reshape(1)), 0) << "flags " << flags << " affine "
+                                                                              << affine;
+            }
 }

@@ -40,6 +40,7 @@ add_library(mipwarp
   src/arguments.cpp
   src/destination.cpp
   src/warp.cpp
+  src/warp_plan.cpp
   src/remap.cpp
   src/mipmap.cpp
   src/border.cpp

@@ -117,7 +117,7 @@ public:
     //! The budget: the disc's area is pi pixels, so 4 M texels read it at
     //! about the density at which FILTER_GAUSSIAN reads the pixel's square.
     EwaFilter(const Texture<T, CN>& tex, const FilterSetup& setup)
-        : tex_(tex), maxTexels_(4.0f * (float)setup.params.texels), linear_(setup.interpolation == INTER_LINEAR) {}
+        : tex_(tex), maxTexels_(4.0f * (float)setup.params.texels), linear_(setup.bilinearPartner()) {}
 
     void apply(const Quad_<R>& q, WT* out) const { filter(q, true, out); }
     //! apply() through the per-texel row scan alone: the reference that the
@@ -204,7 +204,7 @@ private:
 
     const Texture<T, CN>& tex_;
     float maxTexels_; //!< texels the chosen level's ellipse may hold
-    bool linear_;     //!< the hand-over interpolates bilinearly (INTER_LINEAR)
+    bool linear_;     //!< the hand-over's partner is the lanes' bilinear (FilterSetup::bilinearPartner)
 };
 
 MIPWARP_SIMD_END

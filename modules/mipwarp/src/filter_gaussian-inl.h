@@ -58,7 +58,7 @@ public:
           paperLod_(setup.params.lod == LOD_PAPER),
           maxSide_(std::max((float)texels_, 2.0f * std::sqrt((float)texels_))),
           budget_(4.0 * texels_ + 8.0 * maxSide_ + 9.0), flat_(weights_.flat()),
-          linear_(setup.interpolation == INTER_LINEAR) {}
+          linear_(setup.bilinearPartner()) {}
 
     void apply(const Quad_<R>& footprint, WT* out) const { filter(footprint, true, out); }
     //! apply() through the general row scan alone: the reference that the
@@ -210,7 +210,7 @@ private:
     //! either lod (a lattice-point bound, docs/derivations.md).
     double budget_;
     bool flat_; //!< alpha = 0: Eq. 3 weighs every texel 1
-    bool linear_; //!< the hand-over interpolates bilinearly (INTER_LINEAR)
+    bool linear_; //!< the hand-over's partner is the lanes' bilinear (FilterSetup::bilinearPartner)
 };
 
 MIPWARP_SIMD_END

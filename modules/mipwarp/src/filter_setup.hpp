@@ -10,10 +10,16 @@ namespace mipwarp {
 struct FilterSetup {
     WarpParams params;
     int interpolation; //!< INTER_LINEAR, INTER_CUBIC or INTER_LANCZOS4
-    //! Destination pixels that already hold OpenCV's interpolation
-    //! (opencv_interpolation.hpp): those whose footprint holds at most a
-    //! texel are left as they are.
+    //! Destination pixels that already hold OpenCV's interpolation (a
+    //! WarpPlan's region, opencv_interpolation.hpp): those whose footprint
+    //! holds at most a texel are left as they are, and in the hand-over band
+    //! it is the filter's partner, under every flag.
     Rect interpolated;
+
+    //! The hand-over's partner is mipwarp's own bilinear interpolation, which
+    //! the lanes compute with the filter: INTER_LINEAR where OpenCV's warp
+    //! filled no region (the region holds every pixel of the band).
+    bool bilinearPartner() const { return interpolation == INTER_LINEAR && interpolated.empty(); }
 
 private:
     WeightTable custom_; //!< Eq. 3's table for an alpha other than the default, built for this call only

@@ -84,7 +84,7 @@ void run(const Mat& src, const NearestPoints& points, Mat& dst, int borderMode, 
 
 void renderNearest(const Mat& src, const NearestPoints& points, OutputArray _dst, Size dsize, int borderMode,
                    const Scalar& borderValue) {
-    createDestination(_dst, dsize, src.type());
+    createDestination(_dst, dsize, src.type(), borderMode);
     Mat dst = _dst.getMat();
     renderApartFrom(src, dst, borderMode, [&](Mat& target) { run(src, points, target, borderMode, borderValue); });
 }

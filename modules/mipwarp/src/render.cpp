@@ -7,6 +7,7 @@
 #include "destination.hpp"
 #include "filter_setup.hpp"
 #include "kernel_builds.hpp"
+#include "opencv_interpolation.hpp"
 
 #include <vector>
 
@@ -41,24 +42,31 @@ void runGroups(RunWarp runWarp, const Mipmap& pyramid, const FootprintSource& fo
 
 void renderWarp(const Mipmap& pyramid, const FootprintSource& footprints, OutputArray _dst, Size dsize,
                 int interpolation, int borderMode, const Scalar& borderValue, const WarpParams& params,
-                const OpenCVInterpolation* first) {
+                const WarpPlan* plan, bool regionFilled) {
     FilterSetup setup(params, interpolation);
-    if (first) setup.interpolated = first->region();
+    if (plan) setup.interpolated = plan->openCVRegion();
     const RunWarp runWarp = chooseKernels().runWarp;
-    createDestination(_dst, dsize, pyramid.type());
+    const Mat& src = pyramid.level(0);
+    if (regionFilled) {
+        CV_Assert(_dst.size() == dsize && _dst.type() == src.type() && "a filled region needs dst made for the call");
+        const Mat dst = _dst.getMat();
+        CV_Assert(!sharesMemory(dst, src) && "a filled region needs dst apart from the source");
+    }
+    createDestination(_dst, dsize, pyramid.type(), borderMode);
     Mat dst = _dst.getMat();
-    renderApartFrom(pyramid.level(0), dst, borderMode, [&](Mat& target) {
-        if (first) first->render(pyramid.level(0), target);
+    renderApartFrom(src, dst, borderMode, [&](Mat& target) {
+        if (plan && !regionFilled) warpRegionByOpenCV(src, target, *plan, borderValue);
         if (target.channels() > 4)
             return runGroups(runWarp, pyramid, footprints, target, borderMode, borderValue, setup);
         runWarp(pyramid, footprints, target, borderMode, borderValue, setup);
     });
 }
 
-void renderByOpenCV(const Mat& src, const OpenCVInterpolation& warp, OutputArray _dst, Size dsize, int borderMode) {
-    createDestination(_dst, dsize, src.type());
+void renderByOpenCV(const Mat& src, const WarpPlan& plan, OutputArray _dst, const Scalar& borderValue) {
+    createDestination(_dst, plan.dsize(), src.type(), plan.borderMode());
     Mat dst = _dst.getMat();
-    renderApartFrom(src, dst, borderMode, [&](Mat& target) { warp.render(src, target); });
+    renderApartFrom(src, dst, plan.borderMode(),
+                    [&](Mat& target) { warpRegionByOpenCV(src, target, plan, borderValue); });
 }
 
 } // namespace mipwarp

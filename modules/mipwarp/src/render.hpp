@@ -4,7 +4,6 @@
 #define MIPWARP_RENDER_HPP
 
 #include "footprint_source.hpp"
-#include "opencv_interpolation.hpp"
 
 namespace cv {
 namespace mipwarp {
@@ -19,15 +18,16 @@ inline Mipmap pyramidOf(const Mat& src) { return Mipmap(src); }
 //! Creates `dst` of size `dsize` and the pyramid's type and fills it from
 //! `pyramid` through `footprints`. A `dst` that shares memory with the source
 //! (level 0) is rendered aside and copied, so dst may be src itself.
-//! `first`, where given, renders its region with OpenCV's warp before the
-//! filter, which then leaves that region's magnified pixels as they are.
+//! `plan`, where given, has OpenCV's warp fill its region first (or, where
+//! `regionFilled`, finds it filled by the caller's), which the filter then
+//! leaves where magnified and blends into in the hand-over band.
 void renderWarp(const Mipmap& pyramid, const FootprintSource& footprints, OutputArray dst, Size dsize,
                 int interpolation, int borderMode, const Scalar& borderValue, const WarpParams& params,
-                const OpenCVInterpolation* first = nullptr);
+                const WarpPlan* plan = nullptr, bool regionFilled = false);
 
-//! The whole call by OpenCV's warp (OpenCVInterpolation::whole), with
-//! renderWarp's rules for the destination.
-void renderByOpenCV(const Mat& src, const OpenCVInterpolation& warp, OutputArray dst, Size dsize, int borderMode);
+//! The whole call by OpenCV's warp (WarpPlan::PATH_OPENCV), with renderWarp's
+//! rules for the destination.
+void renderByOpenCV(const Mat& src, const WarpPlan& plan, OutputArray dst, const Scalar& borderValue);
 
 } // namespace mipwarp
 } // namespace cv

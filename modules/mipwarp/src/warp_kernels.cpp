@@ -129,9 +129,6 @@ private:
         if (!from.empty())
             filter_.filterMatrixRun(run.toSource, y, from, quads, status, filtered.values.data(), filtered.plains.data(),
                                     filtered.done.data());
-        // Under cubic and Lanczos-4 OpenCV interpolated the band's pixels too
-        // (OpenCVInterpolation): the hand-over's partner there.
-        const bool bandByOpenCV = setup_.interpolation != INTER_LINEAR;
         for (int x = xs.start; x < xs.end; ++x) {
             const uchar done = filtered.done[x];
             if (done & LANE_FINAL) {
@@ -143,7 +140,9 @@ private:
             const WT* value0 = done & LANE_FILTERED ? filtered.values.data() + x * CN : nullptr;
             const WT* plain0 = done & LANE_INTERPOLATED ? filtered.plains.data() + x * CN : nullptr;
             const bool interpolated = x >= kept.start && x < kept.end;
-            const T* openCVs = interpolated && bandByOpenCV ? out + x * CN : nullptr;
+            // OpenCV interpolated the band's pixels too (the WarpPlan's region):
+            // the hand-over's partner there.
+            const T* openCVs = interpolated ? out + x * CN : nullptr;
             if (!shade(quads[x], status[x], interpolated, value0, plain0, openCVs, value)) continue;
             for (int c = 0; c < CN; ++c) out[x * CN + c] = saturate_cast<T>(value[c]);
         }

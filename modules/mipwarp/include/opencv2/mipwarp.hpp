@@ -192,41 +192,94 @@ CV_EXPORTS void warpAffine(const Mipmap& src, OutputArray dst, InputArray M, Siz
                            const Scalar& borderValue = Scalar(),
                            const WarpParams& params = WarpParams());
 
-/** @brief Whether warpPerspective (or, with `affine`, warpAffine) with these
-arguments filters no footprint and returns OpenCV's own warp of the source.
+/** @brief A warp's plan, computed once per call: which of its pixels are OpenCV's own warp, which the filter's.
 
-True for INTER_NEAREST, which is cv2's copy, and where every pixel's footprint
-holds at most a texel, \f$|\det H| / w^3 \le 1\f$ over the destination, for
-the types whose interpolation OpenCV computes as mipwarp promises it (CV_8U,
-CV_16U and CV_16S, not under BORDER_TRANSPARENT). There the warp is
-cv::warpPerspective or cv::warpAffine itself, and a caller that holds another
-build of OpenCV (Python's cv2) may call its own. Throws as the warp would on
-an invalid argument.
-@param srcSize, srcType the source's size and type.
-@param M, dsize, flags, borderMode, params as in warpPerspective.
-@param affine `M` is warpAffine's 2x3 matrix.
+As cv::warpPerspective tries its accelerated paths as guarded early returns
+before its one invoker, a call is decided once, here: the whole call is
+OpenCV's (INTER_NEAREST, cv2's copy to the bit; or every footprint holds at
+most a texel, \f$|\det H| / w^3 \le 1\f$ over the destination, for the types
+whose interpolation OpenCV computes as mipwarp promises it: CV_8U, CV_16U and
+CV_16S, not under BORDER_TRANSPARENT), or else OpenCV's warp fills a rectangle
+of the destination first, the magnified pixels and the hand-over band beside
+them (footprints of up to 1.25^2 texels, where the filter blends into the
+interpolation under every flag), and the footprint filter does the rest.
+warpPerspective and warpAffine plan and run the plan (warpPlanned); a caller
+that holds another build of OpenCV (Python's cv2) plans, warps OpenCV's part
+with its own build, and then runs the plan's filter, with nothing called back.
+Throws as the warp would on an invalid argument.
 */
-CV_EXPORTS bool returnsOpenCVWarp(Size srcSize, int srcType, InputArray M, Size dsize, int flags = INTER_LINEAR,
-                                  int borderMode = BORDER_CONSTANT, const WarpParams& params = WarpParams(),
-                                  bool affine = false);
+class CV_EXPORTS WarpPlan {
+public:
+    //! How the call is rendered.
+    enum Path {
+        PATH_NEAREST, //!< INTER_NEAREST: cv2's nearest-neighbour copy, to the bit
+        PATH_OPENCV,  //!< every footprint holds at most a texel: OpenCV's warp of the whole call
+        PATH_FILTER   //!< the footprint filter, after OpenCV's warp of openCVRegion() where it has one
+    };
 
-/** @brief OpenCV's own warp as the caller takes it, for the pixels no footprint filter touches.
+    /** @param srcSize, srcType the source's size and type.
+    @param M, dsize, flags, borderMode, params as in warpPerspective.
+    @param affine `M` is warpAffine's 2x3 matrix.
+    */
+    WarpPlan(Size srcSize, int srcType, InputArray M, Size dsize, int flags = INTER_LINEAR,
+             int borderMode = BORDER_CONSTANT, const WarpParams& params = WarpParams(), bool affine = false);
 
-Where every footprint of a call holds at most a texel (returnsOpenCVWarp), and
-in a homography's rectangle of magnified pixels otherwise, the warp's pixels
-are OpenCV's interpolation: cv::warpPerspective or cv::warpAffine of the
-OpenCV linked here, unless a function is set. A caller that holds another
-build of OpenCV (Python's package sets cv2's) makes them that build's pixels.
-The function warps `src` into `dst`, allocated (the region's size and the
-source's type, possibly a view into a larger image), with `M` mapping the
-destination to the source (`flags` hold WARP_INVERSE_MAP; `M`'s last row is
-(0, 0, 1) where `affine`), and returns false, `dst` untouched, to leave the
-warp to the linked OpenCV. Null restores the linked
-OpenCV. Set it before warps run: the setting is not synchronised with them.
+    Path path() const { return path_; }
+    //! The whole call is OpenCV's own warp with its arguments as given (PATH_NEAREST or PATH_OPENCV).
+    bool byOpenCV() const { return path_ != PATH_FILTER; }
+    Size srcSize() const { return srcSize_; }
+    int srcType() const { return srcType_; }
+    //! The destination's size, dsize resolved.
+    Size dsize() const { return dsize_; }
+    //! The destination's pixels that OpenCV's warp fills (all of them under
+    //! PATH_OPENCV; under PATH_FILTER a rectangle, empty for none).
+    Rect openCVRegion() const { return region_; }
+    /** @brief OpenCV's warp of openCVRegion() as its own call: `M` maps the
+    region's pixel (x, y) to the source, for flags openCVFlags() (which hold
+    WARP_INVERSE_MAP), the region's size and borderMode(); its first 2 rows
+    where affine(). */
+    Matx33d openCVMatrix() const;
+    int openCVFlags() const { return interpolation_ | WARP_INVERSE_MAP; }
+    //! The interpolation: INTER_NEAREST, INTER_LINEAR, INTER_CUBIC or INTER_LANCZOS4.
+    int interpolation() const { return interpolation_; }
+    //! The border mode, BORDER_ISOLATED removed.
+    int borderMode() const { return borderMode_; }
+    bool affine() const { return affine_; }
+    const WarpParams& params() const { return params_; }
+    //! Destination to source as cv2 warps with it.
+    const Matx33d& toSource() const { return toSource_; }
+    //! toSource() signed so that w > 0 in front of the camera: the footprints' map.
+    const Matx33d& footprintMap() const { return footprintMap_; }
+
+private:
+    Path path_;
+    Size srcSize_;
+    int srcType_;
+    Size dsize_;
+    int interpolation_, borderMode_;
+    bool affine_;
+    WarpParams params_;
+    Matx33d toSource_, footprintMap_;
+    Rect region_;
+};
+
+/** @brief Runs a plan: src warped into dst as warpPerspective (or warpAffine) with the plan's arguments.
+
+@param src the source the plan was made for (its size and type), or a pyramid of it.
+@param dst as in warpPerspective; a new destination under BORDER_TRANSPARENT starts at 0.
+@param plan the call's plan.
+@param borderValue as in warpPerspective.
+@param regionFilled dst already holds OpenCV's warp of the plan's
+openCVRegion() (the caller's own build of OpenCV warped it), so only the
+filter runs; dst must then be of dsize and the source's type, and share no
+memory with the source.
 */
-typedef bool (*OpenCVWarpFunction)(const Mat& src, Mat& dst, const Matx33d& M, bool affine, int flags,
-                                   int borderMode, const Scalar& borderValue);
-CV_EXPORTS void setOpenCVWarp(OpenCVWarpFunction warp);
+CV_EXPORTS void warpPlanned(InputArray src, OutputArray dst, const WarpPlan& plan,
+                            const Scalar& borderValue = Scalar(), bool regionFilled = false);
+
+/** @overload */
+CV_EXPORTS void warpPlanned(const Mipmap& src, OutputArray dst, const WarpPlan& plan,
+                            const Scalar& borderValue = Scalar(), bool regionFilled = false);
 
 /** @brief Applies a generic geometrical transformation with footprint filtering.
 
