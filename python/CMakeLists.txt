@@ -7,7 +7,15 @@ if(NOT nanobind_DIR)
 endif()
 find_package(nanobind CONFIG REQUIRED)
 
-nanobind_add_module(_mipwarp STABLE_ABI NB_STATIC src/mipwarp_ext.cpp)
+# The extension by job (src/common.hpp says which file holds what).
+nanobind_add_module(_mipwarp STABLE_ABI NB_STATIC
+  src/module.cpp
+  src/arrays.cpp
+  src/pyramid.cpp
+  src/arguments.cpp
+  src/cv2_bridge.cpp
+  src/warps.cpp
+  src/docs.cpp)
 target_link_libraries(_mipwarp PRIVATE mipwarp::mipwarp)
 
 # A release wheel's extension needs only glibc: OpenCV (static, from
