@@ -403,11 +403,12 @@ using Hashes = std::map<std::string, std::string>; //!< case -> hash
 std::vector<std::pair<std::string, Hashes>> computeAll(const Corpus& corpus) {
     std::vector<std::pair<std::string, Hashes>> computed;
     for (const char* build : buildsToRun()) {
-        const mw::ForcedKernels forced(build);
+        mw::capKernelsOnThisThread(build);
         computed.emplace_back(kernelsPath(build), Hashes());
         for (const auto& c : corpus.cases)
             if (!isNearest(c.first)) computed.back().second[c.first] = hexOf(c.second());
     }
+    mw::capKernelsOnThisThread(nullptr);
     computed.emplace_back(nearestPath(), Hashes());
     for (const auto& c : corpus.cases)
         if (isNearest(c.first)) computed.back().second[c.first] = hexOf(c.second());

@@ -5,7 +5,7 @@
 // within the reordering bound.
 #include "test_util.hpp"
 
-#include "kernel_builds.hpp"
+#include "forced_kernels.hpp"
 
 #include <cstdlib>
 #include <iterator>
@@ -35,7 +35,7 @@ TEST(KernelPaths, TheFallbackIsScalarUnderEveryCompiler) {
 }
 
 TEST(KernelPaths, AnUnknownBuildNameIsAnErrorThatListsTheBuilds) {
-    const mw::ForcedKernels forced("AVX9");
+    const mipwarp_test::ForcedKernels forced("AVX9");
     // A float image: the kernels render it (an 8-bit identity would be OpenCV's own warp).
     const cv::Mat src(16, 16, CV_32FC1, cv::Scalar(7));
     cv::Mat dst;
@@ -53,7 +53,7 @@ TEST(KernelPaths, EachSupportedBuildCanBeForced) {
     ASSERT_TRUE(scalarBuild().supported) << "the last build runs on any CPU";
     for (const mw::KernelBuild& b : mw::kernelBuilds()) {
         if (!b.supported) continue;
-        const mw::ForcedKernels forced(b.name);
+        const mipwarp_test::ForcedKernels forced(b.name);
         EXPECT_STREQ(mw::chooseKernels().name, b.name);
     }
 }
@@ -92,7 +92,7 @@ TEST(KernelPaths, EveryBuildMatchesTheScalarBuildWithinTheReorderingBound) {
                         mw::WarpParams p = withFilter(filter);
                         p.alpha = alpha;
                         const auto warp = [&](const char* build) {
-                            const mw::ForcedKernels forced(build);
+                            const mipwarp_test::ForcedKernels forced(build);
                             cv::Mat dst;
                             mw::warpPerspective(src, dst, maps[m], cv::Size(96, 64),
                                                 cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, border, cv::Scalar::all(0.3),

@@ -14,7 +14,7 @@
 
 #include "filter_setup.hpp"
 #include "homography_footprints.hpp"
-#include "kernel_builds.hpp"
+#include "forced_kernels.hpp"
 
 #include <cstdlib>
 #include <cstring>
@@ -28,7 +28,7 @@ const cv::Size kDst(120, 90);
 
 //! The warp of `src` under the destination-to-source matrix H on build `name`.
 cv::Mat warpOn(const char* name, const cv::Mat& src, const cv::Matx33d& H, int interpolation, int border) {
-    const mw::ForcedKernels forced(name);
+    const mipwarp_test::ForcedKernels forced(name);
     mw::WarpParams params;
     params.filter = mw::FILTER_TRILINEAR;
     cv::Mat dst;

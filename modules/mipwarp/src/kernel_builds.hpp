@@ -6,8 +6,6 @@
 #include "precomp.hpp"
 #include "quad.hpp"
 
-#include <cstdlib>
-#include <string>
 #include <vector>
 
 namespace cv {
@@ -71,33 +69,19 @@ struct KernelBuild {
 //! the tests run each one this CPU supports.
 const std::vector<KernelBuild>& kernelBuilds();
 
-//! The best build this CPU supports, chosen once per call; where the
-//! environment variable MIPWARP_KERNELS names a build (MIPWARP_KERNELS=SSE4,
-//! for tests and benchmarks), the best one from it down. Throws, listing the
-//! builds, where it names none.
+//! The best build this CPU supports, chosen once per call, at most the
+//! build that caps the choice: the one forced on this thread
+//! (capKernelsOnThisThread), else the one the environment variable
+//! MIPWARP_KERNELS names (MIPWARP_KERNELS=SSE4, for benchmarks and the golden
+//! corpus), read once per process. Throws, listing the builds, where the cap
+//! names none.
 KernelBuild chooseKernels();
 
-//! Sets MIPWARP_KERNELS to a build's name for its lifetime, and puts back
-//! what was there: the tests and mipwarp_golden force each build in turn.
-class ForcedKernels {
-public:
-    explicit ForcedKernels(const std::string& name) {
-        const char* old = std::getenv("MIPWARP_KERNELS");
-        hadOld_ = old != nullptr;
-        if (hadOld_) old_ = old;
-        setenv("MIPWARP_KERNELS", name.c_str(), 1);
-    }
-    ~ForcedKernels() {
-        if (hadOld_) setenv("MIPWARP_KERNELS", old_.c_str(), 1);
-        else unsetenv("MIPWARP_KERNELS");
-    }
-    ForcedKernels(const ForcedKernels&) = delete;
-    ForcedKernels& operator=(const ForcedKernels&) = delete;
-
-private:
-    bool hadOld_;
-    std::string old_;
-};
+//! Caps chooseKernels at the build `name` on the calling thread, which warps
+//! choose their build on (null: the environment's cap again), so that the
+//! tests and mipwarp_golden run every build in one process without touching
+//! the environment (tests/forced_kernels.hpp).
+void capKernelsOnThisThread(const char* name);
 
 } // namespace mipwarp
 } // namespace cv

@@ -417,21 +417,44 @@ const std::vector<KernelBuild>& kernelBuilds() {
     return builds;
 }
 
+namespace {
+
+//! MIPWARP_KERNELS as the process started (a warp never reads the
+//! environment, which another thread may be changing).
+const std::string& environmentCap() {
+    static const std::string cap = [] {
+        const char* name = std::getenv("MIPWARP_KERNELS");
+        return std::string(name ? name : "");
+    }();
+    return cap;
+}
+
+//! The cap forced on this thread, where `forced`.
+thread_local std::string threadCap;
+thread_local bool forced = false;
+
+} // namespace
+
+void capKernelsOnThisThread(const char* name) {
+    forced = name != nullptr;
+    threadCap = name ? name : "";
+}
+
 KernelBuild chooseKernels() {
     const std::vector<KernelBuild>& builds = kernelBuilds();
     // MIPWARP_KERNELS=<name> (tests, benchmarks): that build or, where the
     // CPU does not run it, the best below it; a name of no build is an error,
     // not a silent fallback.
-    const char* cap = std::getenv("MIPWARP_KERNELS");
+    const std::string& cap = forced ? threadCap : environmentCap();
     auto from = builds.begin();
-    if (cap && *cap) {
+    if (!cap.empty()) {
         const std::string name = toUpperCase(cap);
         from = std::find_if(builds.begin(), builds.end(), [&](const KernelBuild& b) { return name == b.name; });
         if (from == builds.end()) {
             std::string names;
             for (const KernelBuild& b : builds) names += std::string(names.empty() ? "" : ", ") + b.name;
-            CV_Error(Error::StsBadArg,
-                     format("MIPWARP_KERNELS=%s names no build of the kernels; the builds: %s", cap, names.c_str()));
+            CV_Error(Error::StsBadArg, format("MIPWARP_KERNELS=%s names no build of the kernels; the builds: %s",
+                                              cap.c_str(), names.c_str()));
         }
     }
     for (auto b = from; b != builds.end(); ++b)
