@@ -129,9 +129,6 @@ private:
         if (!from.empty())
             filter_.filterMatrixRun(run.toSource, y, from, quads, status, filtered.values.data(), filtered.plains.data(),
                                     filtered.done.data());
-        // Under cubic and Lanczos-4 OpenCV interpolated the band's pixels too
-        // (OpenCVInterpolation): the hand-over's partner there.
-        const bool bandByOpenCV = setup_.interpolation != INTER_LINEAR;
         for (int x = xs.start; x < xs.end; ++x) {
             const uchar done = filtered.done[x];
             if (done & LANE_FINAL) {
@@ -143,7 +140,9 @@ private:
             const WT* value0 = done & LANE_FILTERED ? filtered.values.data() + x * CN : nullptr;
             const WT* plain0 = done & LANE_INTERPOLATED ? filtered.plains.data() + x * CN : nullptr;
             const bool interpolated = x >= kept.start && x < kept.end;
-            const T* openCVs = interpolated && bandByOpenCV ? out + x * CN : nullptr;
+            // OpenCV interpolated the band's pixels too (the WarpPlan's region):
+            // the hand-over's partner there.
+            const T* openCVs = interpolated ? out + x * CN : nullptr;
             if (!shade(quads[x], status[x], interpolated, value0, plain0, openCVs, value)) continue;
             for (int c = 0; c < CN; ++c) out[x * CN + c] = saturate_cast<T>(value[c]);
         }
@@ -418,21 +417,44 @@ const std::vector<KernelBuild>& kernelBuilds() {
     return builds;
 }
 
+namespace {
+
+//! MIPWARP_KERNELS as the process started (a warp never reads the
+//! environment, which another thread may be changing).
+const std::string& environmentCap() {
+    static const std::string cap = [] {
+        const char* name = std::getenv("MIPWARP_KERNELS");
+        return std::string(name ? name : "");
+    }();
+    return cap;
+}
+
+//! The cap forced on this thread, where `forced`.
+thread_local std::string threadCap;
+thread_local bool forced = false;
+
+} // namespace
+
+void capKernelsOnThisThread(const char* name) {
+    forced = name != nullptr;
+    threadCap = name ? name : "";
+}
+
 KernelBuild chooseKernels() {
     const std::vector<KernelBuild>& builds = kernelBuilds();
     // MIPWARP_KERNELS=<name> (tests, benchmarks): that build or, where the
     // CPU does not run it, the best below it; a name of no build is an error,
     // not a silent fallback.
-    const char* cap = std::getenv("MIPWARP_KERNELS");
+    const std::string& cap = forced ? threadCap : environmentCap();
     auto from = builds.begin();
-    if (cap && *cap) {
+    if (!cap.empty()) {
         const std::string name = toUpperCase(cap);
         from = std::find_if(builds.begin(), builds.end(), [&](const KernelBuild& b) { return name == b.name; });
         if (from == builds.end()) {
             std::string names;
             for (const KernelBuild& b : builds) names += std::string(names.empty() ? "" : ", ") + b.name;
-            CV_Error(Error::StsBadArg,
-                     format("MIPWARP_KERNELS=%s names no build of the kernels; the builds: %s", cap, names.c_str()));
+            CV_Error(Error::StsBadArg, format("MIPWARP_KERNELS=%s names no build of the kernels; the builds: %s",
+                                              cap.c_str(), names.c_str()));
         }
     }
     for (auto b = from; b != builds.end(); ++b)
