@@ -30,7 +30,9 @@ struct FilterHooks {
     //! footprint x, LANE_FILTERED its filtered value into values[x CN + c]
     //! (with LANE_FINAL: the pixel's value, the hand-over done), and
     //! LANE_INTERPOLATED the hand-over's interpolation into plains[x CN + c]
-    //! (pixel_lanes-inl.h); by default nothing.
+    //! (pixel_lanes-inl.h); by default nothing. On entry done[x] is
+    //! LANE_INTERPOLATED where the driver gave plains[x CN + c] (OpenCV's
+    //! value, the partner in the WarpPlan's region), else 0.
     void filterRun(const Quad_<WorkType<T>>*, const uchar*, int n, WorkType<T>*, WorkType<T>*, uchar* done) const {
         std::fill(done, done + n, uchar(0));
     }

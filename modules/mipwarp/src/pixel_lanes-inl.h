@@ -441,18 +441,36 @@ void filterLanes(const Texture<uchar, CN>& tex, const LaneLimits& limits, const 
     finishLanes<CN>(sums, weight, take, area, plains, n, values, done);
 }
 
+//! The hand-over's partners the driver gave (FilterHooks::filterRun):
+//! plains[l CN + c] of the lanes l < n whose done[l] holds LANE_INTERPOLATED.
+template <int CN>
+LanePlains<CN> givenLanes(const LaneQuads& q, int n, const float* plains, const uchar* done) {
+    const LaneD d;
+    LanePlains<CN> p;
+    HWY_ALIGN float given[kLanes], value[CN][kLanes];
+    for (int l = 0; l < kLanes; ++l) {
+        const bool has = l < n && (done[l] & LANE_INTERPOLATED);
+        given[l] = has ? 1.0f : 0.0f;
+        for (int ch = 0; ch < CN; ++ch) value[ch][l] = has ? plains[l * CN + ch] : 0.0f;
+    }
+    p.taken = hn::And(q.filter, hn::Gt(hn::Load(d, given), hn::Zero(d)));
+    for (int ch = 0; ch < CN; ++ch) p.value[ch] = hn::Load(d, value[ch]);
+    return p;
+}
+
 //! FilterHooks::filterRun for a filter whose group(lanes, plains, n, values,
 //! done) takes up to kLanes pixels (filterLanes, ewaLanes), with the
-//! hand-over's bilinear interpolation (bilinearLanes) where `linear`.
+//! hand-over's bilinear interpolation (bilinearLanes) where `linear`, else
+//! the partners the driver gave (givenLanes).
 template <int CN, class Group>
 void filterRunInLanes(const Texture<uchar, CN>& tex, bool linear, const Quad* quads, const uchar* status, int n,
                       float* values, float* plains, uchar* done, Group&& group) {
-    std::fill(done, done + n, uchar(0));
+    if (linear) std::fill(done, done + n, uchar(0));
     for (int x = 0; x < n; x += kLanes) {
         const int m = std::min(kLanes, n - x);
         const LaneQuads lanes(quads + x, status + x, m);
         const LanePlains<CN> interpolated = linear ? bilinearLanes(tex, lanes, m, plains + x * CN, done + x)
-                                                   : LanePlains<CN>();
+                                                   : givenLanes<CN>(lanes, m, plains + x * CN, done + x);
         group(lanes, interpolated, m, values + x * CN, done + x);
     }
 }
@@ -464,12 +482,12 @@ template <int CN, class Group>
 void filterMatrixRunInLanes(const Texture<uchar, CN>& tex, bool linear, const glm::dmat3& toSource, int y, Range xs,
                             Quad* quads, uchar* status, float* values, float* plains, uchar* done, Group&& group) {
     std::fill(status + xs.start, status + xs.end, uchar(FOOTPRINT_FILTER));
-    std::fill(done + xs.start, done + xs.end, uchar(0));
+    if (linear) std::fill(done + xs.start, done + xs.end, uchar(0));
     for (int x = xs.start; x < xs.end; x += kLanes) {
         const int m = std::min(kLanes, xs.end - x);
         const LaneQuads lanes(toSource, y, x, m);
         const LanePlains<CN> interpolated = linear ? bilinearLanes(tex, lanes, m, plains + x * CN, done + x)
-                                                   : LanePlains<CN>();
+                                                   : givenLanes<CN>(lanes, m, plains + x * CN, done + x);
         group(lanes, interpolated, m, values + x * CN, done + x);
         lanes.store(done + x, m, quads + x);
     }

@@ -110,6 +110,18 @@ private:
         shadePixels(y, Range(run.end, xs.end), kept, quads, status, filtered, out);
     }
 
+    //! OpenCV's values of the pixels xs that hold them (`kept`), the
+    //! hand-over's partner there, as plains with LANE_INTERPOLATED, so that
+    //! the filter's lanes blend into them (FilterHooks::filterRun); done is 0
+    //! for the others.
+    void giveOpenCVs(Range xs, Range kept, Filtered& filtered, const T* out) const {
+        std::fill(filtered.done.begin() + xs.start, filtered.done.begin() + xs.end, uchar(0));
+        for (int x = std::max(xs.start, kept.start); x < std::min(xs.end, kept.end); ++x) {
+            for (int c = 0; c < CN; ++c) filtered.plains[x * CN + c] = (WT)out[x * CN + c];
+            filtered.done[x] = LANE_INTERPOLATED;
+        }
+    }
+
     //! `kept`: the pixels of the row that hold OpenCV's interpolation, left
     //! as they are where their footprints hold at most a texel.
     void shadePixels(int y, Range xs, Range kept, Quad_<R>* quads, uchar* status, Filtered& filtered, T* out) const {
@@ -119,6 +131,7 @@ private:
         const ProjectiveRun run =
             filter_.takesMatrix() ? footprints_.projectiveRun(y, xs) : ProjectiveRun{Range(xs.end, xs.end), {}, false};
         const Range from = run.xs.empty() ? Range(xs.end, xs.end) : run.xs;
+        giveOpenCVs(xs, kept, filtered, out);
         for (const Range part : {Range(xs.start, from.start), Range(from.end, xs.end)}) {
             if (part.empty()) continue;
             footprints_.row(y, part, quads, status);
@@ -290,6 +303,7 @@ void probeLanes(const Mipmap& pyramid, const FilterSetup& setup, const Quad* foo
         if constexpr (std::is_same<T, uchar>::value) {
             const Texture<T, CN> tex(pyramid, BORDER_REPLICATE, Scalar());
             const std::vector<uchar> status(count, FOOTPRINT_FILTER);
+            std::fill(done, done + count, uchar(0)); // no partner given (FilterHooks::filterRun)
             if (setup.params.filter == FILTER_EWA)
                 EwaFilter<T, CN>(tex, setup).filterRun(footprints, status.data(), count, values, plains, done);
             else GaussianFilter<T, CN>(tex, setup).filterRun(footprints, status.data(), count, values, plains, done);
