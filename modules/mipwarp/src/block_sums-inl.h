@@ -32,6 +32,18 @@ HWY_INLINE hn::Vec<D> loadBytes(D d, const uchar* p) {
     return hn::ConvertTo(d, hn::PromoteTo(di, hn::LoadU(hn::Rebind<uint8_t, D>(), p)));
 }
 
+//! Round half to even of 0 <= x < 2^23 in every lane, as cvtps2dq: x + 2^23
+//! has no fraction bits left, and its mantissa is the integer. (Highway's
+//! NearestInt adds an overflow fix-up on x86 and, on SCALAR, rounds x + 1/2,
+//! which can round up once more.) Every build rounds alike.
+template <class V>
+HWY_INLINE auto roundNonNegative(V x) {
+    const hn::DFromV<V> d;
+    const hn::RebindToSigned<decltype(d)> di;
+    const V big = hn::Set(d, 8388608.f);
+    return hn::Sub(hn::BitCast(di, hn::Add(x, big)), hn::BitCast(di, big));
+}
+
 //! A weighted sum of texels inside the image (Texture::readable), in texel
 //! order and channel by channel, so that any channel count does the same
 //! arithmetic per channel; relative to the accumulator's reference.

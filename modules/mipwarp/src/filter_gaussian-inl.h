@@ -5,6 +5,7 @@
 #include "block_sums-inl.h"
 #include "edge_functions-inl.h"
 #include "filter_setup.hpp"
+#include "filter_gaussian_tables-inl.h"
 #include "filters-inl.h"
 #include "footprint_source.hpp"
 #include "level_of_detail-inl.h"
@@ -58,7 +59,16 @@ public:
           paperLod_(setup.params.lod == LOD_PAPER),
           maxSide_(std::max((float)texels_, 2.0f * std::sqrt((float)texels_))),
           budget_(4.0 * texels_ + 8.0 * maxSide_ + 9.0), flat_(weights_.flat()),
-          linear_(setup.interpolation == INTER_LINEAR) {}
+          linear_(setup.interpolation == INTER_LINEAR), tables_(phaseTablesFor(tex, setup, maxSide_)) {}
+
+    //! The row-kernel hook (WarpRows): an affine call's 8-bit pixels from its
+    //! phase tables where it has them (filter_gaussian_tables-inl.h).
+    Range shadeRun(const FootprintSource& footprints, int y, Range xs, T* out) const {
+        if constexpr (std::is_same<T, uchar>::value) {
+            if (tables_) return tables_->shade(y, footprints.projectiveRun(y, xs).xs, out);
+        }
+        return Range(xs.start, xs.start);
+    }
 
     void apply(const Quad_<R>& footprint, WT* out) const { filter(footprint, true, out); }
     //! apply() through the general row scan alone: the reference that the
@@ -211,6 +221,7 @@ private:
     double budget_;
     bool flat_; //!< alpha = 0: Eq. 3 weighs every texel 1
     bool linear_; //!< the hand-over interpolates bilinearly (INTER_LINEAR)
+    std::unique_ptr<const PhaseTableRows<CN>> tables_; //!< an affine call's, where it has them
 };
 
 MIPWARP_SIMD_END

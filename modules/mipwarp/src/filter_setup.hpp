@@ -2,6 +2,7 @@
 #ifndef MIPWARP_FILTER_SETUP_HPP
 #define MIPWARP_FILTER_SETUP_HPP
 
+#include "quad.hpp"
 #include "weights.hpp"
 
 namespace cv {
@@ -14,6 +15,13 @@ struct FilterSetup {
     //! (opencv_interpolation.hpp): those whose footprint holds at most a
     //! texel are left as they are.
     Rect interpolated;
+    //! The call's destination-to-source map where it is affine, so that every
+    //! footprint is the same parallelogram (FootprintSource::affineMap); else null.
+    const glm::dmat3* affine = nullptr;
+    //! Whether the default filter may take an affine call's weights from
+    //! phase tables (filter_gaussian_tables-inl.h): false where
+    //! MIPWARP_FILTER=EXACT asks for the exact filter, the tables' oracle.
+    bool phaseTables = true;
 
 private:
     WeightTable custom_; //!< Eq. 3's table for an alpha other than the default, built for this call only

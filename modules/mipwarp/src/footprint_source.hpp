@@ -54,6 +54,10 @@ public:
     //! The pixels of xs on row y whose footprints hold at most one texel
     //! for certain, known without projecting them; an empty run where not known.
     virtual Range atMostOneTexel(int /*y*/, Range xs) const { return Range(xs.start, xs.start); }
+    //! The destination-to-source map where it is affine and maps every pixel
+    //! to its footprint (a warpAffine, or a homography whose last row is
+    //! (0, 0, 1)); null where the footprints are not all one parallelogram.
+    virtual const glm::dmat3* affineMap() const { return nullptr; }
 };
 
 } // namespace mipwarp

@@ -22,6 +22,9 @@ public:
     void row(int y, Range xs, Quad_<double>* quads, uchar* status) const override { rows(y, xs, quads, status); }
     ProjectiveRun projectiveRun(int y, Range xs) const override { return ProjectiveRun{interior(y, xs), H_}; }
     Range atMostOneTexel(int y, Range xs) const override { return areas_.atMostOneTexel(y, xs); }
+    const glm::dmat3* affineMap() const override {
+        return H_[0].z == 0 && H_[1].z == 0 && H_[2].z == 1 ? &H_ : nullptr;
+    }
     SourceRun nearSource(int y, Range xs) const override;
     const FootprintAreas& areas() const { return areas_; }
 

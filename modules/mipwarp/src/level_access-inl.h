@@ -37,6 +37,8 @@ public:
     int top() const { return (int)levels_.size() - 1; }
     //! Level k of the pyramid, for the kernels that read its rows themselves.
     const Mat& level(int k) const { return levels_[k]; }
+    //! Row j of level k, texel i at row(k, j) + i * CN, where readable() says so.
+    const T* row(int k, int j) const { return levels_[k].template ptr<T>(j); }
 
     //! True when texels [i0, i1 + kReadMargin] x [j0, j1] lie inside level k:
     //! the block can be read straight from the rows, without border extrapolation.

@@ -8,11 +8,19 @@
 #include "filter_setup.hpp"
 #include "kernel_builds.hpp"
 
+#include <cstdlib>
 #include <vector>
 
 namespace cv {
 namespace mipwarp {
 namespace {
+
+//! MIPWARP_FILTER=EXACT: the default filter's exact weights at every pixel,
+//! no phase tables (for measuring the tables against their oracle).
+bool exactFilterAsked() {
+    const char* asked = std::getenv("MIPWARP_FILTER");
+    return asked && toUpperCase(asked) == "EXACT";
+}
 
 //! Channels c0 .. c0 + n - 1 of m, as an image of their own.
 Mat channelsOf(const Mat& m, int c0, int n) {
@@ -44,6 +52,8 @@ void renderWarp(const Mipmap& pyramid, const FootprintSource& footprints, Output
                 const OpenCVInterpolation* first) {
     FilterSetup setup(params, interpolation);
     if (first) setup.interpolated = first->region();
+    setup.affine = footprints.affineMap();
+    setup.phaseTables = !exactFilterAsked();
     const RunWarp runWarp = chooseKernels().runWarp;
     createDestination(_dst, dsize, pyramid.type());
     Mat dst = _dst.getMat();

@@ -7,6 +7,7 @@
 // 8-bit images, in float as lerps for float images. It differs from
 // TrilinearFilter::sample by far less than a grey level
 // (tests/test_trilinear_paths.cpp; docs/derivations.md).
+#include "block_sums-inl.h"
 #include "level_access-inl.h"
 
 #include <cmath>
@@ -47,16 +48,6 @@ inline RowV log2Approx(RowV x) {
     RowV p = hn::Set(d, c[5]);
     for (int i = 4; i >= 0; --i) p = hn::Add(hn::Mul(p, t), hn::Set(d, c[i]));
     return hn::Add(exponent, hn::Mul(p, t));
-}
-
-//! Round half to even of 0 <= x < 2^23, as cvtps2dq: x + 2^23 has no
-//! fraction bits left, and its mantissa is the integer. (Highway's
-//! NearestInt adds an overflow fix-up on x86 and, on SCALAR, rounds x + 1/2,
-//! which can round up once more.)
-inline RowVI roundNonNegative(RowV x) {
-    const RowDI di;
-    const RowV big = hn::Set(RowD(), 8388608.f);
-    return hn::Sub(hn::BitCast(di, hn::Add(x, big)), hn::BitCast(di, big));
 }
 
 //! The centres (in double) and the Jacobian rule's lambda (in float, from

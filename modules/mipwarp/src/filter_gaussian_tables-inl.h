@@ -1,0 +1,289 @@
+// FILTER_GAUSSIAN's default (LOD_AREA, alpha 0) for an affine map from phase
+// tables: every footprint is the same parallelogram at the one level the call
+// reads, so a texel's weight (the quad's cover of its bilinear tent, Eq. 2
+// normalised) depends only on the centre's sub-texel phase. The weights of a
+// fixed window are tabulated once per call, in 14-bit fixed point summing to
+// 2^14 at every phase (as OpenCV's cubic and Lanczos warps do their 32 x 32
+// phases), and each 8-bit pixel is a fixed-tap integer sum, the same on every
+// build (integers do not round). In the hand-over band under INTER_LINEAR the
+// table folds in OpenCV's bilinear on its 1/32 grid (docs/derivations.md,
+// "Phase tables").
+#include "edge_functions-inl.h"
+#include "filter_setup.hpp"
+#include "footprint_areas.hpp"
+#include "level_access-inl.h"
+#include "level_of_detail-inl.h"
+
+#include <memory>
+#include <vector>
+
+#if defined(MIPWARP_FILTER_GAUSSIAN_TABLES_INL_H) == defined(HWY_TARGET_TOGGLE)
+#ifdef MIPWARP_FILTER_GAUSSIAN_TABLES_INL_H
+#undef MIPWARP_FILTER_GAUSSIAN_TABLES_INL_H
+#else
+#define MIPWARP_FILTER_GAUSSIAN_TABLES_INL_H
+#endif
+
+MIPWARP_SIMD_BEGIN
+
+//! Phase tables' constants. A centre is kept, as OpenCV's warpAffine keeps it,
+//! in units of 1/1024 texel with 1/64 added (its round_delta); its top
+//! kPhaseBits fraction bits pick the phase, whose top 5 are OpenCV's 1/32 grid.
+struct PhaseGrid {
+    static constexpr int kCoordinateBits = 10;                     //!< OpenCV's AB_BITS
+    static constexpr int kPhaseBits = 6;                           //!< 64 phases per axis (docs/derivations.md)
+    static constexpr int kPhases = 1 << kPhaseBits;
+    static constexpr int kPhaseShift = kCoordinateBits - kPhaseBits; //!< coordinate bits below a phase
+    static constexpr int kRoundDelta = 1 << (kCoordinateBits - 5 - 1); //!< OpenCV's round_delta, half a 1/32
+    static constexpr int kWeightBits = 14;                         //!< the weights of a phase sum to 2^14
+    static constexpr int kLanesPerChunk = 16;                      //!< bytes of a window row per chunk
+    static constexpr int kMaxChunks = 4;                           //!< window rows of at most 64 bytes
+    static constexpr int kMaxRows = 16;
+
+    //! The centre's offset from its texel that phase q stands for: the middle
+    //! of the coordinates that fall on it, less the round delta.
+    static double phaseCentre(int q) {
+        return (double)(q * (1 << kPhaseShift) + (1 << kPhaseShift) / 2 - kRoundDelta) / (1 << kCoordinateBits);
+    }
+};
+
+//! The footprint of every pixel of the affine map `toSource` (destination to
+//! level 0) at a level of texel size `s`, about a centre at the origin.
+inline Quad affineFootprint(const glm::dmat3& toSource, double s) {
+    const glm::dvec2 dx(toSource[0][0] * s, toSource[0][1] * s), dy(toSource[1][0] * s, toSource[1][1] * s);
+    static const double kCorners[4][2] = {{-0.5, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}};
+    Quad q;
+    q.centre = Vec2<float>(0.0f);
+    for (int i = 0; i < 4; ++i) q.p[i] = Vec2<float>(glm::vec2(kCorners[i][0] * dx + kCorners[i][1] * dy));
+    return q;
+}
+
+//! The default filter's 8-bit pixels of a row's projective run under an
+//! affine map, from the call's phase tables (built in the constructor, once
+//! per call, before the row bands).
+template <int CN>
+class PhaseTableRows {
+public:
+    //! The tables for the footprint of `toSource` at level k of `tex`;
+    //! `bandShare`, in (0, 1], the filter's share where the pixels are in the
+    //! hand-over band under INTER_LINEAR (OpenCV's bilinear the rest), else 1.
+    //! valid() is false where the window is too wide for the kernel.
+    PhaseTableRows(const Texture<uchar, CN>& tex, const glm::dmat3& toSource, int k, double bandShare)
+        : tex_(tex), k_(k) {
+        // The level's map: level-0 point u is (u + 1/2) 2^-k - 1/2 there.
+        const double s = levelScale(k);
+        for (int axis = 0; axis < 2; ++axis) {
+            perX_[axis] = toSource[0][axis] * s * (1 << PhaseGrid::kCoordinateBits);
+            perY_[axis] = toSource[1][axis] * s;
+            // (Level 0 takes the offset as it is, as OpenCV does.)
+            offset_[axis] = k > 0 ? (toSource[2][axis] + 0.5) * s - 0.5 : toSource[2][axis];
+        }
+        // Texels within a tent of the footprint's box at some phase.
+        int lo[2], hi[2];
+        for (int axis = 0; axis < 2; ++axis) {
+            const double half = 0.5 * s * (std::abs(toSource[0][axis]) + std::abs(toSource[1][axis]));
+            lo[axis] = (int)std::floor(PhaseGrid::phaseCentre(0) - half - 1) + 1;
+            hi[axis] = (int)std::ceil(PhaseGrid::phaseCentre(PhaseGrid::kPhases - 1) + half + 1) - 1;
+        }
+        first_ = Point(lo[0], lo[1]);
+        columns_ = hi[0] - lo[0] + 1;
+        rows_ = hi[1] - lo[1] + 1;
+        chunks_ = (columns_ * CN + PhaseGrid::kLanesPerChunk - 1) / PhaseGrid::kLanesPerChunk;
+        if (chunks_ > PhaseGrid::kMaxChunks || rows_ > PhaseGrid::kMaxRows) return;
+        lanes_ = chunks_ * PhaseGrid::kLanesPerChunk;
+        build(affineFootprint(toSource, s), bandShare);
+    }
+
+    bool valid() const { return !weights_.empty(); }
+
+    //! Shades the pixels of `xs` (a projective run of row y) whose windows
+    //! lie inside the level, and returns them: a run, since the window's
+    //! corner moves monotonically along the row.
+    Range shade(int y, Range xs, uchar* out) const {
+        if (xs.empty()) return xs;
+        // Each pixel's centre as OpenCV's warpAffine computes it: the row's
+        // part and the column's rounded apart, in 1/1024 texel.
+        int rowPart[2];
+        for (int axis = 0; axis < 2; ++axis)
+            rowPart[axis] =
+                cvRound((perY_[axis] * y + offset_[axis]) * (1 << PhaseGrid::kCoordinateBits)) + PhaseGrid::kRoundDelta;
+        const auto centreOf = [&](int x, int axis) { return rowPart[axis] + cvRound(perX_[axis] * x); };
+        const auto readable = [&](int x) {
+            const int i0 = (centreOf(x, 0) >> PhaseGrid::kCoordinateBits) + first_.x;
+            const int j0 = (centreOf(x, 1) >> PhaseGrid::kCoordinateBits) + first_.y;
+            return tex_.readable(k_, i0, i0 + (lanes_ - 1) / CN, j0, j0 + rows_ - 1);
+        };
+        Range run = xs;
+        while (!run.empty() && !readable(run.start)) ++run.start;
+        while (!run.empty() && !readable(run.end - 1)) --run.end;
+        // The window's width in vectors, a constant of the pixel loop.
+        const auto pixels = [&](auto chunks) {
+            for (int x = run.start; x < run.end; ++x)
+                pixel<decltype(chunks)::value>(centreOf(x, 0), centreOf(x, 1), out + x * CN);
+        };
+        switch (chunks_) {
+        case 1: pixels(std::integral_constant<int, 1>()); break;
+        case 2: pixels(std::integral_constant<int, 2>()); break;
+        case 3: pixels(std::integral_constant<int, 3>()); break;
+        default: pixels(std::integral_constant<int, 4>()); break;
+        }
+        return run;
+    }
+
+private:
+    using D32 = hn::CappedTag<int32_t, PhaseGrid::kLanesPerChunk>;
+    using V32 = hn::Vec<D32>;
+
+    //! One pixel from its centre (u, v) in 1/1024 texel of the level: the
+    //! window's texels times its phase's weights, lanes = (texel, channel),
+    //! kChunks of 16 lanes to a row of the window.
+    template <int kChunks>
+    HWY_INLINE void pixel(int u, int v, uchar* out) const {
+        const D32 d;
+        const hn::Rebind<uint8_t, D32> d8;
+        const hn::Rebind<int16_t, D32> d16;
+        constexpr int kStep = (int)hn::MaxLanes(D32());
+        constexpr int kVectors = kChunks * PhaseGrid::kLanesPerChunk / kStep;
+        constexpr int kLanes = kChunks * PhaseGrid::kLanesPerChunk;
+        const int phase = (((v >> PhaseGrid::kPhaseShift) & (PhaseGrid::kPhases - 1)) << PhaseGrid::kPhaseBits) |
+                          ((u >> PhaseGrid::kPhaseShift) & (PhaseGrid::kPhases - 1));
+        const int16_t* w = weights_.data() + (size_t)phase * rows_ * kLanes;
+        const int i0 = (u >> PhaseGrid::kCoordinateBits) + first_.x, j0 = (v >> PhaseGrid::kCoordinateBits) + first_.y;
+        V32 acc[kVectors];
+        for (int g = 0; g < kVectors; ++g) acc[g] = hn::Zero(d);
+        for (int r = 0; r < rows_; ++r, w += kLanes) {
+            const uchar* texels = tex_.row(k_, j0 + r) + i0 * CN;
+            for (int g = 0; g < kVectors; ++g)
+                acc[g] = hn::Add(acc[g], hn::Mul(hn::PromoteTo(d, hn::LoadU(d8, texels + g * kStep)),
+                                                 hn::PromoteTo(d, hn::LoadU(d16, w + g * kStep))));
+        }
+        int32_t sums[kLanes];
+        for (int g = 0; g < kVectors; ++g) hn::StoreU(acc[g], d, sums + g * kStep);
+        for (int c = 0; c < CN; ++c) {
+            int32_t sum = 1 << (PhaseGrid::kWeightBits - 1);
+            for (int i = 0; i < columns_; ++i) sum += sums[i * CN + c];
+            out[c] = (uchar)(sum >> PhaseGrid::kWeightBits);
+        }
+    }
+
+    //! The tables: at each phase the tent cover of the footprint's quad
+    //! (EdgeCoverage's vector weights, the exact filter's) at the window's
+    //! texels, normalised (Eq. 2), blended with OpenCV's bilinear in the band
+    //! (normalise), each weight repeated for the texel's CN channels.
+    void build(const Quad& q, double bandShare) {
+        EdgeCoverage<float> edges;
+        if (!edges.build(q)) return weights_.clear();
+        constexpr int P = PhaseGrid::kPhases;
+        static_assert(P % kBlockLanes == 0 && (P / 2) % kBlockLanes == 0, "the phases fill whole blocks, each half");
+        float phaseOffsets[P];
+        for (int p = 0; p < P; ++p) phaseOffsets[p] = (float)PhaseGrid::phaseCentre(p);
+        static const WeightTable kFlat = WeightTable::exponential(0.0f);
+        EdgeCoverage<float>::Terms terms(edges);
+        const int taps = rows_ * columns_;
+        // cover[t P + px] and fixed[t P + px]: tap t at the phases px of one row phase.
+        std::vector<float> cover((size_t)taps * P);
+        std::vector<int32_t> fixed((size_t)taps * P);
+        weights_.assign((size_t)P * P * rows_ * lanes_, 0);
+        for (int py = 0; py < P; ++py) {
+            for (int r = 0; r < rows_; ++r) {
+                terms.setRow((float)(first_.y + r) - phaseOffsets[py]);
+                for (int i = 0; i < columns_; ++i)
+                    for (int px = 0; px < P; px += kBlockLanes) {
+                        const BlockV u =
+                            hn::Sub(hn::Set(BlockD(), (float)(first_.x + i)), hn::LoadU(BlockD(), phaseOffsets + px));
+                        const BlockV au[4] = {hn::Mul(terms.a[0], u), hn::Mul(terms.a[1], u), hn::Mul(terms.a[2], u),
+                                              hn::Mul(terms.a[3], u)};
+                        hn::StoreU(edges.weights<true>(terms, au, kFlat), BlockD(),
+                                   cover.data() + (size_t)(r * columns_ + i) * P + px);
+                    }
+            }
+            normalise(cover.data(), py, (float)bandShare, fixed.data());
+            for (int px = 0; px < P; ++px) {
+                int16_t* to = weights_.data() + ((size_t)py * P + px) * rows_ * lanes_;
+                for (int r = 0; r < rows_; ++r)
+                    for (int i = 0; i < columns_; ++i)
+                        for (int c = 0; c < CN; ++c)
+                            to[r * lanes_ + i * CN + c] = (int16_t)fixed[(size_t)(r * columns_ + i) * P + px];
+            }
+        }
+    }
+
+    //! The covers of row phase py, cover[t P + px], normalised to sum to 1
+    //! (Eq. 2) times `share`, plus OpenCV's bilinear on its 1/32 grid (the
+    //! phase's top 5 bits) times 1 - share, in fixed point: fixed[t P + px],
+    //! summing to exactly 2^kWeightBits, the rounding's remainder on the tap
+    //! nearest the centre (the largest: the tent cover of a centrally
+    //! symmetric quad is unimodal). Every build rounds alike.
+    void normalise(const float* cover, int py, float share, int32_t* fixed) const {
+        constexpr int P = PhaseGrid::kPhases, kToGrid = PhaseGrid::kPhaseBits - 5;
+        constexpr float kOne = 1 << PhaseGrid::kWeightBits;
+        const BlockD d;
+        const hn::RebindToSigned<BlockD> di;
+        const int taps = rows_ * columns_;
+        float gridFx[P];
+        for (int p = 0; p < P; ++p) gridFx[p] = (float)(p >> kToGrid) / 32.0f;
+        const float fy = gridFx[py], bilinearUnit = (1.0f - share) * kOne;
+        const int nearestRow = (py < P / 2 ? 0 : 1) - first_.y;
+        for (int px = 0; px < P; px += kBlockLanes) {
+            BlockV total = hn::Zero(d);
+            for (int t = 0; t < taps; ++t) total = hn::Add(total, hn::LoadU(d, cover + (size_t)t * P + px));
+            const BlockV scale = hn::Div(hn::Set(d, share * kOne), total);
+            const BlockV fx = hn::LoadU(d, gridFx + px);
+            auto sum = hn::Zero(di);
+            for (int r = 0; r < rows_; ++r)
+                for (int i = 0; i < columns_; ++i) {
+                    const size_t t = (size_t)(r * columns_ + i) * P + px;
+                    BlockV w = hn::Mul(hn::LoadU(d, cover + t), scale);
+                    const int bx = first_.x + i, by = first_.y + r; // the tap's offset from the centre's texel
+                    if (share < 1 && (bx == 0 || bx == 1) && (by == 0 || by == 1)) {
+                        const BlockV wx = bx ? fx : hn::Sub(hn::Set(d, 1.0f), fx);
+                        w = hn::Add(w, hn::Mul(wx, hn::Set(d, bilinearUnit * (by ? fy : 1.0f - fy))));
+                    }
+                    const auto rounded = roundNonNegative(w);
+                    hn::StoreU(rounded, di, fixed + t);
+                    sum = hn::Add(sum, rounded);
+                }
+            const size_t nearest = (size_t)(nearestRow * columns_ + (px < P / 2 ? 0 : 1) - first_.x) * P + px;
+            hn::StoreU(hn::Add(hn::LoadU(di, fixed + nearest), hn::Sub(hn::Set(di, (int32_t)kOne), sum)), di,
+                       fixed + nearest);
+        }
+    }
+
+    const Texture<uchar, CN>& tex_;
+    int k_;
+    double perX_[2];   //!< the level's (u, v) per destination column, in 1/1024 texel
+    double perY_[2];   //!< the level's (u, v) per destination row
+    double offset_[2]; //!< the level's (u, v) at destination (0, 0)
+    Point first_;      //!< the window's first texel relative to the centre's
+    int columns_ = 0, rows_ = 0, chunks_ = 0, lanes_ = 0;
+    std::vector<int16_t> weights_; //!< [phase v][phase u][row][texel, channel]
+};
+
+//! The call's phase tables where the default filter may take its pixels
+//! from them: 8-bit texels, an affine map, LOD_AREA at alpha 0, footprints of
+//! more than a texel (smaller ones are interpolation's) and, in the hand-over
+//! band, INTER_LINEAR (whose partner the tables fold in); else null. The
+//! level is the exact filter's for the footprint (lodArea, `maxSide`).
+template <typename T, int CN>
+std::unique_ptr<const PhaseTableRows<CN>> phaseTablesFor(const Texture<T, CN>& tex, const FilterSetup& setup,
+                                                         float maxSide) {
+    if constexpr (!std::is_same<T, uchar>::value) {
+        return nullptr;
+    } else {
+        if (!setup.phaseTables || !setup.affine || setup.params.lod != LOD_AREA || !setup.distanceWeights.flat())
+            return nullptr;
+        const Quad q = affineFootprint(*setup.affine, 1.0);
+        const float area = quadArea(q);
+        if (!(area > 1.0f)) return nullptr;
+        const bool band = area < kHandoverEnd * kHandoverEnd;
+        if (band && setup.interpolation != INTER_LINEAR) return nullptr;
+        const double share = band ? (std::sqrt(area) - 1.0f) / (kHandoverEnd - 1.0f) : 1.0;
+        const int k = levelOf(lodArea(area, boundingBox(q), setup.params.texels, maxSide), tex.top());
+        auto tables = std::make_unique<const PhaseTableRows<CN>>(tex, *setup.affine, k, share);
+        return tables->valid() ? std::move(tables) : nullptr;
+    }
+}
+
+MIPWARP_SIMD_END
+
+#endif
