@@ -465,6 +465,8 @@ enum class Transform { Perspective, Affine };
 //! would be released after the interpreter).
 struct Cv2Warps {
     PyObject *perspective = nullptr, *affine = nullptr;
+    //! cv2 4.x's INTER_LINEAR rounds coordinates to 1/32 texel; 5.x's does not.
+    bool fixedPointGrid = false;
 
     static Cv2Warps load() {
         Cv2Warps warps;
@@ -477,6 +479,11 @@ struct Cv2Warps {
         }
         warps.perspective = compiled(cv2, "warpPerspective");
         warps.affine = compiled(cv2, "warpAffine");
+        PyObject *version = PyObject_GetAttrString(cv2, "__version__");
+        const char *text = version ? PyUnicode_AsUTF8(version) : nullptr;
+        warps.fixedPointGrid = text && std::atoi(text) < 5;
+        Py_XDECREF(version);
+        PyErr_Clear();
         Py_DECREF(cv2);
         return warps;
     }
@@ -745,7 +752,7 @@ std::string pythonMessage(const std::string &err) {
 NB_MODULE(_mipwarp, m) {
     m.doc() = "The compiled core of mipwarp; import mipwarp instead.";
     cv2Warps() = Cv2Warps::load(); // before any client can put mipwarp's warps in cv2's place
-    if (cv2Warps().perspective && cv2Warps().affine) mw::setOpenCVWarp(warpRegionByCv2);
+    if (cv2Warps().perspective && cv2Warps().affine) mw::setOpenCVWarp(warpRegionByCv2, cv2Warps().fixedPointGrid);
 
     // Type problems are caught above, before the core runs; what the core
     // rejects is a value (flags, border, M not finite, an option out of range),

@@ -27,23 +27,27 @@
 MIPWARP_SIMD_BEGIN
 
 //! Phase tables' constants. A centre is kept, as OpenCV's warpAffine keeps it,
-//! in units of 1/1024 texel with 1/64 added (its round_delta); its top
-//! kPhaseBits fraction bits pick the phase, whose top 5 are OpenCV's 1/32 grid.
+//! in units of 1/1024 texel, with a round delta added: its top kPhaseBits
+//! fraction bits pick the phase. Where the hand-over band's partner is
+//! OpenCV 4.x's bilinear the delta is OpenCV's (1/64, half its 1/32 grid), so
+//! that a phase's top 5 bits are OpenCV's grid; elsewhere it is half a
+//! phase, so that a phase is the nearest one.
 struct PhaseGrid {
     static constexpr int kCoordinateBits = 10;                     //!< OpenCV's AB_BITS
     static constexpr int kPhaseBits = 6;                           //!< 64 phases per axis (docs/derivations.md)
     static constexpr int kPhases = 1 << kPhaseBits;
     static constexpr int kPhaseShift = kCoordinateBits - kPhaseBits; //!< coordinate bits below a phase
-    static constexpr int kRoundDelta = 1 << (kCoordinateBits - 5 - 1); //!< OpenCV's round_delta, half a 1/32
+    static constexpr int kOpenCVsDelta = 1 << (kCoordinateBits - 5 - 1); //!< OpenCV's round_delta, half a 1/32
+    static constexpr int kNearestDelta = 1 << (kPhaseShift - 1);   //!< half a phase
     static constexpr int kWeightBits = 14;                         //!< the weights of a phase sum to 2^14
     static constexpr int kLanesPerChunk = 16;                      //!< bytes of a window row per chunk
     static constexpr int kMaxChunks = 4;                           //!< window rows of at most 64 bytes
     static constexpr int kMaxRows = 16;
 
-    //! The centre's offset from its texel that phase q stands for: the middle
-    //! of the coordinates that fall on it, less the round delta.
-    static double phaseCentre(int q) {
-        return (double)(q * (1 << kPhaseShift) + (1 << kPhaseShift) / 2 - kRoundDelta) / (1 << kCoordinateBits);
+    //! The centre's offset from its texel that phase q stands for under
+    //! round delta `delta`: the middle of the coordinates that fall on it.
+    static double phaseCentre(int q, int delta) {
+        return (double)(q * (1 << kPhaseShift) + (1 << kPhaseShift) / 2 - delta) / (1 << kCoordinateBits);
     }
 };
 
@@ -66,10 +70,13 @@ class PhaseTableRows {
 public:
     //! The tables for the footprint of `toSource` at level k of `tex`;
     //! `bandShare`, in (0, 1], the filter's share where the pixels are in the
-    //! hand-over band under INTER_LINEAR (OpenCV's bilinear the rest), else 1.
-    //! valid() is false where the window is too wide for the kernel.
-    PhaseTableRows(const Texture<uchar, CN>& tex, const glm::dmat3& toSource, int k, double bandShare)
-        : tex_(tex), k_(k) {
+    //! hand-over band under INTER_LINEAR (the bilinear's the rest, on
+    //! OpenCV's 1/32 grid where `openCVsGrid`), else 1. valid() is false
+    //! where the window is too wide for the kernel.
+    PhaseTableRows(const Texture<uchar, CN>& tex, const glm::dmat3& toSource, int k, double bandShare,
+                   bool openCVsGrid)
+        : tex_(tex), k_(k), openCVsGrid_(bandShare < 1 && openCVsGrid),
+          delta_(openCVsGrid_ ? PhaseGrid::kOpenCVsDelta : PhaseGrid::kNearestDelta) {
         // The level's map: level-0 point u is (u + 1/2) 2^-k - 1/2 there.
         const double s = levelScale(k);
         for (int axis = 0; axis < 2; ++axis) {
@@ -82,8 +89,8 @@ public:
         int lo[2], hi[2];
         for (int axis = 0; axis < 2; ++axis) {
             const double half = 0.5 * s * (std::abs(toSource[0][axis]) + std::abs(toSource[1][axis]));
-            lo[axis] = (int)std::floor(PhaseGrid::phaseCentre(0) - half - 1) + 1;
-            hi[axis] = (int)std::ceil(PhaseGrid::phaseCentre(PhaseGrid::kPhases - 1) + half + 1) - 1;
+            lo[axis] = (int)std::floor(PhaseGrid::phaseCentre(0, delta_) - half - 1) + 1;
+            hi[axis] = (int)std::ceil(PhaseGrid::phaseCentre(PhaseGrid::kPhases - 1, delta_) + half + 1) - 1;
         }
         first_ = Point(lo[0], lo[1]);
         columns_ = hi[0] - lo[0] + 1;
@@ -106,7 +113,7 @@ public:
         int rowPart[2];
         for (int axis = 0; axis < 2; ++axis)
             rowPart[axis] =
-                cvRound((perY_[axis] * y + offset_[axis]) * (1 << PhaseGrid::kCoordinateBits)) + PhaseGrid::kRoundDelta;
+                cvRound((perY_[axis] * y + offset_[axis]) * (1 << PhaseGrid::kCoordinateBits)) + delta_;
         const auto centreOf = [&](int x, int axis) { return rowPart[axis] + cvRound(perX_[axis] * x); };
         const auto readable = [&](int x) {
             const int i0 = (centreOf(x, 0) >> PhaseGrid::kCoordinateBits) + first_.x;
@@ -118,8 +125,10 @@ public:
         while (!run.empty() && !readable(run.end - 1)) --run.end;
         // The window's width in vectors, a constant of the pixel loop.
         const auto pixels = [&](auto chunks) {
+            constexpr int kChunks = decltype(chunks)::value;
+            const Expansion<kChunks> expansion;
             for (int x = run.start; x < run.end; ++x)
-                pixel<decltype(chunks)::value>(centreOf(x, 0), centreOf(x, 1), out + x * CN);
+                pixel<kChunks>(expansion, centreOf(x, 0), centreOf(x, 1), out + x * CN);
         };
         switch (chunks_) {
         case 1: pixels(std::integral_constant<int, 1>()); break;
@@ -133,29 +142,49 @@ public:
 private:
     using D32 = hn::CappedTag<int32_t, PhaseGrid::kLanesPerChunk>;
     using V32 = hn::Vec<D32>;
+    static constexpr int kStep = (int)hn::MaxLanes(D32());
+    //! Weights read past a row's by its vectors at most: lanes the sum leaves out.
+    static constexpr int kSlack = PhaseGrid::kMaxChunks * PhaseGrid::kLanesPerChunk + kStep;
+
+    //! How a window row's vectors of lanes (texel, channel) take their
+    //! weights from the row's per-texel weights: vector g reads them from
+    //! texel first(g) on and repeats each for its CN channels (indices).
+    template <int kChunks>
+    struct Expansion {
+        static constexpr int kVectors = kChunks * PhaseGrid::kLanesPerChunk / kStep;
+        decltype(hn::SetTableIndices(D32(), (const int32_t*)nullptr)) indices[kVectors];
+        static constexpr int first(int g) { return g * kStep / CN; }
+        Expansion() {
+            for (int g = 0; g < kVectors; ++g) {
+                int32_t lanes[kStep];
+                for (int l = 0; l < kStep; ++l) lanes[l] = (g * kStep + l) / CN - first(g);
+                indices[g] = hn::SetTableIndices(D32(), lanes);
+            }
+        }
+    };
 
     //! One pixel from its centre (u, v) in 1/1024 texel of the level: the
     //! window's texels times its phase's weights, lanes = (texel, channel),
     //! kChunks of 16 lanes to a row of the window.
     template <int kChunks>
-    HWY_INLINE void pixel(int u, int v, uchar* out) const {
+    HWY_INLINE void pixel(const Expansion<kChunks>& expansion, int u, int v, uchar* out) const {
         const D32 d;
         const hn::Rebind<uint8_t, D32> d8;
         const hn::Rebind<int16_t, D32> d16;
-        constexpr int kStep = (int)hn::MaxLanes(D32());
-        constexpr int kVectors = kChunks * PhaseGrid::kLanesPerChunk / kStep;
-        constexpr int kLanes = kChunks * PhaseGrid::kLanesPerChunk;
+        constexpr int kVectors = Expansion<kChunks>::kVectors, kLanes = kChunks * PhaseGrid::kLanesPerChunk;
         const int phase = (((v >> PhaseGrid::kPhaseShift) & (PhaseGrid::kPhases - 1)) << PhaseGrid::kPhaseBits) |
                           ((u >> PhaseGrid::kPhaseShift) & (PhaseGrid::kPhases - 1));
-        const int16_t* w = weights_.data() + (size_t)phase * rows_ * kLanes;
+        const int16_t* w = weights_.data() + (size_t)phase * rows_ * columns_;
         const int i0 = (u >> PhaseGrid::kCoordinateBits) + first_.x, j0 = (v >> PhaseGrid::kCoordinateBits) + first_.y;
         V32 acc[kVectors];
         for (int g = 0; g < kVectors; ++g) acc[g] = hn::Zero(d);
-        for (int r = 0; r < rows_; ++r, w += kLanes) {
+        for (int r = 0; r < rows_; ++r, w += columns_) {
             const uchar* texels = tex_.row(k_, j0 + r) + i0 * CN;
-            for (int g = 0; g < kVectors; ++g)
-                acc[g] = hn::Add(acc[g], hn::Mul(hn::PromoteTo(d, hn::LoadU(d8, texels + g * kStep)),
-                                                 hn::PromoteTo(d, hn::LoadU(d16, w + g * kStep))));
+            for (int g = 0; g < kVectors; ++g) {
+                const V32 weights = hn::TableLookupLanes(hn::PromoteTo(d, hn::LoadU(d16, w + expansion.first(g))),
+                                                         expansion.indices[g]);
+                acc[g] = hn::Add(acc[g], hn::Mul(hn::PromoteTo(d, hn::LoadU(d8, texels + g * kStep)), weights));
+            }
         }
         int32_t sums[kLanes];
         for (int g = 0; g < kVectors; ++g) hn::StoreU(acc[g], d, sums + g * kStep);
@@ -169,21 +198,24 @@ private:
     //! The tables: at each phase the tent cover of the footprint's quad
     //! (EdgeCoverage's vector weights, the exact filter's) at the window's
     //! texels, normalised (Eq. 2), blended with OpenCV's bilinear in the band
-    //! (normalise), each weight repeated for the texel's CN channels.
+    //! (normalise), [phase][row][texel].
     void build(const Quad& q, double bandShare) {
         EdgeCoverage<float> edges;
         if (!edges.build(q)) return weights_.clear();
         constexpr int P = PhaseGrid::kPhases;
         static_assert(P % kBlockLanes == 0 && (P / 2) % kBlockLanes == 0, "the phases fill whole blocks, each half");
         float phaseOffsets[P];
-        for (int p = 0; p < P; ++p) phaseOffsets[p] = (float)PhaseGrid::phaseCentre(p);
+        for (int p = 0; p < P; ++p) phaseOffsets[p] = (float)PhaseGrid::phaseCentre(p, delta_);
         static const WeightTable kFlat = WeightTable::exponential(0.0f);
         EdgeCoverage<float>::Terms terms(edges);
         const int taps = rows_ * columns_;
         // cover[t P + px] and fixed[t P + px]: tap t at the phases px of one row phase.
         std::vector<float> cover((size_t)taps * P);
         std::vector<int32_t> fixed((size_t)taps * P);
-        weights_.assign((size_t)P * P * rows_ * lanes_, 0);
+        // A row's vectors read weights past its texels', into the next row's
+        // (for lanes past the window, which the sum leaves out), past the
+        // last row into the slack.
+        weights_.resize((size_t)P * P * taps + kSlack);
         for (int py = 0; py < P; ++py) {
             for (int r = 0; r < rows_; ++r) {
                 terms.setRow((float)(first_.y + r) - phaseOffsets[py]);
@@ -199,18 +231,16 @@ private:
             }
             normalise(cover.data(), py, (float)bandShare, fixed.data());
             for (int px = 0; px < P; ++px) {
-                int16_t* to = weights_.data() + ((size_t)py * P + px) * rows_ * lanes_;
-                for (int r = 0; r < rows_; ++r)
-                    for (int i = 0; i < columns_; ++i)
-                        for (int c = 0; c < CN; ++c)
-                            to[r * lanes_ + i * CN + c] = (int16_t)fixed[(size_t)(r * columns_ + i) * P + px];
+                int16_t* to = weights_.data() + ((size_t)py * P + px) * taps;
+                for (int t = 0; t < taps; ++t) to[t] = (int16_t)fixed[(size_t)t * P + px];
             }
         }
     }
 
     //! The covers of row phase py, cover[t P + px], normalised to sum to 1
-    //! (Eq. 2) times `share`, plus OpenCV's bilinear on its 1/32 grid (the
-    //! phase's top 5 bits) times 1 - share, in fixed point: fixed[t P + px],
+    //! (Eq. 2) times `share`, plus the bilinear (on OpenCV's 1/32 grid, the
+    //! phase's top 5 bits, where openCVsGrid_) times 1 - share, in fixed
+    //! point: fixed[t P + px],
     //! summing to exactly 2^kWeightBits, the rounding's remainder on the tap
     //! nearest the centre (the largest: the tent cover of a centrally
     //! symmetric quad is unimodal). Every build rounds alike.
@@ -220,8 +250,9 @@ private:
         const BlockD d;
         const hn::RebindToSigned<BlockD> di;
         const int taps = rows_ * columns_;
-        float gridFx[P];
-        for (int p = 0; p < P; ++p) gridFx[p] = (float)(p >> kToGrid) / 32.0f;
+        float gridFx[P]; // the bilinear's fraction at each phase
+        for (int p = 0; p < P; ++p)
+            gridFx[p] = openCVsGrid_ ? (float)(p >> kToGrid) / 32.0f : (float)PhaseGrid::phaseCentre(p, delta_);
         const float fy = gridFx[py], bilinearUnit = (1.0f - share) * kOne;
         const int nearestRow = (py < P / 2 ? 0 : 1) - first_.y;
         for (int px = 0; px < P; px += kBlockLanes) {
@@ -251,12 +282,14 @@ private:
 
     const Texture<uchar, CN>& tex_;
     int k_;
+    bool openCVsGrid_; //!< the band's bilinear rounds its centre to OpenCV's 1/32 grid
+    int delta_; //!< the centres' round delta, in 1/1024 texel (PhaseGrid)
     double perX_[2];   //!< the level's (u, v) per destination column, in 1/1024 texel
     double perY_[2];   //!< the level's (u, v) per destination row
     double offset_[2]; //!< the level's (u, v) at destination (0, 0)
     Point first_;      //!< the window's first texel relative to the centre's
     int columns_ = 0, rows_ = 0, chunks_ = 0, lanes_ = 0;
-    std::vector<int16_t> weights_; //!< [phase v][phase u][row][texel, channel]
+    std::vector<int16_t> weights_; //!< [phase v][phase u][row][texel], and kSlack more
 };
 
 //! The call's phase tables where the default filter may take its pixels
@@ -279,7 +312,8 @@ std::unique_ptr<const PhaseTableRows<CN>> phaseTablesFor(const Texture<T, CN>& t
         if (band && setup.interpolation != INTER_LINEAR) return nullptr;
         const double share = band ? (std::sqrt(area) - 1.0f) / (kHandoverEnd - 1.0f) : 1.0;
         const int k = levelOf(lodArea(area, boundingBox(q), setup.params.texels, maxSide), tex.top());
-        auto tables = std::make_unique<const PhaseTableRows<CN>>(tex, *setup.affine, k, share);
+        auto tables =
+            std::make_unique<const PhaseTableRows<CN>>(tex, *setup.affine, k, share, setup.partnerOnOpenCVsGrid);
         return tables->valid() ? std::move(tables) : nullptr;
     }
 }

@@ -22,6 +22,10 @@ struct FilterSetup {
     //! phase tables (filter_gaussian_tables-inl.h): false where
     //! MIPWARP_FILTER=EXACT asks for the exact filter, the tables' oracle.
     bool phaseTables = true;
+    //! Whether OpenCV's INTER_LINEAR beside the hand-over band rounds to its
+    //! 1/32 grid (openCVsLinearOnFixedPointGrid): the band's partner then
+    //! does, in the phase tables.
+    bool partnerOnOpenCVsGrid = false;
 
 private:
     WeightTable custom_; //!< Eq. 3's table for an alpha other than the default, built for this call only

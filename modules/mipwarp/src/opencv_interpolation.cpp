@@ -46,12 +46,19 @@ bool trilinearMagnifies(const Matx33d& A) {
     return std::hypot(A(0, 0), A(1, 0)) <= kOne && std::hypot(A(0, 1), A(1, 1)) <= kOne;
 }
 
-//! The caller's OpenCV warp (setOpenCVWarp), or null for the linked OpenCV's.
+//! The caller's OpenCV warp (setOpenCVWarp), or null for the linked OpenCV's,
+//! and whether it rounds INTER_LINEAR's coordinates to 1/32 texel.
 OpenCVWarpFunction callersWarp = nullptr;
+bool callersGrid = false;
 
 } // namespace
 
-void setOpenCVWarp(OpenCVWarpFunction warp) { callersWarp = warp; }
+void setOpenCVWarp(OpenCVWarpFunction warp, bool fixedPointGrid) {
+    callersWarp = warp;
+    callersGrid = warp && fixedPointGrid;
+}
+
+bool openCVsLinearOnFixedPointGrid() { return callersWarp ? callersGrid : CV_VERSION_MAJOR < 5; }
 
 OpenCVInterpolation::OpenCVInterpolation(const Matx33d& toSource, bool affine, const FootprintAreas& areas,
                                          Size dsize, Size srcSize, int type, int interpolation, int borderMode,

@@ -44,6 +44,11 @@ private:
     Part part_; //!< after the members partOf reads
 };
 
+//! Whether OpenCV's INTER_LINEAR warp of the magnified pixels (the caller's,
+//! setOpenCVWarp, or the linked OpenCV's) rounds coordinates to 1/32 texel
+//! with 15-bit weights, as OpenCV 4.x does; 5.x interpolates in float.
+bool openCVsLinearOnFixedPointGrid();
+
 } // namespace mipwarp
 } // namespace cv
 

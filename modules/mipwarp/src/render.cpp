@@ -54,6 +54,7 @@ void renderWarp(const Mipmap& pyramid, const FootprintSource& footprints, Output
     if (first) setup.interpolated = first->region();
     setup.affine = footprints.affineMap();
     setup.phaseTables = !exactFilterAsked();
+    setup.partnerOnOpenCVsGrid = openCVsLinearOnFixedPointGrid();
     const RunWarp runWarp = chooseKernels().runWarp;
     createDestination(_dst, dsize, pyramid.type());
     Mat dst = _dst.getMat();

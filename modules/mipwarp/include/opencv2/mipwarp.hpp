@@ -223,10 +223,14 @@ destination to the source (`flags` hold WARP_INVERSE_MAP; `M`'s last row is
 (0, 0, 1) where `affine`), and returns false, `dst` untouched, to leave the
 warp to the linked OpenCV. Null restores the linked
 OpenCV. Set it before warps run: the setting is not synchronised with them.
+`fixedPointGrid` says whether that warp's INTER_LINEAR rounds coordinates to
+1/32 texel, as OpenCV 4.x does (5.x computes them in float), so that the
+hand-over band's bilinear partner is the same interpolation as the
+magnified pixels beside it.
 */
 typedef bool (*OpenCVWarpFunction)(const Mat& src, Mat& dst, const Matx33d& M, bool affine, int flags,
                                    int borderMode, const Scalar& borderValue);
-CV_EXPORTS void setOpenCVWarp(OpenCVWarpFunction warp);
+CV_EXPORTS void setOpenCVWarp(OpenCVWarpFunction warp, bool fixedPointGrid = false);
 
 /** @brief Applies a generic geometrical transformation with footprint filtering.
 
