@@ -124,3 +124,17 @@ def test_a_client_that_puts_mipwarp_in_cv2s_place_gets_cv2s_pixels():
     )
     result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True, timeout=60)
     assert result.stdout.strip() == "True"
+
+
+def test_the_hand_over_band_meets_cv2s_own_pixels():
+    # Just past a footprint of one texel the default filter blends into its
+    # bilinear partner, which is the interpolation of the caller's cv2 (5.x in
+    # float, 4.x on its 1/32 grid): the band's pixels are cv2's to a level, as
+    # the magnified pixels beside them are cv2's own (issue 29's seam).
+    src = random_image((256, 256, 3), np.uint8, seed=29)
+    inside = (slice(48, 208), slice(48, 208))  # footprints inside the source
+    for degrees in (0, 17, 45):
+        M = cv2.getRotationMatrix2D((127.5, 127.5), degrees, 1 - 1e-5)
+        ours = mipwarp.warpAffine(src, M, (256, 256)).astype(int)
+        theirs = cv2.warpAffine(src, M, (256, 256)).astype(int)
+        assert np.abs(ours[inside] - theirs[inside]).max() <= 1, degrees
