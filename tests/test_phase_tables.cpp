@@ -77,20 +77,26 @@ constexpr Shape kShapes[] = {{0, 0, 0.5, 0.5},   {17, 0, 0.6, 0.6},   {45, 0, 0.
 } // namespace
 
 TEST(PhaseTables, EveryBuildIsWithinTheBoundOfTheExactFilter) {
-    // Issue 30: within 0.25 levels RMS and 2 levels at most.
-    for (const mw::KernelBuild& b : mw::kernelBuilds()) {
-        if (!b.supported) continue;
-        const mw::ForcedKernels forced(b.name);
-        for (int cn = 1; cn <= 4; ++cn) {
-            const cv::Mat src = scene(CV_8UC(cn));
-            for (const Shape& s : kShapes) {
-                const cv::Matx23d M = shrinking(s.deg, s.shearDeg, s.sx, s.sy);
+    // Issue 30: within 0.25 levels RMS and 2 levels at most. The builds sum
+    // in integers; only their covers' float rounding (FMA or not) may move a
+    // weight by a unit, and so a pixel by a level from the SCALAR build's.
+    for (int cn = 1; cn <= 4; ++cn) {
+        const cv::Mat src = scene(CV_8UC(cn));
+        for (const Shape& s : kShapes) {
+            const cv::Matx23d M = shrinking(s.deg, s.shearDeg, s.sx, s.sy);
+            cv::Mat exact, scalar;
+            {
+                const ExactFilter oracle;
+                exact = warped(src, M);
+            }
+            {
+                const mw::ForcedKernels forced(mw::kernelBuilds().back().name);
+                scalar = warped(src, M);
+            }
+            for (const mw::KernelBuild& b : mw::kernelBuilds()) {
+                if (!b.supported) continue;
+                const mw::ForcedKernels forced(b.name);
                 const cv::Mat tables = warped(src, M);
-                cv::Mat exact;
-                {
-                    const ExactFilter oracle;
-                    exact = warped(src, M);
-                }
                 const std::string what = std::string(b.name) + " cn " + std::to_string(cn) + " rotation " +
                                          std::to_string(s.deg) + " shear " + std::to_string(s.shearDeg) +
                                          " scales " + std::to_string(s.sx) + " " + std::to_string(s.sy);
@@ -98,6 +104,7 @@ TEST(PhaseTables, EveryBuildIsWithinTheBoundOfTheExactFilter) {
                 EXPECT_LE(maxDiff(tables, exact), 2) << what;
                 // Not vacuous: the tables move some pixels off the exact filter's.
                 EXPECT_GT(rms(tables, exact), 0.0) << what;
+                EXPECT_LE(maxDiff(tables, scalar), 1) << what;
             }
         }
     }

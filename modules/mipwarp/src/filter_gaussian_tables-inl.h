@@ -70,13 +70,16 @@ class PhaseTableRows {
 public:
     //! The tables for the footprint of `toSource` at level k of `tex`;
     //! `bandShare`, in (0, 1], the filter's share where the pixels are in the
-    //! hand-over band under INTER_LINEAR (the bilinear's the rest, on
-    //! OpenCV's 1/32 grid where `openCVsGrid`), else 1. valid() is false
-    //! where the window is too wide for the kernel.
+    //! hand-over band under INTER_LINEAR, else 1. The bilinear's share, the
+    //! rest, is folded into the tables where `openCVsGrid` (OpenCV 4.x's 1/32
+    //! grid is a function of the phase); in float, as OpenCV 5.x and the
+    //! exact filter take it, it is each pixel's own (bilinearUnits_). valid()
+    //! is false where the window is too wide for the kernel.
     PhaseTableRows(const Texture<uchar, CN>& tex, const glm::dmat3& toSource, int k, double bandShare,
                    bool openCVsGrid)
         : tex_(tex), k_(k), openCVsGrid_(bandShare < 1 && openCVsGrid),
-          delta_(openCVsGrid_ ? PhaseGrid::kOpenCVsDelta : PhaseGrid::kNearestDelta) {
+          delta_(openCVsGrid_ ? PhaseGrid::kOpenCVsDelta : PhaseGrid::kNearestDelta),
+          bilinearUnits_(bandShare < 1 && !openCVsGrid ? cvRound((1 - bandShare) * (1 << PhaseGrid::kWeightBits)) : 0) {
         // The level's map: level-0 point u is (u + 1/2) 2^-k - 1/2 there.
         const double s = levelScale(k);
         for (int axis = 0; axis < 2; ++axis) {
@@ -188,10 +191,31 @@ private:
         }
         int32_t sums[kLanes];
         for (int g = 0; g < kVectors; ++g) hn::StoreU(acc[g], d, sums + g * kStep);
+        int32_t bilinear[CN] = {};
+        if (bilinearUnits_) bilinearAt(u - delta_, v - delta_, bilinear);
         for (int c = 0; c < CN; ++c) {
-            int32_t sum = 1 << (PhaseGrid::kWeightBits - 1);
+            int32_t sum = (1 << (PhaseGrid::kWeightBits - 1)) + bilinear[c];
             for (int i = 0; i < columns_; ++i) sum += sums[i * CN + c];
             out[c] = (uchar)(sum >> PhaseGrid::kWeightBits);
+        }
+    }
+
+    //! The band's bilinear at level 0 point (x, y) in 1/1024 texel (as
+    //! warpAffine rounds it), in 10-bit weights, times bilinearUnits_ in
+    //! units of 2^-kWeightBits: a constant c gives c bilinearUnits_ exactly.
+    //! Its 2 x 2 texels lie in the window (first_ is at most -1, and the
+    //! window reaches +1).
+    void bilinearAt(int x, int y, int32_t* out) const {
+        constexpr int kOne = 1 << PhaseGrid::kCoordinateBits;
+        const int i = x >> PhaseGrid::kCoordinateBits, j = y >> PhaseGrid::kCoordinateBits;
+        const int fx = x & (kOne - 1), fy = y & (kOne - 1);
+        const int w[4] = {(kOne - fx) * (kOne - fy), fx * (kOne - fy), (kOne - fx) * fy, fx * fy};
+        const uchar *top = tex_.row(0, j) + i * CN, *bottom = tex_.row(0, j + 1) + i * CN;
+        constexpr int kBits = 2 * PhaseGrid::kCoordinateBits;
+        for (int c = 0; c < CN; ++c) {
+            const int64_t b = (int64_t)w[0] * top[c] + (int64_t)w[1] * top[CN + c] + (int64_t)w[2] * bottom[c] +
+                              (int64_t)w[3] * bottom[CN + c];
+            out[c] = (int32_t)((b * bilinearUnits_ + (1LL << (kBits - 1))) >> kBits);
         }
     }
 
@@ -238,9 +262,9 @@ private:
     }
 
     //! The covers of row phase py, cover[t P + px], normalised to sum to 1
-    //! (Eq. 2) times `share`, plus the bilinear (on OpenCV's 1/32 grid, the
-    //! phase's top 5 bits, where openCVsGrid_) times 1 - share, in fixed
-    //! point: fixed[t P + px],
+    //! (Eq. 2) times `share`, plus the bilinear on OpenCV's 1/32 grid (the
+    //! phase's top 5 bits) times 1 - share where openCVsGrid_ (or to sum to
+    //! 1 less each pixel's own bilinear's units), in fixed point: fixed[t P + px],
     //! summing to exactly 2^kWeightBits, the rounding's remainder on the tap
     //! nearest the centre (the largest: the tent cover of a centrally
     //! symmetric quad is unimodal). Every build rounds alike.
@@ -250,15 +274,17 @@ private:
         const BlockD d;
         const hn::RebindToSigned<BlockD> di;
         const int taps = rows_ * columns_;
-        float gridFx[P]; // the bilinear's fraction at each phase
-        for (int p = 0; p < P; ++p)
-            gridFx[p] = openCVsGrid_ ? (float)(p >> kToGrid) / 32.0f : (float)PhaseGrid::phaseCentre(p, delta_);
-        const float fy = gridFx[py], bilinearUnit = (1.0f - share) * kOne;
+        float gridFx[P]; // OpenCV's bilinear fraction at each phase
+        for (int p = 0; p < P; ++p) gridFx[p] = (float)(p >> kToGrid) / 32.0f;
+        // The tables' weights sum to kOne less the bilinear's units where
+        // each pixel takes its own bilinear; the folded one's share is 1 - share.
+        const float filterUnits = bilinearUnits_ ? kOne - bilinearUnits_ : share * kOne;
+        const float fy = gridFx[py], bilinearUnit = openCVsGrid_ ? (1.0f - share) * kOne : 0.0f;
         const int nearestRow = (py < P / 2 ? 0 : 1) - first_.y;
         for (int px = 0; px < P; px += kBlockLanes) {
             BlockV total = hn::Zero(d);
             for (int t = 0; t < taps; ++t) total = hn::Add(total, hn::LoadU(d, cover + (size_t)t * P + px));
-            const BlockV scale = hn::Div(hn::Set(d, share * kOne), total);
+            const BlockV scale = hn::Div(hn::Set(d, filterUnits), total);
             const BlockV fx = hn::LoadU(d, gridFx + px);
             auto sum = hn::Zero(di);
             for (int r = 0; r < rows_; ++r)
@@ -266,7 +292,7 @@ private:
                     const size_t t = (size_t)(r * columns_ + i) * P + px;
                     BlockV w = hn::Mul(hn::LoadU(d, cover + t), scale);
                     const int bx = first_.x + i, by = first_.y + r; // the tap's offset from the centre's texel
-                    if (share < 1 && (bx == 0 || bx == 1) && (by == 0 || by == 1)) {
+                    if (openCVsGrid_ && (bx == 0 || bx == 1) && (by == 0 || by == 1)) {
                         const BlockV wx = bx ? fx : hn::Sub(hn::Set(d, 1.0f), fx);
                         w = hn::Add(w, hn::Mul(wx, hn::Set(d, bilinearUnit * (by ? fy : 1.0f - fy))));
                     }
@@ -275,15 +301,17 @@ private:
                     sum = hn::Add(sum, rounded);
                 }
             const size_t nearest = (size_t)(nearestRow * columns_ + (px < P / 2 ? 0 : 1) - first_.x) * P + px;
-            hn::StoreU(hn::Add(hn::LoadU(di, fixed + nearest), hn::Sub(hn::Set(di, (int32_t)kOne), sum)), di,
+            const int32_t units = (int32_t)kOne - bilinearUnits_;
+            hn::StoreU(hn::Add(hn::LoadU(di, fixed + nearest), hn::Sub(hn::Set(di, units), sum)), di,
                        fixed + nearest);
         }
     }
 
     const Texture<uchar, CN>& tex_;
     int k_;
-    bool openCVsGrid_; //!< the band's bilinear rounds its centre to OpenCV's 1/32 grid
-    int delta_; //!< the centres' round delta, in 1/1024 texel (PhaseGrid)
+    bool openCVsGrid_; //!< the band's bilinear rounds its centre to OpenCV's 1/32 grid, in the tables
+    int delta_;         //!< the centres' round delta, in 1/1024 texel (PhaseGrid)
+    int bilinearUnits_; //!< the band's bilinear share, in units of 2^-kWeightBits, where each pixel takes its own
     double perX_[2];   //!< the level's (u, v) per destination column, in 1/1024 texel
     double perY_[2];   //!< the level's (u, v) per destination row
     double offset_[2]; //!< the level's (u, v) at destination (0, 0)
@@ -312,6 +340,7 @@ std::unique_ptr<const PhaseTableRows<CN>> phaseTablesFor(const Texture<T, CN>& t
         if (band && setup.interpolation != INTER_LINEAR) return nullptr;
         const double share = band ? (std::sqrt(area) - 1.0f) / (kHandoverEnd - 1.0f) : 1.0;
         const int k = levelOf(lodArea(area, boundingBox(q), setup.params.texels, maxSide), tex.top());
+        if (band && k > 0) return nullptr; // (a budget of 1 texel: the partner reads level 0)
         auto tables =
             std::make_unique<const PhaseTableRows<CN>>(tex, *setup.affine, k, share, setup.partnerOnOpenCVsGrid);
         return tables->valid() ? std::move(tables) : nullptr;
