@@ -20,6 +20,16 @@ public:
     ForcedKernels& operator=(const ForcedKernels&) = delete;
 };
 
+//! The default filter's exact weights at every pixel for its lifetime, on
+//! this thread (the phase tables' oracle): then the environment's choice.
+class ExactFilter {
+public:
+    ExactFilter() { cv::mipwarp::askExactFilterOnThisThread(true); }
+    ~ExactFilter() { cv::mipwarp::askExactFilterOnThisThread(false); }
+    ExactFilter(const ExactFilter&) = delete;
+    ExactFilter& operator=(const ExactFilter&) = delete;
+};
+
 } // namespace mipwarp_test
 
 #endif

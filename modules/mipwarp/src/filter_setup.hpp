@@ -2,6 +2,7 @@
 #ifndef MIPWARP_FILTER_SETUP_HPP
 #define MIPWARP_FILTER_SETUP_HPP
 
+#include "quad.hpp"
 #include "weights.hpp"
 
 namespace cv {
@@ -15,6 +16,14 @@ struct FilterSetup {
     //! holds at most a texel are left as they are, and in the hand-over band
     //! it is the filter's partner, under every flag.
     Rect interpolated;
+    //! The call's destination-to-source map where it is affine, so that every
+    //! footprint is the same parallelogram (FootprintSource::affineMap); else null.
+    const glm::dmat3* affine = nullptr;
+    //! Whether the default filter may take an affine call's weights from
+    //! phase tables (filter_gaussian_tables-inl.h): false where
+    //! MIPWARP_FILTER=EXACT asks for the exact filter, the tables' oracle
+    //! (exactFilterAsked, kernel_builds.hpp).
+    bool phaseTables = true;
 
     //! The hand-over's partner is mipwarp's own bilinear interpolation, which
     //! the lanes compute with the filter: INTER_LINEAR where OpenCV's warp

@@ -11,6 +11,8 @@
 
 #include <glm/mat3x3.hpp>
 
+#include <cmath>
+
 namespace cv {
 namespace mipwarp {
 
@@ -18,6 +20,13 @@ namespace mipwarp {
 //! footprint of one texel, the filter from a side of kHandoverEnd texels,
 //! linear in the side between.
 constexpr float kHandoverEnd = 1.25f;
+
+//! The filter's share of a pixel whose footprint of `area` texels lies in
+//! the hand-over band (1, kHandoverEnd^2): linear in the side.
+template <typename R>
+R handoverShare(R area) {
+    return (std::sqrt(area) - R(1)) / (R(kHandoverEnd) - R(1));
+}
 
 class FootprintAreas {
 public:

@@ -83,6 +83,16 @@ KernelBuild chooseKernels();
 //! the environment (tests/forced_kernels.hpp).
 void capKernelsOnThisThread(const char* name);
 
+//! Whether the default filter takes its exact weights at every pixel, no
+//! phase tables (filter_gaussian_tables-inl.h), the tables' oracle: where
+//! asked on this thread (askExactFilterOnThisThread), else where the
+//! environment variable MIPWARP_FILTER is EXACT, read once per process.
+bool exactFilterAsked();
+
+//! Asks for the exact filter on the calling thread (false: the
+//! environment's choice again), for the tests (tests/forced_kernels.hpp).
+void askExactFilterOnThisThread(bool asked);
+
 } // namespace mipwarp
 } // namespace cv
 

@@ -45,6 +45,8 @@ void renderWarp(const Mipmap& pyramid, const FootprintSource& footprints, Output
                 const WarpPlan* plan, bool regionFilled) {
     FilterSetup setup(params, interpolation);
     if (plan) setup.interpolated = plan->openCVRegion();
+    setup.affine = footprints.affineMap();
+    setup.phaseTables = !exactFilterAsked();
     const RunWarp runWarp = chooseKernels().runWarp;
     const Mat& src = pyramid.level(0);
     if (regionFilled) {

@@ -192,10 +192,9 @@ private:
         }
         filter(value);
         if (area < kHandoverEnd * kHandoverEnd) {
-            const R side = std::sqrt(area);
             WT blend[CN];
             interpolation(blend);
-            const WT t = (WT)((side - 1.0f) / (kHandoverEnd - 1.0f));
+            const WT t = (WT)handoverShare(area);
             for (int c = 0; c < CN; ++c) value[c] = blend[c] + t * (value[c] - blend[c]);
         }
         return true;
@@ -447,7 +446,21 @@ const std::string& environmentCap() {
 thread_local std::string threadCap;
 thread_local bool forced = false;
 
+//! MIPWARP_FILTER=EXACT as the process started, and the exact filter asked on this thread.
+bool environmentAsksExact() {
+    static const bool asked = [] {
+        const char* name = std::getenv("MIPWARP_FILTER");
+        return name && toUpperCase(name) == "EXACT";
+    }();
+    return asked;
+}
+thread_local bool exactOnThisThread = false;
+
 } // namespace
+
+bool exactFilterAsked() { return exactOnThisThread || environmentAsksExact(); }
+
+void askExactFilterOnThisThread(bool asked) { exactOnThisThread = asked; }
 
 void capKernelsOnThisThread(const char* name) {
     forced = name != nullptr;
