@@ -70,7 +70,7 @@ void compareWithReference(const cv::Mat& src, const cv::Matx33d& H, int interpol
     const mw::HomographyFootprints footprints(H, src.size(), border);
     std::vector<mw::Quad> quads(kDst.width), filtered;
     std::vector<uchar> status(kDst.width);
-    std::vector<int> xs;
+    std::vector<cv::Point> at;
     std::vector<float> values, lambdas;
     const auto count = [&](T value, T expected) {
         const double d = std::abs((double)value - (double)expected);
@@ -80,25 +80,23 @@ void compareWithReference(const cv::Mat& src, const cv::Matx33d& H, int interpol
     };
     for (int y = 0; y < kDst.height; ++y) {
         footprints.row(y, cv::Range(0, kDst.width), quads.data(), status.data());
-        filtered.clear();
-        xs.clear();
         for (int x = 0; x < kDst.width; ++x) {
-            if (status[x] == mw::FOOTPRINT_FILTER) filtered.push_back(quads[x]), xs.push_back(x);
+            if (status[x] == mw::FOOTPRINT_FILTER) filtered.push_back(quads[x]), at.emplace_back(x, y);
             if (status[x] == mw::FOOTPRINT_MEAN)
                 for (int c = 0; c < CN; ++c) count(dst.ptr<T>(y)[x * CN + c], top.ptr<T>(0)[c]);
         }
-        values.resize(filtered.size() * CN);
-        lambdas.resize(filtered.size());
-        reference.trilinear(pyramid, setup, border, filtered.data(), (int)filtered.size(), values.data(),
-                            lambdas.data());
-        for (size_t i = 0; i < xs.size(); ++i) {
-            // Magnification under INTER_CUBIC is a step at lambda = 0 (the
-            // interpolation, then level 0's bilinear read), which the kernel's
-            // lambda, within 1e-5 of the quad's, may put on the other side.
-            if (interpolation != cv::INTER_LINEAR && std::abs(lambdas[i]) < 1e-4f) continue;
-            for (int c = 0; c < CN; ++c)
-                count(dst.ptr<T>(y)[xs[i] * CN + c], cv::saturate_cast<T>(values[i * CN + c]));
-        }
+    }
+    // The whole destination in one call: each call pads the levels.
+    values.resize(filtered.size() * CN);
+    lambdas.resize(filtered.size());
+    reference.trilinear(pyramid, setup, border, filtered.data(), (int)filtered.size(), values.data(), lambdas.data());
+    for (size_t i = 0; i < at.size(); ++i) {
+        // Magnification under INTER_CUBIC is a step at lambda = 0 (the
+        // interpolation, then level 0's bilinear read), which the kernel's
+        // lambda, within 1e-5 of the quad's, may put on the other side.
+        if (interpolation != cv::INTER_LINEAR && std::abs(lambdas[i]) < 1e-4f) continue;
+        for (int c = 0; c < CN; ++c)
+            count(dst.ptr<T>(at[i].y)[at[i].x * CN + c], cv::saturate_cast<T>(values[i * CN + c]));
     }
 }
 

@@ -43,6 +43,7 @@ add_library(mipwarp
   src/remap.cpp
   src/mipmap.cpp
   src/border.cpp
+  src/padded_levels.cpp
   src/footprint_classifier.cpp
   src/homography_footprints.cpp
   src/remap_footprints.cpp

@@ -77,8 +77,8 @@ void ewaLanes(const Texture<uchar, CN>& tex, float maxTexels, float widening, co
     const LaneV ellipseArea = hn::Mul(hn::Set(d, (float)CV_PI), hn::Sqrt(det));
     take = hn::And(take, hn::Not(hn::Gt(ellipseArea, hn::Set(d, 2 * maxTexels))));
     const Mat& image = tex.level(k);
-    take = hn::And(take, windowInside<CN>(image, i0, i1, j0, j1));
-    if (hn::AllFalse(d, take) || !fitsOffsets(image)) return;
+    take = hn::And(take, windowInside<CN>(image, tex.margin(), i0, i1, j0, j1));
+    if (hn::AllFalse(d, take) || !fitsOffsets(image, tex.margin())) return;
 
     const LaneWindow window(take, i0, i1, j0, j1, CN);
     LaneV column[kLaneWindow];
@@ -149,7 +149,7 @@ private:
             // The common ellipse, inside the level: relative to its box's first texel.
             if (blocks && stride == 1 && tex_.readable(k, e.i0, e.i1 + kBlockLanes, e.j0, e.j1)) {
                 Accumulator<T, CN> acc;
-                acc.relativeTo(tex_.level(k).template ptr<T>(e.j0) + e.i0 * CN, tex_.borderValue());
+                acc.relativeTo(tex_.row(k, e.j0) + e.i0 * CN, tex_.borderValue());
                 scanBlocks(e, k, acc);
                 return finish(acc, e, k, out);
             }
@@ -183,7 +183,6 @@ private:
     //! the level. Lanes past the span weigh 0 (du past its last texel's by
     //! half a texel: clear of rounding). Float geometry only.
     void scanBlocks(const LevelEllipse<float>& e, int k, Accumulator<T, CN>& acc) const {
-        const Mat& level = tex_.level(k);
         const BlockD d;
         const BlockV qa = hn::Set(d, e.qa), step = hn::Set(d, (float)kBlockLanes);
         const BlockV lanes = hn::ConvertTo(d, hn::Iota(hn::Rebind<int32_t, BlockD>(), 0));
@@ -191,7 +190,7 @@ private:
         for (int j = e.j0; j <= e.j1; ++j) {
             const EllipseRow<float> r = e.row(j);
             if (r.i0 > r.i1) continue;
-            const T* texels = level.ptr<T>(j) + r.i0 * CN;
+            const T* texels = tex_.row(k, j) + r.i0 * CN;
             const BlockV qMin = hn::Set(d, r.qMin), end = hn::Set(d, (float)r.i1 - r.mid + 0.5f);
             BlockV du = hn::Add(hn::Set(d, (float)r.i0 - r.mid), lanes);
             for (int i = r.i0; i <= r.i1; i += kBlockLanes, texels += kBlockLanes * CN, du = hn::Add(du, step)) {

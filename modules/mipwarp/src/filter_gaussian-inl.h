@@ -105,7 +105,7 @@ private:
             if (blocks && stride == 1 && boxTexels <= budget_ && i1 - i0 < kMaxColumns &&
                 tex_.readable(k, i0, blockEnd(i0, i1), j0, j1)) {
                 Accumulator<T, CN> acc;
-                acc.relativeTo(tex_.level(k).template ptr<T>(j0) + i0 * CN, tex_.borderValue());
+                acc.relativeTo(tex_.row(k, j0) + i0 * CN, tex_.borderValue());
                 if (flat_) scanBlocks<true>(edges, k, i0, i1, j0, j1, acc);
                 else scanBlocks<false>(edges, k, i0, i1, j0, j1, acc);
                 return finish(acc, q, k, out);
@@ -144,7 +144,7 @@ private:
     //! The texels [i0, i1] x [j0, j1] of level k in groups of kBlockLanes,
     //! with no span per row and no border: the caller checked that the
     //! block, i1 rounded up to whole groups (at most kMaxColumns texels), lies
-    //! inside the level (blockEnd). Weights past i1 are set to 0, so the
+    //! inside the level or its margin (blockEnd). Weights past i1 are set to 0, so the
     //! texels they belong to add nothing. The products a_e u and the mask past
     //! i1 are the same on every row, so they are computed once per group: the
     //! kernel is bound by the vector units' throughput. Float geometry only.
@@ -152,7 +152,6 @@ private:
     void scanBlocks(const EdgeCoverage<float>& edges, int k, int i0, int i1, int j0, int j1,
                     Accumulator<T, CN>& acc) const {
         const BlockD d;
-        const Mat& level = tex_.level(k);
         EdgeCoverage<float>::Terms terms(edges);
         const int groups = (i1 - i0) / kBlockLanes + 1;
         BlockV au[kMaxGroups][4], inside[kMaxGroups];
@@ -164,7 +163,7 @@ private:
         BlockSum<T, CN> sum(acc);
         for (int j = j0; j <= j1; ++j) {
             terms.setRow((float)j);
-            const T* texels = level.ptr<T>(j) + i0 * CN;
+            const T* texels = tex_.row(k, j) + i0 * CN;
             for (int g = 0; g < groups; ++g)
                 sum.add(texels + kBlockLanes * g * CN,
                         hn::And(edges.weights<kFlat>(terms, au[g], weights_), inside[g]));

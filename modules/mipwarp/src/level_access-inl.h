@@ -1,7 +1,9 @@
-// Read access to the pyramid's levels: texels with border extrapolation at
-// any level, row scans, and the test that a block may be read straight from
-// the rows.
+// Read access to the levels a call reads, each padded by the kernels' reach
+// (padded_levels.hpp): rows and texels within the margin straight from the
+// padded levels, with border extrapolation beyond it, row scans, and the test
+// that a block may be read straight from the rows.
 #include "border.hpp"
+#include "padded_levels.hpp"
 #include "weighted_sum-inl.h"
 
 #include <vector>
@@ -27,34 +29,48 @@ public:
     using WT = WorkType<T>;
 
     //! The border value saturated to T, as cv2 converts it.
-    Texture(const Mipmap& pyramid, int borderMode, const Scalar& borderValue) : mode_(borderMode) {
-        for (int k = 0; k < pyramid.levels(); ++k) levels_.push_back(pyramid.level(k));
+    Texture(const Mipmap& pyramid, int borderMode, const Scalar& borderValue)
+        : padded_(pyramid, pyramid.levels() - 1, kLevelMargin, borderMode, borderValue), mode_(borderMode) {
+        for (int k = 0; k < padded_.levels(); ++k) {
+            origins_.push_back(padded_.level(k).data);
+            steps_.push_back((ptrdiff_t)padded_.level(k).step[0]);
+        }
         for (int c = 0; c < CN; ++c) border_[c] = (WT)saturate_cast<T>(borderValue[c]);
-        const T* topTexel = levels_.back().template ptr<T>(0);
+        const T* topTexel = pyramid.level(pyramid.levels() - 1).template ptr<T>(0);
         for (int c = 0; c < CN; ++c) mean_[c] = (WT)topTexel[c];
     }
 
-    int top() const { return (int)levels_.size() - 1; }
-    //! Level k of the pyramid, for the kernels that read its rows themselves.
-    const Mat& level(int k) const { return levels_[k]; }
+    int top() const { return padded_.levels() - 1; }
+    //! Level k's own texels (its size; its rows reach margin() texels further, row()).
+    const Mat& level(int k) const { return padded_.level(k); }
+    //! The texels by which every level is padded on each side.
+    int margin() const { return padded_.margin(); }
+    //! Row j of level k: texel i at row(k, j) + i * CN, for i and j within
+    //! margin() of the level, negative ones included.
+    const T* row(int k, int j) const { return (const T*)(origins_[k] + j * steps_[k]); }
 
-    //! True when texels [i0, i1 + kReadMargin] x [j0, j1] lie inside level k:
-    //! the block can be read straight from the rows, without border extrapolation.
+    //! True when texels [i0, i1 + kReadMargin] x [j0, j1] lie inside level k
+    //! or its margin: the block can be read straight from the rows (row()).
     bool readable(int k, int i0, int i1, int j0, int j1) const {
-        const Mat& m = levels_[k];
-        return i0 >= 0 && j0 >= 0 && i1 + kReadMargin < m.cols && j1 < m.rows;
+        const Mat& m = level(k);
+        const int pad = margin();
+        return i0 >= -pad && j0 >= -pad && i1 + kReadMargin < m.cols + pad && j1 < m.rows + pad;
     }
     int borderMode() const { return mode_; }
     const WT* borderValue() const { return border_; }
     //! The mean of the whole image: the top level's single texel.
     const WT* mean() const { return mean_; }
 
-    //! Texel (i, j) of level k after border extrapolation; nullptr for the constant border.
+    //! Texel (i, j) of level k after border extrapolation: from the margin,
+    //! and beyond it the level's own texel that borderIndex gives; nullptr
+    //! for the constant border there.
     const T* texel(int k, int i, int j) const {
-        const Mat& m = levels_[k];
+        const Mat& m = level(k);
+        const int pad = margin();
+        if (i >= -pad && j >= -pad && i < m.cols + pad && j < m.rows + pad) return row(k, j) + i * CN;
         const int ii = borderIndex(i, m.cols, mode_), jj = borderIndex(j, m.rows, mode_);
         if (ii < 0 || jj < 0) return nullptr;
-        return m.template ptr<T>(jj) + ii * CN;
+        return row(k, jj) + ii * CN;
     }
 
     //! An empty sum relative to texel (i, j) of level k (or the border value
@@ -66,28 +82,23 @@ public:
     }
 
     //! Calls visit(i, texel) for i = i0, i0 + stride, ... <= i1 on row j of level k,
-    //! reading straight from the row where the span lies inside the image.
+    //! reading straight from the row where the span lies inside the level or its margin.
     template <class Visit>
     void scanRow(int k, int j, int i0, int i1, int stride, Visit&& visit) const {
-        const Mat& m = levels_[k];
-        const int jj = borderIndex(j, m.rows, mode_);
-        if (jj < 0) {
-            for (int i = i0; i <= i1; i += stride) visit(i, (const T*)nullptr);
-            return;
-        }
-        const T* row = m.template ptr<T>(jj);
-        if (i0 >= 0 && i1 < m.cols) {
-            for (int i = i0; i <= i1; i += stride) visit(i, row + i * CN);
+        const Mat& m = level(k);
+        const int pad = margin();
+        if (j >= -pad && j < m.rows + pad && i0 >= -pad && i1 < m.cols + pad) {
+            const T* texels = row(k, j);
+            for (int i = i0; i <= i1; i += stride) visit(i, texels + i * CN);
         } else {
-            for (int i = i0; i <= i1; i += stride) {
-                const int ii = borderIndex(i, m.cols, mode_);
-                visit(i, ii < 0 ? (const T*)nullptr : row + ii * CN);
-            }
+            for (int i = i0; i <= i1; i += stride) visit(i, texel(k, i, j));
         }
     }
 
 private:
-    std::vector<Mat> levels_;
+    PaddedLevels padded_;
+    std::vector<const uchar*> origins_; //!< each level's texel (0, 0)
+    std::vector<ptrdiff_t> steps_;      //!< and its bytes per row
     int mode_;
     WT border_[CN];
     WT mean_[CN];

@@ -149,34 +149,38 @@ private:
     }
 };
 
-//! Whether the texels [i0, i1 + margin] x [j0, j1] lie inside `level`,
-//! margin the texels that a 4-byte read of the last one reaches past it.
+//! Whether the texels [i0, i1 + margin] x [j0, j1] lie inside `level` or
+//! the `pad` texels around it (Texture::margin), margin the texels that a
+//! 4-byte read of the last one reaches past it.
 template <int CN>
-HWY_INLINE hn::Mask<LaneD> readableLanes(const Mat& level, LaneVI i0, LaneVI i1, LaneVI j0, LaneVI j1) {
+HWY_INLINE hn::Mask<LaneD> readableLanes(const Mat& level, int pad, LaneVI i0, LaneVI i1, LaneVI j0, LaneVI j1) {
     const LaneDI di;
     constexpr int kMargin = 3 / CN;
-    const auto lows = hn::And(hn::Gt(i0, hn::Set(di, -1)), hn::Gt(j0, hn::Set(di, -1)));
-    const auto highs = hn::And(hn::Lt(hn::Add(i1, hn::Set(di, kMargin)), hn::Set(di, level.cols)),
-                               hn::Lt(j1, hn::Set(di, level.rows)));
+    const auto lows = hn::And(hn::Gt(i0, hn::Set(di, -pad - 1)), hn::Gt(j0, hn::Set(di, -pad - 1)));
+    const auto highs = hn::And(hn::Lt(hn::Add(i1, hn::Set(di, kMargin)), hn::Set(di, level.cols + pad)),
+                               hn::Lt(j1, hn::Set(di, level.rows + pad)));
     return hn::RebindMask(LaneD(), hn::And(lows, highs));
 }
 
 //! readableLanes, and the window at most kLaneWindow texels square.
 template <int CN>
-HWY_INLINE hn::Mask<LaneD> windowInside(const Mat& level, LaneVI i0, LaneVI i1, LaneVI j0, LaneVI j1) {
+HWY_INLINE hn::Mask<LaneD> windowInside(const Mat& level, int pad, LaneVI i0, LaneVI i1, LaneVI j0, LaneVI j1) {
     const LaneDI di;
     const LaneVI most = hn::Set(di, kLaneWindow);
     const auto fits = hn::And(hn::Lt(hn::Sub(i1, i0), most), hn::Lt(hn::Sub(j1, j0), most));
-    return hn::And(hn::RebindMask(LaneD(), fits), readableLanes<CN>(level, i0, i1, j0, j1));
+    return hn::And(hn::RebindMask(LaneD(), fits), readableLanes<CN>(level, pad, i0, i1, j0, j1));
 }
 
-//! The texels at byte offsets `at` from the level's first, channel c in
+//! The texels at byte offsets `at` from the level's first (negative ones
+//! reach into its margin), channel c in
 //! byte c of a lane's word; the caller checked readableLanes and that
 //! offsets fit int32 (fitsOffsets).
 HWY_INLINE LaneVI gatherTexels(const Mat& level, LaneVI at) {
     return hn::GatherOffset(LaneDI(), reinterpret_cast<const int32_t*>(level.data), at);
 }
-inline bool fitsOffsets(const Mat& level) { return (double)level.step[0] * level.rows < (double)INT32_MAX; }
+inline bool fitsOffsets(const Mat& level, int pad) {
+    return (double)level.step[0] * (level.rows + pad + 1) < (double)INT32_MAX;
+}
 
 //! Channel ch of the gathered texels, as floats.
 HWY_INLINE LaneV channelOf(LaneVI word, int ch) {
@@ -222,9 +226,9 @@ LanePlains<CN> bilinearLanes(const Texture<uchar, CN>& tex, const LaneQuads& q, 
     const LaneVI ix = hn::ConvertTo(di, hn::Floor(q.cx)), iy = hn::ConvertTo(di, hn::Floor(q.cy));
     const LaneV one = hn::Set(d, 1.0f);
     const auto handedOver = hn::And(q.filter, hn::Lt(q.area, hn::Set(d, kHandoverEnd * kHandoverEnd)));
-    const auto take = hn::And(handedOver, readableLanes<CN>(image, ix, hn::Add(ix, hn::Set(di, 1)), iy,
+    const auto take = hn::And(handedOver, readableLanes<CN>(image, tex.margin(), ix, hn::Add(ix, hn::Set(di, 1)), iy,
                                                             hn::Add(iy, hn::Set(di, 1))));
-    if (hn::AllFalse(d, take) || !fitsOffsets(image)) return p;
+    if (hn::AllFalse(d, take) || !fitsOffsets(image, tex.margin())) return p;
     const LaneV fx = hn::Sub(q.cx, hn::ConvertTo(d, ix)), fy = hn::Sub(q.cy, hn::ConvertTo(d, iy));
     const LaneV wx[2] = {hn::Sub(one, fx), fx}, wy[2] = {hn::Sub(one, fy), fy};
     // Lanes not taken read the first taken one's texels.
@@ -418,8 +422,8 @@ void filterLanes(const Texture<uchar, CN>& tex, const LaneLimits& limits, const 
     take = hn::And(take, hn::Not(hn::Gt(side, hn::Set(d, limits.maxSide))));
     take = hn::And(take, hn::Le(hn::ConvertTo(d, hn::Mul(cols, rows)), hn::Set(d, (float)limits.budget)));
     const Mat& image = tex.level(k);
-    take = hn::And(take, windowInside<CN>(image, i0, i1, j0, j1));
-    if (hn::AllFalse(d, take) || !fitsOffsets(image)) return;
+    take = hn::And(take, windowInside<CN>(image, tex.margin(), i0, i1, j0, j1));
+    if (hn::AllFalse(d, take) || !fitsOffsets(image, tex.margin())) return;
 
     // Each texel's weight from its edges' distances a_e u + (b_e v + c_e),
     // a_e u once per column of the window (as the block kernel per group).

@@ -60,12 +60,11 @@ inline void separable(const Texture<T, CN>& tex, int k, int x0, int y0, const Wo
     using WT = WorkType<T>;
     constexpr int kCentre = (TAPS - 1) / 2;
     Accumulator<T, CN> acc;
-    const Mat& m = tex.level(k);
     if (tex.readable(k, x0, x0 + TAPS - 1, y0, y0 + TAPS - 1)) {
-        acc.relativeTo(m.template ptr<T>(y0 + kCentre) + (x0 + kCentre) * CN, tex.borderValue());
+        acc.relativeTo(tex.row(k, y0 + kCentre) + (x0 + kCentre) * CN, tex.borderValue());
         InteriorSum<T, CN> sum(acc);
         for (int r = 0; r < TAPS; ++r) {
-            const T* row = m.template ptr<T>(y0 + r) + x0 * CN;
+            const T* row = tex.row(k, y0 + r) + x0 * CN;
             for (int c = 0; c < TAPS; ++c) {
                 const WT w = (WT)(wx[c] * wy[r]);
                 if (w != 0) sum.add(row + c * CN, w);

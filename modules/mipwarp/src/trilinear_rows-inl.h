@@ -191,11 +191,11 @@ public:
             steps_.push_back((ptrdiff_t)m.step[0]);
         }
         // Beyond 2^24 texels a float no longer holds every texel index exactly:
-        // an extent of 0 sends every pixel to the reference.
+        // an extent far below 0 sends every pixel to the reference.
         const Mat& base = tex.level(0);
         const bool exact = std::max(base.cols, base.rows) <= (1 << 24);
-        width_ = exact ? (float)base.cols : 0.f;
-        height_ = exact ? (float)base.rows : 0.f;
+        width_ = exact ? (float)base.cols : -1e30f;
+        height_ = exact ? (float)base.rows : -1e30f;
         if (tex.borderMode() == BORDER_WRAP) period_ = glm::dvec2(base.cols, base.rows);
     }
 
@@ -278,14 +278,15 @@ private:
         const RowV xf = hn::Sub(hn::Mul(Uh, scale), half), yf = hn::Sub(hn::Mul(Vh, scale), half);
         const RowV coarse = hn::Mul(scale, half);
         const RowV xc = hn::Sub(hn::Mul(Uh, coarse), half), yc = hn::Sub(hn::Mul(Vh, coarse), half);
-        // The taps of both levels readable: ix + 1 + kReadMargin < cols_k =
-        // ceil(width 2^-k) and iy + 1 < rows_k, tested on the fine level with
-        // margins that cover the coarse one (x_k+1 = x_k / 2 - 1/4), alike for
+        // The taps of both levels readable within the levels' margin m:
+        // ix >= -m, ix + 1 + kReadMargin < cols_k + m (cols_k = ceil(width
+        // 2^-k)) and likewise for the rows, tested on the fine level with
+        // bounds that cover the coarse one (x_k+1 = x_k / 2 - 1/4), alike for
         // every channel count.
-        const auto inside = hn::And(
-            hn::And(hn::Ge(xf, half),
-                    hn::Lt(xf, hn::Sub(hn::Mul(hn::Set(d, width_), scale), hn::Set(d, 2.5f + kReadMargin)))),
-            hn::And(hn::Ge(yf, half), hn::Lt(yf, hn::Sub(hn::Mul(hn::Set(d, height_), scale), hn::Set(d, 1.5f)))));
+        const RowV low = hn::Set(d, 0.5f - (float)tex_.margin());
+        const RowV highX = hn::Sub(hn::Mul(hn::Set(d, width_), scale), hn::Set(d, 2.5f + kReadMargin - tex_.margin()));
+        const RowV highY = hn::Sub(hn::Mul(hn::Set(d, height_), scale), hn::Set(d, 1.5f - tex_.margin()));
+        const auto inside = hn::And(hn::And(hn::Ge(xf, low), hn::Lt(xf, highX)), hn::And(hn::Ge(yf, low), hn::Lt(yf, highY)));
         const auto read = linear_ ? inside : hn::And(inside, hn::Gt(lambda, zero));
         hn::StoreU(hn::IfThenElse(hn::RebindMask(di, read), k, hn::Set(di, -1)), di, c.level + i);
         hn::StoreU(blend, d, c.blend + i);
@@ -296,14 +297,14 @@ private:
     }
 
     //! bilinear()'s taps at level coordinates (x, y), weighed by `share`.
-    //! Where they are read, x and y are positive and the truncation is the
-    //! floor; elsewhere the position is 0, so that no index overflows.
+    //! Where they are read, x and y lie within the levels' margin; elsewhere
+    //! the position is 0, so that no index overflows.
     template <class Mask>
     static void taps(RowV x, RowV y, RowV share, Mask read, Taps& t, int i) {
         const RowD d;
         const RowDI di;
-        const RowVI ix = hn::ConvertTo(di, hn::IfThenElseZero(read, x));
-        const RowVI iy = hn::ConvertTo(di, hn::IfThenElseZero(read, y));
+        const RowVI ix = hn::ConvertTo(di, hn::Floor(hn::IfThenElseZero(read, x)));
+        const RowVI iy = hn::ConvertTo(di, hn::Floor(hn::IfThenElseZero(read, y)));
         const RowV fx = hn::Sub(x, hn::ConvertTo(d, ix)), fy = hn::Sub(y, hn::ConvertTo(d, iy));
         hn::StoreU(iy, di, t.row + i);
         hn::StoreU(CN == 1 ? ix : CN == 2 ? hn::Add(ix, ix) : CN == 3 ? hn::Add(hn::Add(ix, ix), ix) : hn::ShiftLeft<2>(ix),

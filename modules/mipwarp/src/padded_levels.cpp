@@ -1,0 +1,221 @@
+#include "padded_levels.hpp"
+
+#include "work_type.hpp"
+
+namespace cv {
+namespace mipwarp {
+namespace {
+
+//! Level-0 indices [from, to) of one axis, each read `times` times.
+struct Run {
+    int from, to, times;
+};
+
+//! The runs of an axis of `size` that its border-extended indices [a, a + n)
+//! read under `mode` (borderIndex's modes but BORDER_CONSTANT's, walked a run
+//! at a time, so that a long stretch costs what its turns cost).
+std::vector<Run> axisRuns(int a, int n, int size, int mode) {
+    const auto mod = [](int i, int p) {
+        const int r = i % p;
+        return r < 0 ? r + p : r;
+    };
+    std::vector<Run> runs;
+    for (int i = a, end = a + n; i < end;) {
+        const int left = end - i;
+        int t;
+        if (i >= 0 && i < size) {
+            t = std::min(left, size - i);
+            runs.push_back({i, i + t, 1});
+        } else if (mode == BORDER_WRAP) {
+            const int r = mod(i, size);
+            t = std::min(left, size - r);
+            runs.push_back({r, r + t, 1});
+        } else if (mode == BORDER_REFLECT || (mode == BORDER_REFLECT_101 && size > 1)) {
+            // fedcba|abcdefgh|hgfedcb and gfedcb|abcdefgh|gfedcba: a period
+            // ascends the axis, then descends it (less its ends under 101).
+            const int skip = mode == BORDER_REFLECT_101;
+            const int period = 2 * size - 2 * skip, r = mod(i, period);
+            if (r < size) {
+                t = std::min(left, size - r);
+                runs.push_back({r, r + t, 1});
+            } else {
+                const int first = period - 1 + skip - r; // descending from here
+                t = std::min(left, period - r);
+                runs.push_back({first - t + 1, first + 1, 1});
+            }
+        } else { // BORDER_REPLICATE, and BORDER_REFLECT_101 of a single texel
+            t = i < 0 ? std::min(left, -i) : left;
+            const int edge = i < 0 ? 0 : size - 1;
+            runs.push_back({edge, edge + 1, t});
+        }
+        i += t;
+    }
+    return runs;
+}
+
+//! What the margin texels of level k read of level 0, under a mode whose
+//! border is the image extended: the level's edge columns (the margin's, and
+//! the partial last one) and edge rows, each with its block's runs, and the
+//! sums over each edge column's block on every level-0 row, and over each
+//! edge row's block on every level-0 column.
+struct EdgeLevel {
+    int k, n;       //!< the level, and 2^k
+    Size size;      //!< the level's texels
+    Size full;      //!< its texels that cover 2^k x 2^k pixels of the image
+    std::vector<int> us, vs;
+    std::vector<std::vector<Run>> xRuns, yRuns;
+    std::vector<double> columnSums; //!< us x image rows x channels
+    std::vector<double> rowSums;    //!< vs x image columns x channels
+
+    EdgeLevel(int level, Size levelSize, Size image, int margin, int mode, int cn)
+        : k(level), n(1 << level), size(levelSize), full(image.width >> level, image.height >> level) {
+        for (int u = -margin; u < size.width + margin; ++u)
+            if (u < 0 || u >= full.width) us.push_back(u), xRuns.push_back(axisRuns(u * n, n, image.width, mode));
+        for (int v = -margin; v < size.height + margin; ++v)
+            if (v < 0 || v >= full.height) vs.push_back(v), yRuns.push_back(axisRuns(v * n, n, image.height, mode));
+        columnSums.assign(us.size() * image.height * cn, 0.0);
+        rowSums.assign(vs.size() * image.width * cn, 0.0);
+    }
+};
+
+//! Fills every EdgeLevel's sums of the texels' differences from `ref`, so
+//! that a constant image pads exactly, in one pass over its rows. A finite
+//! image is summed through prefixes (a row's along it, and the rows' running
+//! sum at the rows where an edge row's run starts or ends), so that a coarse
+//! level's blocks cost what the finer ones' cost; one with a NaN or an
+//! infinity term by term, so that it reaches only the sums that weigh it.
+template <typename T>
+void sumEdges(const Mat& image, const std::vector<double>& ref, std::vector<EdgeLevel>& levels) {
+    const int W = image.cols, H = image.rows, cn = image.channels(), rowLength = W * cn;
+    const bool finite = !std::is_floating_point<T>::value || checkRange(image);
+    struct Event {
+        int row;
+        double* sums;
+        double times;
+    };
+    std::vector<Event> events; // at `row`, sums += times * (the sum of the rows above it)
+    for (EdgeLevel& level : levels)
+        for (size_t e = 0; e < level.vs.size(); ++e)
+            for (const Run& r : level.yRuns[e]) {
+                double* sums = level.rowSums.data() + e * rowLength;
+                events.push_back({r.from, sums, -(double)r.times});
+                events.push_back({r.to, sums, (double)r.times});
+            }
+    std::sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.row < b.row; });
+    std::vector<double> prefix(rowLength + cn, 0.0), above(rowLength, 0.0), difference(rowLength);
+    size_t next = 0;
+    for (int y = 0; y <= H; ++y) {
+        for (; finite && next < events.size() && events[next].row == y; ++next)
+            for (int i = 0; i < rowLength; ++i) events[next].sums[i] += events[next].times * above[i];
+        if (y == H) break;
+        for (int i = 0; i < rowLength; ++i) difference[i] = image.ptr<T>(y)[i] - ref[i % cn];
+        const double* row = difference.data();
+        if (finite)
+            for (int i = 0; i < rowLength; ++i) prefix[i + cn] = prefix[i] + row[i], above[i] += row[i];
+        for (EdgeLevel& level : levels) {
+            for (size_t e = 0; e < level.us.size(); ++e) {
+                double* sum = level.columnSums.data() + (e * H + y) * cn;
+                for (const Run& r : level.xRuns[e])
+                    for (int c = 0; c < cn; ++c) {
+                        double s = 0;
+                        if (finite) s = prefix[r.to * cn + c] - prefix[r.from * cn + c];
+                        else
+                            for (int x = r.from; x < r.to; ++x) s += row[x * cn + c];
+                        sum[c] += r.times * s;
+                    }
+            }
+            if (finite) continue;
+            for (size_t e = 0; e < level.vs.size(); ++e)
+                for (const Run& r : level.yRuns[e])
+                    if (y >= r.from && y < r.to)
+                        for (int i = 0; i < rowLength; ++i) level.rowSums[e * rowLength + i] += r.times * row[i];
+        }
+    }
+}
+
+//! The edge texels of `level`'s padded view from its sums: each `ref` and the
+//! sum of its block's differences from it over the extended image, divided
+//! by the block's 2^k x 2^k pixels.
+template <typename T>
+void fillEdges(const EdgeLevel& level, const std::vector<double>& ref, Size image, int margin, int mode, Mat& inside) {
+    const int cn = inside.channels(), n = level.n;
+    const double norm = 1.0 / ((double)n * n);
+    const auto texel = [&](int u, int v) { return (T*)(inside.data + v * (ptrdiff_t)inside.step[0]) + u * cn; };
+    std::vector<double> sum(cn);
+    for (size_t e = 0; e < level.us.size(); ++e) {
+        const double* columns = level.columnSums.data() + e * image.height * cn;
+        for (int v = -margin; v < level.size.height + margin; ++v) {
+            std::fill(sum.begin(), sum.end(), 0.0);
+            for (const Run& r : axisRuns(v * n, n, image.height, mode))
+                for (int y = r.from; y < r.to; ++y)
+                    for (int c = 0; c < cn; ++c) sum[c] += r.times * columns[y * cn + c];
+            T* out = texel(level.us[e], v);
+            for (int c = 0; c < cn; ++c) out[c] = saturate_cast<T>(ref[c] + sum[c] * norm);
+        }
+    }
+    for (size_t e = 0; e < level.vs.size(); ++e) {
+        const double* rows = level.rowSums.data() + e * image.width * cn;
+        T* out = texel(0, level.vs[e]);
+        for (int u = 0; u < level.full.width; ++u, out += cn)
+            for (int c = 0; c < cn; ++c) {
+                double s = 0;
+                for (int x = u * n; x < (u + 1) * n; ++x) s += rows[x * cn + c];
+                out[c] = saturate_cast<T>(ref[c] + s * norm);
+            }
+    }
+}
+
+//! BORDER_CONSTANT's partial last column and row of level k: the texel's
+//! mean over the pixels of the image it covers, and the border value over the
+//! rest of its block.
+template <typename T>
+void dilutePartial(Mat& inside, int k, Size image, const Scalar& borderValue) {
+    const int n = 1 << k, cn = inside.channels();
+    const int lastX = inside.cols - 1, lastY = inside.rows - 1;
+    const int coverX = image.width - lastX * n, coverY = image.height - lastY * n;
+    const double area = (double)n * n;
+    const auto dilute = [&](int u, int v) {
+        const double outside = 1.0 - (double)(u == lastX ? coverX : n) * (v == lastY ? coverY : n) / area;
+        T* texel = inside.ptr<T>(v) + u * cn;
+        for (int c = 0; c < cn; ++c)
+            texel[c] = saturate_cast<T>(texel[c] + (saturate_cast<T>(borderValue[c]) - (double)texel[c]) * outside);
+    };
+    if (coverX < n)
+        for (int v = 0; v <= lastY; ++v) dilute(lastX, v);
+    if (coverY < n)
+        for (int u = 0; u < (coverX < n ? lastX : lastX + 1); ++u) dilute(u, lastY);
+}
+
+} // namespace
+
+PaddedLevels::PaddedLevels(const Mipmap& pyramid, int last, int margin, int borderMode, const Scalar& borderValue)
+    : margin_(margin) {
+    const Mat& image = pyramid.level(0);
+    // Under the modes that extend the image, level k > 0 is copied and its
+    // edges are then made from the image (EdgeLevel); BORDER_TRANSPARENT
+    // clamps each level's own texels.
+    const bool extends = borderMode != BORDER_CONSTANT && borderMode != BORDER_TRANSPARENT;
+    std::vector<EdgeLevel> edges;
+    for (int k = 0; k <= last; ++k) {
+        const Mat& level = pyramid.level(k);
+        const int mode = borderMode == BORDER_TRANSPARENT ? BORDER_REPLICATE : k > 0 && extends ? BORDER_CONSTANT : borderMode;
+        Mat padded;
+        copyMakeBorder(level, padded, margin, margin, margin, margin, mode | BORDER_ISOLATED, borderValue);
+        inside_.push_back(padded(Rect(margin, margin, level.cols, level.rows)));
+        if (k > 0 && extends) edges.emplace_back(k, level.size(), image.size(), margin, borderMode, image.channels());
+    }
+    withDepth(image.depth(), [&](auto t) {
+        using T = decltype(t);
+        if (borderMode == BORDER_CONSTANT)
+            for (int k = 1; k <= last; ++k) dilutePartial<T>(inside_[k], k, image.size(), borderValue);
+        if (edges.empty()) return;
+        std::vector<double> ref(image.channels(), 0.0); // the first texel, where finite
+        for (int c = 0; c < image.channels(); ++c)
+            if (std::isfinite((double)image.ptr<T>(0)[c])) ref[c] = image.ptr<T>(0)[c];
+        sumEdges<T>(image, ref, edges);
+        for (const EdgeLevel& e : edges) fillEdges<T>(e, ref, image.size(), margin, borderMode, inside_[e.k]);
+    });
+}
+
+} // namespace mipwarp
+} // namespace cv

@@ -1,0 +1,50 @@
+// The levels a call reads, each padded once per call by the kernels' reach,
+// so that a footprint reaching past the source's edge is read straight from
+// the rows, as one inside is (OpenCV's remap likewise reads its border pixels
+// from tables). A margin texel of level k, and the partial last column or row
+// of a level whose size is no multiple of 2^k, is the mean of the
+// border-extended level-0 image over the level-0 pixels it covers (texel j
+// covers [j 2^k, (j+1) 2^k), Williams 1983): the level of the extended image,
+// which the level's own texels extended are not where its last one is
+// partial, so that odd and even sizes filter alike. BORDER_TRANSPARENT keeps
+// the level's own edge texels, clamped, as borderIndex gives them.
+#ifndef MIPWARP_PADDED_LEVELS_HPP
+#define MIPWARP_PADDED_LEVELS_HPP
+
+#include "precomp.hpp"
+
+#include <vector>
+
+namespace cv {
+namespace mipwarp {
+
+//! The texels by which each level is padded on every side: a footprint
+//! centred inside a level reads at most half its box (the area rule's box,
+//! about 6 texels at the default budget, EWA's disc of 4 M texels about 7)
+//! and the tent's texel past it, and the block kernels' last group past that
+//! (kBlockLanes, 8 on AVX2 and AVX3) with its 4-byte load (kReadMargin).
+//! Texels beyond it are read through borderIndex.
+constexpr int kLevelMargin = 20;
+
+class PaddedLevels {
+public:
+    //! Levels 0 .. last of `pyramid`, each padded by `margin` texels under
+    //! `borderMode` (BORDER_CONSTANT's margin holds borderValue saturated to
+    //! the pyramid's type, as cv2 converts it).
+    PaddedLevels(const Mipmap& pyramid, int last, int margin, int borderMode, const Scalar& borderValue);
+
+    int margin() const { return margin_; }
+    int levels() const { return (int)inside_.size(); }
+    //! Level k's own texels: a view into its padded image, whose rows reach
+    //! margin() texels to either side and which has margin() rows above and below.
+    const Mat& level(int k) const { return inside_[k]; }
+
+private:
+    std::vector<Mat> inside_;
+    int margin_;
+};
+
+} // namespace mipwarp
+} // namespace cv
+
+#endif
