@@ -3,6 +3,7 @@ add_executable(mipwarp_test
   test_mipmap.cpp
   test_exact.cpp
   test_borders.cpp
+  test_padded_levels.cpp
   test_opencv_interpolation.cpp
   test_filters.cpp
   test_remap.cpp

@@ -20,10 +20,16 @@ inline double borderPeriod(int n, int mode) {
     }
 }
 
-//! The whole number of periods that brings `c` into [-1/2, period - 1/2): the
+//! The whole number of periods by which a centre `c` past the edges
+//! [-1/2, size - 1/2) of the source moves nearest to them: none inside, and
+//! none within half a period of them, so that a footprint past an edge reads
+//! the levels' margins (padded_levels.hpp), which a coarse level's own texels
+//! moved by a period are not where the period is no multiple of 2^k. The
 //! footprint moves by it in double precision before it is stored as float.
-inline double periodicShift(double c, double period) {
-    return period > 0 ? std::floor((c + 0.5) / period) * period : 0.0;
+inline double periodicShift(double c, double period, double size) {
+    if (!(period > 0)) return 0.0;
+    const double past = c < -0.5 ? c + 0.5 : c >= size - 0.5 ? c - (size - 0.5) : 0.0;
+    return std::floor(past / period + 0.5) * period;
 }
 
 } // namespace
@@ -38,7 +44,7 @@ uchar FootprintClassifier::classify(const glm::dvec2& centre, const glm::dvec2* 
                                     Quad_<R>& q) const {
     const bool inside = centre.x >= lo_.x && centre.x < hi_.x && centre.y >= lo_.y && centre.y < hi_.y;
     if (mode_ == BORDER_TRANSPARENT && !inside) return FOOTPRINT_SKIP;
-    const glm::dvec2 shift(periodicShift(centre.x, period_.x), periodicShift(centre.y, period_.y));
+    const glm::dvec2 shift(periodicShift(centre.x, period_.x, hi_.x + 0.5), periodicShift(centre.y, period_.y, hi_.y + 0.5));
     const glm::dvec2 c = centre - shift;
     bool bounded = cornersValid && std::abs(c.x) < kFar && std::abs(c.y) < kFar;
     glm::dvec2 boxLo = c, boxHi = c;

@@ -63,9 +63,10 @@ inline RowVI roundNonNegative(RowV x) {
 //! the analytic Jacobian) of the pixels of row y under the
 //! destination-to-source matrix (docs/derivations.md). The matrix is scaled
 //! by a power of two to entries near 1, which changes no rounding and keeps
-//! float in range. A centre moves by whole periods (`period`, 0 for none)
-//! into [-1/2, period - 1/2), in double, as the footprint classifier moves it
-//! (footprint_classifier.cpp), so that float keeps it precise.
+//! float in range. A centre past the source's edges moves by whole periods
+//! (`period`, BORDER_WRAP's, 0 for none) nearest to them, in double, as the
+//! footprint classifier moves it (footprint_classifier.cpp), so that float
+//! keeps it precise.
 class RowGeometry {
 public:
     RowGeometry(const glm::dmat3& toSource, int y, const glm::dvec2& period) : period_(period) {
@@ -120,11 +121,14 @@ private:
     void centres(int x, int n, float* u, float* v, float* rz) const {
         const RowDD dd;
         const hn::Rebind<float, RowDD> dh;
-        // c less floor((c + 1/2) / period) periods.
+        // c less floor(past / period + 1/2) periods, `past` how far c lies
+        // past the edges [-1/2, period - 1/2) (the wrapped source's own).
         const auto moved = [&](hn::Vec<RowDD> c, double period) {
             if constexpr (!kPeriodic) return c;
-            const auto p = hn::Set(dd, period);
-            return hn::Sub(c, hn::Mul(hn::Floor(hn::Div(hn::Add(c, hn::Set(dd, 0.5)), p)), p));
+            const auto p = hn::Set(dd, period), half = hn::Set(dd, 0.5), high = hn::Set(dd, period - 0.5);
+            const auto past = hn::IfThenElse(hn::Lt(c, hn::Neg(half)), hn::Add(c, half),
+                                             hn::IfThenElseZero(hn::Ge(c, high), hn::Sub(c, high)));
+            return hn::Sub(c, hn::Mul(hn::Floor(hn::Add(hn::Div(past, p), half)), p));
         };
         for (int i = 0; i < n; i += (int)hn::Lanes(dd)) {
             const auto X = hn::Iota(dd, (double)(x + i));

@@ -1,0 +1,109 @@
+// The levels padded by a call (padded_levels.hpp): each padded level is the
+// level of the border-extended image, for odd and even sizes alike, and a
+// warp under a mode that extends the image reads what it reads on the
+// explicitly extended image.
+#include "test_util.hpp"
+
+#include "padded_levels.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+using namespace mipwarp_test;
+namespace mw = cv::mipwarp;
+
+namespace {
+
+const int kExtendingModes[] = {cv::BORDER_REPLICATE, cv::BORDER_REFLECT, cv::BORDER_REFLECT_101, cv::BORDER_WRAP,
+                               cv::BORDER_CONSTANT};
+
+//! Level k of `image` extended under `mode` (cv::copyMakeBorder) by `margin`
+//! texels of level k, made by the pyramid's 2x2 means k times: blocks of 2^k
+//! x 2^k pixels aligned on the image's first, as in the pyramid, with margin
+//! texels on each side and the level's partial last texels made whole.
+cv::Mat levelOfExtended(const cv::Mat& image, int k, int margin, int mode, const cv::Scalar& value) {
+    const int n = 1 << k;
+    const cv::Size level((image.cols + n - 1) / n, (image.rows + n - 1) / n);
+    cv::Mat extended;
+    cv::copyMakeBorder(image, extended, margin * n, (level.height + margin) * n - image.rows, margin * n,
+                       (level.width + margin) * n - image.cols, mode, value);
+    for (int i = 0; i < k; ++i) cv::resize(extended, extended, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+    return extended;
+}
+
+//! The padded level k with its margin, as one image.
+cv::Mat withMargin(const mw::PaddedLevels& padded, int k) {
+    const cv::Mat& inside = padded.level(k);
+    const int m = padded.margin();
+    const cv::Mat whole(inside.rows + 2 * m, inside.cols + 2 * m, inside.type(),
+                        const_cast<uchar*>(inside.ptr(0)) - m * inside.step[0] - m * inside.elemSize(), inside.step[0]);
+    return whole.clone();
+}
+
+} // namespace
+
+// Odd and even widths and heights 3..9, every level, every mode that extends
+// the image (and the constant border): the padded level, margin and partial
+// last texels included, is the level of the explicitly extended image. Float
+// texels, so that the means agree to float rounding (2x2 means chained
+// against one mean in double: below 1e-6 of values in [0, 1)).
+TEST(PaddedLevels, EachLevelIsTheLevelOfTheExtendedImage) {
+    const int margin = 5;
+    const cv::Scalar value(0.25);
+    for (int width = 3; width <= 9; ++width)
+        for (int height : {3, 4, 7}) {
+            const cv::Mat image = randomImage(cv::Size(width, height), CV_32FC1, width * 16 + height);
+            const mw::Mipmap pyramid(image);
+            for (const int mode : kExtendingModes) {
+                const mw::PaddedLevels padded(pyramid, pyramid.levels() - 1, margin, mode, value);
+                for (int k = 0; k < pyramid.levels(); ++k) {
+                    const cv::Mat expected = levelOfExtended(image, k, margin, mode, value);
+                    EXPECT_LE(maxDiff(withMargin(padded, k), expected), 1e-6)
+                        << "size " << width << "x" << height << " mode " << mode << " level " << k;
+                }
+            }
+        }
+}
+
+// A 1-D ramp of odd width under BORDER_REFLECT: level 1's margin mirrors the
+// image about its edge, so the texel past the partial last one, which covers
+// pixels W + 1 and W + 2 (mirrored: W - 2 and W - 3), is their mean, and the
+// partial texel itself covers W - 1 and its mirror W - 1.
+TEST(PaddedLevels, ReflectOfAnOddRampAtLevelOne) {
+    const cv::Mat ramp = (cv::Mat_<float>(1, 5) << 0, 1, 2, 3, 4);
+    const mw::PaddedLevels padded(mw::Mipmap(ramp), 1, 2, cv::BORDER_REFLECT, cv::Scalar());
+    const float* row = padded.level(1).ptr<float>(0);
+    // Level-1 texels -2 .. 4 cover pixels -4..-3, -2..-1, 0..1, 2..3, 4..5, 6..7, 8..9,
+    // mirrored: 3 2, 1 0, 0 1, 2 3, 4 4, 3 2, 1 0.
+    const float expected[] = {2.5f, 0.5f, 0.5f, 2.5f, 4.0f, 2.5f, 0.5f};
+    for (int i = -2; i <= 4; ++i) EXPECT_FLOAT_EQ(row[i], expected[i + 2]) << "texel " << i;
+}
+
+// A warp under a mode that extends the image reads, at every level, what it
+// reads on the image extended by copyMakeBorder far enough that no footprint
+// reaches the extended image's own edge (and by whole texels of the coarsest
+// level read, so that both pyramids share their texels' blocks): odd and even
+// sizes, the default filter and FILTER_TRILINEAR, shrinks that read levels
+// 0 to 3 across the edges.
+TEST(PaddedLevels, WarpEqualsTheWarpOfTheExtendedImage) {
+    const int pad = 64;
+    for (const cv::Size size : {cv::Size(45, 37), cv::Size(44, 36)})
+        for (const int mode : {cv::BORDER_REPLICATE, cv::BORDER_REFLECT, cv::BORDER_REFLECT_101, cv::BORDER_WRAP})
+            for (const int filter : {mw::FILTER_GAUSSIAN, mw::FILTER_TRILINEAR})
+                for (const double shrink : {1.5, 3.0, 7.0}) {
+                    const cv::Mat image = randomImage(size, CV_32FC3, size.width + mode);
+                    cv::Mat extended;
+                    cv::copyMakeBorder(image, extended, pad, pad, pad, pad, mode);
+                    // Destination (x, y) reads (shrink x - 4, shrink y - 3) about; a few
+                    // texels past each edge, inside the margin at every level.
+                    const cv::Size dsize((int)((size.width + 8) / shrink), (int)((size.height + 6) / shrink));
+                    const cv::Matx33d toSource(shrink, 0.2, -4, -0.15, shrink, -3, 0, 0, 1);
+                    const cv::Matx33d shifted = cv::Matx33d(1, 0, pad, 0, 1, pad, 0, 0, 1) * toSource;
+                    cv::Mat ours, theirs;
+                    mw::warpPerspective(image, ours, toSource, dsize, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, mode,
+                                        cv::Scalar(), withFilter(filter));
+                    mw::warpPerspective(extended, theirs, shifted, dsize, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+                                        cv::BORDER_CONSTANT, cv::Scalar(), withFilter(filter));
+                    EXPECT_LE(maxDiff(ours, theirs), 1e-4)
+                        << size << " mode " << mode << " filter " << filter << " shrink " << shrink;
+                }
+}
