@@ -4,6 +4,9 @@
 // explicitly extended image.
 #include "test_util.hpp"
 
+#include "filter_setup.hpp"
+#include "homography_footprints.hpp"
+#include "kernel_builds.hpp"
 #include "padded_levels.hpp"
 
 #include <opencv2/imgproc.hpp>
@@ -106,4 +109,28 @@ TEST(PaddedLevels, WarpEqualsTheWarpOfTheExtendedImage) {
                     EXPECT_LE(maxDiff(ours, theirs), 1e-4)
                         << size << " mode " << mode << " filter " << filter << " shrink " << shrink;
                 }
+}
+
+// A call reads the levels that its footprints' level of detail picks, and
+// pads no more (KernelProbes::levelsRead, the count runWarp's texture holds):
+// an affine map reads its one level (the area rule: the finest level holding
+// at most 32 texels, so a shrink by 2^m reads level m - 2 from m = 3 on, and
+// a rotation at 0.7 level 0), FILTER_TRILINEAR the two it blends (a shrink
+// by 0.7: lambda 0.51, levels 0 and 1), and a homography, whose footprints
+// grow towards its horizon, every level.
+TEST(PaddedLevels, ACallReadsTheLevelsItsFootprintsPick) {
+    const mw::Mipmap pyramid(randomImage(cv::Size(256, 256), CV_8UC3));
+    ASSERT_EQ(pyramid.levels(), 9);
+    const auto levels = [&](const cv::Matx33d& toSource, int filter) {
+        const mw::HomographyFootprints footprints(toSource, cv::Size(256, 256), cv::BORDER_REFLECT);
+        return mw::kernelBuilds().front().probes->levelsRead(pyramid, footprints,
+                                                             mw::FilterSetup(withFilter(filter), cv::INTER_LINEAR));
+    };
+    const double c = std::cos(0.3) / 0.7, s = std::sin(0.3) / 0.7;
+    const cv::Matx33d rotation(c, -s, 40, s, c, -20, 0, 0, 1);
+    EXPECT_EQ(levels(rotation, mw::FILTER_GAUSSIAN), 1);
+    EXPECT_EQ(levels(rotation, mw::FILTER_TRILINEAR), 2);
+    for (int m = 3; m <= 6; ++m)
+        EXPECT_EQ(levels(cv::Matx33d(1 << m, 0, 0, 0, 1 << m, 0, 0, 0, 1), mw::FILTER_GAUSSIAN), m - 1) << "shrink 2^" << m;
+    EXPECT_EQ(levels(cv::Matx33d(1, 0.1, 0, 0, 1, 0, 0, 0.002, 1), mw::FILTER_GAUSSIAN), 9);
 }

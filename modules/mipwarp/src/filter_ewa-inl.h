@@ -117,14 +117,21 @@ public:
     //! The budget: the disc's area is pi pixels, so 4 M texels read it at
     //! about the density at which FILTER_GAUSSIAN reads the pixel's square.
     EwaFilter(const Texture<T, CN>& tex, const FilterSetup& setup)
-        : tex_(tex), maxTexels_(4.0f * (float)setup.params.texels), linear_(setup.interpolation == INTER_LINEAR) {}
+        : tex_(tex), maxTexels_(maxTexelsOf(setup)), linear_(setup.interpolation == INTER_LINEAR) {}
 
     void apply(const Quad_<R>& q, WT* out) const { filter(q, true, out); }
+
+    //! The level that `q` is read at, not clamped to the pyramid.
+    static int levelRead(const Quad_<R>& q, const FilterSetup& setup) {
+        return PixelEllipse<R>(q).level((R)kWidening, (R)maxTexelsOf(setup));
+    }
     //! apply() through the per-texel row scan alone: the reference that the
     //! block kernel is tested against.
     void applyByRows(const Quad_<R>& q, WT* out) const { filter(q, false, out); }
 
 private:
+    static float maxTexelsOf(const FilterSetup& setup) { return 4.0f * (float)setup.params.texels; }
+
     friend class LaneHooks<T, CN, EwaFilter>;
     //! LaneHooks: every 8-bit pixel goes to the lanes (ewaLanes).
     static constexpr bool takesLanes() { return true; }

@@ -55,8 +55,7 @@ public:
 
     GaussianFilter(const Texture<T, CN>& tex, const FilterSetup& setup)
         : tex_(tex), weights_(setup.distanceWeights), texels_(setup.params.texels),
-          paperLod_(setup.params.lod == LOD_PAPER),
-          maxSide_(std::max((float)texels_, 2.0f * std::sqrt((float)texels_))),
+          paperLod_(setup.params.lod == LOD_PAPER), maxSide_(maxSideOf(texels_)),
           budget_(4.0 * texels_ + 8.0 * maxSide_ + 9.0), flat_(weights_.flat()),
           linear_(setup.interpolation == INTER_LINEAR) {}
 
@@ -65,11 +64,23 @@ public:
     //! block kernel is tested against.
     void applyByRows(const Quad_<R>& footprint, WT* out) const { filter(footprint, false, out); }
 
+    //! The level that `footprint` is read at, not clamped to the pyramid.
+    static int levelRead(const Quad_<R>& footprint, const FilterSetup& setup) {
+        return lodOf(footprint, boundingBox(footprint), setup.params.lod == LOD_PAPER, setup.params.texels);
+    }
+
 private:
+    //! The longest bounding-box side scanned texel by texel for a budget of `texels`.
+    static float maxSideOf(int texels) { return std::max((float)texels, 2.0f * std::sqrt((float)texels)); }
+
+    //! Eq. 1 (LOD_PAPER) or the area rule of the quad with bounding box box0.
+    static int lodOf(const Quad_<R>& footprint, const Box_<R>& box0, bool paperLod, int texels) {
+        return paperLod ? lodPaper(box0, texels) : lodArea(quadArea(footprint), box0, texels, maxSideOf(texels));
+    }
+
     void filter(const Quad_<R>& footprint, bool blocks, WT* out) const {
         const Box_<R> box0 = boundingBox(footprint);
-        const int lambda = paperLod_ ? lodPaper(box0, texels_) : lodArea(quadArea(footprint), box0, texels_, maxSide_);
-        const int k = levelOf(lambda, tex_.top());
+        const int k = levelOf(lodOf(footprint, box0, paperLod_, texels_), tex_.top());
         // Level 0 reads the footprint where it lies: a copy's narrow stores
         // would stall the wide loads that build() makes of it.
         Quad_<R> atLevel;

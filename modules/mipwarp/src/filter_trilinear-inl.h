@@ -30,6 +30,14 @@ public:
 
     void apply(const Quad_<R>& q, WT* out) const { sample(q.centre.x, q.centre.y, lodJacobian(q), out); }
 
+    //! The coarser of the two levels that `q` blends (blendLevels), not
+    //! clamped to the pyramid; where it is magnified, level 1, which the row
+    //! kernel reads with weight 0.
+    static int levelRead(const Quad_<R>& q, const FilterSetup&) {
+        const R lambda = lodJacobian(q);
+        return lambda > 0 ? (int)std::min(lambda, R(1 << 20)) + 1 : 1;
+    }
+
     //! The filter at level-0 point (x, y) for level of detail `lambda`.
     void sample(R x, R y, R lambda, WT* out) const {
         blendLevels<WT, CN>(

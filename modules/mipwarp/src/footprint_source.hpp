@@ -54,6 +54,10 @@ public:
     //! The pixels of xs on row y whose footprints hold at most one texel
     //! for certain, known without projecting them; an empty run where not known.
     virtual Range atMostOneTexel(int /*y*/, Range xs) const { return Range(xs.start, xs.start); }
+    //! Where every pixel's footprint is one quad moved (an affine map), true
+    //! and that quad, pixel (0, 0)'s, in `q`: the call reads the levels its
+    //! level of detail picks, and no more; false where not known.
+    virtual bool sameFootprint(Quad_<double>& /*q*/) const { return false; }
 };
 
 } // namespace mipwarp

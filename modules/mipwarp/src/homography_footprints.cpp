@@ -130,6 +130,17 @@ void HomographyFootprints::rows(int y, Range xs, Quad_<R>* quads, uchar* status)
     }
 }
 
+bool HomographyFootprints::sameFootprint(Quad_<double>& q) const {
+    if (H_[0].z != 0 || H_[1].z != 0 || !(H_[2].z != 0)) return false; // w varies, or is 0
+    const auto at = [&](double X, double Y) {
+        const glm::dvec3 h = project(X, Y);
+        return Vec2<double>(h.x / h.z, h.y / h.z);
+    };
+    q.centre = at(0, 0);
+    q.p[0] = at(-0.5, -0.5), q.p[1] = at(0.5, -0.5), q.p[2] = at(0.5, 0.5), q.p[3] = at(-0.5, 0.5);
+    return true;
+}
+
 template void HomographyFootprints::rows(int, Range, Quad_<float>*, uchar*) const;
 template void HomographyFootprints::rows(int, Range, Quad_<double>*, uchar*) const;
 

@@ -23,6 +23,7 @@ public:
     ProjectiveRun projectiveRun(int y, Range xs) const override { return ProjectiveRun{interior(y, xs), H_}; }
     Range atMostOneTexel(int y, Range xs) const override { return areas_.atMostOneTexel(y, xs); }
     SourceRun nearSource(int y, Range xs) const override;
+    bool sameFootprint(Quad_<double>& q) const override;
     const FootprintAreas& areas() const { return areas_; }
 
 private:

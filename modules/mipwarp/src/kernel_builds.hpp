@@ -56,6 +56,9 @@ struct KernelProbes {
     //! the texture read under `borderMode`.
     void (*trilinear)(const Mipmap& pyramid, const FilterSetup& setup, int borderMode, const Quad* footprints,
                       int count, float* values, float* lambdas);
+    //! The levels of `pyramid` that a call through setup.params.filter reads
+    //! (and pads) for `footprints`: the count runWarp's texture holds.
+    int (*levelsRead)(const Mipmap& pyramid, const FootprintSource& footprints, const FilterSetup& setup);
 };
 
 struct KernelBuild {

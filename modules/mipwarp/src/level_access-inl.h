@@ -28,9 +28,11 @@ class Texture {
 public:
     using WT = WorkType<T>;
 
-    //! The border value saturated to T, as cv2 converts it.
-    Texture(const Mipmap& pyramid, int borderMode, const Scalar& borderValue)
-        : padded_(pyramid, pyramid.levels() - 1, kLevelMargin, borderMode, borderValue), mode_(borderMode) {
+    //! Levels 0 .. last of `pyramid` (all where -1), the border value
+    //! saturated to T, as cv2 converts it.
+    Texture(const Mipmap& pyramid, int borderMode, const Scalar& borderValue, int last = -1)
+        : padded_(pyramid, last < 0 ? pyramid.levels() - 1 : last, kLevelMargin, borderMode, borderValue),
+          mode_(borderMode) {
         for (int k = 0; k < padded_.levels(); ++k) {
             origins_.push_back(padded_.level(k).data);
             steps_.push_back((ptrdiff_t)padded_.level(k).step[0]);
@@ -40,6 +42,7 @@ public:
         for (int c = 0; c < CN; ++c) mean_[c] = (WT)topTexel[c];
     }
 
+    //! The last level the call reads.
     int top() const { return padded_.levels() - 1; }
     //! Level k's own texels (its size; its rows reach margin() texels further, row()).
     const Mat& level(int k) const { return padded_.level(k); }

@@ -197,22 +197,39 @@ private:
 };
 
 
+//! The last level that a call through Filter reads: where every footprint
+//! is one quad moved (an affine map), the level its filter reads it at, the
+//! quad grown by kLevelSlack about its centre, so that no pixel's rounding
+//! (about 1e-7 of its size) takes it further; the pyramid's top elsewhere.
+template <class Filter, typename R>
+int lastLevelRead(const FootprintSource& footprints, const FilterSetup& setup, int top) {
+    constexpr double kLevelSlack = 1.001;
+    Quad_<double> q;
+    if (!footprints.sameFootprint(q)) return top;
+    Quad_<R> grown;
+    grown.centre = Vec2<R>(q.centre);
+    for (int i = 0; i < 4; ++i) grown.p[i] = Vec2<R>(q.centre + kLevelSlack * (q.p[i] - q.centre));
+    return levelOf(Filter::levelRead(grown, setup), top);
+}
+
+//! The rows of dst under Filter, on the levels the call reads.
+template <typename T, int CN, template <typename, int> class Filter>
+void runFiltered(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst, int borderMode,
+                 const Scalar& borderValue, const FilterSetup& setup) {
+    const int last = lastLevelRead<Filter<T, CN>, WorkType<T>>(footprints, setup, pyramid.levels() - 1);
+    const Texture<T, CN> tex(pyramid, borderMode, borderValue, last);
+    const double stripes = std::max(1.0, dst.total() / 16384.0);
+    parallel_for_(Range(0, dst.rows), WarpRows<T, CN, Filter>(tex, setup, footprints, dst), stripes);
+}
+
 template <typename T, int CN>
 void runTyped(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst, int borderMode,
               const Scalar& borderValue, const FilterSetup& setup) {
-    const Texture<T, CN> tex(pyramid, borderMode, borderValue);
-    const Range rows(0, dst.rows);
-    const double stripes = std::max(1.0, dst.total() / 16384.0);
     switch (setup.params.filter) {
     case FILTER_TRILINEAR:
-        parallel_for_(rows, WarpRows<T, CN, TrilinearFilter>(tex, setup, footprints, dst), stripes);
-        break;
-    case FILTER_EWA:
-        parallel_for_(rows, WarpRows<T, CN, EwaFilter>(tex, setup, footprints, dst), stripes);
-        break;
-    default:
-        parallel_for_(rows, WarpRows<T, CN, GaussianFilter>(tex, setup, footprints, dst), stripes);
-        break;
+        return runFiltered<T, CN, TrilinearFilter>(pyramid, footprints, dst, borderMode, borderValue, setup);
+    case FILTER_EWA: return runFiltered<T, CN, EwaFilter>(pyramid, footprints, dst, borderMode, borderValue, setup);
+    default: return runFiltered<T, CN, GaussianFilter>(pyramid, footprints, dst, borderMode, borderValue, setup);
     }
 }
 
@@ -315,10 +332,25 @@ void probeTrilinear(const Mipmap& pyramid, const FilterSetup& setup, int borderM
         borderMode);
 }
 
+int probeLevelsRead(const Mipmap& pyramid, const FootprintSource& footprints, const FilterSetup& setup) {
+    const int top = pyramid.levels() - 1;
+    int last = top;
+    withDepth(CV_MAT_DEPTH(pyramid.type()), [&](auto t) {
+        using T = decltype(t);
+        using R = WorkType<T>;
+        switch (setup.params.filter) {
+        case FILTER_TRILINEAR: last = lastLevelRead<TrilinearFilter<T, 1>, R>(footprints, setup, top); break;
+        case FILTER_EWA: last = lastLevelRead<EwaFilter<T, 1>, R>(footprints, setup, top); break;
+        default: last = lastLevelRead<GaussianFilter<T, 1>, R>(footprints, setup, top); break;
+        }
+    });
+    return last + 1;
+}
+
 } // namespace
 
 const KernelProbes kProbes = {HWY_NATIVE_FMA != 0, &probeCoverageRow, &probeBlocksAndRows, &probeLanes,
-                               &probeTrilinear};
+                               &probeTrilinear, &probeLevelsRead};
 
 MIPWARP_SIMD_END
 
