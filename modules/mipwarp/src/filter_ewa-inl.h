@@ -77,8 +77,8 @@ void ewaLanes(const Texture<uchar, CN>& tex, float maxTexels, float widening, co
     const LaneV ellipseArea = hn::Mul(hn::Set(d, (float)CV_PI), hn::Sqrt(det));
     take = hn::And(take, hn::Not(hn::Gt(ellipseArea, hn::Set(d, 2 * maxTexels))));
     const Mat& image = tex.level(k);
-    take = hn::And(take, windowInside<CN>(image, i0, i1, j0, j1));
-    if (hn::AllFalse(d, take) || !fitsOffsets(image)) return;
+    take = hn::And(take, windowInside<CN>(image, tex.margin(), i0, i1, j0, j1));
+    if (hn::AllFalse(d, take) || !fitsOffsets(image, tex.margin())) return;
 
     const LaneWindow window(take, i0, i1, j0, j1, CN);
     LaneV column[kLaneWindow];
@@ -117,14 +117,21 @@ public:
     //! The budget: the disc's area is pi pixels, so 4 M texels read it at
     //! about the density at which FILTER_GAUSSIAN reads the pixel's square.
     EwaFilter(const Texture<T, CN>& tex, const FilterSetup& setup)
-        : tex_(tex), maxTexels_(4.0f * (float)setup.params.texels), linear_(setup.bilinearPartner()) {}
+        : tex_(tex), maxTexels_(maxTexelsOf(setup)), linear_(setup.bilinearPartner()) {}
 
     void apply(const Quad_<R>& q, WT* out) const { filter(q, true, out); }
+
+    //! The level that `q` is read at, not clamped to the pyramid.
+    static int levelRead(const Quad_<R>& q, const FilterSetup& setup) {
+        return PixelEllipse<R>(q).level((R)kWidening, (R)maxTexelsOf(setup));
+    }
     //! apply() through the per-texel row scan alone: the reference that the
     //! block kernel is tested against.
     void applyByRows(const Quad_<R>& q, WT* out) const { filter(q, false, out); }
 
 private:
+    static float maxTexelsOf(const FilterSetup& setup) { return 4.0f * (float)setup.params.texels; }
+
     friend class LaneHooks<T, CN, EwaFilter>;
     //! LaneHooks: every 8-bit pixel goes to the lanes (ewaLanes).
     static constexpr bool takesLanes() { return true; }
@@ -149,7 +156,7 @@ private:
             // The common ellipse, inside the level: relative to its box's first texel.
             if (blocks && stride == 1 && tex_.readable(k, e.i0, e.i1 + kBlockLanes, e.j0, e.j1)) {
                 Accumulator<T, CN> acc;
-                acc.relativeTo(tex_.level(k).template ptr<T>(e.j0) + e.i0 * CN, tex_.borderValue());
+                acc.relativeTo(tex_.row(k, e.j0) + e.i0 * CN, tex_.borderValue());
                 scanBlocks(e, k, acc);
                 return finish(acc, e, k, out);
             }
@@ -183,7 +190,6 @@ private:
     //! the level. Lanes past the span weigh 0 (du past its last texel's by
     //! half a texel: clear of rounding). Float geometry only.
     void scanBlocks(const LevelEllipse<float>& e, int k, Accumulator<T, CN>& acc) const {
-        const Mat& level = tex_.level(k);
         const BlockD d;
         const BlockV qa = hn::Set(d, e.qa), step = hn::Set(d, (float)kBlockLanes);
         const BlockV lanes = hn::ConvertTo(d, hn::Iota(hn::Rebind<int32_t, BlockD>(), 0));
@@ -191,7 +197,7 @@ private:
         for (int j = e.j0; j <= e.j1; ++j) {
             const EllipseRow<float> r = e.row(j);
             if (r.i0 > r.i1) continue;
-            const T* texels = level.ptr<T>(j) + r.i0 * CN;
+            const T* texels = tex_.row(k, j) + r.i0 * CN;
             const BlockV qMin = hn::Set(d, r.qMin), end = hn::Set(d, (float)r.i1 - r.mid + 0.5f);
             BlockV du = hn::Add(hn::Set(d, (float)r.i0 - r.mid), lanes);
             for (int i = r.i0; i <= r.i1; i += kBlockLanes, texels += kBlockLanes * CN, du = hn::Add(du, step)) {

@@ -56,16 +56,21 @@ public:
 
     GaussianFilter(const Texture<T, CN>& tex, const FilterSetup& setup)
         : tex_(tex), weights_(setup.distanceWeights), texels_(setup.params.texels),
-          paperLod_(setup.params.lod == LOD_PAPER),
-          maxSide_(std::max((float)texels_, 2.0f * std::sqrt((float)texels_))),
+          paperLod_(setup.params.lod == LOD_PAPER), maxSide_(maxSideOf(texels_)),
           budget_(4.0 * texels_ + 8.0 * maxSide_ + 9.0), flat_(weights_.flat()),
           linear_(setup.bilinearPartner()), tables_(phaseTablesFor(tex, setup, maxSide_)) {}
 
     //! The row-kernel hook (WarpRows): an affine call's 8-bit pixels from its
-    //! phase tables where it has them (filter_gaussian_tables-inl.h).
+    //! phase tables where it has them (filter_gaussian_tables-inl.h): those
+    //! whose windows the padded level holds, past the source's edge too,
+    //! where the margin is the extended image the exact filter reads
+    //! (padded_levels.hpp); under BORDER_TRANSPARENT, which leaves a pixel
+    //! whose centre is outside, those whose footprints lie inside.
     Range shadeRun(const FootprintSource& footprints, int y, Range xs, T* out) const {
         if constexpr (std::is_same<T, uchar>::value) {
-            if (tables_) return tables_->shade(y, footprints.projectiveRun(y, xs).xs, out);
+            if (tables_)
+                return tables_->shade(y, tex_.borderMode() == BORDER_TRANSPARENT ? footprints.projectiveRun(y, xs).xs : xs,
+                                      out);
         }
         return Range(xs.start, xs.start);
     }
@@ -75,11 +80,23 @@ public:
     //! block kernel is tested against.
     void applyByRows(const Quad_<R>& footprint, WT* out) const { filter(footprint, false, out); }
 
+    //! The level that `footprint` is read at, not clamped to the pyramid.
+    static int levelRead(const Quad_<R>& footprint, const FilterSetup& setup) {
+        return lodOf(footprint, boundingBox(footprint), setup.params.lod == LOD_PAPER, setup.params.texels);
+    }
+
 private:
+    //! The longest bounding-box side scanned texel by texel for a budget of `texels`.
+    static float maxSideOf(int texels) { return std::max((float)texels, 2.0f * std::sqrt((float)texels)); }
+
+    //! Eq. 1 (LOD_PAPER) or the area rule of the quad with bounding box box0.
+    static int lodOf(const Quad_<R>& footprint, const Box_<R>& box0, bool paperLod, int texels) {
+        return paperLod ? lodPaper(box0, texels) : lodArea(quadArea(footprint), box0, texels, maxSideOf(texels));
+    }
+
     void filter(const Quad_<R>& footprint, bool blocks, WT* out) const {
         const Box_<R> box0 = boundingBox(footprint);
-        const int lambda = paperLod_ ? lodPaper(box0, texels_) : lodArea(quadArea(footprint), box0, texels_, maxSide_);
-        const int k = levelOf(lambda, tex_.top());
+        const int k = levelOf(lodOf(footprint, box0, paperLod_, texels_), tex_.top());
         // Level 0 reads the footprint where it lies: a copy's narrow stores
         // would stall the wide loads that build() makes of it.
         Quad_<R> atLevel;
@@ -115,7 +132,7 @@ private:
             if (blocks && stride == 1 && boxTexels <= budget_ && i1 - i0 < kMaxColumns &&
                 tex_.readable(k, i0, blockEnd(i0, i1), j0, j1)) {
                 Accumulator<T, CN> acc;
-                acc.relativeTo(tex_.level(k).template ptr<T>(j0) + i0 * CN, tex_.borderValue());
+                acc.relativeTo(tex_.row(k, j0) + i0 * CN, tex_.borderValue());
                 if (flat_) scanBlocks<true>(edges, k, i0, i1, j0, j1, acc);
                 else scanBlocks<false>(edges, k, i0, i1, j0, j1, acc);
                 return finish(acc, q, k, out);
@@ -154,7 +171,7 @@ private:
     //! The texels [i0, i1] x [j0, j1] of level k in groups of kBlockLanes,
     //! with no span per row and no border: the caller checked that the
     //! block, i1 rounded up to whole groups (at most kMaxColumns texels), lies
-    //! inside the level (blockEnd). Weights past i1 are set to 0, so the
+    //! inside the level or its margin (blockEnd). Weights past i1 are set to 0, so the
     //! texels they belong to add nothing. The products a_e u and the mask past
     //! i1 are the same on every row, so they are computed once per group: the
     //! kernel is bound by the vector units' throughput. Float geometry only.
@@ -162,7 +179,6 @@ private:
     void scanBlocks(const EdgeCoverage<float>& edges, int k, int i0, int i1, int j0, int j1,
                     Accumulator<T, CN>& acc) const {
         const BlockD d;
-        const Mat& level = tex_.level(k);
         EdgeCoverage<float>::Terms terms(edges);
         const int groups = (i1 - i0) / kBlockLanes + 1;
         BlockV au[kMaxGroups][4], inside[kMaxGroups];
@@ -174,7 +190,7 @@ private:
         BlockSum<T, CN> sum(acc);
         for (int j = j0; j <= j1; ++j) {
             terms.setRow((float)j);
-            const T* texels = level.ptr<T>(j) + i0 * CN;
+            const T* texels = tex_.row(k, j) + i0 * CN;
             for (int g = 0; g < groups; ++g)
                 sum.add(texels + kBlockLanes * g * CN,
                         hn::And(edges.weights<kFlat>(terms, au[g], weights_), inside[g]));

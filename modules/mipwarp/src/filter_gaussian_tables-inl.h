@@ -47,17 +47,6 @@ struct PhaseGrid {
     }
 };
 
-//! The footprint of every pixel of the affine map `toSource` (destination to
-//! level 0) at a level of texel size `s`, about a centre at the origin.
-inline Quad affineFootprint(const glm::dmat3& toSource, double s) {
-    const glm::dvec2 dx(toSource[0][0] * s, toSource[0][1] * s), dy(toSource[1][0] * s, toSource[1][1] * s);
-    static const double kCorners[4][2] = {{-0.5, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}};
-    Quad q;
-    q.centre = Vec2<float>(0.0f);
-    for (int i = 0; i < 4; ++i) q.p[i] = Vec2<float>(glm::vec2(kCorners[i][0] * dx + kCorners[i][1] * dy));
-    return q;
-}
-
 //! The default filter's 8-bit pixels of a row's projective run under an
 //! affine map, from the call's phase tables (built in the constructor, once
 //! per call, before the row bands).
@@ -92,7 +81,7 @@ public:
         chunks_ = (columns_ * CN + PhaseGrid::kLanesPerChunk - 1) / PhaseGrid::kLanesPerChunk;
         if (chunks_ > PhaseGrid::kMaxChunks || rows_ > PhaseGrid::kMaxRows) return;
         lanes_ = chunks_ * PhaseGrid::kLanesPerChunk;
-        build(affineFootprint(toSource, s));
+        build(affineFootprint<float>(toSource, s));
     }
 
     bool valid() const { return !weights_.empty(); }
@@ -286,7 +275,7 @@ std::unique_ptr<const PhaseTableRows<CN>> phaseTablesFor(const Texture<T, CN>& t
     } else {
         if (!setup.phaseTables || !setup.affine || setup.params.lod != LOD_AREA || !setup.distanceWeights.flat())
             return nullptr;
-        const Quad q = affineFootprint(*setup.affine, 1.0);
+        const Quad q = affineFootprint<float>(*setup.affine);
         const float area = quadArea(q);
         if (!(area > 1.0f)) return nullptr;
         const bool band = area < kHandoverEnd * kHandoverEnd;

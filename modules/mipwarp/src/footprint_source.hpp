@@ -60,6 +60,19 @@ public:
     virtual const glm::dmat3* affineMap() const { return nullptr; }
 };
 
+//! Every pixel's footprint under the affine map `toSource` (an affineMap()),
+//! about a centre at the origin: the images of the unit square's corners, at
+//! a level of texel size `s` (levelScale).
+template <typename R>
+Quad_<R> affineFootprint(const glm::dmat3& toSource, double s = 1.0) {
+    static const double kCorners[4][2] = {{-0.5, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}};
+    const glm::dvec2 dx(toSource[0][0] * s, toSource[0][1] * s), dy(toSource[1][0] * s, toSource[1][1] * s);
+    Quad_<R> q;
+    q.centre = Vec2<R>(R(0));
+    for (int i = 0; i < 4; ++i) q.p[i] = Vec2<R>(kCorners[i][0] * dx + kCorners[i][1] * dy);
+    return q;
+}
+
 } // namespace mipwarp
 } // namespace cv
 
