@@ -134,3 +134,32 @@ TEST(PaddedLevels, ACallReadsTheLevelsItsFootprintsPick) {
         EXPECT_EQ(levels(cv::Matx33d(1 << m, 0, 0, 0, 1 << m, 0, 0, 0, 1), mw::FILTER_GAUSSIAN), m - 1) << "shrink 2^" << m;
     EXPECT_EQ(levels(cv::Matx33d(1, 0.1, 0, 0, 1, 0, 0, 0.002, 1), mw::FILTER_GAUSSIAN), 9);
 }
+
+// An affine warp under a mode that extends the image pads its level as far
+// as its destination reaches past the source (levelMargin), so that the
+// tables shade a pixel far past the edge as one inside: an 8-bit rotation at
+// a 2x shrink, whose corners read up to 40 texels past the source, equals the
+// warp of the explicitly extended image to the bit (before, the pixels past
+// the 20-texel margin took the exact filter, up to 2 levels away).
+TEST(PaddedLevels, AnAffineWarpReadsFarPastTheEdgeFromItsMargin) {
+    const int pad = 128;
+    const cv::Size size(64, 48);
+    const double c = 2 * std::cos(0.5), s = 2 * std::sin(0.5);
+    const cv::Matx33d toSource(c, -s, 20, s, c, -30, 0, 0, 1);
+    const glm::dmat3 map = glm::transpose(glm::make_mat3(toSource.val));
+    EXPECT_GE(mw::levelMargin(&map, size, size, cv::BORDER_REFLECT, 0), mw::kLevelMargin + 40);
+    EXPECT_EQ(mw::levelMargin(&map, size, size, cv::BORDER_CONSTANT, 0), mw::kLevelMargin);
+    EXPECT_EQ(mw::levelMargin(nullptr, size, size, cv::BORDER_REFLECT, 0), mw::kLevelMargin);
+    for (const int mode : {cv::BORDER_REPLICATE, cv::BORDER_REFLECT, cv::BORDER_REFLECT_101, cv::BORDER_WRAP}) {
+        const cv::Mat image = randomImage(size, CV_8UC3, mode);
+        cv::Mat extended;
+        cv::copyMakeBorder(image, extended, pad, pad, pad, pad, mode);
+        const cv::Matx33d shifted = cv::Matx33d(1, 0, pad, 0, 1, pad, 0, 0, 1) * toSource;
+        cv::Mat ours, theirs;
+        mw::warpAffine(image, ours, cv::Mat(toSource).rowRange(0, 2), size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+                       mode);
+        mw::warpAffine(extended, theirs, cv::Mat(shifted).rowRange(0, 2), size,
+                       cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT);
+        EXPECT_EQ(maxDiff(ours, theirs), 0) << "mode " << mode;
+    }
+}

@@ -28,10 +28,11 @@ class Texture {
 public:
     using WT = WorkType<T>;
 
-    //! Levels 0 .. last of `pyramid` (all where -1), the border value
-    //! saturated to T, as cv2 converts it.
-    Texture(const Mipmap& pyramid, int borderMode, const Scalar& borderValue, int last = -1)
-        : padded_(pyramid, last < 0 ? pyramid.levels() - 1 : last, kLevelMargin, borderMode, borderValue),
+    //! Levels 0 .. last of `pyramid` (all where -1), padded by `margin`
+    //! (levelMargin), the border value saturated to T, as cv2 converts it.
+    Texture(const Mipmap& pyramid, int borderMode, const Scalar& borderValue, int last = -1,
+            int margin = kLevelMargin)
+        : padded_(pyramid, last < 0 ? pyramid.levels() - 1 : last, margin, borderMode, borderValue),
           mode_(borderMode) {
         for (int k = 0; k < padded_.levels(); ++k) {
             origins_.push_back(padded_.level(k).data);

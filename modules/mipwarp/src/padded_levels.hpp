@@ -13,6 +13,8 @@
 
 #include "precomp.hpp"
 
+#include <glm/mat3x3.hpp>
+
 #include <vector>
 
 namespace cv {
@@ -25,6 +27,16 @@ namespace mipwarp {
 //! (kBlockLanes, 8 on AVX2 and AVX3) with its 4-byte load (kReadMargin).
 //! Texels beyond it are read through borderIndex.
 constexpr int kLevelMargin = 20;
+
+//! The margin of a call's levels: kLevelMargin, and under the modes that
+//! extend the image (REPLICATE, REFLECT, REFLECT_101, WRAP) with an affine
+//! map `affine` (destination to level 0; null for none), as far again as
+//! the destination's corners reach past the source in texels of level
+//! `firstRead`, the finest the call reads, at most that level's larger side:
+//! a footprint past the edge is then read from the rows as one inside is,
+//! rather than texel by texel through borderIndex (augmentation's shrinks
+//! put up to a side's worth of the destination past the source).
+int levelMargin(const glm::dmat3* affine, Size srcSize, Size dsize, int borderMode, int firstRead);
 
 class PaddedLevels {
 public:
