@@ -81,6 +81,7 @@ public:
         chunks_ = (columns_ * CN + PhaseGrid::kLanesPerChunk - 1) / PhaseGrid::kLanesPerChunk;
         if (chunks_ > PhaseGrid::kMaxChunks || rows_ > PhaseGrid::kMaxRows) return;
         lanes_ = chunks_ * PhaseGrid::kLanesPerChunk;
+        stride_ = std::max(columns_, lanes_ / CN);
         build(affineFootprint<float>(toSource, s));
     }
 
@@ -157,11 +158,11 @@ private:
         constexpr int kVectors = Expansion<kChunks>::kVectors, kLanes = kChunks * PhaseGrid::kLanesPerChunk;
         const int phase = (((v >> PhaseGrid::kPhaseShift) & (PhaseGrid::kPhases - 1)) << PhaseGrid::kPhaseBits) |
                           ((u >> PhaseGrid::kPhaseShift) & (PhaseGrid::kPhases - 1));
-        const int16_t* w = weights_.data() + (size_t)phase * rows_ * columns_;
+        const int16_t* w = weights_.data() + (size_t)phase * rows_ * stride_;
         const int i0 = (u >> PhaseGrid::kCoordinateBits) + first_.x, j0 = (v >> PhaseGrid::kCoordinateBits) + first_.y;
         V32 acc[kVectors];
         for (int g = 0; g < kVectors; ++g) acc[g] = hn::Zero(d);
-        for (int r = 0; r < rows_; ++r, w += columns_) {
+        for (int r = 0; r < rows_; ++r, w += stride_) {
             const uchar* texels = tex_.row(k_, j0 + r) + i0 * CN;
             for (int g = 0; g < kVectors; ++g) {
                 const V32 weights = hn::TableLookupLanes(hn::PromoteTo(d, hn::LoadU(d16, w + expansion.first(g))),
@@ -171,19 +172,19 @@ private:
         }
         int32_t sums[kLanes];
         for (int g = 0; g < kVectors; ++g) hn::StoreU(acc[g], d, sums + g * kStep);
-        // The band's partner, OpenCV's pixel, times its units: a constant c
-        // gives c (2^14 - b) + c b, c exactly.
-        for (int c = 0; c < CN; ++c) {
-            int32_t sum = (1 << (PhaseGrid::kWeightBits - 1)) + partnerUnits_ * out[c];
-            for (int i = 0; i < columns_; ++i) sum += sums[i * CN + c];
-            out[c] = (uchar)(sum >> PhaseGrid::kWeightBits);
-        }
+        // Every lane's texel has its weight, 0 past the window (stride_): a
+        // sum of a fixed count. The band's partner, OpenCV's pixel, times its
+        // units: a constant c gives c (2^14 - b) + c b, c exactly.
+        int32_t sum[CN];
+        for (int c = 0; c < CN; ++c) sum[c] = (1 << (PhaseGrid::kWeightBits - 1)) + partnerUnits_ * out[c];
+        for (int l = 0; l < kLanes - kLanes % CN; ++l) sum[l % CN] += sums[l];
+        for (int c = 0; c < CN; ++c) out[c] = (uchar)(sum[c] >> PhaseGrid::kWeightBits);
     }
 
     //! The tables: at each phase the tent cover of the footprint's quad
     //! (EdgeCoverage's vector weights, the exact filter's) at the window's
     //! texels, normalised (Eq. 2) to the filter's share (normalise),
-    //! [phase][row][texel].
+    //! [phase][row][texel], stride_ texels to a row, 0 past the window.
     void build(const Quad& q) {
         EdgeCoverage<float> edges;
         if (!edges.build(q)) return weights_.clear();
@@ -198,9 +199,9 @@ private:
         std::vector<float> cover((size_t)taps * P);
         std::vector<int32_t> fixed((size_t)taps * P);
         // A row's vectors read weights past its texels', into the next row's
-        // (for lanes past the window, which the sum leaves out), past the
-        // last row into the slack.
-        weights_.resize((size_t)P * P * taps + kSlack);
+        // (for lanes past its stride, which the expansion leaves out), past
+        // the last row into the slack.
+        weights_.assign((size_t)P * P * rows_ * stride_ + kSlack, 0);
         for (int py = 0; py < P; ++py) {
             for (int r = 0; r < rows_; ++r) {
                 terms.setRow((float)(first_.y + r) - phaseOffsets[py]);
@@ -216,8 +217,10 @@ private:
             }
             normalise(cover.data(), py, fixed.data());
             for (int px = 0; px < P; ++px) {
-                int16_t* to = weights_.data() + ((size_t)py * P + px) * taps;
-                for (int t = 0; t < taps; ++t) to[t] = (int16_t)fixed[(size_t)t * P + px];
+                int16_t* to = weights_.data() + ((size_t)py * P + px) * rows_ * stride_;
+                for (int r = 0; r < rows_; ++r)
+                    for (int i = 0; i < columns_; ++i)
+                        to[r * stride_ + i] = (int16_t)fixed[(size_t)(r * columns_ + i) * P + px];
             }
         }
     }
@@ -258,6 +261,7 @@ private:
     double offset_[2]; //!< the level's (u, v) at destination (0, 0)
     Point first_;      //!< the window's first texel relative to the centre's
     int columns_ = 0, rows_ = 0, chunks_ = 0, lanes_ = 0;
+    int stride_ = 0; //!< weights to a row of a phase's table: every texel a lane holds
     std::vector<int16_t> weights_; //!< [phase v][phase u][row][texel], and kSlack more
 };
 
