@@ -11,7 +11,9 @@
 // CPU (nearest8, nearest16). Each run takes every kernels' build this CPU runs
 // (or the one MIPWARP_KERNELS picks) and the CPU's nearest path: --check
 // compares those and says which recorded paths it skipped; --write replaces
-// their hashes and keeps the other paths'. A build that may reorder float sums
+// their hashes, gives a path it does not run the new hashes of its twin (a
+// run path whose hash it equalled on every case of the record: AVX3 has
+// equalled AVX2 on every case so far), and keeps the other paths'. A build that may reorder float sums
 // (a wider one) records its own hashes where they differ from the reference
 // build's (golden_record.hpp).
 #include <opencv2/mipwarp.hpp>
@@ -462,13 +464,30 @@ int write(const Corpus& corpus, const std::string& file) {
         return 2;
     }
     GoldenRecord record = GoldenRecord::read(file);
+    const GoldenRecord before = record;
     const auto computed = computeAll(corpus);
     for (const auto& path : computed) record.record(path.first, path.second);
+    std::map<std::string, std::string> twins; // a path not run here -> its twin
+    for (const std::string& p : before.paths()) {
+        if (ran(computed, p)) continue;
+        for (const auto& q : computed) {
+            const bool equal = std::all_of(corpus.cases.begin(), corpus.cases.end(), [&](const auto& c) {
+                return !before.hash(p, c.first).empty() && before.hash(p, c.first) == before.hash(q.first, c.first);
+            });
+            if (!equal) continue;
+            record.record(p, q.second);
+            twins[p] = q.first;
+            break;
+        }
+    }
     std::vector<std::pair<std::string, std::vector<std::string>>> cases;
     for (const auto& c : corpus.cases) cases.emplace_back(c.first, pathsOf(c.first, record));
     record.write(file, cases);
     for (const std::string& p : record.paths())
-        std::printf("%s %s\n", ran(computed, p) ? "recorded" : "kept (not run here)", p.c_str());
+        if (twins.count(p))
+            std::printf("inferred %s (not run here): %s's hashes, equal to its on every recorded case\n", p.c_str(),
+                        twins[p].c_str());
+        else std::printf("%s %s\n", ran(computed, p) ? "recorded" : "kept (not run here)", p.c_str());
     std::printf("wrote %zu cases to %s\n", cases.size(), file.c_str());
     return 0;
 }

@@ -14,6 +14,7 @@ add_executable(mipwarp_test
   test_smooth.cpp
   test_cv2_parity.cpp
   test_phase_tables.cpp
+  test_prefilter.cpp
 )
 target_link_libraries(mipwarp_test PRIVATE mipwarp GTest::gtest_main)
 # The tests reach the kernels only through the library's own builds (kernel_builds.hpp: each build's

@@ -119,8 +119,9 @@ const std::vector<Keyword> &keywords() {
     static const std::vector<Keyword> all = {
     keyword<&mw::WarpParams::filter, mw::FootprintFilter>(
         "filter", "FootprintFilter",
-        "FILTER_GAUSSIAN (the paper; the pixel as a box), FILTER_TRILINEAR or FILTER_EWA (the smooth mode: the "
-        "pixel as a Gaussian of radius 1 px)"),
+        "FILTER_GAUSSIAN (the paper; the pixel as a box), FILTER_TRILINEAR, FILTER_EWA (the smooth mode: the "
+        "pixel as a Gaussian of radius 1 px) or FILTER_PREFILTER (the cheap filter: one blur, then cv2's "
+        "interpolation)"),
     keyword<&mw::WarpParams::texels>(
         "texels", "int", "texels read per output pixel at the chosen pyramid level (the paper's M), in [1, 1024]"),
     // WarpParams::alpha's own text, word for word.

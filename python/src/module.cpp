@@ -87,6 +87,8 @@ NB_MODULE(_mipwarp, m) {
         .value("FILTER_GAUSSIAN", mw::FILTER_GAUSSIAN, "the paper: quad footprint, weights exp(-alpha d)")
         .value("FILTER_TRILINEAR", mw::FILTER_TRILINEAR, "classic MIPmap: bilinear on the two levels around the footprint")
         .value("FILTER_EWA", mw::FILTER_EWA, "the smooth mode: elliptical weighted average of the pixel's Gaussian")
+        .value("FILTER_PREFILTER", mw::FILTER_PREFILTER,
+               "the cheap filter: one Gaussian blur of the level the call's footprint picks, then cv2's interpolation")
         .export_values();
     nb::enum_<mw::LevelOfDetail>(m, "LevelOfDetail", nb::is_arithmetic(),
                                  "How FILTER_GAUSSIAN chooses its pyramid level (the lod keyword).")

@@ -92,6 +92,18 @@ nb::object warp(nb::handle src, nb::handle M, nb::handle dsizeArg, nb::handle ds
     const auto levelZero = [&] {
         return pyramid ? toArray<nb::ro>(pyramid->mipmap.level(0), source.hasChannelAxis, src) : nb::borrow(src);
     };
+    if (plan.path() == mw::WarpPlan::PATH_PREFILTER) {
+        // FILTER_PREFILTER: the core blurs the plan's level without the GIL,
+        // cv2 warps it (a new destination starts at 0, as the core's).
+        cv::Mat blurred;
+        runWarp(size, [&] {
+            if (pyramid) mw::prefilterSource(pyramid->mipmap, blurred, plan, borderValue);
+            else mw::prefilterSource(source.mat, blurred, plan, borderValue);
+        });
+        cv::Mat target = out.intoDst ? out.mat : cv::Mat::zeros(size, source.mat.type());
+        if (warpRegionByCv2(ownedArray(blurred), plan, borderValue, target))
+            return out.intoDst ? nb::borrow(dst) : ownedArray(std::move(target));
+    }
     if (plan.byOpenCV()) {
         // cv2's own call, into dst, or into a new array of zeros where
         // BORDER_TRANSPARENT leaves pixels (cv2 would not clear its own).

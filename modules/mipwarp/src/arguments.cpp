@@ -40,8 +40,8 @@ int interpolationOf(int flags) {
 }
 
 void checkParams(const WarpParams& p) {
-    CV_Check(p.filter, p.filter == FILTER_GAUSSIAN || p.filter == FILTER_TRILINEAR || p.filter == FILTER_EWA,
-             "params.filter must be FILTER_GAUSSIAN, FILTER_TRILINEAR or FILTER_EWA");
+    CV_Check(p.filter, p.filter >= FILTER_GAUSSIAN && p.filter <= FILTER_PREFILTER,
+             "params.filter must be FILTER_GAUSSIAN, FILTER_TRILINEAR, FILTER_EWA or FILTER_PREFILTER");
     CV_Check(p.texels, p.texels >= 1 && p.texels <= 1024, "params.texels must be in [1, 1024]");
     CV_Check(p.alpha, std::isfinite(p.alpha) && p.alpha >= 0.f && p.alpha <= 32.f,
              "params.alpha must be a finite number in [0, 32]");

@@ -53,6 +53,9 @@ RemapCall prepare(OutputArray dst, InputArray map1, InputArray map2, int interpo
              "interpolation must be an INTER_* value (remap takes no WARP_* flags)");
     const int mode = borderModeOf(borderMode);
     checkParams(params);
+    CV_Check(params.filter, params.filter != FILTER_PREFILTER,
+             "FILTER_PREFILTER blurs a whole call alike, for warpAffine and warpPerspective; remap's footprints vary "
+             "from pixel to pixel: use FILTER_GAUSSIAN");
     // dst is written while the map is read.
     CV_Assert(dst.getObj() != map1.getObj() && dst.getObj() != map2.getObj() && "dst must not be one of the maps");
     checkMaps(map1, map2);

@@ -28,6 +28,11 @@ void run(const Source& src, OutputArray dst, const WarpPlan& plan, const Scalar&
         return renderNearest(image, *points, dst, plan.dsize(), plan.borderMode(), borderValue);
     }
     case WarpPlan::PATH_OPENCV: return renderByOpenCV(image, plan, dst, borderValue);
+    case WarpPlan::PATH_PREFILTER: {
+        Mat blurred;
+        prefilterSource(src, blurred, plan, borderValue);
+        return renderByOpenCV(blurred, plan, dst, borderValue);
+    }
     case WarpPlan::PATH_FILTER: break;
     }
     const HomographyFootprints footprints(plan.footprintMap(), image.size(), plan.borderMode());

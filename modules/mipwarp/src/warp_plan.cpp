@@ -109,7 +109,46 @@ bool trilinearMagnifies(const Matx33d& A) {
     return std::hypot(A(0, 0), A(1, 0)) <= kOne && std::hypot(A(0, 1), A(1, 1)) <= kOne;
 }
 
+//! FILTER_PREFILTER's Gaussian: variance kPrefilterVariance (m^2 - 1) per
+//! axis in texels of the level read, m the footprint's extent along the axis
+//! there (the recipe of scikit-image and kornia, sigma = (m^2 - 1)^(1/2) / 2,
+//! 0.25; measured against the box reference on bench/augmentation's set:
+//! docs/quality.md).
+constexpr double kPrefilterVariance = 0.25;
+
+//! The pyramid's levels of a source of `size` (Mipmap: down to 1 x 1).
+int levelsOf(Size size) {
+    int levels = 1;
+    for (; size.width > 1 || size.height > 1; ++levels) size = Size((size.width + 1) / 2, (size.height + 1) / 2);
+    return levels;
+}
+
 } // namespace
+
+void WarpPlan::planPrefilter() {
+    path_ = PATH_PREFILTER;
+    region_ = Rect(Point(), dsize_);
+    // The footprint at the destination's centre: the Jacobian of the map
+    // there (w > 0 in front), its squared extents along the source's axes in
+    // texels, vx = J00^2 + J01^2 and vy likewise (the pixel's box has x
+    // variance vx / 12, a texel 1 / 12).
+    const Matx33d& F = footprintMap_;
+    const Vec3d h = F * Vec3d((dsize_.width - 1) * 0.5, (dsize_.height - 1) * 0.5, 1.0);
+    if (!(h[2] > 0)) return;
+    double extent[2];
+    for (int i = 0; i < 2; ++i) {
+        const double a = (F(i, 0) - h[i] / h[2] * F(2, 0)) / h[2], b = (F(i, 1) - h[i] / h[2] * F(2, 1)) / h[2];
+        extent[i] = a * a + b * b;
+    }
+    // The level whose texels the shorter extent spans once or twice (the
+    // pyramid's 2x2 means blur the rest of the way), then the Gaussian.
+    const double shorter = std::sqrt(std::min(extent[0], extent[1]));
+    if (!(shorter < 1e300)) return;
+    prefilterLevel_ = shorter > 1 ? std::min((int)std::floor(std::log2(shorter)), levelsOf(srcSize_) - 1) : 0;
+    const double perLevel = std::ldexp(1.0, -2 * prefilterLevel_);
+    for (int i = 0; i < 2; ++i)
+        prefilterSigma_[i] = std::sqrt(kPrefilterVariance * std::max(0.0, extent[i] * perLevel - 1.0));
+}
 
 WarpPlan::WarpPlan(Size srcSize, int srcType, InputArray M, Size dsize, int flags, int borderMode,
                    const WarpParams& params, bool affine)
@@ -135,6 +174,14 @@ WarpPlan::WarpPlan(Size srcSize, int srcType, InputArray M, Size dsize, int flag
     // every footprint holds at most a texel.
     path_ = PATH_FILTER;
     const Rect all(Point(), dsize_);
+    // FILTER_PREFILTER is OpenCV's warp of a blurred level wherever OpenCV
+    // warps the call (else the default filter's path).
+    if (params.filter == FILTER_PREFILTER) {
+        if (openCVReaches(toSource_, dsize_, srcSize, borderMode_) &&
+            (CV_MAT_CN(srcType) <= 4 || interpolation_ == INTER_LINEAR))
+            planPrefilter();
+        return;
+    }
     if (!openCVMatches(srcType, interpolation_, borderMode_) || !openCVReaches(toSource_, dsize_, srcSize, borderMode_))
         return;
     if (params.filter == FILTER_TRILINEAR) {
@@ -167,9 +214,44 @@ WarpPlan::WarpPlan(Size srcSize, int srcType, InputArray M, Size dsize, int flag
 }
 
 Matx33d WarpPlan::openCVMatrix() const {
+    // Level k's point of level-0 point u is (u + 1/2) 2^-k - 1/2.
+    const double s = std::ldexp(1.0, -prefilterLevel_), t = 0.5 * s - 0.5;
+    const Matx33d toLevel = prefilterLevel_ == 0 ? toSource_ : Matx33d(s, 0, t, 0, s, t, 0, 0, 1) * toSource_;
     // The region's own origin: its point (x, y) is (x + x0, y + y0) of the call's.
-    if (region_.tl() == Point()) return toSource_;
-    return toSource_ * Matx33d(1, 0, region_.x, 0, 1, region_.y, 0, 0, 1);
+    if (region_.tl() == Point()) return toLevel;
+    return toLevel * Matx33d(1, 0, region_.x, 0, 1, region_.y, 0, 0, 1);
+}
+
+namespace {
+
+//! prefilterSource of the plan's level.
+void blurLevel(const Mat& level, OutputArray blurred, const WarpPlan& plan, const Scalar& borderValue) {
+    const Vec2d sigma = plan.prefilterSigma();
+    if (sigma[0] == 0 && sigma[1] == 0) return level.copyTo(blurred);
+    // The level extended by the kernel's reach under the call's border, and
+    // blurred on its own part, the filter reading the extension beside it.
+    const int rx = (int)std::ceil(3 * sigma[0]), ry = (int)std::ceil(3 * sigma[1]);
+    const int mode = plan.borderMode() == BORDER_TRANSPARENT ? BORDER_REPLICATE : plan.borderMode();
+    Mat extended;
+    copyMakeBorder(level, extended, ry, ry, rx, rx, mode, borderValue);
+    GaussianBlur(extended(Rect(rx, ry, level.cols, level.rows)), blurred, Size(2 * rx + 1, 2 * ry + 1), sigma[0],
+                 sigma[1], BORDER_REPLICATE);
+}
+
+} // namespace
+
+void prefilterSource(InputArray src, OutputArray blurred, const WarpPlan& plan, const Scalar& borderValue) {
+    const Mat image = src.getMat();
+    CV_Assert(plan.path() == WarpPlan::PATH_PREFILTER && image.size() == plan.srcSize() &&
+              image.type() == plan.srcType() && "src is not the source of a PATH_PREFILTER plan");
+    if (plan.prefilterLevel() == 0) return blurLevel(image, blurred, plan, borderValue);
+    prefilterSource(Mipmap(image), blurred, plan, borderValue);
+}
+
+void prefilterSource(const Mipmap& src, OutputArray blurred, const WarpPlan& plan, const Scalar& borderValue) {
+    CV_Assert(plan.path() == WarpPlan::PATH_PREFILTER && src.level(0).size() == plan.srcSize() &&
+              src.type() == plan.srcType() && "src is not the source of a PATH_PREFILTER plan");
+    blurLevel(src.level(plan.prefilterLevel()), blurred, plan, borderValue);
 }
 
 } // namespace mipwarp

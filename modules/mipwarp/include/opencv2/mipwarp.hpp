@@ -51,7 +51,8 @@ namespace mipwarp {
 enum FootprintFilter {
     FILTER_GAUSSIAN  = 0, //!< the paper: quad footprint, weights exp(-alpha d), texel budget `texels`
     FILTER_TRILINEAR = 1, //!< classic MIPmap: bilinear on the two levels around log2 of the Jacobian's longer axis
-    FILTER_EWA       = 2  //!< the smooth mode: Heckbert's elliptical weighted average of the pixel's Gaussian exp(-2 r^2) over a disc of radius 1 px, widened by the bilinear tent, on one level holding at most 4 `texels` texels (docs/quality.md: pick it for a renderer's smooth pixel, the default for the pixel's box)
+    FILTER_EWA       = 2, //!< the smooth mode: Heckbert's elliptical weighted average of the pixel's Gaussian exp(-2 r^2) over a disc of radius 1 px, widened by the bilinear tent, on one level holding at most 4 `texels` texels (docs/quality.md: pick it for a renderer's smooth pixel, the default for the pixel's box)
+    FILTER_PREFILTER = 3  //!< the cheap filter: one separable Gaussian blur of the pyramid level the call's footprint picks (at the destination's centre), sized for it, then OpenCV's interpolation of it (WarpPlan::PATH_PREFILTER; augmentation's antialiasing at about cv2's price)
 };
 
 //! How FILTER_GAUSSIAN chooses its pyramid level (WarpParams::lod).
@@ -214,7 +215,8 @@ public:
     enum Path {
         PATH_NEAREST, //!< INTER_NEAREST: cv2's nearest-neighbour copy, to the bit
         PATH_OPENCV,  //!< every footprint holds at most a texel: OpenCV's warp of the whole call
-        PATH_FILTER   //!< the footprint filter, after OpenCV's warp of openCVRegion() where it has one
+        PATH_FILTER,  //!< the footprint filter, after OpenCV's warp of openCVRegion() where it has one
+        PATH_PREFILTER //!< FILTER_PREFILTER: OpenCV's warp of the whole call from prefilterSource()'s blurred level
     };
 
     /** @param srcSize, srcType the source's size and type.
@@ -225,8 +227,12 @@ public:
              int borderMode = BORDER_CONSTANT, const WarpParams& params = WarpParams(), bool affine = false);
 
     Path path() const { return path_; }
+    //! PATH_PREFILTER's level of the pyramid (0: the source) and the
+    //! Gaussian's sigma along x and y, in its texels (0: no blur).
+    int prefilterLevel() const { return prefilterLevel_; }
+    Vec2d prefilterSigma() const { return prefilterSigma_; }
     //! The whole call is OpenCV's own warp with its arguments as given (PATH_NEAREST or PATH_OPENCV).
-    bool byOpenCV() const { return path_ != PATH_FILTER; }
+    bool byOpenCV() const { return path_ == PATH_NEAREST || path_ == PATH_OPENCV; }
     Size srcSize() const { return srcSize_; }
     int srcType() const { return srcType_; }
     //! The destination's size, dsize resolved.
@@ -235,7 +241,8 @@ public:
     //! PATH_OPENCV; under PATH_FILTER a rectangle, empty for none).
     Rect openCVRegion() const { return region_; }
     /** @brief OpenCV's warp of openCVRegion() as its own call: `M` maps the
-    region's pixel (x, y) to the source, for flags openCVFlags() (which hold
+    region's pixel (x, y) to the source (under PATH_PREFILTER to
+    prefilterSource()'s level), for flags openCVFlags() (which hold
     WARP_INVERSE_MAP), the region's size and borderMode(); its first 2 rows
     where affine(). */
     Matx33d openCVMatrix() const;
@@ -261,7 +268,27 @@ private:
     WarpParams params_;
     Matx33d toSource_, footprintMap_;
     Rect region_;
+    int prefilterLevel_ = 0;
+    Vec2d prefilterSigma_;
+
+    void planPrefilter();
 };
+
+/** @brief PATH_PREFILTER's source: level prefilterLevel() of src's pyramid
+blurred by a separable Gaussian of prefilterSigma(), the borders extended
+under the plan's border mode (BORDER_TRANSPARENT: replicated), which OpenCV's
+warp then interpolates with the plan's openCVMatrix().
+@param src the plan's source, or a pyramid of it.
+@param blurred the blurred level, of src's type.
+@param plan a plan of PATH_PREFILTER.
+@param borderValue as in warpPerspective.
+*/
+CV_EXPORTS void prefilterSource(InputArray src, OutputArray blurred, const WarpPlan& plan,
+                                const Scalar& borderValue = Scalar());
+
+/** @overload */
+CV_EXPORTS void prefilterSource(const Mipmap& src, OutputArray blurred, const WarpPlan& plan,
+                                const Scalar& borderValue = Scalar());
 
 /** @brief Runs a plan: src warped into dst as warpPerspective (or warpAffine) with the plan's arguments.
 

@@ -1,0 +1,91 @@
+// FILTER_PREFILTER, the cheap filter (WarpPlan::PATH_PREFILTER): the level
+// and Gaussian the plan picks for a footprint, then OpenCV's warp of the
+// blurred level: constants stay constant, a magnification is OpenCV's warp to
+// the bit, and a grating at Nyquist, which cv::warpAffine aliases, is blurred
+// to its mean as the Gaussian's transfer function says.
+#include "test_util.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+
+using namespace mipwarp_test;
+namespace mw = cv::mipwarp;
+
+namespace {
+
+//! Destination to source: a rotation by `deg` and a shrink by 1 / m (m
+//! source texels per destination pixel) about the centre of a 256^2 image.
+cv::Matx23d shrinkingBy(double m, double deg) {
+    const double c = m * std::cos(deg * CV_PI / 180), s = m * std::sin(deg * CV_PI / 180);
+    return cv::Matx23d(c, -s, 127.5 - c * 127.5 + s * 127.5, s, c, 127.5 - s * 127.5 - c * 127.5);
+}
+
+mw::WarpPlan planOf(const cv::Matx23d& toSource, int type = CV_8UC3, int border = cv::BORDER_REFLECT_101) {
+    return mw::WarpPlan(cv::Size(256, 256), type, cv::Mat(toSource), cv::Size(256, 256),
+                        cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, border, withFilter(mw::FILTER_PREFILTER), true);
+}
+
+cv::Mat prefiltered(const cv::Mat& src, const cv::Matx23d& toSource, int border = cv::BORDER_REFLECT_101) {
+    cv::Mat dst;
+    mw::warpAffine(src, dst, cv::Mat(toSource), src.size(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, border,
+                   cv::Scalar(), withFilter(mw::FILTER_PREFILTER));
+    return dst;
+}
+
+} // namespace
+
+TEST(Prefilter, ThePlanPicksTheLevelAndTheGaussianOfTheFootprint) {
+    // A rotation at 1 / m: extents m^2 along both axes; level floor(log2 m),
+    // sigma^2 = (m^2 / 4^k - 1) / 4 there (the recipe's).
+    for (const double deg : {0.0, 17.0, 45.0})
+        for (const double m : {0.8, 1.0, 1.25, 1.6, 2.5, 5.0, 9.0}) {
+            const mw::WarpPlan plan = planOf(shrinkingBy(m, deg));
+            ASSERT_EQ(plan.path(), mw::WarpPlan::PATH_PREFILTER);
+            const int k = m > 1 ? (int)std::floor(std::log2(m)) : 0;
+            EXPECT_EQ(plan.prefilterLevel(), k) << "m " << m;
+            const double expected = std::sqrt(0.25 * std::max(0.0, m * m / std::pow(4.0, k) - 1));
+            for (int axis = 0; axis < 2; ++axis)
+                EXPECT_NEAR(plan.prefilterSigma()[axis], expected, 1e-9) << "m " << m << " deg " << deg;
+            EXPECT_EQ(plan.openCVRegion(), cv::Rect(0, 0, 256, 256));
+        }
+    EXPECT_THROW(mw::remap(cv::Mat(4, 4, CV_8UC1), cv::noArray(), cv::Mat(4, 4, CV_32FC2, cv::Scalar(1, 1)),
+                           cv::Mat(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(),
+                           withFilter(mw::FILTER_PREFILTER)),
+                 cv::Exception);
+}
+
+TEST(Prefilter, AConstantStaysConstantUnderEveryExtendingBorder) {
+    const cv::Mat src(256, 256, CV_8UC3, cv::Scalar(200, 17, 90));
+    for (const int border : {cv::BORDER_REPLICATE, cv::BORDER_REFLECT, cv::BORDER_REFLECT_101, cv::BORDER_WRAP})
+        for (const double m : {1.3, 2.0, 6.0})
+            EXPECT_EQ(maxDiff(prefiltered(src, shrinkingBy(m, 30), border), src), 0) << "border " << border;
+}
+
+TEST(Prefilter, AMagnificationIsOpenCVsWarpToTheBit) {
+    const cv::Mat src = randomImage(cv::Size(256, 256), CV_8UC3, 3);
+    const cv::Matx23d M = shrinkingBy(0.7, 20);
+    cv::Mat openCVs;
+    cv::warpAffine(src, openCVs, cv::Mat(M), src.size(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+                   cv::BORDER_REFLECT_101);
+    EXPECT_EQ(maxDiff(prefiltered(src, M), openCVs), 0);
+}
+
+TEST(Prefilter, AGratingAtNyquistIsBlurredToItsMean) {
+    // A checkerboard of single texels holds only frequency (1/2, 1/2) cycles
+    // per texel; at a 2x shrink sigma^2 = 3/4, whose transfer function there
+    // is exp(-2 pi^2 sigma^2 / 2) = 6e-4: the output is its mean, 127.5, to
+    // the rounding, where cv::warpAffine's bilinear aliases it into stripes.
+    cv::Mat src(256, 256, CV_8UC1);
+    for (int y = 0; y < 256; ++y)
+        for (int x = 0; x < 256; ++x) src.at<uchar>(y, x) = (x + y) % 2 ? 255 : 0;
+    const cv::Matx23d M = shrinkingBy(2.0, 10);
+    cv::Mat linear;
+    cv::warpAffine(src, linear, cv::Mat(M), src.size(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_WRAP);
+    cv::Scalar mean, deviation;
+    cv::meanStdDev(prefiltered(src, M, cv::BORDER_WRAP), mean, deviation);
+    EXPECT_NEAR(mean[0], 127.5, 1.0);
+    EXPECT_LT(deviation[0], 1.0);
+    cv::meanStdDev(linear, mean, deviation);
+    EXPECT_GT(deviation[0], 20.0) << "not vacuous: the bilinear aliases";
+}
