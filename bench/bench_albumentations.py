@@ -31,9 +31,8 @@ import mipwarp
 
 WARPS = ("warpAffine", "warpPerspective")
 REFLECT = dict(border_mode=cv2.BORDER_REFLECT_101)
-#: The footprint filters beside cv2: the default, and the cheap filter where this mipwarp has it.
-FILTERS = {"mipwarp": {}, **({"mipwarp cheap": {"filter": mipwarp.FILTER_BOX}} if hasattr(mipwarp, "FILTER_BOX")
-                            else {})}
+#: The footprint filters beside cv2: the default, and the cheap filter (FILTER_PREFILTER).
+FILTERS = {"mipwarp": {}, "mipwarp cheap": {"filter": mipwarp.FILTER_PREFILTER}}
 BACKENDS = {"cv2": {name: getattr(cv2, name) for name in WARPS},
             **{label: {name: functools.partial(getattr(mipwarp, name), **params) for name in WARPS}
                for label, params in FILTERS.items()}}

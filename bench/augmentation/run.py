@@ -186,7 +186,7 @@ def evaluate(cases, methods_, repeats, samples, inner):
 def verdicts(results):
     """Issue 30's checks on the measured results: lines of text, and the count of misses."""
     lines, misses = [], 0
-    cheap = [m for m in next(iter(results.values()))["methods"] if m.startswith("mipwarp ") and "CHEAP" in m]
+    cheap = [m for m in next(iter(results.values()))["methods"] if m == "mipwarp PREFILTER"]
     for key, r in results.items():
         row = r["methods"]
         lin = row[LINEAR]

@@ -33,7 +33,6 @@ public:
     //! The coarser of the two levels that `q` blends (blendLevels), not
     //! clamped to the pyramid; where it is magnified, level 1, which the row
     //! kernel reads with weight 0.
-    static constexpr int kLevelsRead = 2; //!< Eq. 1's two levels about lambda
     static int levelRead(const Quad_<R>& q, const FilterSetup&) {
         const R lambda = lodJacobian(q);
         return lambda > 0 ? (int)std::min(lambda, R(1 << 20)) + 1 : 1;

@@ -22,9 +22,6 @@ MIPWARP_SIMD_BEGIN
 //! does better than apply() one pixel at a time.
 template <typename T, int CN>
 struct FilterHooks {
-    //! How many consecutive levels a footprint is read at, the last one
-    //! levelRead's: one by default.
-    static constexpr int kLevelsRead = 1;
     //! The run of xs on row y that the filter shaded itself into `out` (a
     //! row kernel from the matrix alone); by default none.
     Range shadeRun(const FootprintSource&, int, Range xs, T*) const { return Range(xs.start, xs.start); }

@@ -188,17 +188,16 @@ void dilutePartial(Mat& inside, int k, Size image, const Scalar& borderValue) {
 
 } // namespace
 
-int levelMargin(const glm::dmat3* affine, Size srcSize, Size dsize, int borderMode, int firstRead) {
+int levelMargin(const glm::dmat3* affine, Size srcSize, Size dsize, int borderMode, int last) {
     const bool extends = borderMode != BORDER_CONSTANT && borderMode != BORDER_TRANSPARENT;
-    if (!affine || !extends) return kLevelMargin;
+    if (!affine || !extends || last > 0) return kLevelMargin;
     double past = 0; // level-0 texels past the source's edges, [-1/2, size - 1/2)
     for (const double X : {-0.5, dsize.width - 0.5})
         for (const double Y : {-0.5, dsize.height - 0.5}) {
             const glm::dvec3 p = *affine * glm::dvec3(X, Y, 1.0);
             past = std::max({past, -0.5 - p.x, p.x - (srcSize.width - 0.5), -0.5 - p.y, p.y - (srcSize.height - 0.5)});
         }
-    const double s = std::ldexp(1.0, -firstRead), side = std::max(srcSize.width, srcSize.height) * s;
-    return kLevelMargin + (int)std::ceil(std::min(past * s, side));
+    return kLevelMargin + (int)std::ceil(std::min(past, (double)std::max(srcSize.width, srcSize.height)));
 }
 
 PaddedLevels::PaddedLevels(const Mipmap& pyramid, int last, int margin, int borderMode, const Scalar& borderValue)

@@ -28,15 +28,17 @@ namespace mipwarp {
 //! Texels beyond it are read through borderIndex.
 constexpr int kLevelMargin = 20;
 
-//! The margin of a call's levels: kLevelMargin, and under the modes that
-//! extend the image (REPLICATE, REFLECT, REFLECT_101, WRAP) with an affine
-//! map `affine` (destination to level 0; null for none), as far again as
-//! the destination's corners reach past the source in texels of level
-//! `firstRead`, the finest the call reads, at most that level's larger side:
-//! a footprint past the edge is then read from the rows as one inside is,
-//! rather than texel by texel through borderIndex (augmentation's shrinks
-//! put up to a side's worth of the destination past the source).
-int levelMargin(const glm::dmat3* affine, Size srcSize, Size dsize, int borderMode, int firstRead);
+//! The margin of a call's levels 0 .. last: kLevelMargin, and under the
+//! modes that extend the image (REPLICATE, REFLECT, REFLECT_101, WRAP) with an
+//! affine map `affine` (destination to level 0; null for none) that reads
+//! level 0 alone, as far again as the destination's corners reach past the
+//! source, at most its larger side: a footprint past the edge is then read
+//! from the rows as one inside is, rather than texel by texel through
+//! borderIndex (augmentation's shrinks, which the default filters on level
+//! 0, put up to a side's worth of the destination past the source). A coarser
+//! level's margin is made texel by texel from the image (EdgeLevel), at a
+//! cost that would outweigh what it saves.
+int levelMargin(const glm::dmat3* affine, Size srcSize, Size dsize, int borderMode, int last);
 
 class PaddedLevels {
 public:

@@ -226,10 +226,8 @@ template <typename T, int CN, template <typename, int> class Filter>
 void runFiltered(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst, int borderMode,
                  const Scalar& borderValue, const FilterSetup& setup) {
     const int last = lastLevelRead<Filter<T, CN>, WorkType<T>>(footprints, setup, pyramid.levels() - 1);
-    const int firstRead = std::max(0, last - Filter<T, CN>::kLevelsRead + 1);
     const Texture<T, CN> tex(pyramid, borderMode, borderValue, last,
-                             levelMargin(footprints.affineMap(), pyramid.level(0).size(), dst.size(), borderMode,
-                                         firstRead));
+                             levelMargin(footprints.affineMap(), pyramid.level(0).size(), dst.size(), borderMode, last));
     const double stripes = std::max(1.0, dst.total() / 16384.0);
     parallel_for_(Range(0, dst.rows), WarpRows<T, CN, Filter>(tex, setup, footprints, dst), stripes);
 }
