@@ -141,19 +141,37 @@ TEST_F(Faults, AReaderThatLeavesIsNoError) {
 }
 
 // A disk that fills: a tmpfs of two pages in a mount namespace of the test's
-// own (root only, as .ci/wheel-test.sh hides libraries), one page taken.
-TEST_F(Faults, AFullDiskFailsTheWriteAndLeavesNothing) {
+// own (root only, as .ci/wheel-test.sh hides libraries), one page taken. Every
+// format the tools write fails alike, on one line in errno's words, with no
+// partial file: JPEG too, whose libjpeg ended the process on a failed write
+// (leaving an empty temporary), and WebP, whose writer retried without end.
+TEST_F(Faults, AFullDiskFailsTheWriteInEveryFormatAndLeavesNothing) {
     if (geteuid() != 0 || std::system("unshare --mount --propagation private true 2>/dev/null") != 0)
         GTEST_SKIP() << "needs root and unshare for a private mount";
-    io::writeImage(path("in.png"), pattern({32, 24}, CV_8UC3));
+    cv::Mat noise(128, 128, CV_8UC3); // no format packs noise into the page left
+    cv::RNG(11).fill(noise, cv::RNG::UNIFORM, 0, 256);
+    io::writeImage(path("in.png"), noise);
     std::filesystem::create_directories(path("disk"));
-    const std::string script = "mount -t tmpfs -o size=8k none " + path("disk") + " && head -c 7000 /dev/zero >" +
-                               path("disk/fill") + " && { " MIPWARP_RECTIFY " " + path("in.png") + " " +
-                               path("disk/out.png") + kCorners + "; echo \"rc $?\"; ls -a " + path("disk") + "; }";
+    std::vector<std::string> formats;
+    for (const char* ext : {"png", "jpg", "tif", "exr", "webp"})
+        if (OIIO::ImageOutput::create(std::string("x.") + ext)) formats.push_back(ext);
+    std::string script = "mount -t tmpfs -o size=8k none " + path("disk") + " && head -c 7000 /dev/zero >" +
+                         path("disk/fill") + " && for ext in";
+    for (const std::string& ext : formats) script += " " + ext;
+    const std::string identity = " --corners -0.5,-0.5,127.5,-0.5,127.5,127.5,-0.5,127.5 --size 128x128";
+    script += "; do " MIPWARP_RECTIFY " " + path("in.png") + " " + path("disk/out.$ext") + identity +
+              " 2>>" + path("errors") + "; echo \"$ext $?\"; done; " MIPWARP_PLANE " " + path("in.png") + " " +
+              path("disk/plane.jpg") + " --size 128x80 2>>" + path("errors") + "; echo \"plane $?\"; ls -a " +
+              path("disk");
     const Outcome r = run("unshare --mount --propagation private bash -c", "'" + script + "'", dir_);
-    EXPECT_NE(r.out.find("rc 1\n.\n..\nfill\n"), std::string::npos) << r.out; // no out.png, no temporary
-    EXPECT_NE(r.err.find("cannot write '" + path("disk/out.png") + "': the file written does not read back whole "
-                         "(No space left on device)"), std::string::npos) << r.err;
+    std::string codes, lines;
+    for (const std::string& ext : formats) {
+        codes += ext + " 1\n";
+        lines += "mipwarp_rectify: error: cannot write '" + path("disk/out." + ext) + "': No space left on device\n";
+    }
+    EXPECT_EQ(r.out, codes + "plane 1\n.\n..\nfill\n"); // no output, no temporary
+    EXPECT_EQ(slurp(path("errors")), lines + "mipwarp_plane: error: cannot write '" + path("disk/plane.jpg") +
+                                         "': No space left on device\n");
 }
 
 } // namespace

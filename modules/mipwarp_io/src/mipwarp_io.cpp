@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -15,7 +16,7 @@
 #include <vector>
 
 #include <fcntl.h>
-#include <sys/statvfs.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 namespace cv {
@@ -78,8 +79,9 @@ private:
 };
 
 // Unassociated colour kept as the file stores it (PNG's), not premultiplied
-// in the file's 8 or 16 bits by OpenImageIO.
-std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
+// in the file's 8 or 16 bits by OpenImageIO. An image of more than `maxPixels`
+// pixels (0: no limit) is refused from its header, before any pixel is decoded.
+std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path, size_t maxPixels) {
     std::error_code ec;
     if (!fs::exists(path, ec)) fail("cannot read '" + path + "': no such file");
     if (fs::is_directory(path, ec)) fail("cannot read '" + path + "': it is a folder");
@@ -89,7 +91,14 @@ std::unique_ptr<OIIO::ImageInput> openInput(const std::string& path) {
     config.attribute("oiio:UnassociatedAlpha", 1);
     auto in = OIIO::ImageInput::open(path, &config);
     if (!in) fail("cannot read '" + path + "': " + oiioError(OIIO::geterror()));
-    if (in->spec().deep) fail("cannot read '" + path + "': deep images are not supported");
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.deep) fail("cannot read '" + path + "': deep images are not supported");
+    const unsigned long long pixels =
+        (unsigned long long)spec.width * (unsigned long long)spec.height * (unsigned long long)std::max(1, spec.depth);
+    if (maxPixels > 0 && pixels > maxPixels)
+        fail(cv::format("cannot read '%s': its header says %dx%d, %llu pixels, over the limit of %zu that guards "
+                        "against decompression bombs: give --max-pixels to raise it",
+                        path.c_str(), spec.width, spec.height, pixels, maxPixels));
     return in;
 }
 
@@ -122,6 +131,48 @@ fs::path temporaryPath(const fs::path& target, long pid) {
            ("." + target.stem().string() + ".part" + std::to_string(pid) + target.extension().string());
 }
 
+// A file in memory for an encoder to write, named by its /proc path: no
+// encoder sees a full disk (libjpeg ends the process on a failed write, through
+// its error_exit; OpenImageIO's WebP writer retries a failed write without
+// end), and copyTo then reports the disk's errors in errno's words.
+class MemoryFile {
+public:
+    MemoryFile() : fd_(::memfd_create("mipwarp-encoded", MFD_CLOEXEC)) {
+        if (fd_ < 0) fail(std::string("cannot encode the image in memory: ") + std::strerror(errno));
+    }
+    ~MemoryFile() { ::close(fd_); }
+    MemoryFile(const MemoryFile&) = delete;
+    MemoryFile& operator=(const MemoryFile&) = delete;
+
+    std::string path() const { return "/proc/self/fd/" + std::to_string(fd_); }
+
+    // Its bytes into a new file at `target`; empty, or why not (ENOSPC: "No space left on device").
+    std::string copyTo(const fs::path& target) const {
+        const int out = ::open(target.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+        if (out < 0) return std::strerror(errno);
+        std::vector<char> buffer(1 << 20);
+        std::string why;
+        for (off_t at = 0; why.empty();) {
+            const ssize_t n = ::pread(fd_, buffer.data(), buffer.size(), at);
+            if (n <= 0) {
+                if (n < 0) why = std::strerror(errno);
+                break;
+            }
+            for (ssize_t done = 0; done < n && why.empty();) {
+                const ssize_t w = ::write(out, buffer.data() + done, (size_t)(n - done));
+                if (w < 0 && errno != EINTR) why = std::strerror(errno);
+                done += std::max<ssize_t>(w, 0);
+            }
+            at += n;
+        }
+        if (::close(out) != 0 && why.empty()) why = std::strerror(errno);
+        return why;
+    }
+
+private:
+    int fd_;
+};
+
 // fsync: the file's bytes (or a folder's entries) are on the disk, not only in the page cache.
 bool flushToDisk(const fs::path& path, std::error_code& ec) {
     const int fd = ::open(path.empty() ? "." : path.c_str(), O_RDONLY);
@@ -131,21 +182,14 @@ bool flushToDisk(const fs::path& path, std::error_code& ec) {
     return ok;
 }
 
-// " (No space left on device)" where the output's disk has no free block: the likely cause of a failed write.
-std::string fullNote(const fs::path& folder) {
-    struct statvfs disk;
-    const bool full = ::statvfs(folder.empty() ? "." : folder.c_str(), &disk) == 0 && disk.f_bavail == 0;
-    return full ? " (No space left on device)" : "";
-}
-
 // Empty unless the file just written decodes whole, to the size written; else
-// why not. `held` receives the format the file holds. Writers do not all report a failed write: OpenImageIO's PNG writer
-// closes without an error after the disk filled, leaving an empty or short file.
-std::string readsBack(const fs::path& temporary, const fs::path& folder, const Mat& image, OIIO::TypeDesc& held) {
+// why not. `held` receives the format the file holds. Writers do not all report a failed write (OpenImageIO's PNG
+// writer closes without an error after the disk filled): the last check of what the disk holds.
+std::string readsBack(const fs::path& temporary, const Mat& image, OIIO::TypeDesc& held) {
     std::string why;
     try {
         const DecoderStderr quiet;
-        auto in = openInput(temporary.string());
+        auto in = openInput(temporary.string(), 0);
         held = in->spec().format;
         const Mat back = readLevel(*in, temporary.string(), 0);
         if (back.size() != image.size() || back.channels() != image.channels())
@@ -155,7 +199,7 @@ std::string readsBack(const fs::path& temporary, const fs::path& folder, const M
         const std::string prefix = "cannot read '" + temporary.string() + "': ";
         if (why.rfind(prefix, 0) == 0) why = why.substr(prefix.size());
     }
-    return why.empty() ? why : "the file written does not read back whole" + fullNote(folder) + ": " + why;
+    return why.empty() ? why : "the file written does not read back whole: " + why;
 }
 
 } // namespace
@@ -215,17 +259,17 @@ OIIO::ImageBuf asImageBuf(const Mat& image) {
     return OIIO::ImageBuf(spec, image.data, (OIIO::stride_t)image.elemSize(), (OIIO::stride_t)image.step[0]);
 }
 
-Mat readImage(const std::string& path, OIIO::TypeDesc* format, ImageAlpha* alpha) {
+Mat readImage(const std::string& path, OIIO::TypeDesc* format, ImageAlpha* alpha, size_t maxPixels) {
     const DecoderStderr quiet;
-    auto in = openInput(path);
+    auto in = openInput(path, maxPixels);
     if (format) *format = in->spec().format;
     if (alpha) *alpha = alphaOf(in->spec());
     return readLevel(*in, path, 0);
 }
 
-std::vector<Mat> readLevels(const std::string& path, OIIO::TypeDesc* format, ImageAlpha* alpha) {
+std::vector<Mat> readLevels(const std::string& path, OIIO::TypeDesc* format, ImageAlpha* alpha, size_t maxPixels) {
     const DecoderStderr quiet;
-    auto in = openInput(path);
+    auto in = openInput(path, maxPixels);
     if (format) *format = in->spec().format;
     if (alpha) *alpha = alphaOf(in->spec());
     std::vector<Mat> levels{readLevel(*in, path, 0)};
@@ -235,7 +279,7 @@ std::vector<Mat> readLevels(const std::string& path, OIIO::TypeDesc* format, Ima
 
 int mipLevels(const std::string& path) {
     const DecoderStderr quiet;
-    auto in = openInput(path);
+    auto in = openInput(path, 0); // the header alone: no pixel is decoded
     int n = 1;
     while (in->seek_subimage(0, n)) ++n;
     return n;
@@ -309,17 +353,22 @@ OIIO::TypeDesc writeImage(const std::string& path, const Mat& image, OIIO::TypeD
     if (alphaStorage(path) == AlphaStorage::UNASSOCIATED) spec.attribute("oiio:UnassociatedAlpha", 1); // as given
     auto out = OIIO::ImageOutput::create(path);
     OIIO::TypeDesc held;
-    bool ok = out && out->open(temporary.string(), spec);
+    const MemoryFile encoded;
+    bool ok = out && out->open(encoded.path(), spec);
     ok = ok && out->write_image(formatOf(image.depth()), image.data, (OIIO::stride_t)image.elemSize(),
                                 (OIIO::stride_t)image.step[0]);
     ok = ok && out->close();
-    std::string why = ok ? "" : oiioError(out ? out->geterror() : OIIO::geterror()) + fullNote(target.parent_path());
-    if (!ok && out) out->close(); // a failed write leaves the temporary open
-    // Flushed before the rename (ENOSPC may first show here, where the file
-    // system allocates late) and the folder after it, so that an output that
-    // exists is complete even after a crash of the machine.
+    std::string why = ok ? "" : oiioError(out ? out->geterror() : OIIO::geterror());
+    if (!ok && out) out->close(); // a failed write leaves the file open
     if (ok) {
-        why = readsBack(temporary, target.parent_path(), image, held);
+        why = encoded.copyTo(temporary);
+        ok = why.empty();
+    }
+    // Read back (a last check of what the disk holds), flushed before the
+    // rename and the folder after it, so that an output that exists is
+    // complete even after a crash of the machine.
+    if (ok) {
+        why = readsBack(temporary, image, held);
         ok = why.empty();
     }
     std::error_code ec;

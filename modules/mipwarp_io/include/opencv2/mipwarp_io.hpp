@@ -53,6 +53,12 @@ struct ImageAlpha {
     bool unassociated = false; //!< colour is stored unassociated (PNG, Targa, TIFF marked so), not premultiplied
 };
 
+/** @brief The tools' default limit on the pixels of an image they read:
+16384 x 16384 (2^28), the largest source they are measured on, as Pillow's
+MAX_IMAGE_PIXELS guards its decoder (theirs: 2^30 / 12, about 9459 x 9459).
+*/
+constexpr size_t kMaxPixels = size_t(1) << 28;
+
 /** @brief Reads level 0 of a file's first subimage straight into a new Mat.
 
 @param path any file OpenImageIO reads.
@@ -67,11 +73,17 @@ unreadable, or decodes with an error or a decoder's warning of missing data (a
 truncated JPEG, PNG or TIFF): the message carries the decoder's words. The
 decoder's own lines on stderr (libpng prints `libpng error: ...` as it reports
 the error to OpenImageIO) are not printed: the message has their words.
+Throws too, before any pixel is decoded, where the header claims more than
+`maxPixels` pixels (width x height x depth): a decompression bomb, a small file
+whose header claims a huge image, is refused from its header alone.
+@param maxPixels the largest image read, in pixels; 0 for no limit.
 */
-Mat readImage(const std::string& path, OIIO::TypeDesc* format = nullptr, ImageAlpha* alpha = nullptr);
+Mat readImage(const std::string& path, OIIO::TypeDesc* format = nullptr, ImageAlpha* alpha = nullptr,
+              size_t maxPixels = kMaxPixels);
 
 /** @brief Every MIP level of a file's first subimage (one for a plain image), as readImage reads level 0. */
-std::vector<Mat> readLevels(const std::string& path, OIIO::TypeDesc* format = nullptr, ImageAlpha* alpha = nullptr);
+std::vector<Mat> readLevels(const std::string& path, OIIO::TypeDesc* format = nullptr, ImageAlpha* alpha = nullptr,
+                            size_t maxPixels = kMaxPixels);
 
 /** @brief A pyramid of a file's levels: built from level 0 where there is one,
 else the levels as they are (Mipmap::fromLevels).
@@ -116,10 +128,13 @@ AlphaStorage alphaStorage(const std::string& path);
 
 /** @brief Writes an image file atomically and durably.
 
-The pixels go to a hidden temporary file beside `path` (.STEM.partPID.EXT),
-flushed to disk (fsync), renamed to `path` and the folder flushed, so an
+The file is encoded into memory (a memfd), then its bytes are copied to a
+hidden temporary file beside `path` (.STEM.partPID.EXT), flushed to disk (fsync), renamed to `path` and the folder flushed, so an
 output that exists is complete; on any failure the temporary is removed, so a
-failed write leaves no partial file.
+failed write leaves no partial file. No encoder writes to the disk itself,
+so a full disk fails every format alike, with errno's words ("No space left on
+device"): libjpeg would end the process on a failed write and OpenImageIO's
+WebP writer retries one without end.
 @param path the output; its extension chooses the format.
 @param image 2-D Mat, channels in file order (see readImage); alpha in the
 last channel, colour as alphaStorage(path) says.
