@@ -69,10 +69,11 @@ int plane(int argc, const char** argv) {
     options.texels = ap["texels"].get<int>();
     options.border = cv::BORDER_WRAP; // the texture tiles the whole plane
     const OIIO::TypeDesc depth = parseFormat(ap["depth"].as_string());
+    const size_t maxPixels = parseMaxPixels(ap["max-pixels"].as_string());
     const std::string &input = files[0], &output = files[1];
     prepareOutput(output, input, ap["overwrite"].get<int>() != 0);
 
-    const Source source = readSource(input);
+    const Source source = readSource(input, maxPixels);
     const cv::Matx33d M = groundPlaneHomography(source.pyramid.size(), size, camera);
     cv::Mat result(size.height, size.width * (int)chosen.size(), source.pyramid.type());
     std::string times;

@@ -56,11 +56,12 @@ int rectify(int argc, const char** argv) {
     options.border = parseBorder(ap["border"].as_string());
     options.borderValue = parseScalar(ap["border-value"].as_string());
     const OIIO::TypeDesc depth = parseFormat(ap["depth"].as_string());
+    const size_t maxPixels = parseMaxPixels(ap["max-pixels"].as_string());
     const std::string &input = files[0], &output = files[1];
     prepareOutput(output, input, ap["overwrite"].get<int>() != 0);
 
     const auto start = std::chrono::steady_clock::now();
-    const Source source = readSource(input);
+    const Source source = readSource(input, maxPixels);
     const auto read = std::chrono::steady_clock::now();
     const cv::Size dsize = rectifiedSize(corners, size.empty() ? cv::Size() : parseSize(size));
     const cv::Matx33d M = rectifyHomography(corners, dsize);

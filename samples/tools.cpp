@@ -2,7 +2,9 @@
 // and the warp call.
 #include "tools.hpp"
 
+#include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -90,6 +92,14 @@ cv::Size parseSize(const std::string& text) {
     if (w < 0 || h < 0 || (w == 0 && h == 0) || w > 65536 || h > 65536)
         fail("bad size '" + text + "': use WxH, e.g. 640x480 (one side may be 0 to keep the aspect ratio)");
     return cv::Size(w, h);
+}
+
+size_t parseMaxPixels(const std::string& text) {
+    char* end = nullptr;
+    const unsigned long long n = std::strtoull(text.c_str(), &end, 10);
+    if (text.empty() || !std::isdigit((unsigned char)text[0]) || *end != '\0' || n > SIZE_MAX)
+        fail("--max-pixels: '" + text + "' is not a count of pixels: give a whole number, 0 for no limit");
+    return (size_t)n;
 }
 
 cv::Scalar parseScalar(const std::string& text) {
@@ -195,10 +205,10 @@ cv::Mat premultiplied(const cv::Mat& level, int alpha, bool multiply) {
 
 } // namespace
 
-Source readSource(const std::string& path) {
+Source readSource(const std::string& path, size_t maxPixels) {
     OIIO::TypeDesc format;
     cv::mipwarp::io::ImageAlpha alpha;
-    std::vector<cv::Mat> levels = cv::mipwarp::io::readLevels(path, &format, &alpha);
+    std::vector<cv::Mat> levels = cv::mipwarp::io::readLevels(path, &format, &alpha, maxPixels);
     const int depth = levels[0].depth(), count = (int)levels.size();
     if (alpha.channel >= 0)
         for (cv::Mat& level : levels) level = premultiplied(level, alpha.channel, alpha.unassociated);
@@ -264,6 +274,10 @@ bool parseCommandLine(OIIO::ArgParse& ap, int argc, const char** argv, const std
     ap.arg("--depth FORMAT")
         .help(std::string("output bit depth: same (as ") + source + "), uint8, uint16, half or float")
         .defaultval("same");
+    ap.arg("--max-pixels N")
+        .help(std::string("refuse ") + source + " where its header claims more pixels (a decompression bomb); 0 for no "
+              "limit (16384x16384)")
+        .defaultval(std::to_string(cv::mipwarp::io::kMaxPixels));
     ap.arg("--overwrite").help("replace OUTPUT if it exists (never the input)");
     // "--name=value" as "--name value": ArgParse takes only the latter, argparse both.
     std::vector<std::string> split;

@@ -97,8 +97,10 @@ struct Source {
     int levels = 1;              //!< MIP levels in the file
 };
 
-//! Reads `path` into a Source; throws as cv::mipwarp::io::readImage does.
-Source readSource(const std::string& path);
+//! Reads `path` into a Source; throws as cv::mipwarp::io::readImage does (beyond `maxPixels` too).
+Source readSource(const std::string& path, size_t maxPixels = cv::mipwarp::io::kMaxPixels);
+//! --max-pixels: a count of pixels, 0 for no limit.
+size_t parseMaxPixels(const std::string& text);
 
 /** @brief Warps with `M` (source to destination) into a new `size` image, in
 the pyramid's type (premultiplied where the source has alpha: see stored).
@@ -137,7 +139,7 @@ the help prints their defaults.
 */
 void startCommandLine(OIIO::ArgParse& ap, const std::string& tool, const std::string& intro, const std::string& usage,
                       const std::string& example, std::vector<std::string>& files);
-/** @brief Adds the options every tool ends with (--texels, --depth, --overwrite), then parses.
+/** @brief Adds the options every tool ends with (--texels, --depth, --max-pixels, --overwrite), then parses.
 An option's value may follow it (`--corners -1,0,...`) or join it with `=`
 (`--corners=-1,0,...`), as in the Python twins.
 @param source the input's name in the usage (INPUT, TEXTURE), for the help and messages.

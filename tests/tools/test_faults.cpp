@@ -174,5 +174,41 @@ TEST_F(Faults, AFullDiskFailsTheWriteInEveryFormatAndLeavesNothing) {
                                          "': No space left on device\n");
 }
 
+// The CRC of a PNG chunk (ISO 3309, as zlib's crc32), for a header rewritten by hand.
+uint32_t pngCrc(const std::string& bytes) {
+    uint32_t c = 0xFFFFFFFFu;
+    for (unsigned char b : bytes) {
+        c ^= b;
+        for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+    }
+    return ~c;
+}
+
+// A decompression bomb: a PNG of one pixel whose header (IHDR, its CRC fixed)
+// claims 50000x50000. Refused from the header, in the limit's words, not the
+// decoder's ("Not enough image data"): no pixel was decoded.
+TEST_F(Faults, AHeaderClaimingTooManyPixelsIsRefusedBeforeDecoding) {
+    io::writeImage(path("one.png"), cv::Mat(1, 1, CV_8UC1, cv::Scalar(9)));
+    std::string png = slurp(path("one.png"));
+    const auto big = [](uint32_t v) { return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)}; };
+    png.replace(16, 8, big(50000) + big(50000));      // IHDR's width and height, after the signature and its length
+    png.replace(29, 4, big(pngCrc(png.substr(12, 17)))); // the CRC of "IHDR" and its 13 bytes
+    std::ofstream(path("bomb.png"), std::ios::binary) << png;
+    const std::string why = "cannot read '" + path("bomb.png") + "': its header says 50000x50000, 2500000000 pixels, "
+                            "over the limit of ";
+    const Outcome rectify = run(MIPWARP_RECTIFY, path("bomb.png") + " " + path("out.png") + kCorners, dir_);
+    EXPECT_EQ(rectify.code, 1);
+    EXPECT_EQ(rectify.err, "mipwarp_rectify: error: " + why + "268435456 that guards against decompression bombs: "
+                           "give --max-pixels to raise it\n");
+    const Outcome plane = run(MIPWARP_PLANE, path("bomb.png") + " " + path("out.png") + " --max-pixels 2499999999", dir_);
+    EXPECT_EQ(plane.err.rfind("mipwarp_plane: error: " + why + "2499999999 ", 0), 0u) << plane.err;
+    // At the limit it is decoded, and fails where its data ends.
+    const Outcome raised = run(MIPWARP_RECTIFY, path("bomb.png") + " " + path("out.png") + kCorners +
+                                   " --max-pixels 2500000000", dir_);
+    EXPECT_EQ(raised.code, 1);
+    EXPECT_EQ(raised.err.find("decompression"), std::string::npos) << raised.err;
+    EXPECT_EQ(listing(), (std::vector<std::string>{"bomb.png", "one.png"}));
+}
+
 } // namespace
 } // namespace mipwarp_tools
