@@ -57,7 +57,7 @@ def test_a_json_list_shares_one_mipmap_per_source_and_failures_do_not_stop_the_r
 
     reads = []
     read_source = _common.read_source
-    monkeypatch.setattr(_common, "read_source", lambda p: reads.append(p) or read_source(p))
+    monkeypatch.setattr(_common, "read_source", lambda p, *limit: reads.append(p) or read_source(p, *limit))
     args = batch.parser().parse_args(["--list", str(tmp_path / "jobs.json")])
     options = batch.Options()
     results = [r for g in batch.plan(args) for r in batch.run_group(g, options)]

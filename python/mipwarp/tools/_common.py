@@ -18,8 +18,8 @@ import numpy as np
 import mipwarp
 
 from . import need
-from ._io import (NO_ALPHA, UNASSOCIATED, ToolError, ToolErrors, alpha_storage, check_writable, pyramid_of,
-                  read_levels, remove_stale_temporaries)
+from ._io import (MAX_PIXELS, NO_ALPHA, UNASSOCIATED, ToolError, ToolErrors, alpha_storage, check_writable,
+                  pyramid_of, read_levels, remove_stale_temporaries)
 
 cv2 = need("cv2")
 
@@ -94,6 +94,9 @@ def add_common_tail(p: argparse.ArgumentParser, source: str) -> None:
                    help="texel budget per pixel of the gaussian filter, in [1, 1024]; default %(default)s")
     p.add_argument("--depth", default="same", type=choice(DEPTHS, "bit depth"), metavar="FORMAT",
                    help=f"output bit depth: same (as {source}), uint8, uint16, half or float; default %(default)s")
+    p.add_argument("--max-pixels", type=max_pixels, default=MAX_PIXELS, metavar="N",
+                   help=f"refuse {source} where its header claims more pixels (a decompression bomb); 0 for no "
+                        "limit; default %(default)s (16384x16384)")
 
 
 def add_overwrite(p: argparse.ArgumentParser, source: str) -> None:
@@ -120,6 +123,13 @@ def choice(table: dict, what: str) -> Callable[[str], str]:
             raise argparse.ArgumentTypeError(f"unknown {what} '{name}': use {', '.join(table)}")
         return name
     return check
+
+
+def max_pixels(text: str) -> int:
+    """--max-pixels: a count of pixels, 0 for no limit."""
+    if not text.isdigit():
+        raise argparse.ArgumentTypeError(f"'{text}' is not a count of pixels: give a whole number, 0 for no limit")
+    return int(text)
 
 
 def numbers(text: str, what: str) -> list[float]:
@@ -246,9 +256,9 @@ def _premultiplied(level: np.ndarray, alpha: int, multiply: bool) -> np.ndarray:
     return _in_float64(level, np.float64 if level.dtype == np.float64 else np.float32, multiplied)
 
 
-def read_source(path: str) -> Source:
-    """Reads `path` into a Source; raises ToolError as _io.read_image does."""
-    levels, fmt, alpha = read_levels(path)
+def read_source(path: str, max_pixels: int = MAX_PIXELS) -> Source:
+    """Reads `path` into a Source; raises ToolError as _io.read_image does (beyond `max_pixels` too)."""
+    levels, fmt, alpha = read_levels(path, max_pixels)
     dtype = levels[0].dtype
     if alpha.channel >= 0:
         levels = [_premultiplied(level, alpha.channel, alpha.unassociated) for level in levels]

@@ -11,9 +11,11 @@ in float themselves (_common.read_source).
 An input that decodes with an error, or with a decoder's warning of missing
 data (a truncated JPEG decodes to grey rows and a warning), fails with the
 decoder's words: no output is made from part of a file, and the decoder's own
-stray lines on stderr (libpng's) are not printed. Writes are atomic and
-durable: the pixels go to a hidden temporary beside the output, flushed to
-disk, then renamed, so an output that exists is complete; a failed write
+stray lines on stderr (libpng's) are not printed. An image whose header claims
+more than a limit of pixels (MAX_PIXELS; --max-pixels) is refused before any
+pixel is decoded, as Pillow refuses a decompression bomb. Writes are atomic and
+durable: the file is encoded into memory (a memfd), its bytes copied to a hidden
+temporary beside the output, flushed to disk, then renamed, so an output that exists is complete; a failed write
 leaves nothing, and the temporaries a killed run left are removed by a later
 one (remove_stale_temporaries).
 """
@@ -23,11 +25,12 @@ from __future__ import annotations
 import contextlib
 import os
 import re
+import shutil
 import stat
 import sys
 import tempfile
 import threading
-from typing import Iterator, NamedTuple
+from typing import BinaryIO, Iterator, NamedTuple
 
 import numpy as np
 
@@ -49,6 +52,11 @@ class ToolErrors(ToolError):
         super().__init__("; ".join(messages))
         self.messages = messages
 
+
+#: The default limit on the pixels of an image the tools read: 16384 x 16384 (2^28), the largest source they are
+#: measured on, as Pillow's MAX_IMAGE_PIXELS guards its decoder (theirs: 2^30 / 12, about 9459 x 9459); as
+#: modules/mipwarp_io's kMaxPixels.
+MAX_PIXELS = 1 << 28
 
 _DTYPES = {oiio.UINT8: np.uint8, oiio.UINT16: np.uint16, oiio.DOUBLE: np.float64}
 _FORMATS = {np.dtype(np.uint8): "uint8", np.dtype(np.uint16): "uint16", np.dtype(np.float32): "float",
@@ -96,7 +104,8 @@ def _decoder_stderr() -> Iterator[None]:
                 os.write(2, kept)
 
 
-def _open(path: str) -> oiio.ImageInput:
+def _open(path: str, max_pixels: int = 0) -> oiio.ImageInput:
+    """The file opened, its header read: refused where it claims more than `max_pixels` pixels (0: no limit)."""
     if not os.path.exists(path):
         raise ToolError(f"cannot read '{path}': no such file")
     info = os.stat(path)
@@ -109,8 +118,15 @@ def _open(path: str) -> oiio.ImageInput:
     inp = oiio.ImageInput.open(path, config)
     if inp is None:
         raise ToolError(f"cannot read '{path}': {_one_line(oiio.geterror())}")
-    if inp.spec().deep:
+    spec = inp.spec()
+    if spec.deep:
         raise ToolError(f"cannot read '{path}': deep images are not supported")
+    pixels = spec.width * spec.height * max(1, spec.depth)
+    if 0 < max_pixels < pixels:
+        inp.close()
+        raise ToolError(f"cannot read '{path}': its header says {spec.width}x{spec.height}, {pixels} pixels, over "
+                        f"the limit of {max_pixels} that guards against decompression bombs: give --max-pixels to "
+                        "raise it")
     return inp
 
 
@@ -132,21 +148,22 @@ def _alpha(spec: oiio.ImageSpec) -> ImageAlpha:
                       spec.alpha_channel >= 0 and spec.get_int_attribute("oiio:UnassociatedAlpha", 0) != 0)
 
 
-def read_image(path: str) -> tuple[np.ndarray, str]:
-    """Level 0 of the file's first subimage as an (h, w, c) array, as stored, and the file's format name."""
+def read_image(path: str, max_pixels: int = MAX_PIXELS) -> tuple[np.ndarray, str]:
+    """Level 0 of the file's first subimage as an (h, w, c) array, as stored, and the file's format name;
+    a file of more than `max_pixels` pixels (0: no limit) is refused from its header."""
     with _decoder_stderr():
-        inp = _open(path)
+        inp = _open(path, max_pixels)
         try:
             return _read_level(inp, path, 0), str(inp.spec().format)
         finally:
             inp.close()
 
 
-def read_levels(path: str) -> tuple[list[np.ndarray], str, ImageAlpha]:
+def read_levels(path: str, max_pixels: int = MAX_PIXELS) -> tuple[list[np.ndarray], str, ImageAlpha]:
     """Every MIP level of the file's first subimage (one for a plain image), as
     read_image reads level 0, its format name and its alpha."""
     with _decoder_stderr():
-        inp = _open(path)
+        inp = _open(path, max_pixels)
         try:
             fmt, alpha = str(inp.spec().format), _alpha(inp.spec())
             levels = [_read_level(inp, path, 0)]
@@ -281,11 +298,14 @@ def write_image(path: str, image: np.ndarray, fmt: str | None = None) -> str:
         spec.attribute("oiio:UnassociatedAlpha", 1)  # stored as given
     out = oiio.ImageOutput.create(path)
     try:
-        ok = out.open(temporary, spec) and out.write_image(np.ascontiguousarray(image)) and out.close()
-        if not ok:
-            why = _one_line(out.geterror() or oiio.geterror())
-            out.close()  # a failed write leaves the temporary open
-            raise ToolError(f"cannot write '{path}'{_full(path)}: {why}")
+        with _memory_file() as (encoded, memory):
+            ok = out.open(encoded, spec) and out.write_image(np.ascontiguousarray(image)) and out.close()
+            if not ok:
+                why = _one_line(out.geterror() or oiio.geterror())
+                out.close()  # a failed write leaves the file open
+                raise ToolError(f"cannot write '{path}': {why}")
+            with open(temporary, "wb") as disk:
+                shutil.copyfileobj(memory, disk)
         held = _check_reads_back(temporary, path, image.shape)
         _flush_to_disk(temporary)  # ENOSPC may first show here, where the file system allocates late
         os.replace(temporary, path)
@@ -302,25 +322,27 @@ def write_image(path: str, image: np.ndarray, fmt: str | None = None) -> str:
     return held
 
 
+@contextlib.contextmanager
+def _memory_file() -> Iterator[tuple[str, BinaryIO]]:
+    """A file in memory (a memfd) for an encoder to write, and the /proc path by which it opens it: no encoder
+    sees a full disk (libjpeg ends the process on a failed write, through its error_exit; OpenImageIO's WebP writer
+    retries a failed write without end); the copy to the disk then fails in errno's words."""
+    with open(os.memfd_create("mipwarp-encoded", os.MFD_CLOEXEC), "w+b") as f:
+        yield f"/proc/self/fd/{f.fileno()}", f
+
+
 def _check_reads_back(temporary: str, path: str, shape: tuple) -> str:
     """The pixel format the file just written holds; raises unless it decodes whole, to the shape written.
-    Writers do not all report a failed write: OpenImageIO's PNG writer closes
-    without an error after the disk filled, leaving an empty or short file."""
+    Writers do not all report a failed write (OpenImageIO's PNG writer closes
+    without an error after the disk filled): the last check of what the disk holds."""
     try:
-        back, held = read_image(temporary)
+        back, held = read_image(temporary, 0)
         if back.shape != shape:
             raise ToolError(f"it reads back as {back.shape[1]}x{back.shape[0]}x{back.shape[2]}")
     except ToolError as e:
         why = str(e).replace(f"cannot read '{temporary}': ", "")
-        raise ToolError(f"cannot write '{path}': the file written does not read back whole{_full(path)}: {why}") \
-            from None
+        raise ToolError(f"cannot write '{path}': the file written does not read back whole: {why}") from None
     return held
-
-
-def _full(path: str) -> str:
-    """" (No space left on device)" where the output's disk has no free block: the likely cause of a failed write."""
-    disk = os.statvfs(os.path.dirname(path) or ".")
-    return " (No space left on device)" if disk.f_bavail == 0 else ""
 
 
 def _remove(path: str) -> None:

@@ -10,7 +10,7 @@ from typing import Iterator, NamedTuple
 import numpy as np
 
 from . import _common as c
-from ._io import ToolError, write_image
+from ._io import MAX_PIXELS, ToolError, write_image
 
 
 @dataclass
@@ -27,6 +27,7 @@ class Options:
     border: str = "constant"
     value: tuple = (0.0, 0.0, 0.0, 0.0)
     depth: str | None = None
+    max_pixels: int = MAX_PIXELS  # a source's largest size (0: no limit)
 
 
 @dataclass
@@ -48,7 +49,7 @@ def run_jobs(group: Group, options: Options) -> Iterator[JobResult]:
     A top-level function, so that process pools and Dask can ship it."""
     start = time.perf_counter()
     try:
-        source = c.read_source(group.input)
+        source = c.read_source(group.input, options.max_pixels)
     except (ToolError, ValueError, OSError) as e:
         why = " ".join(str(e).split())
         why = why if group.input in why else f"{group.input}: {why}"  # the input named once

@@ -114,7 +114,7 @@ def plane(argv: list[str] | None) -> int:
     chosen = list(c.FILTERS) if a.filter == "all" else [a.filter]
     c.prepare_output(a.output, a.texture, a.overwrite)
 
-    source = c.read_source(a.texture)
+    source = c.read_source(a.texture, a.max_pixels)
     th, tw, ch = source.level0.shape
     M = groundPlaneHomography((tw, th), size, a.height, a.pitch, a.yaw, a.fov)
     result = np.empty((size[1], size[0] * len(chosen), ch), source.level0.dtype)

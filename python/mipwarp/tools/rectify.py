@@ -50,7 +50,7 @@ def rectify(argv: list[str] | None) -> int:
     c.prepare_output(a.output, a.input, a.overwrite)
 
     start = time.perf_counter()
-    source = c.read_source(a.input)
+    source = c.read_source(a.input, a.max_pixels)
     read = time.perf_counter()
     size = c.rectified_size(corners, requested)
     M = c.rectify_homography(corners, size)
