@@ -42,10 +42,13 @@ convert -size 850x1100 xc:white "${font[@]}" -fill '#202020' \
     "by a Gaussian of the distance to the projected centre.")" \
   -fill none -stroke "#3050a0" -strokewidth 2 -draw "$grid" PNG24:"$out/page.png"
 
-# The page photographed at an angle on a desk. ImageMagick puts pixel centres
-# at +0.5, so its page corners (0,0) ... (850,1100) are, in OpenCV's pixel
-# coordinates of the photo, the targets below minus 0.5.
-corners_im=(300,120 820,190 900,860 180,820)
+# The page photographed at an angle on a desk, by a pinhole camera of square
+# pixels with its principal point at the photo's centre (focal length 1228 px,
+# the page 1713 units away, tilted 30 degrees back), as mipwarp_rectify assumes
+# when it recovers the page's shape from its corners. ImageMagick puts pixel
+# centres at +0.5, so its page corners (0,0) ... (850,1100) are, in OpenCV's
+# pixel coordinates of the photo, the targets below minus 0.5.
+corners_im=(299,122 816,186 901,866 182,815)
 distort=""
 page_corners=(0,0 850,0 850,1100 0,1100)
 for i in 0 1 2 3; do distort+="${page_corners[$i]} ${corners_im[$i]}  "; done
@@ -55,8 +58,9 @@ corners=$(for c in "${corners_im[@]}"; do echo "$c" | awk -F, '{printf "%g,%g,",
 corners=${corners%,}
 
 echo "== rectify: the page back from the photo (corners $corners)"
-"${rectify[@]}" "$out/photo.jpg" "$out/page_rectified.png" --corners "$corners" --size 850x1100 --overwrite
-"${rectify[@]}" "$out/photo.jpg" "$out/page_rectified_linear.png" --corners "$corners" --size 850x1100 --filter linear --overwrite
+# 850 wide; the height from the page's shape, as the corners show it (1099: letter's 850:1100 within 0.2%).
+"${rectify[@]}" "$out/photo.jpg" "$out/page_rectified.png" --corners "$corners" --size 850x0 --overwrite
+"${rectify[@]}" "$out/photo.jpg" "$out/page_rectified_linear.png" --corners "$corners" --size 850x0 --filter linear --overwrite
 
 # A texture with every frequency: a 32-pixel checker with text over it.
 oiiotool --pattern checker:width=32:height=32:color1=0.1,0.1,0.1:color2=0.9,0.9,0.85 256x256 3 \

@@ -40,7 +40,8 @@ int rectify(int argc, const char** argv) {
     ap.arg("--corners CORNERS")
         .help("the object's corners clockwise from top-left, in pixel coordinates of INPUT: "
               "x0,y0,x1,y1,x2,y2,x3,y3, or a JSON file {\"corners\": [[x0, y0], ...]}");
-    ap.arg("--size WxH").help("output size (default: implied by the corners; one side 0 keeps their aspect ratio)");
+    ap.arg("--size WxH").help("output size (default: the page's shape, its aspect ratio from the corners as a camera sees "
+                              "them, no edge shrunk; one side 0 keeps that aspect ratio)");
     ap.arg("--filter NAME").help("gaussian, trilinear, ewa or linear (OpenCV's warp, unfiltered)").defaultval("gaussian");
     ap.arg("--border MODE").help("constant, replicate, reflect, reflect101, wrap or transparent").defaultval("constant");
     ap.arg("--border-value V").help("value outside INPUT with constant border: one number, or one per channel").defaultval("0");
@@ -50,6 +51,7 @@ int rectify(int argc, const char** argv) {
     const Corners corners =
         parseCorners(std::filesystem::is_regular_file(cornerText) ? cornersFromJson(cornerText) : cornerText);
     const std::string size = ap["size"].as_string();
+    const cv::Size requested = size.empty() ? cv::Size() : parseSize(size);
     WarpOptions options;
     options.filter = parseFilter(ap["filter"].as_string());
     options.texels = ap["texels"].get<int>();
@@ -63,7 +65,7 @@ int rectify(int argc, const char** argv) {
     const auto start = std::chrono::steady_clock::now();
     const Source source = readSource(input, maxPixels);
     const auto read = std::chrono::steady_clock::now();
-    const cv::Size dsize = rectifiedSize(corners, size.empty() ? cv::Size() : parseSize(size));
+    const cv::Size dsize = rectifiedSize(corners, source.pyramid.size(), requested);
     const cv::Matx33d M = rectifyHomography(corners, dsize);
     const cv::Mat result = stored(warp(source, M, dsize, options), source, output);
     const auto warped = std::chrono::steady_clock::now();

@@ -129,14 +129,45 @@ Corners parseCorners(const std::string& text) {
     return c;
 }
 
-cv::Size rectifiedSize(const Corners& c, cv::Size requested) {
+namespace {
+
+// det[a b c] of three image points as homogeneous (x, y, 1): (a x b) . c.
+double det(cv::Point2d a, cv::Point2d b, cv::Point2d c) {
+    return (a.y - b.y) * c.x + (b.x - a.x) * c.y + (a.x * b.y - a.y * b.x);
+}
+
+} // namespace
+
+double pageAspect(const Corners& c, cv::Size photo) {
+    const cv::Point2d m1 = c[0], m2 = c[1], m4 = c[2], m3 = c[3]; // Zhang and He's: TL, TR, BL, BR
+    const double k2 = det(m1, m4, m3) / det(m2, m4, m3);
+    const double k3 = det(m1, m4, m2) / det(m3, m4, m2);
+    const double u0 = (photo.width - 1) * 0.5, v0 = (photo.height - 1) * 0.5; // pixel centres at integers
+    // n2, n3: the rectangle's edge directions, homogeneous; then K^-1 n but for the 1/f of x and y.
+    const cv::Vec3d n2(k2 * m2.x - m1.x, k2 * m2.y - m1.y, k2 - 1.0), n3(k3 * m3.x - m1.x, k3 * m3.y - m1.y, k3 - 1.0);
+    const cv::Vec2d a2(n2[0] - u0 * n2[2], n2[1] - v0 * n2[2]), a3(n3[0] - u0 * n3[2], n3[1] - v0 * n3[2]);
+    const double diagonal = std::sqrt((double)photo.width * photo.width + (double)photo.height * photo.height);
+    const double low = kFocalRange[0] * diagonal, high = kFocalRange[1] * diagonal;
+    // A vanishing point |a| / |n_z| pixels from the principal point, farther than `high`, is at infinity: f unfixed.
+    const bool unfixed = std::abs(n2[2]) * high <= cv::norm(a2) || std::abs(n3[2]) * high <= cv::norm(a3);
+    double f2 = unfixed ? diagonal * diagonal : -(a2[0] * a3[0] + a2[1] * a3[1]) / (n2[2] * n3[2]); // right angles
+    if (f2 < 0) // no camera
+        return (cv::norm(c[1] - c[0]) + cv::norm(c[2] - c[3])) / (cv::norm(c[3] - c[0]) + cv::norm(c[2] - c[1]));
+    if (!(low * low <= f2 && f2 <= high * high)) f2 = diagonal * diagonal;
+    const double w2 = (a2[0] * a2[0] + a2[1] * a2[1]) / f2 + n2[2] * n2[2];
+    const double h2 = (a3[0] * a3[0] + a3[1] * a3[1]) / f2 + n3[2] * n3[2];
+    return std::sqrt(w2 / h2);
+}
+
+cv::Size rectifiedSize(const Corners& c, cv::Size photo, cv::Size requested) {
     if (requested.width > 0 && requested.height > 0) return requested;
-    const double w = std::max(cv::norm(c[1] - c[0]), cv::norm(c[2] - c[3]));
+    const double ratio = pageAspect(c, photo);
+    const auto rounded = [](double x) { return std::max(1, (int)std::lround(x)); };
+    if (requested.width > 0) return cv::Size(requested.width, rounded(requested.width / ratio));
+    if (requested.height > 0) return cv::Size(rounded(requested.height * ratio), requested.height);
     const double h = std::max(cv::norm(c[3] - c[0]), cv::norm(c[2] - c[1]));
-    if (requested.width > 0) return cv::Size(requested.width, std::max(1, (int)std::lround(requested.width * h / w)));
-    if (requested.height > 0)
-        return cv::Size(std::max(1, (int)std::lround(requested.height * w / h)), requested.height);
-    return cv::Size(std::max(1, (int)std::lround(w)), std::max(1, (int)std::lround(h)));
+    const double w = std::max(std::max(cv::norm(c[1] - c[0]), cv::norm(c[2] - c[3])), h * ratio);
+    return cv::Size(rounded(w), rounded(w / ratio));
 }
 
 cv::Matx33d rectifyHomography(const Corners& c, cv::Size size) {

@@ -41,11 +41,31 @@ using Corners = std::array<cv::Point2d, 4>;
 //! "x0,y0,x1,y1,x2,y2,x3,y3"; throws unless it is 8 finite numbers forming a convex quad.
 Corners parseCorners(const std::string& text);
 
-/** @brief The output size the corners imply: the longer of each pair of
-opposite edges, so no side is shrunk. A 0 in `requested` is filled in from
-the other side and that aspect ratio; a full `requested` is returned as is.
+//! The focal lengths, in photo diagonals, at which pageAspect believes the corners fix a camera's (an
+//! ultra-wide phone lens is 0.3, a long telephoto 20); outside, it assumes a normal lens, one diagonal.
+constexpr double kFocalRange[2] = {0.3, 20.0};
+
+/** @brief Width over height of the rectangle the quad images, for a camera of
+square pixels with its principal point at the centre of a `photo`-sized image:
+Zhang and He, "Whiteboard scanning and image enhancement" (Digital Signal
+Processing 17, 2007), its pose and aspect ratio of a rectangle: the edges'
+vanishing directions from the corners, the focal length from their right
+angle, the ratio from their lengths through the inverse camera matrix
+(docs/samples.md). Where the corners hardly fix the focal length (outside
+kFocalRange: a pair of edges parallel in the photo leaves it unfixed, a
+near-affine quad nearly so), a normal lens is assumed, which for an affine quad
+gives the ratio of its edges; where they admit no such camera (f^2 < 0), the
+mean of opposite edges. The Python twin is
+_common.page_aspect, operation for operation.
 */
-cv::Size rectifiedSize(const Corners& corners, cv::Size requested = cv::Size());
+double pageAspect(const Corners& corners, cv::Size photo);
+
+/** @brief The output size for the corners in a `photo`-sized image: the page's
+aspect ratio (pageAspect), at the scale where neither the longer of the top and
+bottom edges nor the longer of the sides is shrunk. A 0 in `requested` is
+filled in from the other side and that ratio; a full `requested` is returned as is.
+*/
+cv::Size rectifiedSize(const Corners& corners, cv::Size photo, cv::Size requested = cv::Size());
 
 /** @brief The homography taking the corners to the outer corners of a
 `size` image: (-0.5, -0.5), (w - 0.5, -0.5), (w - 0.5, h - 0.5), (-0.5, h - 0.5),

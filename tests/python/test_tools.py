@@ -29,7 +29,7 @@ def expected_rectified(path, output, corners=CORNERS, **options):
     """The tool's result for `path` into `output`, from the library: the pyramid built from the file's pixels."""
     source = _common.read_source(path)
     c = _common.parse_corners(corners)
-    size = _common.rectified_size(c)
+    size = _common.rectified_size(c, (source.level0.shape[1], source.level0.shape[0]))
     return _common.stored(_common.warp(source, _common.rectify_homography(c, size), size, **options), source, output)
 
 

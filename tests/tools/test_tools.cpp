@@ -14,7 +14,7 @@ const char* const kCorners = "6.5,4,40,9,37.5,30,3,26";
 cv::Mat expectedRectified(const std::string& input, const std::string& output,
                           const WarpOptions& options = WarpOptions()) {
     const Corners corners = parseCorners(kCorners);
-    const cv::Size size = rectifiedSize(corners);
+    const cv::Size size = rectifiedSize(corners, readSource(input).pyramid.size());
     const Source source = readSource(input);
     return stored(warp(source, rectifyHomography(corners, size), size, options), source, output);
 }
@@ -47,9 +47,22 @@ TEST_F(Rectify, KeepsTypeChannelsAndFormatOfEveryKindOfFile) {
         const cv::Mat want = expectedRectified(path(c.name), out);
         EXPECT_EQ(format, c.format) << c.name;
         EXPECT_EQ(got.type(), c.type) << c.name;
-        EXPECT_EQ(got.size(), cv::Size(35, 22)) << c.name; // the longer edges: 34.7 and 22.3 pixels
+        EXPECT_EQ(got.size(), cv::Size(35, 22)) << c.name; // the longer top edge, 34.7 pixels, and the page's shape
         EXPECT_LE(maxDifference(got, want), c.tolerance) << c.name;
     }
+}
+
+// The page's shape from its corners (Zhang and He): samples/demo.sh's letter page, photographed by a camera
+// with its principal point at the centre of a 1000x950 photo, comes out 850:1100 (the Python twin's test,
+// tests/python/test_tools_page_shape.py, holds the two to the same numbers).
+TEST(PageShape, TheDemosLetterPageComesOutLetterShaped) {
+    const Corners corners = parseCorners("298.5,121.5,815.5,185.5,900.5,865.5,181.5,814.5");
+    EXPECT_NEAR(pageAspect(corners, {1000, 950}), 850.0 / 1100.0, 0.01 * 850.0 / 1100.0);
+    EXPECT_EQ(rectifiedSize(corners, {1000, 950}, {850, 0}), cv::Size(850, 1099));
+    EXPECT_EQ(rectifiedSize(corners, {1000, 950}), cv::Size(721, 932)); // the top edge, 519 px, is not shrunk
+    // An exact parallelogram has no vanishing point: the ratio of its edges.
+    const Corners affine = parseCorners("10,10,210,50,250,150,50,110");
+    EXPECT_NEAR(pageAspect(affine, {400, 300}), std::hypot(200, 40) / std::hypot(40, 100), 1e-12);
 }
 
 TEST_F(Rectify, OptionsReachTheWarp) {
@@ -64,7 +77,7 @@ TEST_F(Rectify, OptionsReachTheWarp) {
     const cv::Mat got = io::readImage(path("out.tif"), &format);
     EXPECT_EQ(format, OIIO::TypeDesc::FLOAT);
     const Corners corners = parseCorners(kCorners);
-    const cv::Size size = rectifiedSize(corners, {30, 0});
+    const cv::Size size = rectifiedSize(corners, {44, 34}, {30, 0});
     EXPECT_EQ(size, cv::Size(30, 19));
     WarpOptions options;
     options.filter = parseFilter("ewa");

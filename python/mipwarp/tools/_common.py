@@ -180,20 +180,75 @@ def parse_corners(text: str) -> np.ndarray:
     return c
 
 
-def rectified_size(c: np.ndarray, requested: tuple[int, int] = (0, 0)) -> tuple[int, int]:
-    """The output size the corners imply: the longer of each pair of opposite edges;
-    a 0 in `requested` is filled in from the other side and that aspect ratio."""
+def _length(v) -> float:
+    """|v| as cv::norm computes it, so that the twins round the same sizes alike."""
+    return math.sqrt(v[0] * v[0] + v[1] * v[1])
+
+
+def _det(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> float:
+    """det[a b c] of three image points as homogeneous (x, y, 1): (a x b) . c."""
+    return (a[1] - b[1]) * c[0] + (b[0] - a[0]) * c[1] + (a[0] * b[1] - a[1] * b[0])
+
+
+#: The focal lengths, in photo diagonals, at which the corners are believed to fix a camera's (an ultra-wide
+#: phone lens is 0.3, a long telephoto 20): outside, the estimate is ill-conditioned (a pair of edges parallel in the
+#: photo leaves it unfixed, a near-affine quad nearly so) and a normal lens, one diagonal, is assumed (samples/tools.hpp).
+FOCAL_RANGE = (0.3, 20.0)
+
+
+def page_aspect(c: np.ndarray, photo: tuple[int, int]) -> float:
+    """Width over height of the rectangle the quad images, for a camera of square
+    pixels with its principal point at the photo's centre: Zhang and He,
+    "Whiteboard scanning and image enhancement" (Digital Signal Processing 17,
+    2007), its pose and aspect ratio of a rectangle: the edges' vanishing
+    directions n2, n3 from the corners, the focal length from their right
+    angle, the ratio from their lengths through K^-1 (docs/samples.md).
+    Where the corners hardly fix the focal length (outside FOCAL_RANGE: a pair of
+    edges parallel in the photo, a near-affine quad), a normal lens (one
+    diagonal) is assumed, which for an affine quad is the ratio of its edges;
+    where they admit no such camera (f^2 < 0), the mean of opposite edges. As samples/tools.cpp's pageAspect,
+    operation for operation."""
+    m1, m2, m4, m3 = (np.array([p[0], p[1]], dtype=np.float64) for p in c)  # theirs: TL, TR, BL, BR
+    k2 = _det(m1, m4, m3) / _det(m2, m4, m3)
+    k3 = _det(m1, m4, m2) / _det(m3, m4, m2)
+    u0, v0 = (photo[0] - 1) * 0.5, (photo[1] - 1) * 0.5  # pixel centres at integers
+    # n2, n3: the rectangle's edge directions, homogeneous; then K^-1 n but for the 1/f of x and y.
+    n2 = (k2 * m2[0] - m1[0], k2 * m2[1] - m1[1], k2 - 1.0)
+    n3 = (k3 * m3[0] - m1[0], k3 * m3[1] - m1[1], k3 - 1.0)
+    a2 = (n2[0] - u0 * n2[2], n2[1] - v0 * n2[2])
+    a3 = (n3[0] - u0 * n3[2], n3[1] - v0 * n3[2])
+    diagonal = _length(photo)
+    low, high = FOCAL_RANGE[0] * diagonal, FOCAL_RANGE[1] * diagonal
+    # A vanishing point |a| / |n_z| pixels from the principal point, farther than `high`, is at infinity: f unfixed.
+    unfixed = abs(n2[2]) * high <= _length(a2) or abs(n3[2]) * high <= _length(a3)
+    f2 = diagonal * diagonal if unfixed else -(a2[0] * a3[0] + a2[1] * a3[1]) / (n2[2] * n3[2])  # right angles
+    if f2 < 0:  # no camera
+        return (_length(c[1] - c[0]) + _length(c[2] - c[3])) / (_length(c[3] - c[0]) + _length(c[2] - c[1]))
+    if not low * low <= f2 <= high * high:
+        f2 = diagonal * diagonal
+    w2 = (a2[0] * a2[0] + a2[1] * a2[1]) / f2 + n2[2] * n2[2]
+    h2 = (a3[0] * a3[0] + a3[1] * a3[1]) / f2 + n3[2] * n3[2]
+    return math.sqrt(w2 / h2)
+
+
+def rectified_size(c: np.ndarray, photo: tuple[int, int], requested: tuple[int, int] = (0, 0)) -> tuple[int, int]:
+    """The output size for the corners in a photo of `photo` = (w, h): the page's
+    aspect ratio (page_aspect), at the scale where neither the longer of the top
+    and bottom edges nor the longer of the sides is shrunk; a 0 in `requested`
+    is filled in from the other side and that ratio."""
     if requested[0] > 0 and requested[1] > 0:
         return requested
-    w = max(np.linalg.norm(c[1] - c[0]), np.linalg.norm(c[2] - c[3]))
-    h = max(np.linalg.norm(c[3] - c[0]), np.linalg.norm(c[2] - c[1]))
+    ratio = page_aspect(c, photo)
     # round half away from zero, as C++'s lround
     rnd = lambda x: max(1, int(math.floor(x + 0.5)))  # noqa: E731
     if requested[0] > 0:
-        return requested[0], rnd(requested[0] * h / w)
+        return requested[0], rnd(requested[0] / ratio)
     if requested[1] > 0:
-        return rnd(requested[1] * w / h), requested[1]
-    return rnd(w), rnd(h)
+        return rnd(requested[1] * ratio), requested[1]
+    w = max(_length(c[1] - c[0]), _length(c[2] - c[3]))
+    h = max(_length(c[3] - c[0]), _length(c[2] - c[1]))
+    w = max(w, h * ratio)
+    return rnd(w), rnd(w / ratio)
 
 
 def rectify_homography(c: np.ndarray, size: tuple[int, int]) -> np.ndarray:

@@ -34,7 +34,7 @@ def parser() -> c.Parser:
                    help="the object's corners clockwise from top-left, in pixel coordinates of INPUT: "
                         "x0,y0,x1,y1,x2,y2,x3,y3, or a JSON file {\"corners\": [[x0, y0], ...]}")
     p.add_argument("--size", metavar="WxH",
-                   help="output size (default: implied by the corners; one side 0 keeps their aspect ratio)")
+                   help="output size (default: the page's shape, its aspect ratio from the corners as a camera sees them, no edge shrunk; one side 0 keeps that aspect ratio)")
     c.add_filter(p)
     c.add_border(p, "INPUT")
     c.add_common_tail(p, "INPUT")
@@ -52,7 +52,7 @@ def rectify(argv: list[str] | None) -> int:
     start = time.perf_counter()
     source = c.read_source(a.input, a.max_pixels)
     read = time.perf_counter()
-    size = c.rectified_size(corners, requested)
+    size = c.rectified_size(corners, (source.level0.shape[1], source.level0.shape[0]), requested)
     M = c.rectify_homography(corners, size)
     result = c.stored(c.warp(source, M, size, a.filter, a.texels, a.border, value), source, a.output)
     warped = time.perf_counter()
