@@ -89,8 +89,9 @@ cv::Size parseSize(const std::string& text) {
         h = (int)std::strtol(text.c_str() + x + 1, &end, 10);
         if (!wOk || *end != '\0' || x + 1 == text.size()) w = -1;
     }
-    if (w < 0 || h < 0 || (w == 0 && h == 0) || w > 65536 || h > 65536)
+    if (w < 0 || h < 0 || (w == 0 && h == 0))
         fail("bad size '" + text + "': use WxH, e.g. 640x480 (one side may be 0 to keep the aspect ratio)");
+    if (w > 65536 || h > 65536) fail("bad size '" + text + "': each side may be at most 65536");
     return cv::Size(w, h);
 }
 
@@ -181,7 +182,7 @@ cv::Matx33d groundPlaneHomography(cv::Size texture, cv::Size output, const Groun
     if (!(cam.height > 0) || !std::isfinite(cam.height)) fail("the camera height must be positive");
     if (!(cam.pitch > 0 && cam.pitch <= 90)) fail("the pitch must be in (0, 90] degrees: the camera looks down");
     if (!(cam.fov > 0 && cam.fov < 180)) fail("the field of view must be in (0, 180) degrees");
-    if (!std::isfinite(cam.yaw)) fail("the yaw must be a finite number of degrees");
+    if (!(std::abs(cam.yaw) <= 360)) fail("the yaw must be in [-360, 360] degrees");
     const double p = radians(cam.pitch), y = radians(cam.yaw);
     const double f = output.width * 0.5 / std::tan(radians(cam.fov) * 0.5);
     const cv::Matx33d K(f, 0, (output.width - 1) * 0.5, 0, f, (output.height - 1) * 0.5, 0, 0, 1);
@@ -327,6 +328,8 @@ bool parseCommandLine(OIIO::ArgParse& ap, int argc, const char** argv, const std
     if (ap.parse_args((int)args.size(), args.data()) < 0) fail(ap.geterror() + " (see --help)");
     if (ap.aborted()) return false;
     if (files.size() != 2) fail(std::string("need ") + source + " and OUTPUT (see --help)");
+    const int texels = ap["texels"].get<int>();
+    if (texels < 1 || texels > 1024) fail(cv::format("--texels %d: the texel budget must be in [1, 1024]", texels));
     return true;
 }
 

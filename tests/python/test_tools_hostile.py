@@ -45,12 +45,15 @@ def test_a_full_disk_fails_every_format_in_one_line_and_leaves_nothing(tmp_path)
     jobs.write_text(json.dumps([{"input": source, "output": str(disk / "batch.jpg"),
                                  "homography": [1, 0, 0, 0, 1, 0, 0, 0, 1]}]))
     r = in_mount_namespace(FULL_DISK, disk, source, " ".join(FORMATS), errors, jobs)
-    assert r.stdout == "".join(f"{ext} 1\n" for ext in FORMATS) + "plane 1\n0 written, 1 failed, from 1 sources\nbatch 1\n.\n..\nfill\n", r.stdout + r.stderr
+    codes = "".join(f"{ext} 1\n" for ext in FORMATS) + "plane 1\n0 written, 1 failed, from 1 sources\nbatch 1\n"
+    assert r.stdout == codes + ".\n..\nfill\n", r.stdout + r.stderr  # no output, no temporary
     lines = errors.read_text().splitlines()
     full = "No space left on device"
     assert lines[:len(FORMATS) + 1] == [f"mipwarp-rectify: error: cannot write '{disk}/out.{ext}': {full}"
-                                        for ext in FORMATS] + [f"mipwarp-plane: error: cannot write '{disk}/plane.jpg': {full}"]
-    assert lines[len(FORMATS) + 1:] == [f"mipwarp-batch: failed: {disk}/batch.jpg: cannot write '{disk}/batch.jpg': {full}",
+                                        for ext in FORMATS] + [
+                                            f"mipwarp-plane: error: cannot write '{disk}/plane.jpg': {full}"]
+    batch_job = f"{disk}/batch.jpg"
+    assert lines[len(FORMATS) + 1:] == [f"mipwarp-batch: failed: {batch_job}: cannot write '{batch_job}': {full}",
                                         f"mipwarp-batch: 1 jobs failed, of the inputs {source}; once they are fixed, "
                                         "the same command with --resume runs them alone"]
 

@@ -5,6 +5,8 @@
 namespace mipwarp_tools {
 namespace {
 
+namespace io = cv::mipwarp::io;
+
 class CommandLine : public Scratch {};
 
 //! The help line of `option`, or "" if the help has none.
@@ -83,6 +85,26 @@ TEST_F(CommandLine, ThePlaneExampleShowsAPlane) {
 }
 
 // fisheye_rectify once took --help for its output folder and ran the whole comparison.
+// What a new user met (issue 32), each now one line in the tools' words, the same as the Python twins'
+// (tests/python/test_tools_frictions.py): the size's limit stated, the texel budget's range instead of
+// OpenCV's check text, a yaw out of range refused in both twins.
+TEST_F(CommandLine, BadValuesAreRefusedInOneLineSayingWhatIsAllowed) {
+    io::writeImage(path("in.png"), pattern({32, 24}, CV_8UC3));
+    const std::pair<std::string, std::string> cases[] = {
+        {MIPWARP_RECTIFY " in.png out.png --corners 1,1,30,2,29,20,2,21 --size 100000x100000",
+         "mipwarp_rectify: error: bad size '100000x100000': each side may be at most 65536\n"},
+        {MIPWARP_PLANE " in.png out.png --texels 2000",
+         "mipwarp_plane: error: --texels 2000: the texel budget must be in [1, 1024]\n"},
+        {MIPWARP_PLANE " in.png out.png --yaw 1e308", "mipwarp_plane: error: the yaw must be in [-360, 360] degrees\n"},
+    };
+    for (const auto& [command, message] : cases) {
+        const Outcome r = run("cd " + dir_.string() + " && " + command, "", dir_);
+        EXPECT_EQ(r.code, 1) << command;
+        EXPECT_EQ(r.err, message);
+    }
+    EXPECT_EQ(listing(), std::vector<std::string>{"in.png"});
+}
+
 TEST_F(CommandLine, FisheyeHelpPrintsHelpAndUnknownOptionsFail) {
     const Outcome help = run(MIPWARP_FISHEYE, "--help", dir_);
     EXPECT_EQ(help.code, 0);

@@ -200,7 +200,8 @@ TEST_F(Faults, AHeaderClaimingTooManyPixelsIsRefusedBeforeDecoding) {
     EXPECT_EQ(rectify.code, 1);
     EXPECT_EQ(rectify.err, "mipwarp_rectify: error: " + why + "268435456 that guards against decompression bombs: "
                            "give --max-pixels to raise it\n");
-    const Outcome plane = run(MIPWARP_PLANE, path("bomb.png") + " " + path("out.png") + " --max-pixels 2499999999", dir_);
+    const Outcome plane =
+        run(MIPWARP_PLANE, path("bomb.png") + " " + path("out.png") + " --max-pixels 2499999999", dir_);
     EXPECT_EQ(plane.err.rfind("mipwarp_plane: error: " + why + "2499999999 ", 0), 0u) << plane.err;
     // At the limit it is decoded, and fails where its data ends.
     const Outcome raised = run(MIPWARP_RECTIFY, path("bomb.png") + " " + path("out.png") + kCorners +

@@ -174,7 +174,7 @@ int Mipmap::levels() const { return (int)levels_.size(); }
 
 const Mat& Mipmap::level(int i) const {
     CV_CheckGE(i, 0, "Mipmap::level: the index must not be negative");
-    CV_CheckLT(i, levels(), "Mipmap::level: the index must be below levels()");
+    if (i >= levels()) CV_Error(Error::StsOutOfRange, format("Mipmap::level: no level %d in %d levels", i, levels()));
     return levels_[i];
 }
 

@@ -90,7 +90,7 @@ def add_border(p: argparse.ArgumentParser, source: str) -> None:
 
 def add_common_tail(p: argparse.ArgumentParser, source: str) -> None:
     """The options every tool ends with (--texels, --depth), as samples/tools.hpp's parseCommandLine adds them."""
-    p.add_argument("--texels", type=int, default=32, metavar="M",
+    p.add_argument("--texels", type=texels, default=32, metavar="M",
                    help="texel budget per pixel of the gaussian filter, in [1, 1024]; default %(default)s")
     p.add_argument("--depth", default="same", type=choice(DEPTHS, "bit depth"), metavar="FORMAT",
                    help=f"output bit depth: same (as {source}), uint8, uint16, half or float; default %(default)s")
@@ -125,6 +125,14 @@ def choice(table: dict, what: str) -> Callable[[str], str]:
     return check
 
 
+def texels(text: str) -> int:
+    """--texels: the texel budget, in [1, 1024]; out of it, a ToolError in the C++ twins' words."""
+    n = int(text)  # argparse's "invalid texels value" for what is no whole number
+    if not 1 <= n <= 1024:
+        raise ToolError(f"--texels {n}: the texel budget must be in [1, 1024]")
+    return n
+
+
 def max_pixels(text: str) -> int:
     """--max-pixels: a count of pixels, 0 for no limit."""
     if not text.isdigit():
@@ -153,8 +161,10 @@ def parse_size(text: str) -> tuple[int, int]:
         size = (int(w or 0), int(h))
     except ValueError:
         size = (-1, -1)
-    if not sep or min(size) < 0 or size == (0, 0) or max(size) > 65536:
+    if not sep or min(size) < 0 or size == (0, 0):
         raise ToolError(f"bad size '{text}': use WxH, e.g. 640x480 (one side may be 0 to keep the aspect ratio)")
+    if max(size) > 65536:
+        raise ToolError(f"bad size '{text}': each side may be at most 65536")
     return size
 
 
@@ -191,8 +201,8 @@ def _det(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> float:
 
 
 #: The focal lengths, in photo diagonals, at which the corners are believed to fix a camera's (an ultra-wide
-#: phone lens is 0.3, a long telephoto 20): outside, the estimate is ill-conditioned (a pair of edges parallel in the
-#: photo leaves it unfixed, a near-affine quad nearly so) and a normal lens, one diagonal, is assumed (samples/tools.hpp).
+#: phone lens is 0.3, a long telephoto 20): outside, the estimate is ill-conditioned (a pair of edges parallel
+#: in the photo leaves it unfixed, a near-affine quad nearly so) and a normal lens, one diagonal, is assumed.
 FOCAL_RANGE = (0.3, 20.0)
 
 

@@ -19,16 +19,17 @@ class Report:
     """Counts the jobs as they end. `log`: a file receiving one JSON object
     per job ({"input", "output", "status", "error", "seconds"}, status one of
     written, failed, skipped, cancelled), each line flushed as it is written
-    so that a killed run leaves the record of what it did."""
+    so that a killed run leaves the record of what it did; `append` (--resume)
+    adds to the record of the run it finishes instead of replacing it."""
 
-    def __init__(self, jobs: list[tuple[str, str]], sources: int, log: str | None, quiet: bool):
+    def __init__(self, jobs: list[tuple[str, str]], sources: int, log: str | None, quiet: bool, append: bool = False):
         self.jobs, self.sources = jobs, sources  # every (input, output) of the job list, in order
         self.existed = {output for _, output in jobs if os.path.lexists(output)}
         self.failures: list[JobResult] = []
         self.ended: set[str] = set()
         self.written = self.skipped = 0
         self.appeared = 0  # outputs of a stopped run written by a worker whose result did not arrive
-        self.log = open(log, "w") if log else None
+        self.log = open(log, "a" if append else "w") if log else None
         self.bar = tqdm(total=len(jobs), unit="image", disable=quiet, file=sys.stderr)
 
     def _record(self, input: str, output: str, status: str, error: str | None = None, seconds: float = 0.0):

@@ -141,7 +141,10 @@ def _check_options(a, checks: _Checks) -> None:
         checks.errors.append("--overwrite and --resume contradict: --overwrite redoes every job, --resume keeps "
                              "the outputs that exist")
     if a.outdir is not None and not os.path.isdir(a.outdir):
-        checks.errors.append(f"the output folder '{a.outdir}' does not exist")
+        try:  # made, as the help's example expects: its parent must exist
+            os.mkdir(a.outdir)
+        except OSError as e:
+            checks.errors.append(f"cannot make the output folder '{a.outdir}': {e.strerror}")
     if a.log is not None:
         folder = os.path.dirname(a.log) or "."
         if not os.path.isdir(folder) or not os.access(folder, os.W_OK) or os.path.isdir(a.log):
@@ -201,7 +204,7 @@ def parser() -> c.Parser:
     p.add_argument("--homography", metavar="H",
                    help="h00,h01,...,h22: one homography (source to destination) for all")
     p.add_argument("--list", metavar="FILE", help="a JSON or CSV job list, one homography per job")
-    p.add_argument("--outdir", metavar="DIR", help="folder of the outputs the list does not name")
+    p.add_argument("--outdir", metavar="DIR", help="folder of the outputs the list does not name (made if missing)")
     p.add_argument("--size", metavar="WxH", help="output size (default: each input's)")
     c.add_filter(p)
     c.add_border(p, "each input")
@@ -217,7 +220,8 @@ def parser() -> c.Parser:
     p.add_argument("--resume", action="store_true",
                    help="skip the jobs whose outputs exist (complete by construction) and run the rest")
     p.add_argument("--log", metavar="FILE",
-                   help="write a JSON line per job (input, output, status, error, seconds) to FILE")
+                   help="write a JSON line per job (input, output, status, error, seconds) to FILE (with --resume: "
+                        "added to it)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     return p
 
@@ -273,7 +277,7 @@ def batch(argv: list[str] | None) -> int:
 
 def _start(a, runner, options: Options, groups: list[Group]) -> int:
     """Removes what a killed run left, skips the jobs --resume keeps, runs the rest."""
-    report = Report([(g.input, j.output) for g in groups for j in g.jobs], len(groups), a.log, a.quiet)
+    report = Report([(g.input, j.output) for g in groups for j in g.jobs], len(groups), a.log, a.quiet, a.resume)
     remove_stale_temporaries([out for _, out in report.jobs])
     if a.resume:
         for g in groups:

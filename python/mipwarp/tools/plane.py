@@ -46,8 +46,8 @@ def groundPlaneHomography(texture: tuple[int, int], output: tuple[int, int], hei
         raise ToolError("the pitch must be in (0, 90] degrees: the camera looks down")
     if not 0 < fov < 180:
         raise ToolError("the field of view must be in (0, 180) degrees")
-    if not math.isfinite(yaw):
-        raise ToolError("the yaw must be a finite number of degrees")
+    if not abs(yaw) <= 360:
+        raise ToolError("the yaw must be in [-360, 360] degrees")
     p, y = math.radians(pitch), math.radians(yaw)
     f = output[0] * 0.5 / math.tan(math.radians(fov) * 0.5)
     K = np.array([[f, 0, (output[0] - 1) * 0.5], [0, f, (output[1] - 1) * 0.5], [0, 0, 1]])

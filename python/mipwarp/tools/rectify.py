@@ -34,7 +34,8 @@ def parser() -> c.Parser:
                    help="the object's corners clockwise from top-left, in pixel coordinates of INPUT: "
                         "x0,y0,x1,y1,x2,y2,x3,y3, or a JSON file {\"corners\": [[x0, y0], ...]}")
     p.add_argument("--size", metavar="WxH",
-                   help="output size (default: the page's shape, its aspect ratio from the corners as a camera sees them, no edge shrunk; one side 0 keeps that aspect ratio)")
+                   help="output size (default: the page's shape, its aspect ratio from the corners as a camera "
+                        "sees them, no edge shrunk; one side 0 keeps that aspect ratio)")
     c.add_filter(p)
     c.add_border(p, "INPUT")
     c.add_common_tail(p, "INPUT")
