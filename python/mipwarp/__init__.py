@@ -10,6 +10,9 @@ Every output pixel is filtered over its footprint (its unit square mapped into
 the source) on a MIPmap pyramid, so a homography (or remap's maps) that shrinks
 the image does not alias. Arguments, constants and conventions are cv2's; the
 filter's options are keyword-only arguments (filter, texels, alpha, lod).
+``with mipwarp.patch_cv2(filter=...):`` points cv2.warpAffine and
+cv2.warpPerspective at mipwarp's for the code the block runs (a pipeline that
+calls cv2 itself).
 """
 
 from importlib.metadata import PackageNotFoundError, version
@@ -20,3 +23,5 @@ try:
     __version__ = version("mipwarp")
 except PackageNotFoundError:  # imported from a build tree rather than installed
     __version__ = "unknown"
+
+from ._patch import patch_cv2  # noqa: E402,F401 - with mipwarp.patch_cv2(): cv2's warps are mipwarp's

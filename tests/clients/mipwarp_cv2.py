@@ -4,8 +4,9 @@
 
 Loaded with -p, it replaces cv2.warpPerspective and cv2.warpAffine before any
 conftest or test module is imported (so before the client imports cv2's
-functions), with mipwarp's (--warps=mipwarp) or with cv2's own (--warps=cv2),
-each behind a wrapper that counts the calls. It writes every test's outcome
+functions), with mipwarp's (--warps=mipwarp: a mipwarp.patch_cv2 block open for
+the session) or with cv2's own (--warps=cv2), each behind a wrapper that counts
+the calls. It writes every test's outcome
 and whether it reached a warp to --warp-results; --only-reaching runs only the
 tests that reached a warp in an earlier results file. Works under pytest-xdist.
 """
@@ -19,6 +20,7 @@ import pytest
 WARPS = ("warpPerspective", "warpAffine")
 
 _calls = 0  # warp calls since the current test started (one test at a time per process)
+_session = None  # the mipwarp.patch_cv2 block of --warps=mipwarp
 
 
 def pytest_addoption(parser):
@@ -46,12 +48,20 @@ def pytest_load_initial_conftests(early_config, parser, args):
 
     assert not any(m.split(".")[0] in ("albumentations", "albucore") for m in sys.modules), \
         "mipwarp_cv2 must be loaded (-p) before the client is imported"
-    warps = early_config.known_args_namespace.warps
-    source = cv2
-    if warps == "mipwarp":
-        import mipwarp as source
+    if early_config.known_args_namespace.warps == "mipwarp":
+        import mipwarp
+
+        # The session's block, open until pytest_unconfigure, in the main thread that runs the tests.
+        global _session
+        _session = mipwarp.patch_cv2()
+        _session.__enter__()
     for name in WARPS:
-        setattr(cv2, name, _counted(getattr(source, name)))
+        setattr(cv2, name, _counted(getattr(cv2, name)))
+
+
+def pytest_unconfigure(config):
+    if _session is not None:
+        _session.__exit__(None, None, None)
 
 
 def pytest_report_header(config):
