@@ -105,3 +105,11 @@ def test_batch_names_the_bomb_in_the_same_words(tmp_path):
 def test_the_limit_is_a_whole_number(tmp_path):
     r = run_tool("rectify", ["in.png", "out.png", "--corners", "1,1,30,2,29,20,2,21", "--max-pixels", "1e9"])
     assert r.returncode == 1 and "'1e9' is not a count of pixels: give a whole number, 0 for no limit" in r.stderr
+
+
+@pytest.mark.parametrize("ext", [e for e in ("j2k", "jp2") if _io.oiio.ImageOutput.create(f"x.{e}")])
+def test_a_writer_that_picks_its_codec_by_the_name_writes_the_temporary_itself(tmp_path, ext):
+    # JPEG 2000's writer encodes nothing to a file in memory, whose /proc path has no extension.
+    image = np.random.default_rng(3).integers(0, 256, (64, 96, 3), dtype=np.uint8)
+    assert _io.write_image(str(tmp_path / f"out.{ext}"), image) == "uint8"
+    assert _io.read_image(str(tmp_path / f"out.{ext}"))[0].shape == image.shape

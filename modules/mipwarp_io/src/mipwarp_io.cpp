@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <vector>
@@ -353,15 +354,19 @@ OIIO::TypeDesc writeImage(const std::string& path, const Mat& image, OIIO::TypeD
     if (alphaStorage(path) == AlphaStorage::UNASSOCIATED) spec.attribute("oiio:UnassociatedAlpha", 1); // as given
     auto out = OIIO::ImageOutput::create(path);
     OIIO::TypeDesc held;
-    const MemoryFile encoded;
-    bool ok = out && out->open(encoded.path(), spec);
+    // A writer that chooses its codec by the name's extension (JPEG 2000's .j2k or .jp2: to a /proc path it
+    // writes nothing) writes the temporary itself, which has it, and reports a full disk as it does (as
+    // python/mipwarp/tools/_io.py).
+    std::optional<MemoryFile> encoded;
+    if (!out || out->format_name() != std::string("jpeg2000")) encoded.emplace();
+    bool ok = out && out->open(encoded ? encoded->path() : temporary.string(), spec);
     ok = ok && out->write_image(formatOf(image.depth()), image.data, (OIIO::stride_t)image.elemSize(),
                                 (OIIO::stride_t)image.step[0]);
     ok = ok && out->close();
     std::string why = ok ? "" : oiioError(out ? out->geterror() : OIIO::geterror());
     if (!ok && out) out->close(); // a failed write leaves the file open
-    if (ok) {
-        why = encoded.copyTo(temporary);
+    if (ok && encoded) {
+        why = encoded->copyTo(temporary);
         ok = why.empty();
     }
     // Read back (a last check of what the disk holds), flushed before the

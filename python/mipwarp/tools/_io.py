@@ -30,7 +30,7 @@ import stat
 import sys
 import tempfile
 import threading
-from typing import BinaryIO, Iterator, NamedTuple
+from typing import Iterator, NamedTuple
 
 import numpy as np
 
@@ -298,14 +298,12 @@ def write_image(path: str, image: np.ndarray, fmt: str | None = None) -> str:
         spec.attribute("oiio:UnassociatedAlpha", 1)  # stored as given
     out = oiio.ImageOutput.create(path)
     try:
-        with _memory_file() as (encoded, memory):
+        with _encoding_into(out, temporary) as encoded:
             ok = out.open(encoded, spec) and out.write_image(np.ascontiguousarray(image)) and out.close()
             if not ok:
                 why = _one_line(out.geterror() or oiio.geterror())
                 out.close()  # a failed write leaves the file open
                 raise ToolError(f"cannot write '{path}': {why}")
-            with open(temporary, "wb") as disk:
-                shutil.copyfileobj(memory, disk)
         held = _check_reads_back(temporary, path, image.shape)
         _flush_to_disk(temporary)  # ENOSPC may first show here, where the file system allocates late
         os.replace(temporary, path)
@@ -322,13 +320,25 @@ def write_image(path: str, image: np.ndarray, fmt: str | None = None) -> str:
     return held
 
 
+#: Writers that choose their codec by the file name's extension (JPEG 2000's .j2k or .jp2: to a /proc path it
+#: writes nothing): they write the temporary itself, which has it, and report a full disk as they do
+#: (modules/mipwarp_io).
+_NAMED_WRITERS = {"jpeg2000"}
+
+
 @contextlib.contextmanager
-def _memory_file() -> Iterator[tuple[str, BinaryIO]]:
-    """A file in memory (a memfd) for an encoder to write, and the /proc path by which it opens it: no encoder
-    sees a full disk (libjpeg ends the process on a failed write, through its error_exit; OpenImageIO's WebP writer
-    retries a failed write without end); the copy to the disk then fails in errno's words."""
-    with open(os.memfd_create("mipwarp-encoded", os.MFD_CLOEXEC), "w+b") as f:
-        yield f"/proc/self/fd/{f.fileno()}", f
+def _encoding_into(out: oiio.ImageOutput, temporary: str) -> Iterator[str]:
+    """The path the encoder `out` is to write; its bytes are in `temporary` when the block ends. A file in
+    memory (a memfd, by its /proc path), so that no encoder sees a full disk (libjpeg ends the process on a
+    failed write, through its error_exit; OpenImageIO's WebP writer retries a failed write without end) and
+    the copy to the disk fails in errno's words; `temporary` itself for _NAMED_WRITERS."""
+    if out.format_name() in _NAMED_WRITERS:
+        yield temporary
+        return
+    with open(os.memfd_create("mipwarp-encoded", os.MFD_CLOEXEC), "w+b") as memory:
+        yield f"/proc/self/fd/{memory.fileno()}"
+        with open(temporary, "wb") as disk:
+            shutil.copyfileobj(memory, disk)
 
 
 def _check_reads_back(temporary: str, path: str, shape: tuple) -> str:
