@@ -12,6 +12,7 @@ add_executable(mipwarp_test
   test_trilinear_paths.cpp
   test_smooth.cpp
   test_cv2_parity.cpp
+  test_nan_holes.cpp
 )
 target_link_libraries(mipwarp_test PRIVATE mipwarp GTest::gtest_main)
 # The tests reach the kernels only through the library's own builds (kernel_builds.hpp: each build's

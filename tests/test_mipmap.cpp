@@ -5,6 +5,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
+#include <limits>
 #include <string>
 
 using namespace mipwarp_test;
@@ -154,6 +156,127 @@ TEST(Mipmap, EveryBuildReducesARowAsTheMeanOfFour) {
                     default: reference(double()); break;
                     }
                     // Compared as bytes: the parents, and nothing written past them.
+                    const cv::Mat a(1, (int)(parents.total() * parents.elemSize()), CV_8U, parents.data);
+                    const cv::Mat b(1, (int)(expected.total() * expected.elemSize()), CV_8U, expected.data);
+                    ASSERT_EQ(cv::norm(a, b, cv::NORM_INF), 0)
+                        << build.name << ", " << cv::typeToString(type) << ", " << n << " parents";
+                }
+    }
+}
+
+//! Every NaN of a float image as the quiet NaN.
+void canonicalNaNs(cv::Mat& m) {
+    cv::Mat flat = m.reshape(1);
+    for (int i = 0; i < (int)flat.total(); ++i) {
+        if (m.depth() == CV_32F && std::isnan(flat.ptr<float>()[i]))
+            flat.ptr<float>()[i] = std::numeric_limits<float>::quiet_NaN();
+        if (m.depth() == CV_64F && std::isnan(flat.ptr<double>()[i]))
+            flat.ptr<double>()[i] = std::numeric_limits<double>::quiet_NaN();
+    }
+}
+
+//! The mean of a parent's children that are not NaN, as the pyramid takes
+//! it where one is NaN (docs/reliability.md): the first of them
+//! plus the mean of the others' differences from it, in double, rounded once;
+//! NaN where all four are. Four valid children: meanOfFour.
+template <typename T>
+T meanOfValid(T a, T b, T c, T d) {
+    if (!std::isnan(a) && !std::isnan(b) && !std::isnan(c) && !std::isnan(d)) return meanOfFour<T>(a, b, c, d);
+    int n = 0;
+    double base = 0, sum = 0;
+    for (const T v : {a, b, c, d})
+        if (!std::isnan(v)) {
+            if (n++ == 0) base = v;
+            else sum += (double)v - base;
+        }
+    return n == 0 ? std::numeric_limits<T>::quiet_NaN() : (T)(base + sum / n);
+}
+
+// A parent of three valid children and a NaN is their mean, exactly, with
+// the NaN in each of the four places; of four NaN, NaN. At an odd edge, a
+// NaN child is left out of the area-weighted mean too.
+TEST(Mipmap, ParentLeavesNaNChildrenOut) {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (int hole = 0; hole < 4; ++hole) {
+        // Each three of 1, 4, 7, 10 have an exact mean: 7, 6, 5, 4.
+        cv::Mat src = (cv::Mat_<float>(2, 2) << 1, 4, 7, 10);
+        src.at<float>(hole / 2, hole % 2) = nan;
+        EXPECT_EQ(mw::Mipmap(src).level(1).at<float>(0, 0), (float)(7 - hole)) << "NaN child " << hole;
+    }
+    EXPECT_TRUE(std::isnan(mw::Mipmap(cv::Mat(2, 2, CV_32FC1, cv::Scalar(nan))).level(1).at<float>(0, 0)));
+    // Level 2 of a 3x1 image weighs level 1's texels by the two and one pixels they cover.
+    const mw::Mipmap edge(cv::Mat((cv::Mat_<double>(1, 3) << 1, nan, 8)));
+    EXPECT_EQ(edge.level(1).at<double>(0, 0), 1.0);
+    EXPECT_DOUBLE_EQ(edge.level(2).at<double>(0, 0), 10.0 / 3);
+    const mw::Mipmap right(cv::Mat((cv::Mat_<float>(1, 3) << nan, nan, 8)));
+    EXPECT_EQ(right.level(2).at<float>(0, 0), 8.0f);
+}
+
+// A constant image with NaN holes keeps its value on every level: each
+// texel is the constant or, only where all it covers is NaN, NaN.
+TEST(Mipmap, ConstantImageWithHolesStaysConstant) {
+    for (const int type : {CV_32FC3, CV_64FC1}) {
+        cv::Mat src(300, 75, type, cv::Scalar::all(0.3));
+        cv::RNG rng(7);
+        cv::Mat holes(src.size(), CV_8U);
+        rng.fill(holes, cv::RNG::UNIFORM, 0, 4);
+        src.setTo(cv::Scalar::all(std::numeric_limits<double>::quiet_NaN()), holes == 0);
+        src(cv::Rect(8, 16, 16, 16)).setTo(cv::Scalar::all(std::numeric_limits<double>::quiet_NaN()));
+        const mw::Mipmap pyr(src);
+        for (int k = 1; k < pyr.levels(); ++k) {
+            cv::Mat values = pyr.level(k).reshape(1).clone();
+            const double value = type == CV_64FC1 ? 0.3 : (double)0.3f;
+            cv::Mat as;
+            values.convertTo(as, CV_64F);
+            int nan = 0;
+            for (int i = 0; i < (int)as.total(); ++i) {
+                const double v = as.ptr<double>()[i];
+                if (std::isnan(v)) {
+                    ++nan;
+                } else {
+                    ASSERT_EQ(v, value) << cv::typeToString(type) << ", level " << k;
+                }
+            }
+            // The 16x16 hole, at (8, 16), holds whole texels of levels 1 to 3;
+            // from level 4 on each texel covers a valid pixel.
+            if (k <= 3) EXPECT_GE(nan, (int)(256 >> (2 * k)) * src.channels()) << "level " << k;
+            else EXPECT_EQ(nan, 0) << cv::typeToString(type) << ", level " << k;
+        }
+    }
+}
+
+// Each build's row of parents with NaN children, some and all, in both float
+// depths and every channel count, at every length up to past a vector of
+// AVX-512's: meanOfValid to the bit, and nothing written past the parents.
+TEST(Mipmap, EveryBuildLeavesNaNChildrenOut) {
+    cv::RNG rng(11);
+    for (const mw::KernelBuild& build : mw::kernelBuilds()) {
+        if (!build.supported) continue;
+        for (const int depth : {CV_32F, CV_64F})
+            for (int cn = 1; cn <= 5; ++cn)
+                for (int n = 0; n <= 70; ++n) {
+                    const int type = CV_MAKETYPE(depth, cn);
+                    cv::Mat children(2, std::max(2 * n, 1), type), parents(1, std::max(n, 1), type);
+                    rng.fill(children, cv::RNG::UNIFORM, 0, 1);
+                    // A child in four NaN, so that parents of 0 to 4 NaN children all occur.
+                    cv::Mat holes(children.size(), CV_8UC(cn));
+                    rng.fill(holes, cv::RNG::UNIFORM, 0, 4);
+                    children.reshape(1).setTo(std::numeric_limits<double>::quiet_NaN(), holes.reshape(1) == 0);
+                    cv::Mat expected = parents.clone();
+                    build.reduceRow(type, children.ptr(0), children.ptr(1), parents.ptr(), n);
+                    const auto reference = [&](auto t) {
+                        using T = decltype(t);
+                        const T *top = children.ptr<T>(0), *bottom = children.ptr<T>(1);
+                        for (int i = 0; i < n * cn; ++i) {
+                            const int j = 2 * i - i % cn;
+                            expected.ptr<T>()[i] = meanOfValid<T>(top[j], top[j + cn], bottom[j], bottom[j + cn]);
+                        }
+                    };
+                    if (depth == CV_32F) reference(float());
+                    else reference(double());
+                    // Compared as bytes, every NaN as one NaN (its sign and payload follow operand order).
+                    canonicalNaNs(parents);
+                    canonicalNaNs(expected);
                     const cv::Mat a(1, (int)(parents.total() * parents.elemSize()), CV_8U, parents.data);
                     const cv::Mat b(1, (int)(expected.total() * expected.elemSize()), CV_8U, expected.data);
                     ASSERT_EQ(cv::norm(a, b, cv::NORM_INF), 0)

@@ -3,10 +3,13 @@
 // the level-0 pixels it covers: at an odd size the last child covers less of
 // the image than the others, so children are weighted by the level-0 area they
 // cover. The top level (1x1) is then exactly the mean of the image, which is
-// what an ever larger footprint must converge to. The plain means are the
+// what an ever larger footprint must converge to. A NaN child is left out of
+// its parent's mean, the others' weights renormalised (valid_mean.hpp), so
+// that a NaN hole stays on the levels it is whole in. The plain means are the
 // kernels' build's (pyramid_reduce-inl.h), the odd edges are here.
 #include "arguments.hpp"
 #include "kernel_builds.hpp"
+#include "valid_mean.hpp"
 
 #include <vector>
 
@@ -27,7 +30,8 @@ inline int evenParents(int n, int span, int full) {
 
 // A texel at an odd edge: children weighted by the level-0 area they cover,
 // as the first child plus the weighted mean of the others' differences from
-// it, so that equal children give exactly their value in any precision.
+// it, so that equal children give exactly their value in any precision; over
+// the children that are not NaN where that comes out NaN.
 template <typename T>
 void weightedTexel(const Mat& src, Mat& dst, int x, int y, int span, Size full) {
     const int cn = src.channels();
@@ -44,6 +48,13 @@ void weightedTexel(const Mat& src, Mat& dst, int x, int y, int span, Size full) 
         const double sum = wy0 * wx1 * (s0[x1 * cn + c] - first) +
                            wy1 * (wx0 * (s1[x0 * cn + c] - first) + wx1 * (s1[x1 * cn + c] - first));
         out[c] = saturate_cast<T>(first + sum * norm);
+        if constexpr (std::is_floating_point<T>::value) {
+            if (std::isnan(out[c])) {
+                const double t[] = {first, (double)s0[x1 * cn + c], (double)s1[x0 * cn + c], (double)s1[x1 * cn + c]};
+                const double w[] = {wy0 * wx0, wy0 * wx1, wy1 * wx0, wy1 * wx1};
+                out[c] = (T)meanOfValid(t, w, 4);
+            }
+        }
     }
 }
 

@@ -4,12 +4,17 @@
 // stay in mipmap.cpp). Integer texels round as cv::resize's exact 2x
 // INTER_AREA rounds them, (a + b + c + d + 2) >> 2; float texels are summed in
 // pairs, ((a + b) + (c + d)) / 4, so that four equal children give exactly
-// their value. Every build computes each parent by the same operations, so
-// every build gives the same pyramid: the vector loops (8-bit and float
-// texels, 1 to 4 channels; Highway's interleaved loads split the channels)
-// only do many parents at once, and reduceParents, one element at a time, is
-// the rest and the reference (tests/test_mipmap.cpp).
+// their value. A float parent whose mean is NaN is taken again over its
+// children that are not NaN (meanOfValid, valid_mean.hpp), so that it is NaN
+// only where all four are: the test is one compare per parent, and the
+// second mean is paid only where a child is NaN. Every build computes each
+// parent by the same operations, so every build gives the same pyramid: the
+// vector loops (8-bit and float texels, 1 to 4 channels; Highway's
+// interleaved loads split the channels) only do many parents at once, and
+// reduceParents, one element at a time, is the rest and the reference
+// (tests/test_mipmap.cpp).
 #include "precomp.hpp"
+#include "valid_mean.hpp"
 #include "work_type.hpp"
 
 #if defined(MIPWARP_PYRAMID_REDUCE_INL_H) == defined(HWY_TARGET_TOGGLE)
@@ -32,13 +37,30 @@ inline T mean4(T a, T b, T c, T d) {
     else return ((a + b) + (c + d)) * T(0.25);
 }
 
-//! Parents from .. n - 1 of rows `top` and `bottom`, `cn` channels, one element at a time.
+//! Float parents from .. n - 1 whose mean is NaN, again over their children
+//! that are not NaN.
+template <typename T>
+void leaveNaNChildrenOut(const T* top, const T* bottom, T* out, int cn, int from, int n) {
+    for (int i = from * cn; i < n * cn; ++i) {
+        if (!std::isnan(out[i])) continue;
+        const int j = 2 * i - i % cn;
+        const double t[] = {top[j], top[j + cn], bottom[j], bottom[j + cn]}, w[] = {1, 1, 1, 1};
+        out[i] = (T)meanOfValid(t, w, 4);
+    }
+}
+
+//! Parents from .. n - 1 of rows `top` and `bottom`, `cn` channels, one
+//! element at a time; for floats, a NaN among them noted without a branch
+//! and, where there is one, left out afterwards.
 template <typename T>
 void reduceParents(const T* top, const T* bottom, T* out, int cn, int from, int n) {
+    bool nan = false;
     for (int i = from * cn; i < n * cn; ++i) {
         const int j = 2 * i - i % cn; // the first child's element of parent element i
         out[i] = mean4<T>(top[j], top[j + cn], bottom[j], bottom[j + cn]);
+        if constexpr (std::is_floating_point<T>::value) nan |= std::isnan(out[i]);
     }
+    if (nan) leaveNaNChildrenOut(top, bottom, out, cn, from, n);
 }
 
 #if HWY_TARGET != HWY_SCALAR
@@ -92,7 +114,9 @@ int reduce8(const uint8_t* top, const uint8_t* bottom, uint8_t* out, int n) {
 }
 
 //! Float parents, a vector of them per step: the even and the odd children
-//! of each channel gathered from two vectors of children.
+//! of each channel gathered from two vectors of children; a row whose
+//! parents hold a NaN handed to leaveNaNChildrenOut once, at its end (one
+//! add per vector of parents in the loop, no branch).
 template <int CN>
 int reduceFloat(const float* top, const float* bottom, float* out, int n) {
     const hn::ScalableTag<float> d;
@@ -103,14 +127,24 @@ int reduceFloat(const float* top, const float* bottom, float* out, int n) {
         loadPixels<CN>(d, row + step * CN, hi);
         for (int c = 0; c < CN; ++c) sums[c] = hn::Add(hn::ConcatEven(d, hi[c], lo[c]), hn::ConcatOdd(d, hi[c], lo[c]));
     };
+    // The sum of the row's parents, per channel: NaN if one of them is (or
+    // if it holds infinities of both signs, which the scan finds no NaN in).
+    hn::Vec<decltype(d)> sums[CN];
+    for (int c = 0; c < CN; ++c) sums[c] = hn::Zero(d);
     int x = 0;
     for (; x + step <= n; x += step) {
         hn::Vec<decltype(d)> a[CN], b[CN];
         pairs(top + 2 * x * CN, a);
         pairs(bottom + 2 * x * CN, b);
-        for (int c = 0; c < CN; ++c) a[c] = hn::Mul(hn::Add(a[c], b[c]), hn::Set(d, 0.25f));
+        for (int c = 0; c < CN; ++c) {
+            a[c] = hn::Mul(hn::Add(a[c], b[c]), hn::Set(d, 0.25f));
+            sums[c] = hn::Add(sums[c], a[c]);
+        }
         storePixels<CN>(d, a, out + x * CN);
     }
+    auto nan = hn::IsNaN(sums[0]);
+    for (int c = 1; c < CN; ++c) nan = hn::Or(nan, hn::IsNaN(sums[c]));
+    if (HWY_UNLIKELY(!hn::AllFalse(d, nan))) leaveNaNChildrenOut<float>(top, bottom, out, CN, 0, x);
     return x;
 }
 
