@@ -6,8 +6,9 @@
 // pairs, ((a + b) + (c + d)) / 4, so that four equal children give exactly
 // their value. A float parent whose mean is NaN is taken again over its
 // children that are not NaN (meanOfValid, valid_mean.hpp), so that it is NaN
-// only where all four are: the test is one compare per parent, and the
-// second mean is paid only where a child is NaN. Every build computes each
+// only where all four are: the test is an add per vector of parents (a
+// compare per parent one at a time), and the second mean is paid only where
+// a child is NaN. Every build computes each
 // parent by the same operations, so every build gives the same pyramid: the
 // vector loops (8-bit and float texels, 1 to 4 channels; Highway's
 // interleaved loads split the channels) only do many parents at once, and
