@@ -2,7 +2,9 @@
 // and the warp call.
 #include "tools.hpp"
 
+#include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -87,9 +89,18 @@ cv::Size parseSize(const std::string& text) {
         h = (int)std::strtol(text.c_str() + x + 1, &end, 10);
         if (!wOk || *end != '\0' || x + 1 == text.size()) w = -1;
     }
-    if (w < 0 || h < 0 || (w == 0 && h == 0) || w > 65536 || h > 65536)
+    if (w < 0 || h < 0 || (w == 0 && h == 0))
         fail("bad size '" + text + "': use WxH, e.g. 640x480 (one side may be 0 to keep the aspect ratio)");
+    if (w > 65536 || h > 65536) fail("bad size '" + text + "': each side may be at most 65536");
     return cv::Size(w, h);
+}
+
+size_t parseMaxPixels(const std::string& text) {
+    char* end = nullptr;
+    const unsigned long long n = std::strtoull(text.c_str(), &end, 10);
+    if (text.empty() || !std::isdigit((unsigned char)text[0]) || *end != '\0' || n > SIZE_MAX)
+        fail("--max-pixels: '" + text + "' is not a count of pixels: give a whole number, 0 for no limit");
+    return (size_t)n;
 }
 
 cv::Scalar parseScalar(const std::string& text) {
@@ -119,14 +130,45 @@ Corners parseCorners(const std::string& text) {
     return c;
 }
 
-cv::Size rectifiedSize(const Corners& c, cv::Size requested) {
+namespace {
+
+// det[a b c] of three image points as homogeneous (x, y, 1): (a x b) . c.
+double det(cv::Point2d a, cv::Point2d b, cv::Point2d c) {
+    return (a.y - b.y) * c.x + (b.x - a.x) * c.y + (a.x * b.y - a.y * b.x);
+}
+
+} // namespace
+
+double pageAspect(const Corners& c, cv::Size photo) {
+    const cv::Point2d m1 = c[0], m2 = c[1], m4 = c[2], m3 = c[3]; // Zhang and He's: TL, TR, BL, BR
+    const double k2 = det(m1, m4, m3) / det(m2, m4, m3);
+    const double k3 = det(m1, m4, m2) / det(m3, m4, m2);
+    const double u0 = (photo.width - 1) * 0.5, v0 = (photo.height - 1) * 0.5; // pixel centres at integers
+    // n2, n3: the rectangle's edge directions, homogeneous; then K^-1 n but for the 1/f of x and y.
+    const cv::Vec3d n2(k2 * m2.x - m1.x, k2 * m2.y - m1.y, k2 - 1.0), n3(k3 * m3.x - m1.x, k3 * m3.y - m1.y, k3 - 1.0);
+    const cv::Vec2d a2(n2[0] - u0 * n2[2], n2[1] - v0 * n2[2]), a3(n3[0] - u0 * n3[2], n3[1] - v0 * n3[2]);
+    const double diagonal = std::sqrt((double)photo.width * photo.width + (double)photo.height * photo.height);
+    const double low = kFocalRange[0] * diagonal, high = kFocalRange[1] * diagonal;
+    // A vanishing point |a| / |n_z| pixels from the principal point, farther than `high`, is at infinity: f unfixed.
+    const bool unfixed = std::abs(n2[2]) * high <= cv::norm(a2) || std::abs(n3[2]) * high <= cv::norm(a3);
+    double f2 = unfixed ? diagonal * diagonal : -(a2[0] * a3[0] + a2[1] * a3[1]) / (n2[2] * n3[2]); // right angles
+    if (f2 < 0) // no camera
+        return (cv::norm(c[1] - c[0]) + cv::norm(c[2] - c[3])) / (cv::norm(c[3] - c[0]) + cv::norm(c[2] - c[1]));
+    if (!(low * low <= f2 && f2 <= high * high)) f2 = diagonal * diagonal;
+    const double w2 = (a2[0] * a2[0] + a2[1] * a2[1]) / f2 + n2[2] * n2[2];
+    const double h2 = (a3[0] * a3[0] + a3[1] * a3[1]) / f2 + n3[2] * n3[2];
+    return std::sqrt(w2 / h2);
+}
+
+cv::Size rectifiedSize(const Corners& c, cv::Size photo, cv::Size requested) {
     if (requested.width > 0 && requested.height > 0) return requested;
-    const double w = std::max(cv::norm(c[1] - c[0]), cv::norm(c[2] - c[3]));
+    const double ratio = pageAspect(c, photo);
+    const auto rounded = [](double x) { return std::max(1, (int)std::lround(x)); };
+    if (requested.width > 0) return cv::Size(requested.width, rounded(requested.width / ratio));
+    if (requested.height > 0) return cv::Size(rounded(requested.height * ratio), requested.height);
     const double h = std::max(cv::norm(c[3] - c[0]), cv::norm(c[2] - c[1]));
-    if (requested.width > 0) return cv::Size(requested.width, std::max(1, (int)std::lround(requested.width * h / w)));
-    if (requested.height > 0)
-        return cv::Size(std::max(1, (int)std::lround(requested.height * w / h)), requested.height);
-    return cv::Size(std::max(1, (int)std::lround(w)), std::max(1, (int)std::lround(h)));
+    const double w = std::max(std::max(cv::norm(c[1] - c[0]), cv::norm(c[2] - c[3])), h * ratio);
+    return cv::Size(rounded(w), rounded(w / ratio));
 }
 
 cv::Matx33d rectifyHomography(const Corners& c, cv::Size size) {
@@ -140,7 +182,7 @@ cv::Matx33d groundPlaneHomography(cv::Size texture, cv::Size output, const Groun
     if (!(cam.height > 0) || !std::isfinite(cam.height)) fail("the camera height must be positive");
     if (!(cam.pitch > 0 && cam.pitch <= 90)) fail("the pitch must be in (0, 90] degrees: the camera looks down");
     if (!(cam.fov > 0 && cam.fov < 180)) fail("the field of view must be in (0, 180) degrees");
-    if (!std::isfinite(cam.yaw)) fail("the yaw must be a finite number of degrees");
+    if (!(std::abs(cam.yaw) <= 360)) fail("the yaw must be in [-360, 360] degrees");
     const double p = radians(cam.pitch), y = radians(cam.yaw);
     const double f = output.width * 0.5 / std::tan(radians(cam.fov) * 0.5);
     const cv::Matx33d K(f, 0, (output.width - 1) * 0.5, 0, f, (output.height - 1) * 0.5, 0, 0, 1);
@@ -195,10 +237,10 @@ cv::Mat premultiplied(const cv::Mat& level, int alpha, bool multiply) {
 
 } // namespace
 
-Source readSource(const std::string& path) {
+Source readSource(const std::string& path, size_t maxPixels) {
     OIIO::TypeDesc format;
     cv::mipwarp::io::ImageAlpha alpha;
-    std::vector<cv::Mat> levels = cv::mipwarp::io::readLevels(path, &format, &alpha);
+    std::vector<cv::Mat> levels = cv::mipwarp::io::readLevels(path, &format, &alpha, maxPixels);
     const int depth = levels[0].depth(), count = (int)levels.size();
     if (alpha.channel >= 0)
         for (cv::Mat& level : levels) level = premultiplied(level, alpha.channel, alpha.unassociated);
@@ -264,6 +306,10 @@ bool parseCommandLine(OIIO::ArgParse& ap, int argc, const char** argv, const std
     ap.arg("--depth FORMAT")
         .help(std::string("output bit depth: same (as ") + source + "), uint8, uint16, half or float")
         .defaultval("same");
+    ap.arg("--max-pixels N")
+        .help(std::string("refuse ") + source + " where its header claims more pixels (a decompression bomb); 0 for no "
+              "limit (16384x16384)")
+        .defaultval(std::to_string(cv::mipwarp::io::kMaxPixels));
     ap.arg("--overwrite").help("replace OUTPUT if it exists (never the input)");
     // "--name=value" as "--name value": ArgParse takes only the latter, argparse both.
     std::vector<std::string> split;
@@ -282,6 +328,8 @@ bool parseCommandLine(OIIO::ArgParse& ap, int argc, const char** argv, const std
     if (ap.parse_args((int)args.size(), args.data()) < 0) fail(ap.geterror() + " (see --help)");
     if (ap.aborted()) return false;
     if (files.size() != 2) fail(std::string("need ") + source + " and OUTPUT (see --help)");
+    const int texels = ap["texels"].get<int>();
+    if (texels < 1 || texels > 1024) fail(cv::format("--texels %d: the texel budget must be in [1, 1024]", texels));
     return true;
 }
 

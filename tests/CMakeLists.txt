@@ -15,6 +15,7 @@ add_executable(mipwarp_test
   test_cv2_parity.cpp
   test_phase_tables.cpp
   test_prefilter.cpp
+  test_nan_holes.cpp
 )
 target_link_libraries(mipwarp_test PRIVATE mipwarp GTest::gtest_main)
 # The tests reach the kernels only through the library's own builds (kernel_builds.hpp: each build's

@@ -141,19 +141,74 @@ TEST_F(Faults, AReaderThatLeavesIsNoError) {
 }
 
 // A disk that fills: a tmpfs of two pages in a mount namespace of the test's
-// own (root only, as .ci/wheel-test.sh hides libraries), one page taken.
-TEST_F(Faults, AFullDiskFailsTheWriteAndLeavesNothing) {
+// own (root only, as .ci/wheel-test.sh hides libraries), one page taken. Every
+// format the tools write fails alike, on one line in errno's words, with no
+// partial file: JPEG too, whose libjpeg ended the process on a failed write
+// (leaving an empty temporary), and WebP, whose writer retried without end.
+TEST_F(Faults, AFullDiskFailsTheWriteInEveryFormatAndLeavesNothing) {
     if (geteuid() != 0 || std::system("unshare --mount --propagation private true 2>/dev/null") != 0)
         GTEST_SKIP() << "needs root and unshare for a private mount";
-    io::writeImage(path("in.png"), pattern({32, 24}, CV_8UC3));
+    cv::Mat noise(128, 128, CV_8UC3); // no format packs noise into the page left
+    cv::RNG(11).fill(noise, cv::RNG::UNIFORM, 0, 256);
+    io::writeImage(path("in.png"), noise);
     std::filesystem::create_directories(path("disk"));
-    const std::string script = "mount -t tmpfs -o size=8k none " + path("disk") + " && head -c 7000 /dev/zero >" +
-                               path("disk/fill") + " && { " MIPWARP_RECTIFY " " + path("in.png") + " " +
-                               path("disk/out.png") + kCorners + "; echo \"rc $?\"; ls -a " + path("disk") + "; }";
+    std::vector<std::string> formats;
+    for (const char* ext : {"png", "jpg", "tif", "exr", "webp"})
+        if (OIIO::ImageOutput::create(std::string("x.") + ext)) formats.push_back(ext);
+    std::string script = "mount -t tmpfs -o size=8k none " + path("disk") + " && head -c 7000 /dev/zero >" +
+                         path("disk/fill") + " && for ext in";
+    for (const std::string& ext : formats) script += " " + ext;
+    const std::string identity = " --corners -0.5,-0.5,127.5,-0.5,127.5,127.5,-0.5,127.5 --size 128x128";
+    script += "; do " MIPWARP_RECTIFY " " + path("in.png") + " " + path("disk/out.$ext") + identity +
+              " 2>>" + path("errors") + "; echo \"$ext $?\"; done; " MIPWARP_PLANE " " + path("in.png") + " " +
+              path("disk/plane.jpg") + " --size 128x80 2>>" + path("errors") + "; echo \"plane $?\"; ls -a " +
+              path("disk");
     const Outcome r = run("unshare --mount --propagation private bash -c", "'" + script + "'", dir_);
-    EXPECT_NE(r.out.find("rc 1\n.\n..\nfill\n"), std::string::npos) << r.out; // no out.png, no temporary
-    EXPECT_NE(r.err.find("cannot write '" + path("disk/out.png") + "': the file written does not read back whole "
-                         "(No space left on device)"), std::string::npos) << r.err;
+    std::string codes, lines;
+    for (const std::string& ext : formats) {
+        codes += ext + " 1\n";
+        lines += "mipwarp_rectify: error: cannot write '" + path("disk/out." + ext) + "': No space left on device\n";
+    }
+    EXPECT_EQ(r.out, codes + "plane 1\n.\n..\nfill\n"); // no output, no temporary
+    EXPECT_EQ(slurp(path("errors")), lines + "mipwarp_plane: error: cannot write '" + path("disk/plane.jpg") +
+                                         "': No space left on device\n");
+}
+
+// The CRC of a PNG chunk (ISO 3309, as zlib's crc32), for a header rewritten by hand.
+uint32_t pngCrc(const std::string& bytes) {
+    uint32_t c = 0xFFFFFFFFu;
+    for (unsigned char b : bytes) {
+        c ^= b;
+        for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+    }
+    return ~c;
+}
+
+// A decompression bomb: a PNG of one pixel whose header (IHDR, its CRC fixed)
+// claims 50000x50000. Refused from the header, in the limit's words, not the
+// decoder's ("Not enough image data"): no pixel was decoded.
+TEST_F(Faults, AHeaderClaimingTooManyPixelsIsRefusedBeforeDecoding) {
+    io::writeImage(path("one.png"), cv::Mat(1, 1, CV_8UC1, cv::Scalar(9)));
+    std::string png = slurp(path("one.png"));
+    const auto big = [](uint32_t v) { return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)}; };
+    png.replace(16, 8, big(50000) + big(50000));      // IHDR's width and height, after the signature and its length
+    png.replace(29, 4, big(pngCrc(png.substr(12, 17)))); // the CRC of "IHDR" and its 13 bytes
+    std::ofstream(path("bomb.png"), std::ios::binary) << png;
+    const std::string why = "cannot read '" + path("bomb.png") + "': its header says 50000x50000, 2500000000 pixels, "
+                            "over the limit of ";
+    const Outcome rectify = run(MIPWARP_RECTIFY, path("bomb.png") + " " + path("out.png") + kCorners, dir_);
+    EXPECT_EQ(rectify.code, 1);
+    EXPECT_EQ(rectify.err, "mipwarp_rectify: error: " + why + "268435456 that guards against decompression bombs: "
+                           "give --max-pixels to raise it\n");
+    const Outcome plane =
+        run(MIPWARP_PLANE, path("bomb.png") + " " + path("out.png") + " --max-pixels 2499999999", dir_);
+    EXPECT_EQ(plane.err.rfind("mipwarp_plane: error: " + why + "2499999999 ", 0), 0u) << plane.err;
+    // At the limit it is decoded, and fails where its data ends.
+    const Outcome raised = run(MIPWARP_RECTIFY, path("bomb.png") + " " + path("out.png") + kCorners +
+                                   " --max-pixels 2500000000", dir_);
+    EXPECT_EQ(raised.code, 1);
+    EXPECT_EQ(raised.err.find("decompression"), std::string::npos) << raised.err;
+    EXPECT_EQ(listing(), (std::vector<std::string>{"bomb.png", "one.png"}));
 }
 
 } // namespace

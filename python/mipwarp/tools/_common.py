@@ -18,8 +18,8 @@ import numpy as np
 import mipwarp
 
 from . import need
-from ._io import (NO_ALPHA, UNASSOCIATED, ToolError, ToolErrors, alpha_storage, check_writable, pyramid_of,
-                  read_levels, remove_stale_temporaries)
+from ._io import (MAX_PIXELS, NO_ALPHA, UNASSOCIATED, ToolError, ToolErrors, alpha_storage, check_writable,
+                  pyramid_of, read_levels, remove_stale_temporaries)
 
 cv2 = need("cv2")
 
@@ -90,10 +90,13 @@ def add_border(p: argparse.ArgumentParser, source: str) -> None:
 
 def add_common_tail(p: argparse.ArgumentParser, source: str) -> None:
     """The options every tool ends with (--texels, --depth), as samples/tools.hpp's parseCommandLine adds them."""
-    p.add_argument("--texels", type=int, default=32, metavar="M",
+    p.add_argument("--texels", type=texels, default=32, metavar="M",
                    help="texel budget per pixel of the gaussian filter, in [1, 1024]; default %(default)s")
     p.add_argument("--depth", default="same", type=choice(DEPTHS, "bit depth"), metavar="FORMAT",
                    help=f"output bit depth: same (as {source}), uint8, uint16, half or float; default %(default)s")
+    p.add_argument("--max-pixels", type=max_pixels, default=MAX_PIXELS, metavar="N",
+                   help=f"refuse {source} where its header claims more pixels (a decompression bomb); 0 for no "
+                        "limit; default %(default)s (16384x16384)")
 
 
 def add_overwrite(p: argparse.ArgumentParser, source: str) -> None:
@@ -122,6 +125,21 @@ def choice(table: dict, what: str) -> Callable[[str], str]:
     return check
 
 
+def texels(text: str) -> int:
+    """--texels: the texel budget, in [1, 1024]; out of it, a ToolError in the C++ twins' words."""
+    n = int(text)  # argparse's "invalid texels value" for what is no whole number
+    if not 1 <= n <= 1024:
+        raise ToolError(f"--texels {n}: the texel budget must be in [1, 1024]")
+    return n
+
+
+def max_pixels(text: str) -> int:
+    """--max-pixels: a count of pixels, 0 for no limit."""
+    if not text.isdigit():
+        raise argparse.ArgumentTypeError(f"'{text}' is not a count of pixels: give a whole number, 0 for no limit")
+    return int(text)
+
+
 def numbers(text: str, what: str) -> list[float]:
     """A comma-separated list of finite numbers."""
     values = []
@@ -143,8 +161,10 @@ def parse_size(text: str) -> tuple[int, int]:
         size = (int(w or 0), int(h))
     except ValueError:
         size = (-1, -1)
-    if not sep or min(size) < 0 or size == (0, 0) or max(size) > 65536:
+    if not sep or min(size) < 0 or size == (0, 0):
         raise ToolError(f"bad size '{text}': use WxH, e.g. 640x480 (one side may be 0 to keep the aspect ratio)")
+    if max(size) > 65536:
+        raise ToolError(f"bad size '{text}': each side may be at most 65536")
     return size
 
 
@@ -170,20 +190,75 @@ def parse_corners(text: str) -> np.ndarray:
     return c
 
 
-def rectified_size(c: np.ndarray, requested: tuple[int, int] = (0, 0)) -> tuple[int, int]:
-    """The output size the corners imply: the longer of each pair of opposite edges;
-    a 0 in `requested` is filled in from the other side and that aspect ratio."""
+def _length(v) -> float:
+    """|v| as cv::norm computes it, so that the twins round the same sizes alike."""
+    return math.sqrt(v[0] * v[0] + v[1] * v[1])
+
+
+def _det(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> float:
+    """det[a b c] of three image points as homogeneous (x, y, 1): (a x b) . c."""
+    return (a[1] - b[1]) * c[0] + (b[0] - a[0]) * c[1] + (a[0] * b[1] - a[1] * b[0])
+
+
+#: The focal lengths, in photo diagonals, at which the corners are believed to fix a camera's (an ultra-wide
+#: phone lens is 0.3, a long telephoto 20): outside, the estimate is ill-conditioned (a pair of edges parallel
+#: in the photo leaves it unfixed, a near-affine quad nearly so) and a normal lens, one diagonal, is assumed.
+FOCAL_RANGE = (0.3, 20.0)
+
+
+def page_aspect(c: np.ndarray, photo: tuple[int, int]) -> float:
+    """Width over height of the rectangle the quad images, for a camera of square
+    pixels with its principal point at the photo's centre: Zhang and He,
+    "Whiteboard scanning and image enhancement" (Digital Signal Processing 17,
+    2007), its pose and aspect ratio of a rectangle: the edges' vanishing
+    directions n2, n3 from the corners, the focal length from their right
+    angle, the ratio from their lengths through K^-1 (docs/samples.md).
+    Where the corners hardly fix the focal length (outside FOCAL_RANGE: a pair of
+    edges parallel in the photo, a near-affine quad), a normal lens (one
+    diagonal) is assumed, which for an affine quad is the ratio of its edges;
+    where they admit no such camera (f^2 < 0), the mean of opposite edges. As samples/tools.cpp's pageAspect,
+    operation for operation."""
+    m1, m2, m4, m3 = (np.array([p[0], p[1]], dtype=np.float64) for p in c)  # theirs: TL, TR, BL, BR
+    k2 = _det(m1, m4, m3) / _det(m2, m4, m3)
+    k3 = _det(m1, m4, m2) / _det(m3, m4, m2)
+    u0, v0 = (photo[0] - 1) * 0.5, (photo[1] - 1) * 0.5  # pixel centres at integers
+    # n2, n3: the rectangle's edge directions, homogeneous; then K^-1 n but for the 1/f of x and y.
+    n2 = (k2 * m2[0] - m1[0], k2 * m2[1] - m1[1], k2 - 1.0)
+    n3 = (k3 * m3[0] - m1[0], k3 * m3[1] - m1[1], k3 - 1.0)
+    a2 = (n2[0] - u0 * n2[2], n2[1] - v0 * n2[2])
+    a3 = (n3[0] - u0 * n3[2], n3[1] - v0 * n3[2])
+    diagonal = _length(photo)
+    low, high = FOCAL_RANGE[0] * diagonal, FOCAL_RANGE[1] * diagonal
+    # A vanishing point |a| / |n_z| pixels from the principal point, farther than `high`, is at infinity: f unfixed.
+    unfixed = abs(n2[2]) * high <= _length(a2) or abs(n3[2]) * high <= _length(a3)
+    f2 = diagonal * diagonal if unfixed else -(a2[0] * a3[0] + a2[1] * a3[1]) / (n2[2] * n3[2])  # right angles
+    if f2 < 0:  # no camera
+        return (_length(c[1] - c[0]) + _length(c[2] - c[3])) / (_length(c[3] - c[0]) + _length(c[2] - c[1]))
+    if not low * low <= f2 <= high * high:
+        f2 = diagonal * diagonal
+    w2 = (a2[0] * a2[0] + a2[1] * a2[1]) / f2 + n2[2] * n2[2]
+    h2 = (a3[0] * a3[0] + a3[1] * a3[1]) / f2 + n3[2] * n3[2]
+    return math.sqrt(w2 / h2)
+
+
+def rectified_size(c: np.ndarray, photo: tuple[int, int], requested: tuple[int, int] = (0, 0)) -> tuple[int, int]:
+    """The output size for the corners in a photo of `photo` = (w, h): the page's
+    aspect ratio (page_aspect), at the scale where neither the longer of the top
+    and bottom edges nor the longer of the sides is shrunk; a 0 in `requested`
+    is filled in from the other side and that ratio."""
     if requested[0] > 0 and requested[1] > 0:
         return requested
-    w = max(np.linalg.norm(c[1] - c[0]), np.linalg.norm(c[2] - c[3]))
-    h = max(np.linalg.norm(c[3] - c[0]), np.linalg.norm(c[2] - c[1]))
+    ratio = page_aspect(c, photo)
     # round half away from zero, as C++'s lround
     rnd = lambda x: max(1, int(math.floor(x + 0.5)))  # noqa: E731
     if requested[0] > 0:
-        return requested[0], rnd(requested[0] * h / w)
+        return requested[0], rnd(requested[0] / ratio)
     if requested[1] > 0:
-        return rnd(requested[1] * w / h), requested[1]
-    return rnd(w), rnd(h)
+        return rnd(requested[1] * ratio), requested[1]
+    w = max(_length(c[1] - c[0]), _length(c[2] - c[3]))
+    h = max(_length(c[3] - c[0]), _length(c[2] - c[1]))
+    w = max(w, h * ratio)
+    return rnd(w), rnd(w / ratio)
 
 
 def rectify_homography(c: np.ndarray, size: tuple[int, int]) -> np.ndarray:
@@ -246,9 +321,9 @@ def _premultiplied(level: np.ndarray, alpha: int, multiply: bool) -> np.ndarray:
     return _in_float64(level, np.float64 if level.dtype == np.float64 else np.float32, multiplied)
 
 
-def read_source(path: str) -> Source:
-    """Reads `path` into a Source; raises ToolError as _io.read_image does."""
-    levels, fmt, alpha = read_levels(path)
+def read_source(path: str, max_pixels: int = MAX_PIXELS) -> Source:
+    """Reads `path` into a Source; raises ToolError as _io.read_image does (beyond `max_pixels` too)."""
+    levels, fmt, alpha = read_levels(path, max_pixels)
     dtype = levels[0].dtype
     if alpha.channel >= 0:
         levels = [_premultiplied(level, alpha.channel, alpha.unassociated) for level in levels]
