@@ -66,6 +66,9 @@ struct EdgeLevel {
     std::vector<std::vector<Run>> xRuns, yRuns;
     std::vector<double> columnSums; //!< us x image rows x channels
     std::vector<double> rowSums;    //!< vs x image columns x channels
+    //! The sums' counts of pixels that are not NaN, alike, for an image that
+    //! has NaN (empty otherwise: every block counts its 2^k x 2^k pixels).
+    std::vector<double> columnCounts, rowCounts;
 
     EdgeLevel(int level, Size levelSize, Size image, int margin, int mode, int cn)
         : k(level), n(1 << level), size(levelSize), full(image.width >> level, image.height >> level) {
@@ -83,11 +86,19 @@ struct EdgeLevel {
 //! image is summed through prefixes (a row's along it, and the rows' running
 //! sum at the rows where an edge row's run starts or ends), so that a coarse
 //! level's blocks cost what the finer ones' cost; one with a NaN or an
-//! infinity term by term, so that it reaches only the sums that weigh it.
+//! infinity term by term, so that it reaches only the sums that weigh it,
+//! with the counts of the pixels that are not NaN, which a margin texel's
+//! mean leaves out as the pyramid does its children (valid_mean.hpp): a
+//! hole stays local, past the edge too.
 template <typename T>
 void sumEdges(const Mat& image, const std::vector<double>& ref, std::vector<EdgeLevel>& levels) {
     const int W = image.cols, H = image.rows, cn = image.channels(), rowLength = W * cn;
     const bool finite = !std::is_floating_point<T>::value || checkRange(image);
+    if (!finite)
+        for (EdgeLevel& level : levels) {
+            level.columnCounts.assign(level.columnSums.size(), 0.0);
+            level.rowCounts.assign(level.rowSums.size(), 0.0);
+        }
     struct Event {
         int row;
         double* sums;
@@ -102,13 +113,17 @@ void sumEdges(const Mat& image, const std::vector<double>& ref, std::vector<Edge
                 events.push_back({r.to, sums, (double)r.times});
             }
     std::sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.row < b.row; });
-    std::vector<double> prefix(rowLength + cn, 0.0), above(rowLength, 0.0), difference(rowLength);
+    std::vector<double> prefix(rowLength + cn, 0.0), above(rowLength, 0.0), difference(rowLength), valid(rowLength);
     size_t next = 0;
     for (int y = 0; y <= H; ++y) {
         for (; finite && next < events.size() && events[next].row == y; ++next)
             for (int i = 0; i < rowLength; ++i) events[next].sums[i] += events[next].times * above[i];
         if (y == H) break;
-        for (int i = 0; i < rowLength; ++i) difference[i] = image.ptr<T>(y)[i] - ref[i % cn];
+        for (int i = 0; i < rowLength; ++i) {
+            const double t = image.ptr<T>(y)[i];
+            valid[i] = std::isnan(t) ? 0.0 : 1.0;
+            difference[i] = std::isnan(t) ? 0.0 : t - ref[i % cn];
+        }
         const double* row = difference.data();
         if (finite)
             for (int i = 0; i < rowLength; ++i) prefix[i + cn] = prefix[i] + row[i], above[i] += row[i];
@@ -117,50 +132,68 @@ void sumEdges(const Mat& image, const std::vector<double>& ref, std::vector<Edge
                 double* sum = level.columnSums.data() + (e * H + y) * cn;
                 for (const Run& r : level.xRuns[e])
                     for (int c = 0; c < cn; ++c) {
-                        double s = 0;
-                        if (finite) s = prefix[r.to * cn + c] - prefix[r.from * cn + c];
-                        else
-                            for (int x = r.from; x < r.to; ++x) s += row[x * cn + c];
+                        if (finite) {
+                            sum[c] += r.times * (prefix[r.to * cn + c] - prefix[r.from * cn + c]);
+                            continue;
+                        }
+                        double s = 0, count = 0;
+                        for (int x = r.from; x < r.to; ++x) s += row[x * cn + c], count += valid[x * cn + c];
                         sum[c] += r.times * s;
+                        level.columnCounts[(e * H + y) * cn + c] += r.times * count;
                     }
             }
             if (finite) continue;
             for (size_t e = 0; e < level.vs.size(); ++e)
                 for (const Run& r : level.yRuns[e])
                     if (y >= r.from && y < r.to)
-                        for (int i = 0; i < rowLength; ++i) level.rowSums[e * rowLength + i] += r.times * row[i];
+                        for (int i = 0; i < rowLength; ++i) {
+                            level.rowSums[e * rowLength + i] += r.times * row[i];
+                            level.rowCounts[e * rowLength + i] += r.times * valid[i];
+                        }
         }
     }
 }
 
 //! The edge texels of `level`'s padded view from its sums: each `ref` and the
 //! sum of its block's differences from it over the extended image, divided
-//! by the block's 2^k x 2^k pixels.
+//! by the block's 2^k x 2^k pixels, or by those that are not NaN (NaN where
+//! none is) where it counted them.
 template <typename T>
 void fillEdges(const EdgeLevel& level, const std::vector<double>& ref, Size image, int margin, int mode, Mat& inside) {
     const int cn = inside.channels(), n = level.n;
-    const double norm = 1.0 / ((double)n * n);
+    const bool counted = !level.columnCounts.empty();
+    const auto mean = [&](int c, double sum, double count) {
+        if (!counted) return saturate_cast<T>(ref[c] + sum / ((double)n * n));
+        return count > 0 ? saturate_cast<T>(ref[c] + sum / count) : saturate_cast<T>(std::nan(""));
+    };
     const auto texel = [&](int u, int v) { return (T*)(inside.data + v * (ptrdiff_t)inside.step[0]) + u * cn; };
-    std::vector<double> sum(cn);
+    std::vector<double> sum(cn), count(cn);
     for (size_t e = 0; e < level.us.size(); ++e) {
-        const double* columns = level.columnSums.data() + e * image.height * cn;
+        const size_t at = e * image.height * cn;
         for (int v = -margin; v < level.size.height + margin; ++v) {
             std::fill(sum.begin(), sum.end(), 0.0);
+            std::fill(count.begin(), count.end(), 0.0);
             for (const Run& r : axisRuns(v * n, n, image.height, mode))
                 for (int y = r.from; y < r.to; ++y)
-                    for (int c = 0; c < cn; ++c) sum[c] += r.times * columns[y * cn + c];
+                    for (int c = 0; c < cn; ++c) {
+                        sum[c] += r.times * level.columnSums[at + y * cn + c];
+                        if (counted) count[c] += r.times * level.columnCounts[at + y * cn + c];
+                    }
             T* out = texel(level.us[e], v);
-            for (int c = 0; c < cn; ++c) out[c] = saturate_cast<T>(ref[c] + sum[c] * norm);
+            for (int c = 0; c < cn; ++c) out[c] = mean(c, sum[c], count[c]);
         }
     }
     for (size_t e = 0; e < level.vs.size(); ++e) {
-        const double* rows = level.rowSums.data() + e * image.width * cn;
+        const size_t at = e * image.width * cn;
         T* out = texel(0, level.vs[e]);
         for (int u = 0; u < level.full.width; ++u, out += cn)
             for (int c = 0; c < cn; ++c) {
-                double s = 0;
-                for (int x = u * n; x < (u + 1) * n; ++x) s += rows[x * cn + c];
-                out[c] = saturate_cast<T>(ref[c] + s * norm);
+                double s = 0, valid = 0;
+                for (int x = u * n; x < (u + 1) * n; ++x) {
+                    s += level.rowSums[at + x * cn + c];
+                    if (counted) valid += level.rowCounts[at + x * cn + c];
+                }
+                out[c] = mean(c, s, valid);
             }
     }
 }
