@@ -4,6 +4,7 @@
 // "Defined output"). Each warp runs on every kernels' build this CPU runs.
 #include "test_util.hpp"
 
+#include "forced_kernels.hpp"
 #include "kernel_builds.hpp"
 
 #include <opencv2/imgproc.hpp>
@@ -12,6 +13,7 @@
 #include <limits>
 
 namespace mw = cv::mipwarp;
+using mipwarp_test::ForcedKernels;
 using mipwarp_test::groundPlane;
 using mipwarp_test::kFilters;
 using mipwarp_test::randomImage;
@@ -35,7 +37,7 @@ template <typename F>
 void forEachBuild(F f) {
     for (const mw::KernelBuild& b : mw::kernelBuilds()) {
         if (!b.supported) continue;
-        const mw::ForcedKernels forced(b.name);
+        const ForcedKernels forced(b.name);
         f(b.name);
     }
 }

@@ -123,7 +123,7 @@ std::vector<BadInput> badInputs() {
         {"AlphaNaN", "alpha", withParams([](mw::WarpParams& p) { p.alpha = std::numeric_limits<float>::quiet_NaN(); })},
         {"AlphaInf", "alpha", withParams([](mw::WarpParams& p) { p.alpha = std::numeric_limits<float>::infinity(); })},
         {"FilterNegative", "filter", withParams([](mw::WarpParams& p) { p.filter = -1; })},
-        {"FilterUnknown", "filter", withParams([](mw::WarpParams& p) { p.filter = 3; })},
+        {"FilterUnknown", "filter", withParams([](mw::WarpParams& p) { p.filter = 4; })},
         {"LodUnknown", "lod", withParams([](mw::WarpParams& p) { p.lod = 2; })},
         {"LodNegative", "lod", withParams([](mw::WarpParams& p) { p.lod = -1; })},
         {"BorderNegative", "borderMode", perspective(kSrc, eye, cv::Size(8, 8), cv::INTER_LINEAR, -1)},

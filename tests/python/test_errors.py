@@ -58,7 +58,7 @@ def warp(*args, **kwargs):
     ((SRC, H, (30, 20)), {"borderValue": (None,)}, TypeError, "borderValue"),
     ((SRC, H, (30, 20)), {"borderValue": (1, 2, 3, 4, 5)}, ValueError, "up to 4 numbers"),
     # filter options
-    ((SRC, H, (30, 20)), {"filter": 3}, ValueError, "filter must be FILTER_GAUSSIAN, FILTER_TRILINEAR or FILTER_EWA, got 3"),
+    ((SRC, H, (30, 20)), {"filter": 4}, ValueError, "filter must be FILTER_GAUSSIAN, FILTER_TRILINEAR, FILTER_EWA or FILTER_PREFILTER, got 4"),
     ((SRC, H, (30, 20)), {"texels": 0}, ValueError, "texels must be in [1, 1024], got 0"),
     ((SRC, H, (30, 20)), {"texels": 2000}, ValueError, "texels must be in [1, 1024], got 2000"),
     ((SRC, H, (30, 20)), {"texels": 8.5}, TypeError, "texels must be of type int"),
@@ -120,7 +120,7 @@ def test_bad_mipmap_levels(levels, error, words):
 @pytest.mark.parametrize("kwargs, message", [
     ({"texels": 0}, "mipwarp: texels must be in [1, 1024], got 0"),
     ({"alpha": 40.0}, "mipwarp: alpha must be a finite number in [0, 32], got 40"),
-    ({"filter": 9}, "mipwarp: filter must be FILTER_GAUSSIAN, FILTER_TRILINEAR or FILTER_EWA, got 9"),
+    ({"filter": 9}, "mipwarp: filter must be FILTER_GAUSSIAN, FILTER_TRILINEAR, FILTER_EWA or FILTER_PREFILTER, got 9"),
     ({"borderMode": 77}, "mipwarp: borderMode must be BORDER_CONSTANT, BORDER_REPLICATE, BORDER_REFLECT, "
                          "BORDER_REFLECT_101, BORDER_WRAP or BORDER_TRANSPARENT, optionally | BORDER_ISOLATED, got 77"),
 ])

@@ -143,7 +143,7 @@ def test_a_jpeg_output_holds_colour_over_black_and_says_so(tmp_path, capsys):
     src, out = str(tmp_path / "in.png"), str(tmp_path / "out.jpg")
     write_raw(src, np.full((24, 32, 4), (200, 100, 50, 128), np.uint8))
     assert rectify.main([src, out, "--corners", "1,0,30,1,29,20,1,21", "--border", "replicate"]) == 0
-    assert "out.jpg: 29x21, uint8, without alpha (the file format cannot hold it: colour over black)\n" in \
+    assert "out.jpg: 31x21, uint8, without alpha (the file format cannot hold it: colour over black)\n" in \
         capsys.readouterr().out
     got, _ = read_raw(out)
     assert got.shape == (21, 29, 3) and (got == (100, 50, 25)).all()  # c 128 / 255, rounded

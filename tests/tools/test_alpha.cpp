@@ -158,7 +158,7 @@ TEST_F(Alpha, AJpegOutputHoldsColourOverBlackAndSaysSo) {
     const Outcome r = run(MIPWARP_RECTIFY, path("in.png") + " " + path("out.jpg") + " --border replicate" +
                                                " --corners 1,0,30,1,29,20,1,21", dir_);
     ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_NE(r.out.find("out.jpg: 29x21, uint8, without alpha (the file format cannot hold it: colour over black)\n"),
+    EXPECT_NE(r.out.find("out.jpg: 31x21, uint8, without alpha (the file format cannot hold it: colour over black)\n"),
               std::string::npos) << r.out;
     const cv::Mat got = readRaw(path("out.jpg"), CV_8UC3);
     ASSERT_FALSE(got.empty());

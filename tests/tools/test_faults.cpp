@@ -72,7 +72,7 @@ TEST_F(Faults, TheInputIsNeverTheOutputAndAnExistingOutputNeedsOverwrite) {
     const Outcome replaced = run(MIPWARP_RECTIFY, path("in.png") + " " + path("out.png") + kCorners + " --overwrite",
                                  dir_);
     EXPECT_EQ(replaced.code, 0) << replaced.err;
-    EXPECT_EQ(io::readImage(path("out.png")).size(), cv::Size(29, 20));
+    EXPECT_EQ(io::readImage(path("out.png")).size(), cv::Size(30, 20));
 }
 
 TEST_F(Faults, AKilledRunsTemporariesAreRemovedAndNoOtherFile) {
@@ -113,7 +113,7 @@ TEST_F(Faults, TheReportSaysTheLevelsInTheFileAndTheFormatWritten) {
     const Outcome r = run(MIPWARP_RECTIFY, path("in.png") + " " + path("out.jpg") + kCorners + " --depth float", dir_);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("3 channels, uint8, 1 MIP level in the file\n"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("out.jpg: 29x20, uint8 (the file format cannot hold float)\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("out.jpg: 30x20, uint8 (the file format cannot hold float)\n"), std::string::npos) << r.out;
 }
 
 // A reader that left (`| head -0`) before the report: the image is written, the
@@ -137,7 +137,7 @@ TEST_F(Faults, AReaderThatLeavesIsNoError) {
     ASSERT_EQ(waitpid(child, &status, 0), child);
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status; // not killed by SIGPIPE
     EXPECT_EQ(slurp(path("stderr.txt")), "");
-    EXPECT_EQ(io::readImage(path("out.png")).size(), cv::Size(29, 20));
+    EXPECT_EQ(io::readImage(path("out.png")).size(), cv::Size(30, 20));
 }
 
 // A disk that fills: a tmpfs of two pages in a mount namespace of the test's

@@ -185,7 +185,9 @@ int Mipmap::levels() const { return (int)levels_.size(); }
 
 const Mat& Mipmap::level(int i) const {
     CV_CheckGE(i, 0, "Mipmap::level: the index must not be negative");
-    if (i >= levels()) CV_Error(Error::StsOutOfRange, format("Mipmap::level: no level %d in %d levels", i, levels()));
+    if (i >= levels())
+        CV_Error(Error::StsOutOfRange,
+                 format("Mipmap::level: index %d is past the top: no level %d in %d levels", i, i, levels()));
     return levels_[i];
 }
 
