@@ -471,10 +471,14 @@ int write(const Corpus& corpus, const std::string& file) {
     for (const std::string& p : before.paths()) {
         if (ran(computed, p)) continue;
         for (const auto& q : computed) {
+            // (Over the cases the path records: a kernels' build has no hash of the nearest paths' cases.)
+            int shared = 0;
             const bool equal = std::all_of(corpus.cases.begin(), corpus.cases.end(), [&](const auto& c) {
-                return !before.hash(p, c.first).empty() && before.hash(p, c.first) == before.hash(q.first, c.first);
+                const std::string h = before.hash(p, c.first);
+                shared += !h.empty();
+                return h.empty() || h == before.hash(q.first, c.first);
             });
-            if (!equal) continue;
+            if (!equal || shared == 0) continue;
             record.record(p, q.second);
             twins[p] = q.first;
             break;
