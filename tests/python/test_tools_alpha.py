@@ -146,7 +146,7 @@ def test_a_jpeg_output_holds_colour_over_black_and_says_so(tmp_path, capsys):
     assert "out.jpg: 31x21, uint8, without alpha (the file format cannot hold it: colour over black)\n" in \
         capsys.readouterr().out
     got, _ = read_raw(out)
-    assert got.shape == (21, 29, 3) and (got == (100, 50, 25)).all()  # c 128 / 255, rounded
+    assert got.shape == (21, 31, 3) and (got == (100, 50, 25)).all()  # c 128 / 255, rounded
 
 
 def test_the_plane_labels_are_opaque_on_a_grey_and_alpha_texture(tmp_path):

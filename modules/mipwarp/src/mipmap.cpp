@@ -187,7 +187,7 @@ const Mat& Mipmap::level(int i) const {
     CV_CheckGE(i, 0, "Mipmap::level: the index must not be negative");
     if (i >= levels())
         CV_Error(Error::StsOutOfRange,
-                 format("Mipmap::level: index %d is past the top: no level %d in %d levels", i, i, levels()));
+                 format("Mipmap::level: the index must be below levels(): no level %d in %d levels", i, levels()));
     return levels_[i];
 }
 
