@@ -36,15 +36,15 @@ cv::Mat prefiltered(const cv::Mat& src, const cv::Matx23d& toSource, int border 
 } // namespace
 
 TEST(Prefilter, ThePlanPicksTheLevelAndTheGaussianOfTheFootprint) {
-    // A rotation at 1 / m: extents m^2 along both axes; level floor(log2 m),
-    // sigma^2 = (m^2 / 4^k - 1) / 4 there (the recipe's).
+    // A rotation at 1 / m: extents m^2 along both axes; level 0 below m = 4,
+    // else floor(log2 (m / 2)), and sigma^2 = 0.3 (m^2 / 4^k - 1)^0.35 there.
     for (const double deg : {0.0, 17.0, 45.0})
         for (const double m : {0.8, 1.0, 1.25, 1.6, 2.5, 5.0, 9.0}) {
             const mw::WarpPlan plan = planOf(shrinkingBy(m, deg));
             ASSERT_EQ(plan.path(), mw::WarpPlan::PATH_PREFILTER);
-            const int k = m > 1 ? (int)std::floor(std::log2(m)) : 0;
+            const int k = m >= 4 ? (int)std::floor(std::log2(m / 2)) : 0;
             EXPECT_EQ(plan.prefilterLevel(), k) << "m " << m;
-            const double expected = std::sqrt(0.25 * std::max(0.0, m * m / std::pow(4.0, k) - 1));
+            const double expected = std::sqrt(0.3 * std::pow(std::max(0.0, m * m / std::pow(4.0, k) - 1), 0.35));
             for (int axis = 0; axis < 2; ++axis)
                 EXPECT_NEAR(plan.prefilterSigma()[axis], expected, 1e-9) << "m " << m << " deg " << deg;
             EXPECT_EQ(plan.openCVRegion(), cv::Rect(0, 0, 256, 256));
@@ -73,19 +73,29 @@ TEST(Prefilter, AMagnificationIsOpenCVsWarpToTheBit) {
 
 TEST(Prefilter, AGratingAtNyquistIsBlurredToItsMean) {
     // A checkerboard of single texels holds only frequency (1/2, 1/2) cycles
-    // per texel; at a 2x shrink sigma^2 = 3/4, whose transfer function there
-    // is exp(-2 pi^2 sigma^2 / 2) = 6e-4: the output is its mean, 127.5, to
-    // the rounding, where cv::warpAffine's bilinear aliases it into stripes.
+    // per texel, amplitude 127.5, which the blur's kernel w (OpenCV's sampled
+    // Gaussian, getGaussianKernel) multiplies by T = (sum_i (-1)^i w_i)^2, and
+    // the bilinear by at most 1: the output is its mean, 127.5, within
+    // 127.5 T and the rounding, where cv::warpAffine's bilinear aliases it.
     cv::Mat src(256, 256, CV_8UC1);
     for (int y = 0; y < 256; ++y)
         for (int x = 0; x < 256; ++x) src.at<uchar>(y, x) = (x + y) % 2 ? 255 : 0;
     const cv::Matx23d M = shrinkingBy(2.0, 10);
-    cv::Mat linear;
+    const double sigma = planOf(M, CV_8UC1, cv::BORDER_WRAP).prefilterSigma()[0];
+    const int r = (int)std::ceil(3 * sigma);
+    const cv::Mat w = cv::getGaussianKernel(2 * r + 1, sigma, CV_64F);
+    double t = 0;
+    for (int i = 0; i < w.rows; ++i) t += (i % 2 ? -1 : 1) * w.at<double>(i);
+    const double bound = 127.5 * t * t + 0.5;
+    cv::Mat ours, linear;
     cv::warpAffine(src, linear, cv::Mat(M), src.size(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_WRAP);
+    ours = prefiltered(src, M, cv::BORDER_WRAP);
+    double lo, hi;
+    cv::minMaxLoc(ours, &lo, &hi);
+    EXPECT_GE(lo, 127.5 - bound);
+    EXPECT_LE(hi, 127.5 + bound);
+    EXPECT_LT(bound, 10.0) << "the kernel attenuates the grating";
     cv::Scalar mean, deviation;
-    cv::meanStdDev(prefiltered(src, M, cv::BORDER_WRAP), mean, deviation);
-    EXPECT_NEAR(mean[0], 127.5, 1.0);
-    EXPECT_LT(deviation[0], 1.0);
     cv::meanStdDev(linear, mean, deviation);
     EXPECT_GT(deviation[0], 20.0) << "not vacuous: the bilinear aliases";
 }

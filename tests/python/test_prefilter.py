@@ -1,7 +1,7 @@
 """FILTER_PREFILTER, the cheap filter, from Python: the core blurs the level
 the call's footprint picks (WarpPlan::PATH_PREFILTER) and the caller's cv2
-warps it, so that the result is cv2's own warp of the cv2 user's Gaussian
-recipe, sigma = (m^2 - 1)^(1/2) / 2 (tests/test_prefilter.cpp holds the
+warps it, so that the result is cv2's own warp of a Gaussian-prefiltered
+source, sigma^2 = 0.3 (m^2 - 1)^0.35 (tests/test_prefilter.cpp holds the
 plan's facts)."""
 
 import math
@@ -21,13 +21,13 @@ def rotation(size, degrees, scale):
 
 
 @pytest.mark.parametrize("border", [cv2.BORDER_CONSTANT, cv2.BORDER_REPLICATE, cv2.BORDER_REFLECT_101])
-@pytest.mark.parametrize("scale", [0.55, 0.7, 0.9])
+@pytest.mark.parametrize("scale", [0.5, 0.7, 0.9])
 def test_a_shrink_is_cv2s_warp_of_the_blurred_source(border, scale):
     # m = 1 / scale source texels per destination pixel along both axes:
-    # level 0, sigma^2 = (m^2 - 1) / 4, the border extended by 3 sigma.
+    # level 0, sigma^2 = 0.3 (m^2 - 1)^0.35, the border extended by 3 sigma.
     src = random_image((96, 96, 3), np.uint8, seed=30)
     M = rotation(96, 17, scale)
-    sigma = 0.5 * math.sqrt(1 / scale ** 2 - 1)
+    sigma = math.sqrt(0.3 * (1 / scale ** 2 - 1) ** 0.35)
     r = math.ceil(3 * sigma)
     extended = cv2.copyMakeBorder(src, r, r, r, r, border, value=(9, 99, 199))
     blurred = cv2.GaussianBlur(extended, (2 * r + 1, 2 * r + 1), sigma, sigmaY=sigma)[r:-r, r:-r]
@@ -37,16 +37,20 @@ def test_a_shrink_is_cv2s_warp_of_the_blurred_source(border, scale):
     assert np.abs(ours.astype(int) - theirs).max() <= 1
 
 
-def test_a_2x_shrink_is_cv2s_warp_of_pyramid_level_1():
-    # m = 2: level 1's texels span the footprint once, no blur left.
-    src = random_image((96, 96, 3), np.uint8, seed=31)
-    M = rotation(96, 17, 0.5)
+def test_a_5x_shrink_is_cv2s_warp_of_pyramid_level_1_blurred():
+    # m = 5: level 1's texels span the footprint 2.5 times, the rest a blur.
+    src = random_image((160, 160, 3), np.uint8, seed=31)
+    M = rotation(160, 17, 0.2)
     to_source = np.linalg.inv(np.vstack([M, [0, 0, 1]]))
     to_level = np.array([[0.5, 0, -0.25], [0, 0.5, -0.25], [0, 0, 1]]) @ to_source
-    level = mipwarp.Mipmap(src).level(1)
-    theirs = cv2.warpAffine(np.ascontiguousarray(level), to_level[:2], (96, 96),
-                            flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP, borderMode=cv2.BORDER_REFLECT_101)
-    ours = mipwarp.warpAffine(src, M, (96, 96), borderMode=cv2.BORDER_REFLECT_101, **PREFILTER)
+    level = np.ascontiguousarray(mipwarp.Mipmap(src).level(1))
+    sigma = math.sqrt(0.3 * (2.5 ** 2 - 1) ** 0.35)
+    r = math.ceil(3 * sigma)
+    extended = cv2.copyMakeBorder(level, r, r, r, r, cv2.BORDER_REFLECT_101)
+    blurred = cv2.GaussianBlur(extended, (2 * r + 1, 2 * r + 1), sigma, sigmaY=sigma)[r:-r, r:-r]
+    theirs = cv2.warpAffine(blurred, to_level[:2], (160, 160), flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
+                            borderMode=cv2.BORDER_REFLECT_101)
+    ours = mipwarp.warpAffine(src, M, (160, 160), borderMode=cv2.BORDER_REFLECT_101, **PREFILTER)
     assert np.abs(ours.astype(int) - theirs).max() <= 1
 
 
@@ -60,13 +64,14 @@ def test_a_magnification_is_cv2s_warp_to_the_bit_and_dst_is_written():
 
 
 def test_a_grating_at_nyquist_is_blurred_to_its_mean():
-    # The checkerboard's frequency (1/2, 1/2) at a 2x shrink: the Gaussian's
-    # transfer exp(-2 pi^2 sigma^2 / 2) = 6e-4 there; cv2's bilinear aliases it.
+    # The checkerboard's frequency (1/2, 1/2) at a 2x shrink: OpenCV's sampled
+    # Gaussian of sigma^2 = 0.44 passes 0.05 of it there (tests/test_prefilter.cpp
+    # derives the bound); cv2's bilinear aliases it.
     y, x = np.mgrid[0:128, 0:128]
     src = np.where((x + y) % 2, 255, 0).astype(np.uint8)
     M = rotation(128, 10, 0.5)
     ours = mipwarp.warpAffine(src, M, (128, 128), borderMode=cv2.BORDER_WRAP, **PREFILTER)
-    assert abs(ours.mean() - 127.5) < 1 and ours.std() < 1
+    assert abs(ours.mean() - 127.5) < 1 and np.abs(ours - 127.5).max() < 7.5
     assert cv2.warpAffine(src, M, (128, 128), borderMode=cv2.BORDER_WRAP).std() > 20
 
 

@@ -109,12 +109,14 @@ bool trilinearMagnifies(const Matx33d& A) {
     return std::hypot(A(0, 0), A(1, 0)) <= kOne && std::hypot(A(0, 1), A(1, 1)) <= kOne;
 }
 
-//! FILTER_PREFILTER's Gaussian: variance kPrefilterVariance (m^2 - 1) per
-//! axis in texels of the level read, m the footprint's extent along the axis
-//! there (the recipe of scikit-image and kornia, sigma = (m^2 - 1)^(1/2) / 2,
-//! 0.25; measured against the box reference on bench/augmentation's set:
-//! docs/quality.md).
-constexpr double kPrefilterVariance = 0.25;
+//! FILTER_PREFILTER's Gaussian: variance a (m^2 - 1)^p per axis in texels of
+//! the level read, m the footprint's extent along the axis there. Fitted on
+//! bench/augmentation's set against the box reference (docs/quality.md): the
+//! recipe of scikit-image and kornia, a = 1/4, p = 1, blurs the mild shrinks
+//! too little and the 2x ones too much (+0 to +9 dB over INTER_LINEAR);
+//! a = 0.3, p = 0.35 gains +3.7 to +12.9 dB on every case but the 0.98
+//! rotation (+0.8), whose footprint is 1.02 texels.
+constexpr double kPrefilterScale = 0.3, kPrefilterPower = 0.35;
 
 //! The pyramid's levels of a source of `size` (Mipmap: down to 1 x 1).
 int levelsOf(Size size) {
@@ -140,14 +142,17 @@ void WarpPlan::planPrefilter() {
         const double a = (F(i, 0) - h[i] / h[2] * F(2, 0)) / h[2], b = (F(i, 1) - h[i] / h[2] * F(2, 1)) / h[2];
         extent[i] = a * a + b * b;
     }
-    // The level whose texels the shorter extent spans once or twice (the
-    // pyramid's 2x2 means blur the rest of the way), then the Gaussian.
+    // Level 0 below a 4x shrink, else the level whose texels the shorter
+    // extent spans 2 to 4 times (the pyramid's 2x2 means blur part of the
+    // way; a coarser level's own edges, extended by the warp's border, cost
+    // quality: measured), then the Gaussian.
     const double shorter = std::sqrt(std::min(extent[0], extent[1]));
     if (!(shorter < 1e300)) return;
-    prefilterLevel_ = shorter > 1 ? std::min((int)std::floor(std::log2(shorter)), levelsOf(srcSize_) - 1) : 0;
+    prefilterLevel_ = shorter >= 4 ? std::min((int)std::floor(std::log2(shorter / 2)), levelsOf(srcSize_) - 1) : 0;
     const double perLevel = std::ldexp(1.0, -2 * prefilterLevel_);
     for (int i = 0; i < 2; ++i)
-        prefilterSigma_[i] = std::sqrt(kPrefilterVariance * std::max(0.0, extent[i] * perLevel - 1.0));
+        prefilterSigma_[i] =
+            std::sqrt(kPrefilterScale * std::pow(std::max(0.0, extent[i] * perLevel - 1.0), kPrefilterPower));
 }
 
 WarpPlan::WarpPlan(Size srcSize, int srcType, InputArray M, Size dsize, int flags, int borderMode,
