@@ -222,6 +222,7 @@ void dilutePartial(Mat& inside, int k, Size image, const Scalar& borderValue) {
 } // namespace
 
 int levelMargin(const glm::dmat3* affine, Size srcSize, Size dsize, int borderMode, int last) {
+    if ((size_t)srcSize.area() > kExactEdgePixels) return 0;
     const bool extends = borderMode != BORDER_CONSTANT && borderMode != BORDER_TRANSPARENT;
     if (!affine || !extends || last > 0) return kLevelMargin;
     double past = 0; // level-0 texels past the source's edges, [-1/2, size - 1/2)
@@ -236,6 +237,11 @@ int levelMargin(const glm::dmat3* affine, Size srcSize, Size dsize, int borderMo
 PaddedLevels::PaddedLevels(const Mipmap& pyramid, int last, int margin, int borderMode, const Scalar& borderValue)
     : margin_(margin) {
     const Mat& image = pyramid.level(0);
+    // No margin (levelMargin, past kExactEdgePixels): the levels as they are.
+    if (margin == 0) {
+        for (int k = 0; k <= last; ++k) inside_.push_back(pyramid.level(k));
+        return;
+    }
     // Under the modes that extend the image, level k > 0 is copied and its
     // edges are then made from the image (EdgeLevel); BORDER_TRANSPARENT
     // clamps each level's own texels.

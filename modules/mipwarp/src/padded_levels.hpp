@@ -28,6 +28,15 @@ namespace mipwarp {
 //! Texels beyond it are read through borderIndex.
 constexpr int kLevelMargin = 20;
 
+//! The largest image (in pixels) whose levels a call pads (levelMargin), its
+//! coarser levels' margins made from the image itself, the extended image's
+//! levels (odd and even sizes alike). A larger one's levels are read as they
+//! are, texels past the edge through borderIndex: the padded copies of a
+//! 4096^2 texture's levels (a ground plane reads every level) and the sums'
+//! pass over it in double precision cost 0.3 s a call, more than its warp
+//! (trilinear's 26 ms). Augmentation's images and most photos lie below it.
+constexpr size_t kExactEdgePixels = size_t(1) << 21;
+
 //! The margin of a call's levels 0 .. last: kLevelMargin, and under the
 //! modes that extend the image (REPLICATE, REFLECT, REFLECT_101, WRAP) with an
 //! affine map `affine` (destination to level 0; null for none) that reads
@@ -39,6 +48,7 @@ constexpr int kLevelMargin = 20;
 //! level's margin is made texel by texel from the image (EdgeLevel), at a
 //! cost that would outweigh what it saves.
 int levelMargin(const glm::dmat3* affine, Size srcSize, Size dsize, int borderMode, int last);
+//! (0, no padding, for a source past kExactEdgePixels.)
 
 class PaddedLevels {
 public:
