@@ -111,7 +111,7 @@ bool trilinearMagnifies(const Matx33d& A) {
 
 //! FILTER_PREFILTER's Gaussian: variance a (m^2 - 1)^p per axis in texels of
 //! the level read, m the footprint's extent along the axis there. Fitted on
-//! bench/augmentation's set against the box reference (docs/quality.md): the
+//! bench/augmentation's set against the box reference (fit_prefilter.py): the
 //! recipe of scikit-image and kornia, a = 1/4, p = 1, blurs the mild shrinks
 //! too little and the 2x ones too much (+0 to +9 dB over INTER_LINEAR);
 //! a = 0.3, p = 0.35 gains +3.7 to +12.9 dB on every case but the 0.98
