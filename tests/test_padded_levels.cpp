@@ -123,7 +123,8 @@ TEST(PaddedLevels, ACallReadsTheLevelsItsFootprintsPick) {
     ASSERT_EQ(pyramid.levels(), 9);
     const auto levels = [&](const cv::Matx33d& toSource, int filter) {
         const mw::HomographyFootprints footprints(toSource, cv::Size(256, 256), cv::BORDER_REFLECT);
-        return mw::kernelBuilds().front().probes->levelsRead(pyramid, footprints,
+        // The best build this CPU runs (the first listed may not run here: AVX3).
+        return mw::chooseKernels().probes->levelsRead(pyramid, footprints,
                                                              mw::FilterSetup(withFilter(filter), cv::INTER_LINEAR));
     };
     const double c = std::cos(0.3) / 0.7, s = std::sin(0.3) / 0.7;
