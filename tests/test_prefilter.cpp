@@ -49,6 +49,19 @@ TEST(Prefilter, ThePlanPicksTheLevelAndTheGaussianOfTheFootprint) {
                 EXPECT_NEAR(plan.prefilterSigma()[axis], expected, 1e-9) << "m " << m << " deg " << deg;
             EXPECT_EQ(plan.openCVRegion(), cv::Rect(0, 0, 256, 256));
         }
+    // A footprint 10^12 texels long and one wide: level 0, and the widest
+    // Gaussian along it, 32 texels (its reach bounded for any map).
+    const mw::WarpPlan sliver(cv::Size(256, 256), CV_8UC1, cv::Mat(cv::Matx23d(1e12, 0, 0, 0, 1.5, 0)),
+                              cv::Size(4, 4), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE,
+                              withFilter(mw::FILTER_PREFILTER), true);
+    EXPECT_EQ(sliver.prefilterLevel(), 0);
+    EXPECT_EQ(sliver.prefilterSigma()[0], 32.0);
+    EXPECT_NEAR(sliver.prefilterSigma()[1], std::sqrt(0.3 * std::pow(1.25, 0.35)), 1e-12);
+    cv::Mat out;
+    mw::warpAffine(cv::Mat(256, 256, CV_8UC1, cv::Scalar(7)), out, cv::Mat(cv::Matx23d(1e12, 0, 0, 0, 1.5, 0)),
+                   cv::Size(4, 4), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE, cv::Scalar(),
+                   withFilter(mw::FILTER_PREFILTER));
+    EXPECT_EQ(out.size(), cv::Size(4, 4));
     EXPECT_THROW(mw::remap(cv::Mat(4, 4, CV_8UC1), cv::noArray(), cv::Mat(4, 4, CV_32FC2, cv::Scalar(1, 1)),
                            cv::Mat(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(),
                            withFilter(mw::FILTER_PREFILTER)),

@@ -117,6 +117,11 @@ bool trilinearMagnifies(const Matx33d& A) {
 //! a = 0.3, p = 0.35 gains +3.7 to +12.9 dB on every case but the 0.98
 //! rotation (+0.8), whose footprint is 1.02 texels.
 constexpr double kPrefilterScale = 0.3, kPrefilterPower = 0.35;
+//! The widest Gaussian, in texels of the level read: the level follows the
+//! shorter extent, so only a footprint more than about 10^6 times longer than
+//! wide reaches it (there it blurs that axis too little), and the kernel's
+//! reach (3 sigma) and the extended copy stay bounded for any M.
+constexpr double kWidestPrefilter = 32.0;
 
 //! The pyramid's levels of a source of `size` (Mipmap: down to 1 x 1).
 int levelsOf(Size size) {
@@ -151,8 +156,9 @@ void WarpPlan::planPrefilter() {
     prefilterLevel_ = shorter >= 4 ? std::min((int)std::floor(std::log2(shorter / 2)), levelsOf(srcSize_) - 1) : 0;
     const double perLevel = std::ldexp(1.0, -2 * prefilterLevel_);
     for (int i = 0; i < 2; ++i)
-        prefilterSigma_[i] =
-            std::sqrt(kPrefilterScale * std::pow(std::max(0.0, extent[i] * perLevel - 1.0), kPrefilterPower));
+        prefilterSigma_[i] = std::min(
+            kWidestPrefilter,
+            std::sqrt(kPrefilterScale * std::pow(std::max(0.0, extent[i] * perLevel - 1.0), kPrefilterPower)));
 }
 
 WarpPlan::WarpPlan(Size srcSize, int srcType, InputArray M, Size dsize, int flags, int borderMode,
