@@ -9,6 +9,7 @@
 // kernels' build's (pyramid_reduce-inl.h), the odd edges are here.
 #include "arguments.hpp"
 #include "kernel_builds.hpp"
+#include "pyramid_shape.hpp"
 #include "valid_mean.hpp"
 
 #include <vector>
@@ -128,9 +129,7 @@ void buildLevels(std::vector<Mat>& levels, Size full, ReduceRow reduce) {
 Mipmap::Mipmap(InputArray src) {
     checkSource(src, "Mipmap: src");
     const Size full = src.size();
-    int count = 1; // levels down to 1x1
-    for (int side = std::max(full.width, full.height); side > 1; side = (side + 1) / 2) ++count;
-    levels_.reserve(count);
+    levels_.reserve(pyramidLevels(full));
     levels_.push_back(src.getMat());
     while (levels_.back().cols > 1 || levels_.back().rows > 1) {
         const Mat& below = levels_.back();

@@ -6,6 +6,7 @@
 // run the same plan.
 #include "arguments.hpp"
 #include "footprint_areas.hpp"
+#include "pyramid_shape.hpp"
 
 #include <glm/gtc/type_ptr.hpp>
 
@@ -123,13 +124,6 @@ constexpr double kPrefilterScale = 0.3, kPrefilterPower = 0.35;
 //! reach (3 sigma) and the extended copy stay bounded for any M.
 constexpr double kWidestPrefilter = 32.0;
 
-//! The pyramid's levels of a source of `size` (Mipmap: down to 1 x 1).
-int levelsOf(Size size) {
-    int levels = 1;
-    for (; size.width > 1 || size.height > 1; ++levels) size = Size((size.width + 1) / 2, (size.height + 1) / 2);
-    return levels;
-}
-
 } // namespace
 
 void WarpPlan::planPrefilter() {
@@ -153,7 +147,7 @@ void WarpPlan::planPrefilter() {
     // quality: measured), then the Gaussian.
     const double shorter = std::sqrt(std::min(extent[0], extent[1]));
     if (!(shorter < 1e300)) return;
-    prefilterLevel_ = shorter >= 4 ? std::min((int)std::floor(std::log2(shorter / 2)), levelsOf(srcSize_) - 1) : 0;
+    prefilterLevel_ = shorter >= 4 ? std::min((int)std::floor(std::log2(shorter / 2)), pyramidLevels(srcSize_) - 1) : 0;
     const double perLevel = std::ldexp(1.0, -2 * prefilterLevel_);
     for (int i = 0; i < 2; ++i)
         prefilterSigma_[i] = std::min(
