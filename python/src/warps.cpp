@@ -103,6 +103,8 @@ nb::object warp(nb::handle src, nb::handle M, nb::handle dsizeArg, nb::handle ds
         cv::Mat target = out.intoDst ? out.mat : cv::Mat::zeros(size, source.mat.type());
         if (warpRegionByCv2(ownedArray(blurred), plan, borderValue, target))
             return out.intoDst ? nb::borrow(dst) : ownedArray(std::move(target));
+        // cv2 declined: the core blurs and warps (its openCVMatrix is the
+        // blurred level's, so no region of level 0 goes to cv2 below).
     }
     if (plan.byOpenCV()) {
         // cv2's own call, into dst, or into a new array of zeros where
@@ -119,7 +121,7 @@ nb::object warp(nb::handle src, nb::handle M, nb::handle dsizeArg, nb::handle ds
     // memory takes the result at the end).
     bool regionFilled = false;
     cv::Mat target = out.mat;
-    if (!plan.byOpenCV() && !plan.openCVRegion().empty()) {
+    if (plan.path() == mw::WarpPlan::PATH_FILTER && !plan.openCVRegion().empty()) {
         if (target.empty() || overlap(target, source.mat)) target = cv::Mat(size, source.mat.type());
         regionFilled = warpRegionByCv2(levelZero(), plan, borderValue, target);
     }
