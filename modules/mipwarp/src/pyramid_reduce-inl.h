@@ -45,7 +45,9 @@ void leaveNaNChildrenOut(const T* top, const T* bottom, T* out, int cn, int from
     for (int i = from * cn; i < n * cn; ++i) {
         if (!std::isnan(out[i])) continue;
         const int j = 2 * i - i % cn;
-        const double t[] = {top[j], top[j + cn], bottom[j], bottom[j + cn]}, w[] = {1, 1, 1, 1};
+        const double t[] = {double(top[j]), double(top[j + cn]), double(bottom[j]),
+                            double(bottom[j + cn])},
+                     w[] = {1, 1, 1, 1};
         out[i] = (T)meanOfValid(t, w, 4);
     }
 }
@@ -61,7 +63,8 @@ void reduceParents(const T* top, const T* bottom, T* out, int cn, int from, int 
         out[i] = mean4<T>(top[j], top[j + cn], bottom[j], bottom[j + cn]);
         if constexpr (std::is_floating_point<T>::value) nan |= std::isnan(out[i]);
     }
-    if (nan) leaveNaNChildrenOut(top, bottom, out, cn, from, n);
+    if constexpr (std::is_floating_point<T>::value)
+        if (nan) leaveNaNChildrenOut(top, bottom, out, cn, from, n);
 }
 
 #if HWY_TARGET != HWY_SCALAR
