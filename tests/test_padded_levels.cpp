@@ -44,16 +44,18 @@ cv::Mat withMargin(const mw::PaddedLevels& padded, int k) {
 
 } // namespace
 
-// Odd and even widths and heights 3..9, every level, every mode that extends
+// Odd and even widths and heights 1..9, every level, every mode that extends
 // the image (and the constant border): the padded level, margin and partial
-// last texels included, is the level of the explicitly extended image. Float
+// last texels included, is the level of the explicitly extended image (the
+// coarse levels' blocks span several periods of a thin axis: axisRuns takes
+// them whole). Float
 // texels, so that the means agree to float rounding (2x2 means chained
 // against one mean in double: below 1e-6 of values in [0, 1)).
 TEST(PaddedLevels, EachLevelIsTheLevelOfTheExtendedImage) {
     const int margin = 5;
     const cv::Scalar value(0.25);
-    for (int width = 3; width <= 9; ++width)
-        for (int height : {3, 4, 7}) {
+    for (int width = 1; width <= 9; ++width)
+        for (int height : {1, 2, 3, 4, 7}) {
             const cv::Mat image = randomImage(cv::Size(width, height), CV_32FC1, width * 16 + height);
             const mw::Mipmap pyramid(image);
             for (const int mode : kExtendingModes) {
@@ -163,4 +165,27 @@ TEST(PaddedLevels, AnAffineWarpReadsFarPastTheEdgeFromItsMargin) {
                        cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT);
         EXPECT_EQ(maxDiff(ours, theirs), 0) << "mode " << mode;
     }
+}
+
+// The margin's reach is bounded by what the call holds (kPaddedShare): a
+// 40000 x 1 source under a destination reaching 40000 texels past it (the
+// fuzzer's: a padded copy of 10^10 texels) pads within 16 times the texels of
+// source and destination, while a 2x shrink of a 256^2 image rotated by 45
+// degrees about its centre, whose corners reach 234 texels past, pads all
+// the way.
+TEST(PaddedLevels, TheMarginStaysWithinTheCallsShare) {
+    const auto paddedTexels = [](cv::Size size, int m) { return (size.width + 2.0 * m) * (size.height + 2.0 * m); };
+    const cv::Size thin(40000, 1), square(256, 256);
+    const glm::dmat3 far = glm::transpose(glm::make_mat3(cv::Matx33d(1, 0, -40000, 0, 1, 0, 0, 0, 1).val));
+    const cv::Size dst(64, 64);
+    const int m = mw::levelMargin(&far, thin, dst, cv::BORDER_REFLECT, 0);
+    EXPECT_GE(m, mw::kLevelMargin);
+    const double share = mw::kPaddedShare * (thin.area() + dst.area());
+    EXPECT_LE(paddedTexels(thin, m), std::max(share, paddedTexels(thin, mw::kLevelMargin)));
+    const double c = 2 * std::cos(CV_PI / 4), s = 2 * std::sin(CV_PI / 4);
+    // Destination centre (127.5, 127.5) to source centre (127.5, 127.5).
+    const cv::Matx33d rotation(c, -s, 127.5 - 127.5 * (c - s), s, c, 127.5 - 127.5 * (s + c), 0, 0, 1);
+    const glm::dmat3 shrink = glm::transpose(glm::make_mat3(rotation.val));
+    const double reach = 127.5 * 2 * std::sqrt(2.0) - 128; // a corner's distance past the edge
+    EXPECT_GE(mw::levelMargin(&shrink, square, square, cv::BORDER_REFLECT, 0), mw::kLevelMargin + reach);
 }

@@ -13,28 +13,37 @@ struct Run {
 
 //! The runs of an axis of `size` that its border-extended indices [a, a + n)
 //! read under `mode` (borderIndex's modes but BORDER_CONSTANT's, walked a run
-//! at a time, so that a long stretch costs what its turns cost).
+//! at a time, so that a long stretch costs what its turns cost), whole
+//! periods at once: a coarse level's block over a thin image (2^15 texels
+//! across a 1-texel axis) wraps or reflects thousands of times, and each run
+//! is summed on every row of the image.
 std::vector<Run> axisRuns(int a, int n, int size, int mode) {
     const auto mod = [](int i, int p) {
         const int r = i % p;
         return r < 0 ? r + p : r;
     };
+    const bool reflects = mode == BORDER_REFLECT || (mode == BORDER_REFLECT_101 && size > 1);
+    const int period = mode == BORDER_WRAP ? size : reflects ? 2 * size - 2 * (mode == BORDER_REFLECT_101) : 0;
     std::vector<Run> runs;
     for (int i = a, end = a + n; i < end;) {
         const int left = end - i;
         int t;
-        if (i >= 0 && i < size) {
+        if (period > 0 && mod(i, period) == 0 && left >= 2 * period) {
+            const int times = left / period;
+            for (const Run& r : axisRuns(i, period, size, mode)) runs.push_back({r.from, r.to, r.times * times});
+            t = times * period;
+        } else if (i >= 0 && i < size) {
             t = std::min(left, size - i);
             runs.push_back({i, i + t, 1});
         } else if (mode == BORDER_WRAP) {
             const int r = mod(i, size);
             t = std::min(left, size - r);
             runs.push_back({r, r + t, 1});
-        } else if (mode == BORDER_REFLECT || (mode == BORDER_REFLECT_101 && size > 1)) {
+        } else if (reflects) {
             // fedcba|abcdefgh|hgfedcb and gfedcb|abcdefgh|gfedcba: a period
             // ascends the axis, then descends it (less its ends under 101).
             const int skip = mode == BORDER_REFLECT_101;
-            const int period = 2 * size - 2 * skip, r = mod(i, period);
+            const int r = mod(i, period);
             if (r < size) {
                 t = std::min(left, size - r);
                 runs.push_back({r, r + t, 1});
@@ -231,7 +240,15 @@ int levelMargin(const glm::dmat3* affine, Size srcSize, Size dsize, int borderMo
             const glm::dvec3 p = *affine * glm::dvec3(X, Y, 1.0);
             past = std::max({past, -0.5 - p.x, p.x - (srcSize.width - 0.5), -0.5 - p.y, p.y - (srcSize.height - 0.5)});
         }
-    return kLevelMargin + (int)std::ceil(std::min(past, (double)std::max(srcSize.width, srcSize.height)));
+    // The padded copy is written on every call: at most kPaddedShare times
+    // the texels of the source and the destination together, the largest
+    // margin m with (W + 2m)(H + 2m) within it (a thin source under a wide
+    // destination would otherwise pad into gigapixels).
+    const double W = srcSize.width, H = srcSize.height;
+    const double budget = kPaddedShare * (W * H + (double)dsize.area());
+    const double affordable = std::floor((std::sqrt((W - H) * (W - H) + 4 * budget) - (W + H)) / 4);
+    const double extra = std::min({std::ceil(past), std::max(W, H), std::max(0.0, affordable - kLevelMargin)});
+    return kLevelMargin + (int)extra;
 }
 
 PaddedLevels::PaddedLevels(const Mipmap& pyramid, int last, int margin, int borderMode, const Scalar& borderValue)

@@ -37,14 +37,24 @@ constexpr int kLevelMargin = 20;
 //! (trilinear's 26 ms). Augmentation's images and most photos lie below it.
 constexpr size_t kExactEdgePixels = size_t(1) << 21;
 
+//! The most a call's padded level 0 holds, in units of the texels of its
+//! source and destination together (levelMargin): a padded texel costs a
+//! copy, a filtered pixel reads tens of texels (the tables' 36 at a 2x
+//! shrink), so a margin within it costs a fraction of the warp it speeds up.
+//! Augmentation's rotated shrinks pad all the way, while a 40000 x 1 source
+//! under a destination reaching 40000 texels past it pads a few texels more,
+//! not 10^10 (found by the fuzzer).
+constexpr double kPaddedShare = 16.0;
+
 //! The margin of a call's levels 0 .. last: kLevelMargin, and under the
 //! modes that extend the image (REPLICATE, REFLECT, REFLECT_101, WRAP) with an
 //! affine map `affine` (destination to level 0; null for none) that reads
 //! level 0 alone, as far again as the destination's corners reach past the
-//! source, at most its larger side: a footprint past the edge is then read
-//! from the rows as one inside is, rather than texel by texel through
-//! borderIndex (augmentation's shrinks, which the default filters on level
-//! 0, put up to a side's worth of the destination past the source). A coarser
+//! source, at most its larger side and within kPaddedShare: a footprint past
+//! the edge is then read from the rows as one inside is, rather than texel by
+//! texel through borderIndex (augmentation's shrinks, which the default
+//! filters on level 0, put up to a side's worth of the destination past the
+//! source). A coarser
 //! level's margin is made texel by texel from the image (EdgeLevel), at a
 //! cost that would outweigh what it saves.
 int levelMargin(const glm::dmat3* affine, Size srcSize, Size dsize, int borderMode, int last);
