@@ -88,7 +88,7 @@ struct LaneQuads {
         cx = hn::LoadU(d, cxs), cy = hn::LoadU(d, cys);
         for (int c = 0; c < 4; ++c) px[c] = hn::LoadU(d, pxs[c]), py[c] = hn::LoadU(d, pys[c]);
         filter = hn::MaskFromVec(hn::BitCast(d, hn::LoadU(LaneDI(), toFilter)));
-        setArea();
+        keepFilteredOnly();
     }
 
 #if HWY_TARGET != HWY_SCALAR
@@ -122,7 +122,7 @@ struct LaneQuads {
         line(bottom0, 0, px[3], py[3]);
         line(centre0, 0, cx, cy);
         filter = hn::FirstN(d, n);
-        setArea();
+        keepFilteredOnly();
     }
 #endif
 
@@ -142,6 +142,22 @@ struct LaneQuads {
     }
 
 private:
+    //! Lanes not filtered hold the unit square at the origin, and the area
+    //! is set. Their own footprints may be anything (a NaN map entry, a point
+    //! behind the horizon, a lane past the run), and the kernels convert every
+    //! lane's coordinates to integers (Floor, ConvertTo) before they mask the
+    //! lanes they take: of NaN or out of int32's range, undefined on Highway's
+    //! SCALAR target. Stored quads (store) are filtered lanes' only.
+    void keepFilteredOnly() {
+        const LaneD d;
+        const LaneV lo = hn::Set(d, -0.5f), hi = hn::Set(d, 0.5f);
+        const LaneV cornerX[4] = {lo, hi, hi, lo}, cornerY[4] = {lo, lo, hi, hi};
+        cx = hn::IfThenElseZero(filter, cx), cy = hn::IfThenElseZero(filter, cy);
+        for (int c = 0; c < 4; ++c)
+            px[c] = hn::IfThenElse(filter, px[c], cornerX[c]), py[c] = hn::IfThenElse(filter, py[c], cornerY[c]);
+        setArea();
+    }
+
     void setArea() {
         const LaneD d;
         area = hn::Mul(hn::Set(d, 0.5f), hn::Abs(hn::Sub(hn::Mul(hn::Sub(px[2], px[0]), hn::Sub(py[3], py[1])),
