@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds tests/fuzz/fuzz_warp with clang's libFuzzer, AddressSanitizer and
 # UndefinedBehaviorSanitizer, and fuzzes for a fixed time (the first argument,
-# 60 seconds by default) starting from the committed seeds. A crash, a
+# 60 seconds by default; the SCALAR build half as long again) starting from the committed seeds. A crash, a
 # sanitizer report, a hang (an input over 10 s) or a broken invariant stops it
 # with a non-zero exit and leaves the input in build-fuzz/artifacts/.
 set -euo pipefail
@@ -20,5 +20,14 @@ work="$dir/corpus"
 mkdir -p "$work" "$dir/artifacts"
 export ASAN_OPTIONS=allocator_may_return_null=1:detect_leaks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-"$dir/tests/fuzz/fuzz_warp" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-  -print_final_stats=1 -artifact_prefix="$dir/artifacts/" "$work" "$root/tests/fuzz/seeds"
+# The best build this CPU runs for the time given, then Highway's SCALAR
+# build (MIPWARP_KERNELS) for half of it: its lanes are scalars, whose
+# conversions of NaN or out-of-range floats are undefined behaviour that
+# UBSan reports, where the vector builds' are defined.
+for kernels in "" SCALAR; do
+  budget=$seconds
+  [ -z "$kernels" ] || budget=$(( (seconds + 1) / 2 ))
+  echo "== fuzz_warp on the ${kernels:-best} build, ${budget} s"
+  MIPWARP_KERNELS=$kernels "$dir/tests/fuzz/fuzz_warp" -max_total_time="$budget" -timeout=10 -rss_limit_mb=2048 \
+    -print_final_stats=1 -artifact_prefix="$dir/artifacts/" "$work" "$root/tests/fuzz/seeds"
+done
