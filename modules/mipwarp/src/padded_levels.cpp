@@ -166,28 +166,40 @@ void sumEdges(const Mat& image, const std::vector<double>& ref, std::vector<Edge
 //! The edge texels of `level`'s padded view from its sums: each `ref` and the
 //! sum of its block's differences from it over the extended image, divided
 //! by the block's 2^k x 2^k pixels, or by those that are not NaN (NaN where
-//! none is) where it counted them.
+//! none is) where it counted them. An edge column's blocks are runs of its
+//! sums down the image's rows, summed through their prefixes where the image
+//! is finite (a coarse level's block spans 2^k rows), term by term where it
+//! counted, so that an infinity reaches only the blocks that hold it.
 template <typename T>
 void fillEdges(const EdgeLevel& level, const std::vector<double>& ref, Size image, int margin, int mode, Mat& inside) {
-    const int cn = inside.channels(), n = level.n;
+    const int cn = inside.channels(), n = level.n, H = image.height;
     const bool counted = !level.columnCounts.empty();
     const auto mean = [&](int c, double sum, double count) {
         if (!counted) return saturate_cast<T>(ref[c] + sum / ((double)n * n));
         return count > 0 ? saturate_cast<T>(ref[c] + sum / count) : saturate_cast<T>(std::nan(""));
     };
     const auto texel = [&](int u, int v) { return (T*)(inside.data + v * (ptrdiff_t)inside.step[0]) + u * cn; };
-    std::vector<double> sum(cn), count(cn);
+    // Each margin row's block of image rows, alike for every edge column.
+    std::vector<std::vector<Run>> blockRows;
+    for (int v = -margin; v < level.size.height + margin; ++v) blockRows.push_back(axisRuns(v * n, n, H, mode));
+    std::vector<double> sum(cn), count(cn), prefix(counted ? 0 : (size_t)(H + 1) * cn, 0.0);
     for (size_t e = 0; e < level.us.size(); ++e) {
-        const size_t at = e * image.height * cn;
+        const double* sums = level.columnSums.data() + e * H * cn;
+        const double* counts = counted ? level.columnCounts.data() + e * H * cn : nullptr;
+        if (!counted)
+            for (int i = 0; i < H * cn; ++i) prefix[i + cn] = prefix[i] + sums[i];
         for (int v = -margin; v < level.size.height + margin; ++v) {
             std::fill(sum.begin(), sum.end(), 0.0);
             std::fill(count.begin(), count.end(), 0.0);
-            for (const Run& r : axisRuns(v * n, n, image.height, mode))
-                for (int y = r.from; y < r.to; ++y)
-                    for (int c = 0; c < cn; ++c) {
-                        sum[c] += r.times * level.columnSums[at + y * cn + c];
-                        if (counted) count[c] += r.times * level.columnCounts[at + y * cn + c];
+            for (const Run& r : blockRows[v + margin])
+                for (int c = 0; c < cn; ++c) {
+                    if (!counted) {
+                        sum[c] += r.times * (prefix[r.to * cn + c] - prefix[r.from * cn + c]);
+                        continue;
                     }
+                    for (int y = r.from; y < r.to; ++y)
+                        sum[c] += r.times * sums[y * cn + c], count[c] += r.times * counts[y * cn + c];
+                }
             T* out = texel(level.us[e], v);
             for (int c = 0; c < cn; ++c) out[c] = mean(c, sum[c], count[c]);
         }
