@@ -37,14 +37,15 @@ cv::Mat warpOn(const char* name, const cv::Mat& src, const cv::Matx33d& H, int i
 }
 
 //! From 3x magnified to 8x shrunk, under perspective, inside a source of
-//! `size`; under BORDER_WRAP from anywhere in the first ten periods around
-//! it, and with a horizon across the destination in half the cases.
+//! `size`; under the modes that repeat it (BORDER_WRAP, BORDER_REFLECT*)
+//! from anywhere in the first ten periods around it, and with a horizon
+//! across the destination in half the cases.
 cv::Matx33d randomHomography(cv::RNG& rng, cv::Size size, int border) {
     const double s = std::exp(rng.uniform(std::log(0.3), std::log(8.0)));
     const double a = rng.uniform(-0.6, 0.6);
-    const bool wrap = border == cv::BORDER_WRAP;
-    const double tilt = wrap && rng.uniform(0, 2) ? 0.02 : 0.003;
-    const double periods = wrap ? 5.0 : 0.0;
+    const bool repeats = border == cv::BORDER_WRAP || border == cv::BORDER_REFLECT || border == cv::BORDER_REFLECT_101;
+    const double tilt = repeats && rng.uniform(0, 2) ? 0.02 : 0.003;
+    const double periods = repeats ? 5.0 : 0.0;
     return cv::Matx33d(s * std::cos(a), -s * std::sin(a), rng.uniform(-periods, periods + 0.5) * size.width,
                        s * std::sin(a), s * std::cos(a), rng.uniform(-periods, periods + 0.5) * size.height,
                        rng.uniform(-tilt, tilt), rng.uniform(-tilt, tilt), 1.0);
@@ -139,13 +140,16 @@ TEST(TrilinearPaths, EightBitMatchesTheReferenceOnEveryBuild) {
     expectEveryBuildMatchesTheReference<uchar, 4>(1, 0.99);
 }
 
-// Float texels in [0, 1): within 1e-4 (1.3e-5 seen), half of them to the bit
-// (two thirds to four fifths seen).
+// Float texels in [0, 1): within 1e-4 (1.3e-5 seen), 30% of them to the bit
+// (35-47% seen: under BORDER_REPLICATE the kernel shades the pixels past the
+// edges too, whose replicated taps are equal, where its lerp a + t (b - a)
+// gives a exactly and the reference's (1 - t) a + t b need not; two thirds
+// to four fifths inside the source).
 TEST(TrilinearPaths, FloatMatchesTheReferenceOnEveryBuild) {
-    expectEveryBuildMatchesTheReference<float, 1>(1e-4, 0.5);
-    expectEveryBuildMatchesTheReference<float, 2>(1e-4, 0.5);
-    expectEveryBuildMatchesTheReference<float, 3>(1e-4, 0.5);
-    expectEveryBuildMatchesTheReference<float, 4>(1e-4, 0.5);
+    expectEveryBuildMatchesTheReference<float, 1>(1e-4, 0.3);
+    expectEveryBuildMatchesTheReference<float, 2>(1e-4, 0.3);
+    expectEveryBuildMatchesTheReference<float, 3>(1e-4, 0.3);
+    expectEveryBuildMatchesTheReference<float, 4>(1e-4, 0.3);
 }
 
 // Under BORDER_WRAP the kernel moves the centres by whole periods itself and
@@ -163,6 +167,21 @@ TEST(TrilinearPaths, WrapMatchesTheReferenceOnEveryBuild) {
     expectEveryBuildMatchesTheReference<uchar, 3>(1, 0.99, cv::BORDER_WRAP);
     expectEveryBuildMatchesTheReference<float, 1>(3e-4, 0.1, cv::BORDER_WRAP);
     expectEveryBuildMatchesTheReference<float, 4>(3e-4, 0.1, cv::BORDER_WRAP);
+}
+
+// Under BORDER_REFLECT and BORDER_REFLECT_101 likewise: the kernel moves the
+// centres by the classifier's periods (2 W, 2 W - 2) and reads the levels'
+// margins, the mirrored image's levels, past the edges; the bounds are the
+// wrap's. (BORDER_REPLICATE, the tests above, moves nothing and reads the
+// margins alike.)
+TEST(TrilinearPaths, ReflectMatchesTheReferenceOnEveryBuild) {
+    for (const int border : {cv::BORDER_REFLECT, cv::BORDER_REFLECT_101}) {
+        SCOPED_TRACE(border);
+        expectEveryBuildMatchesTheReference<uchar, 1>(1, 0.99, border);
+        expectEveryBuildMatchesTheReference<uchar, 3>(1, 0.99, border);
+        expectEveryBuildMatchesTheReference<float, 1>(3e-4, 0.1, border);
+        expectEveryBuildMatchesTheReference<float, 4>(3e-4, 0.1, border);
+    }
 }
 
 } // namespace

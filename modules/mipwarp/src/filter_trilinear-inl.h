@@ -47,14 +47,14 @@ public:
     }
 
     //! The row-kernel hook (WarpRows): 8-bit and float images shade the
-    //! projective run of row y with TrilinearRows and return it (under
-    //! BORDER_WRAP, the periodic run); other types take apply().
+    //! projective run of row y with TrilinearRows and return it (under the
+    //! modes that extend the image, the filtered run); other types take apply().
     Range shadeRun(const FootprintSource& footprints, int y, Range xs, T* out) const {
         if constexpr (!kRowKernel) {
             return Range(xs.start, xs.start);
         } else {
             const ProjectiveRun run = footprints.projectiveRun(y, xs);
-            const Range shaded = rows_.periodic() && run.wholeRow ? periodicRun(footprints, run.toSource, y, xs) : run.xs;
+            const Range shaded = rows_.extends() && run.wholeRow ? filteredRun(footprints, run.toSource, y, xs) : run.xs;
             if (shaded.empty()) return shaded;
             rows_.shade(run.toSource, y, shaded, out, [this](float u, float v, float lambda, T* pixel) {
                 WT value[CN];
@@ -66,17 +66,20 @@ public:
     }
 
 private:
-    //! Under BORDER_WRAP a homography's footprint is FOOTPRINT_FILTER, moved
-    //! by whole periods, wherever its corners lie in front of the camera and
-    //! it is bounded (footprint_classifier.cpp); the row kernel moves it
-    //! itself. The pixels of xs whose corners have w >= kFlat (|a| + |b|),
-    //! found in closed form (w = a X + b Y + c is affine in the destination),
-    //! less those at the run's ends that the classifier does not filter (a
+    //! Under the modes that extend the image a homography's footprint is
+    //! FOOTPRINT_FILTER (moved by whole periods under BORDER_WRAP and
+    //! BORDER_REFLECT*) wherever its corners lie in front of the camera and it
+    //! is bounded (footprint_classifier.cpp); the row kernel moves it itself,
+    //! and reads the levels' margins past the source as the filter does (a
+    //! pixel whose taps lie farther goes to the reference). The pixels of xs
+    //! whose corners have w >= kFlat (|a| + |b|), found in closed form (w =
+    //! a X + b Y + c is affine in the destination), less those at the run's
+    //! ends that the classifier does not filter (a
     //! footprint grows as w falls, so the unbounded ones lie at the ends).
     //! Nearer the horizon w changes by more than 1/32 across the pixel, its
     //! quad is no longer the parallelogram of the Jacobian at its centre, and
     //! the kernel's lambda (docs/derivations.md) would leave apply()'s.
-    Range periodicRun(const FootprintSource& footprints, const glm::dmat3& H, int y, Range xs) const {
+    Range filteredRun(const FootprintSource& footprints, const glm::dmat3& H, int y, Range xs) const {
         constexpr double kFlat = 16;
         const Range none(xs.start, xs.start);
         // w's least over pixel x's corners (x +- 1/2, y +- 1/2) is a x + b y + c - (|a| + |b|) / 2.

@@ -38,6 +38,11 @@ public:
     //! the modes that extend the source. `lo`, `hi`: the source's extent.
     bool outsideDecides(uchar& status, double& reach, bool& cornersCount, glm::dvec2& lo, glm::dvec2& hi) const;
 
+    //! The period along x and y by whose multiples classify() moves a centre
+    //! past the source's edges (BORDER_WRAP and BORDER_REFLECT*), 0 where the
+    //! border does not repeat.
+    const glm::dvec2& period() const { return period_; }
+
 private:
     int mode_;
     FootprintStatus unbounded_; //!< the status of a footprint without bounds

@@ -8,6 +8,7 @@
 // TrilinearFilter::sample by far less than a grey level
 // (tests/test_trilinear_paths.cpp; docs/derivations.md).
 #include "block_sums-inl.h"
+#include "footprint_classifier.hpp"
 #include "level_access-inl.h"
 
 #include <cmath>
@@ -54,13 +55,15 @@ inline RowV log2Approx(RowV x) {
 //! the analytic Jacobian) of the pixels of row y under the
 //! destination-to-source matrix (docs/derivations.md). The matrix is scaled
 //! by a power of two to entries near 1, which changes no rounding and keeps
-//! float in range. A centre past the source's edges moves by whole periods
-//! (`period`, BORDER_WRAP's, 0 for none) nearest to them, in double, as the
-//! footprint classifier moves it (footprint_classifier.cpp), so that float
-//! keeps it precise.
+//! float in range. A centre past the edges of a source of `size` moves by
+//! whole periods (`period`, the classifier's under BORDER_WRAP and
+//! BORDER_REFLECT*, 0 for none) nearest to them, in double, as the footprint
+//! classifier moves it (footprint_classifier.cpp), so that float keeps it
+//! precise.
 class RowGeometry {
 public:
-    RowGeometry(const glm::dmat3& toSource, int y, const glm::dvec2& period) : period_(period) {
+    RowGeometry(const glm::dmat3& toSource, int y, const glm::dvec2& period, const glm::dvec2& size)
+        : period_(period), size_(size) {
         double largest = 0; // cv::norm(NORM_INF)
         for (int c = 0; c < 3; ++c)
             for (int r = 0; r < 3; ++r) largest = std::max(largest, std::abs(toSource[c][r]));
@@ -113,10 +116,10 @@ private:
         const RowDD dd;
         const hn::Rebind<float, RowDD> dh;
         // c less floor(past / period + 1/2) periods, `past` how far c lies
-        // past the edges [-1/2, period - 1/2) (the wrapped source's own).
-        const auto moved = [&](hn::Vec<RowDD> c, double period) {
+        // past the source's edges [-1/2, size - 1/2).
+        const auto moved = [&](hn::Vec<RowDD> c, double period, double size) {
             if constexpr (!kPeriodic) return c;
-            const auto p = hn::Set(dd, period), half = hn::Set(dd, 0.5), high = hn::Set(dd, period - 0.5);
+            const auto p = hn::Set(dd, period), half = hn::Set(dd, 0.5), high = hn::Set(dd, size - 0.5);
             const auto past = hn::IfThenElse(hn::Lt(c, hn::Neg(half)), hn::Add(c, half),
                                              hn::IfThenElseZero(hn::Ge(c, high), hn::Sub(c, high)));
             return hn::Sub(c, hn::Mul(hn::Floor(hn::Add(hn::Div(past, p), half)), p));
@@ -127,13 +130,13 @@ private:
             const auto hy = hn::Add(hn::Set(dd, cy_), hn::Mul(X, hn::Set(dd, h0y_)));
             const auto hz = hn::Add(hn::Set(dd, cz_), hn::Mul(X, hn::Set(dd, h0z_)));
             const auto r = hn::Div(hn::Set(dd, 1.0), hz);
-            hn::StoreU(hn::DemoteTo(dh, moved(hn::Mul(hx, r), period_.x)), dh, u + i);
-            hn::StoreU(hn::DemoteTo(dh, moved(hn::Mul(hy, r), period_.y)), dh, v + i);
+            hn::StoreU(hn::DemoteTo(dh, moved(hn::Mul(hx, r), period_.x, size_.x)), dh, u + i);
+            hn::StoreU(hn::DemoteTo(dh, moved(hn::Mul(hy, r), period_.y, size_.y)), dh, v + i);
             hn::StoreU(hn::DemoteTo(dh, r), dh, rz + i);
         }
     }
 
-    glm::dvec2 period_;
+    glm::dvec2 period_, size_;
     double cx_, cy_, cz_;    //!< h at X = 0
     double h0x_, h0y_, h0z_; //!< h's change per pixel
     float dx2_;              //!< |numerator of d(u, v)/dX|^2
@@ -191,15 +194,20 @@ public:
         const bool exact = std::max(base.cols, base.rows) <= (1 << 24);
         width_ = exact ? (float)base.cols : -1e30f;
         height_ = exact ? (float)base.rows : -1e30f;
-        if (tex.borderMode() == BORDER_WRAP) period_ = glm::dvec2(base.cols, base.rows);
+        size_ = glm::dvec2(base.cols, base.rows);
+        period_ = FootprintClassifier(base.size(), tex.borderMode()).period();
+        extends_ = tex.borderMode() != BORDER_CONSTANT && tex.borderMode() != BORDER_TRANSPARENT;
     }
 
-    //! Under BORDER_WRAP the kernel moves each centre by whole periods itself,
-    //! so it may shade any footprint the classifier would filter.
-    bool periodic() const { return period_.x > 0; }
+    //! Under the modes that extend the image the kernel moves each centre by
+    //! whole periods itself, as the classifier does (BORDER_WRAP and
+    //! BORDER_REFLECT*), and reads the taps within the levels' margins
+    //! (padded_levels.hpp), so it may shade any footprint the classifier
+    //! would filter: those past the margins go to the reference.
+    bool extends() const { return extends_; }
 
     //! Pixels `xs` of row y, whose footprints under H lie inside the source
-    //! (or, where periodic(), anywhere the classifier filters them), into
+    //! (or, where extends(), anywhere the classifier filters them), into
     //! `out`, the destination row. A pixel whose taps the kernel does not
     //! read straight from the levels' rows (near their edges, or magnified
     //! under another interpolation than INTER_LINEAR) goes to reference(u, v,
@@ -210,7 +218,7 @@ public:
     //! so that a NaN or an infinity reaches only the pixels that weigh it.
     template <class Reference>
     void shade(const glm::dmat3& H, int y, Range xs, T* out, Reference&& reference) const {
-        const RowGeometry geometry(H, y, period_);
+        const RowGeometry geometry(H, y, period_, size_);
         // Locals, which the stores through `out` cannot alias.
         const uchar* const* data = data_.data();
         const ptrdiff_t* steps = steps_.data();
@@ -455,7 +463,9 @@ private:
     std::vector<const uchar*> data_; //!< each level's first row
     std::vector<ptrdiff_t> steps_;   //!< and its bytes per row
     float width_, height_;           //!< level 0's extent
-    glm::dvec2 period_{0.0, 0.0};    //!< the centres' period under BORDER_WRAP, 0 otherwise
+    glm::dvec2 period_{0.0, 0.0};    //!< the centres' period (the classifier's), 0 where none
+    glm::dvec2 size_{0.0, 0.0};      //!< level 0's texels
+    bool extends_ = false;           //!< a mode that extends the image
 };
 
 MIPWARP_SIMD_END
