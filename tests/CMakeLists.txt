@@ -16,6 +16,7 @@ add_executable(mipwarp_test
   test_phase_tables.cpp
   test_prefilter.cpp
   test_nan_holes.cpp
+  test_linear_light.cpp
 )
 target_link_libraries(mipwarp_test PRIVATE mipwarp GTest::gtest_main)
 # The tests reach the kernels only through the library's own builds (kernel_builds.hpp: each build's

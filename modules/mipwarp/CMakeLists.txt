@@ -41,6 +41,7 @@ add_library(mipwarp
   src/destination.cpp
   src/warp.cpp
   src/warp_plan.cpp
+  src/linear_light.cpp
   src/remap.cpp
   src/mipmap.cpp
   src/border.cpp

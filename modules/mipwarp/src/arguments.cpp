@@ -48,6 +48,13 @@ void checkParams(const WarpParams& p) {
     CV_Check(p.lod, p.lod == LOD_PAPER || p.lod == LOD_AREA, "params.lod must be LOD_PAPER or LOD_AREA");
 }
 
+void checkLinearLight(const WarpParams& p, int srcType) {
+    if (p.linearLight && CV_MAT_DEPTH(srcType) != CV_8U && CV_MAT_DEPTH(srcType) != CV_16U)
+        CV_Error(Error::BadDepth, format("params.linearLight decodes sRGB codes, which CV_8U and CV_16U images hold; "
+                                         "src is %s (a float image is linear already: warp it without linearLight)",
+                                         typeToString(srcType).c_str()));
+}
+
 int borderModeOf(int borderMode) {
     const int mode = borderMode & ~BORDER_ISOLATED;
     CV_Check(borderMode,

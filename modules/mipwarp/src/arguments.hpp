@@ -23,6 +23,9 @@ inline Mat checkedSource(InputArray src, int flags) {
 int interpolationOf(int flags);
 //! Throws unless every member of params is in range.
 void checkParams(const WarpParams& params);
+//! Throws if params.linearLight asks to decode a source of `srcType` that
+//! holds no sRGB codes (any depth but CV_8U and CV_16U).
+void checkLinearLight(const WarpParams& params, int srcType);
 //! The border mode without BORDER_ISOLATED (a warp never reads outside the
 //! source, ROI or not); throws unless the rest is one that mipwarp supports.
 int borderModeOf(int borderMode);

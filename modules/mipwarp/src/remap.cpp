@@ -3,6 +3,7 @@
 // they are) or to the footprint filter's driver, whose footprints are read
 // off one CV_32FC2 map of source points (as cv::convertMaps makes it).
 #include "arguments.hpp"
+#include "linear_light.hpp"
 #include "nearest.hpp"
 #include "remap_footprints.hpp"
 #include "render.hpp"
@@ -66,6 +67,15 @@ template <class Source>
 void render(const Source& src, OutputArray dst, const RemapCall& call, const Scalar& borderValue,
             const WarpParams& params) {
     const Mat& image = levelZero(src);
+    checkLinearLight(params, image.type());
+    if (params.linearLight && call.interpolation != INTER_NEAREST) {
+        WarpParams linearParams = params;
+        linearParams.linearLight = false;
+        return warpInLinearLight(image, dst, call.map1.size(), call.borderMode, borderValue,
+                                 [&](const Mat& linear, Mat& linearDst, const Scalar& linearBorderValue) {
+                                     render(linear, linearDst, call, linearBorderValue, linearParams);
+                                 });
+    }
     if (call.interpolation == INTER_NEAREST)
         return renderNearest(image, *remapPoints(call.map1, call.map2, image.type()), dst, call.map1.size(),
                              call.borderMode, borderValue);

@@ -6,6 +6,7 @@
 // OpenCV's warp of the plan's region.
 #include "arguments.hpp"
 #include "homography_footprints.hpp"
+#include "linear_light.hpp"
 #include "nearest.hpp"
 #include "render.hpp"
 
@@ -15,11 +16,22 @@ namespace {
 
 // INTER_NEAREST copies the pixels cv2 picks; the other flags filter the
 // footprints on the pyramid (built here from an image, only for them),
-// where OpenCV's own warp has not already interpolated every pixel.
+// where OpenCV's own warp has not already interpolated every pixel. In
+// linear light the whole plan runs on the decoded image (a pyramid's level
+// 0, its linear pyramid built for the call); INTER_NEAREST copies codes,
+// which the exact round trip would give back alike.
 template <class Source>
 void run(const Source& src, OutputArray dst, const WarpPlan& plan, const Scalar& borderValue, bool regionFilled) {
     const Mat& image = levelZero(src);
     CV_Assert(image.size() == plan.srcSize() && image.type() == plan.srcType() && "src is not the plan's source");
+    if (plan.params().linearLight && plan.path() != WarpPlan::PATH_NEAREST) {
+        CV_Assert(!regionFilled && "a plan in linear light warps OpenCV's region itself: a caller with its own "
+                                   "OpenCV decodes (toLinearLight) and plans the linear image without linearLight");
+        return warpInLinearLight(image, dst, plan.dsize(), plan.borderMode(), borderValue,
+                                 [&](const Mat& linear, Mat& linearDst, const Scalar& linearBorderValue) {
+                                     run(linear, linearDst, linearLightPlan(plan), linearBorderValue, false);
+                                 });
+    }
     switch (plan.path()) {
     case WarpPlan::PATH_NEAREST: {
         const Matx33d& toSource = plan.toSource();

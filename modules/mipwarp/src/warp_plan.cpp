@@ -161,6 +161,7 @@ WarpPlan::WarpPlan(Size srcSize, int srcType, InputArray M, Size dsize, int flag
     CV_Check(flags, (flags & ~(INTER_MAX | WARP_FILL_OUTLIERS | WARP_INVERSE_MAP)) == 0,
              "flags may only combine an INTER_* value, WARP_FILL_OUTLIERS and WARP_INVERSE_MAP");
     checkParams(params);
+    checkLinearLight(params, srcType);
     borderMode_ = borderModeOf(borderMode);
     // As cv::warpPerspective: a size with a side <= 0 (Size::empty) means the source's.
     dsize_ = dsize.empty() ? srcSize : dsize;

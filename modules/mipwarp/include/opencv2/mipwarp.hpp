@@ -69,11 +69,12 @@ recommended filter.
 struct CV_EXPORTS_W_SIMPLE WarpParams {
     // The defaults in the constructor rather than beside the members: OpenCV
     // 4.6's binding generator (cv2.mipwarp) cannot read a member's initializer.
-    CV_WRAP WarpParams() : filter(FILTER_GAUSSIAN), texels(32), alpha(0.0f), lod(LOD_AREA) {}
+    CV_WRAP WarpParams() : filter(FILTER_GAUSSIAN), texels(32), alpha(0.0f), lod(LOD_AREA), linearLight(false) {}
     CV_PROP_RW int   filter; ///< a FootprintFilter; FILTER_GAUSSIAN by default
     CV_PROP_RW int   texels; ///< the paper's M: texels read per pixel at the chosen level, in [1, 1024], 32 by default (FILTER_EWA: 4 M per disc of radius 1 px)
     CV_PROP_RW float alpha;  ///< the paper's a in W = exp(-a d), in [0, 32]; 0 by default, the best against the pixel's box, leaves the footprint's own weights
     CV_PROP_RW int   lod;    ///< a LevelOfDetail, used by FILTER_GAUSSIAN; LOD_AREA by default
+    CV_PROP_RW bool  linearLight; ///< the source is sRGB-encoded (CV_8U or CV_16U): decoded to linear light, warped and filtered there throughout (OpenCV's pixels too), encoded back with correct rounding (toLinearLight); false by default, cv2's encoded values
 };
 
 /** @brief A MIPmap pyramid of a source image: build it once, warp it many times.
@@ -169,6 +170,8 @@ CV_EXPORTS_W void warpPerspective(InputArray src, OutputArray dst, InputArray M,
 
 /** @overload
 @param src a pyramid built once by Mipmap, for warping one texture many times.
+Under WarpParams::linearLight its level 0 is decoded and the linear pyramid
+built for the call (a pyramid of encoded values averages codes, not light).
 */
 CV_EXPORTS void warpPerspective(const Mipmap& src, OutputArray dst, InputArray M, Size dsize,
                                 int flags = INTER_LINEAR, int borderMode = BORDER_CONSTANT,
@@ -307,6 +310,48 @@ CV_EXPORTS void warpPlanned(InputArray src, OutputArray dst, const WarpPlan& pla
 /** @overload */
 CV_EXPORTS void warpPlanned(const Mipmap& src, OutputArray dst, const WarpPlan& plan,
                             const Scalar& borderValue = Scalar(), bool regionFilled = false);
+
+/** @brief The type in which an sRGB-encoded image of `type` is warped under WarpParams::linearLight.
+
+CV_16U of the same channels for a CV_8U image without alpha (16 bits of
+linear light hold every 8-bit code apart, so the round trip is exact), CV_32F
+otherwise: a CV_16U image, or one whose last channel is alpha (2 or 4
+channels), whose colour is premultiplied in linear light.
+@param type CV_8U or CV_16U, any number of channels.
+*/
+CV_EXPORTS int linearLightType(int type);
+
+/** @brief Decodes an sRGB-encoded image to linear light (IEC 61966-2-1), as WarpParams::linearLight warps it.
+
+Each colour code v of maximum V becomes \f$L(v / V)\f$ with
+\f[ L(u) = u / 12.92 \;(u \le 0.04045), \qquad L(u) = \left(\frac{u + 0.055}{1.055}\right)^{2.4} \f]
+by a table, scaled to 65535 in CV_16U or to 1 in CV_32F (linearLightType).
+The last channel of a 2- or 4-channel image is alpha: it is scaled linearly
+to [0, 1] and the colour is multiplied by it (premultiplied in linear light).
+fromLinearLight inverts it exactly: fromLinearLight(toLinearLight(src)) == src
+for every pixel whose alpha is not 0.
+@param src CV_8U or CV_16U image.
+@param dst the linear image, of linearLightType(src.type()).
+*/
+CV_EXPORTS void toLinearLight(InputArray src, OutputArray dst);
+
+/** @brief A border value (as warpPerspective's borderValue, in src's codes) decoded as toLinearLight decodes a pixel.
+@param value the value of each channel, channel c taking value[c % 4] as in cv2.
+@param type the encoded image's type, CV_8U or CV_16U.
+*/
+CV_EXPORTS Scalar linearLightValue(const Scalar& value, int type);
+
+/** @brief Encodes a linear image made by toLinearLight (and warped) back to sRGB codes, rounded to the nearest code.
+
+Alpha (the last of 2 or 4 channels) is rounded to its code linearly and
+divides the colour first (alpha 0 gives colour 0); each colour is the nearest
+code to the exact encoding of its linear value (values beyond [0, 1]
+saturate).
+@param src the linear image, of linearLightType(type).
+@param dst the encoded image, of `type`.
+@param type the encoded type, CV_8U or CV_16U with src's channels.
+*/
+CV_EXPORTS void fromLinearLight(InputArray src, OutputArray dst, int type);
 
 /** @brief Applies a generic geometrical transformation with footprint filtering.
 
