@@ -15,6 +15,7 @@ nanobind_add_module(_mipwarp STABLE_ABI NB_STATIC
   src/arguments.cpp
   src/cv2_bridge.cpp
   src/warps.cpp
+  src/linear_light.cpp
   src/docs.cpp)
 target_link_libraries(_mipwarp PRIVATE mipwarp::mipwarp)
 

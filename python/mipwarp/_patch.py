@@ -44,7 +44,7 @@ def _dispatcher(name: str, original: Callable) -> Callable:
 
 @contextlib.contextmanager
 def patch_cv2(*, filter: int | None = None, texels: int | None = None, alpha: float | None = None,
-              lod: int | None = None) -> Iterator[None]:
+              lod: int | None = None, linearLight: bool | None = None) -> Iterator[None]:
     """Within the block, cv2.warpAffine and cv2.warpPerspective called from this
     thread (or task) are mipwarp's, with these filter options (None: mipwarp's
     default); elsewhere they stay cv2's. Nests (the inner block's options win
@@ -57,7 +57,8 @@ def patch_cv2(*, filter: int | None = None, texels: int | None = None, alpha: fl
     import cv2
 
     global _open
-    chosen = {k: v for k, v in dict(filter=filter, texels=texels, alpha=alpha, lod=lod).items() if v is not None}
+    chosen = {k: v for k, v in dict(filter=filter, texels=texels, alpha=alpha, lod=lod,
+                                    linearLight=linearLight).items() if v is not None}
     token = _options.set(chosen)
     with _lock:
         if _open == 0:

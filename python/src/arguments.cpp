@@ -131,6 +131,11 @@ const std::vector<Keyword> &keywords() {
     keyword<&mw::WarpParams::lod, mw::LevelOfDetail>(
         "lod", "LevelOfDetail",
         "how FILTER_GAUSSIAN picks its level: LOD_AREA (the default) or LOD_PAPER (Eq. 1 exactly)"),
+    keyword<&mw::WarpParams::linearLight>(
+        "linearLight", "bool",
+        "src holds sRGB codes (uint8 or uint16): decoded to linear light, warped and filtered there throughout "
+        "(cv2's part too), encoded back to the nearest code; alpha (the last of 2 or 4 channels) stays linear "
+        "and colour is premultiplied by it. False, the default, averages the codes as cv2 does"),
     };
     return all;
 }

@@ -67,9 +67,14 @@ Image readImage(nb::handle obj, const char *name) {
 }
 
 nb::object ownedArray(cv::Mat mat) {
+    const bool hasChannelAxis = mat.channels() > 1;
+    return ownedArray(std::move(mat), hasChannelAxis);
+}
+
+nb::object ownedArray(cv::Mat mat, bool hasChannelAxis) {
     auto *kept = new cv::Mat(std::move(mat));
     nb::capsule owner(kept, [](void *p) noexcept { delete static_cast<cv::Mat *>(p); });
-    return toArray<>(*kept, kept->channels() > 1, owner);
+    return toArray<>(*kept, hasChannelAxis, owner);
 }
 
 } // namespace mipwarp_py

@@ -93,6 +93,8 @@ nb::object toArray(const cv::Mat &mat, bool hasChannelAxis, nb::handle owner) {
 //! A new array that owns `mat` (the cv::Mat's reference count is held by a capsule),
 //! shaped as cv2 returns a cv::Mat: (h, w) for one channel, (h, w, c) for more.
 nb::object ownedArray(cv::Mat mat);
+//! A new array that owns `mat`, shaped (h, w, c) where `hasChannelAxis`, else (h, w) (one channel).
+nb::object ownedArray(cv::Mat mat, bool hasChannelAxis);
 
 } // namespace mipwarp_py
 

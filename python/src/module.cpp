@@ -4,6 +4,7 @@
 // Python's words (the rest by job: common.hpp).
 #include "cv2_bridge.hpp"
 #include "docs.hpp"
+#include "linear_light.hpp"
 #include "pyramid.hpp"
 #include "warps.hpp"
 
@@ -136,6 +137,8 @@ supported dtype, ValueError for levels whose sizes or types do not fit.)")
     m.def("remap", &remap, "src"_a.none(), "map1"_a.none(), "map2"_a.none(), "interpolation"_a.none(),
           "dst"_a.none() = nb::none(), "borderMode"_a.none() = (int)cv::BORDER_CONSTANT, "borderValue"_a.none() = 0,
           "kwargs"_a, nb::sig(remapSignature().c_str()), remapDoc().c_str());
+
+    defineLinearLight(m);
 
     m.def("setNumThreads", &cv::setNumThreads, "nthreads"_a,
           "Sets the number of threads of mipwarp's own OpenCV thread pool (not cv2's, which is a separate "

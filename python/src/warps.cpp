@@ -67,24 +67,12 @@ bool overlap(const cv::Mat &a, const cv::Mat &b) { return a.datastart < b.dataen
 
 enum class Transform { Perspective, Affine };
 
+//! The warp of `source` (src as an array, or level 0 of `pyramid`) under `plan`.
 template <Transform transform>
-nb::object warp(nb::handle src, nb::handle M, nb::handle dsizeArg, nb::handle dst, nb::handle flagsArg,
-                nb::handle borderModeArg, nb::handle borderValueArg, const nb::kwargs &kwargs) {
+nb::object warpSource(nb::handle src, const Image &source, Pyramid *pyramid, const Matrix &matrix,
+                      const mw::WarpPlan &plan, nb::handle dst, int flags, int borderMode,
+                      const cv::Scalar &borderValue) {
     constexpr bool affine = transform == Transform::Affine;
-    const char *function = affine ? "warpAffine" : "warpPerspective";
-    Pyramid *pyramid = nb::isinstance<Pyramid>(src) ? nb::cast<Pyramid *>(src) : nullptr;
-    Image image;
-    if (!pyramid) image = readImage(src);
-    const Matrix matrix = readMatrix(M);
-    const cv::Size dsize = readSize(dsizeArg);
-    const int flags = readInt(flagsArg, "flags must be an INTER_* integer", cv::INTER_LINEAR);
-    const int borderMode = readInt(borderModeArg, "borderMode must be a BORDER_* integer", cv::BORDER_CONSTANT);
-    const cv::Scalar borderValue = readScalar(borderValueArg);
-    const mw::WarpParams params = readParams(kwargs, function);
-
-    if (!pyramid) checkLabels(image, src, flags);
-    const Image &source = pyramid ? pyramid->source : image;
-    const mw::WarpPlan plan(source.mat.size(), source.mat.type(), matrix.mat, dsize, flags, borderMode, params, affine);
     const cv::Size size = plan.dsize();
     Output out = outputFor(dst, source, size);
     // A Mipmap's level 0 as a read-only view (the Mipmap keeps it), so that
@@ -131,6 +119,58 @@ nb::object warp(nb::handle src, nb::handle M, nb::handle dsizeArg, nb::handle ds
         if (out.intoDst && target.data != out.mat.data) target.copyTo(out.mat);
     });
     return out.intoDst ? nb::borrow(dst) : ownedArray(std::move(target));
+}
+
+//! WarpParams::linearLight: the same call on the source decoded to linear
+//! light (cv2's part of it warped there by cv2 too), its result encoded back
+//! into dst or a new array. Under BORDER_TRANSPARENT dst is decoded first, so
+//! that the pixels the warp leaves come back as they were.
+template <Transform transform>
+nb::object warpInLinearLight(const Image &source, const Matrix &matrix, const mw::WarpPlan &plan, nb::handle dst,
+                             int flags, int borderMode, const cv::Scalar &borderValue) {
+    const cv::Size size = plan.dsize();
+    const Output out = outputFor(dst, source, size);
+    cv::Mat linear, linearDst;
+    runWarp(size, [&] {
+        mw::toLinearLight(source.mat, linear);
+        if (out.intoDst && plan.borderMode() == cv::BORDER_TRANSPARENT) mw::toLinearLight(out.mat, linearDst);
+    });
+    mw::WarpParams params = plan.params();
+    params.linearLight = false;
+    const mw::WarpPlan linearPlan(linear.size(), linear.type(), matrix.mat, size, flags, borderMode, params,
+                                  transform == Transform::Affine);
+    const nb::object linearSrc = ownedArray(linear);
+    const nb::object linearInto = linearDst.empty() ? nb::none() : ownedArray(linearDst);
+    const Image linearResult = readImage(warpSource<transform>(linearSrc, readImage(linearSrc), nullptr, matrix,
+                                                               linearPlan, linearInto, flags, borderMode,
+                                                               mw::linearLightValue(borderValue, source.mat.type())));
+    cv::Mat encoded = out.mat; // dst's own memory where it is filled
+    runWarp(size, [&] { mw::fromLinearLight(linearResult.mat, encoded, source.mat.type()); });
+    return out.intoDst ? nb::borrow(dst) : ownedArray(std::move(encoded));
+}
+
+template <Transform transform>
+nb::object warp(nb::handle src, nb::handle M, nb::handle dsizeArg, nb::handle dst, nb::handle flagsArg,
+                nb::handle borderModeArg, nb::handle borderValueArg, const nb::kwargs &kwargs) {
+    constexpr bool affine = transform == Transform::Affine;
+    const char *function = affine ? "warpAffine" : "warpPerspective";
+    Pyramid *pyramid = nb::isinstance<Pyramid>(src) ? nb::cast<Pyramid *>(src) : nullptr;
+    Image image;
+    if (!pyramid) image = readImage(src);
+    const Matrix matrix = readMatrix(M);
+    const cv::Size dsize = readSize(dsizeArg);
+    const int flags = readInt(flagsArg, "flags must be an INTER_* integer", cv::INTER_LINEAR);
+    const int borderMode = readInt(borderModeArg, "borderMode must be a BORDER_* integer", cv::BORDER_CONSTANT);
+    const cv::Scalar borderValue = readScalar(borderValueArg);
+    const mw::WarpParams params = readParams(kwargs, function);
+
+    if (!pyramid) checkLabels(image, src, flags);
+    const Image &source = pyramid ? pyramid->source : image;
+    const mw::WarpPlan plan(source.mat.size(), source.mat.type(), matrix.mat, dsize, flags, borderMode, params, affine);
+    // INTER_NEAREST copies codes, which the exact round trip would give back alike.
+    if (params.linearLight && plan.path() != mw::WarpPlan::PATH_NEAREST)
+        return warpInLinearLight<transform>(source, matrix, plan, dst, flags, borderMode, borderValue);
+    return warpSource<transform>(src, source, pyramid, matrix, plan, dst, flags, borderMode, borderValue);
 }
 
 } // namespace
