@@ -73,7 +73,7 @@ int plane(int argc, const char** argv) {
     const std::string &input = files[0], &output = files[1];
     prepareOutput(output, input, ap["overwrite"].get<int>() != 0);
 
-    const Source source = readSource(input, maxPixels);
+    const Source source = readSource(input, maxPixels, linearLightOf(ap));
     const cv::Matx33d M = groundPlaneHomography(source.pyramid.size(), size, camera);
     cv::Mat result(size.height, size.width * (int)chosen.size(), source.pyramid.type());
     std::string times;
@@ -84,7 +84,7 @@ int plane(int argc, const char** argv) {
         warp(source, M, size, options).copyTo(panel);
         times += cv::format(" %s %.1f ms", chosen[i].name.c_str(),
                             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-        if (chosen.size() > 1) label(panel, chosen[i].name, topOf(source.depth), source.alpha);
+        if (chosen.size() > 1) label(panel, chosen[i].name, pyramidTop(source), source.alpha);
     }
     const OIIO::TypeDesc outFormat = depth == OIIO::TypeUnknown ? source.format : depth;
     const std::string held =
@@ -97,6 +97,7 @@ int plane(int argc, const char** argv) {
               << "output  " << output << ": " << result.cols << "x" << result.rows << ", " << held << "\n"
               << cv::format("camera  height %g, pitch %g, yaw %g, fov %g\n", camera.height, camera.pitch, camera.yaw,
                             camera.fov)
+              << "light   " << source.light << "\n"
               << "homography (texture to output pixels):\n" << formatMatrix(M) << "time   " << times << "\n";
     return 0;
 }

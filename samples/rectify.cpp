@@ -63,7 +63,7 @@ int rectify(int argc, const char** argv) {
     prepareOutput(output, input, ap["overwrite"].get<int>() != 0);
 
     const auto start = std::chrono::steady_clock::now();
-    const Source source = readSource(input, maxPixels);
+    const Source source = readSource(input, maxPixels, linearLightOf(ap));
     const auto read = std::chrono::steady_clock::now();
     const cv::Size dsize = rectifiedSize(corners, source.pyramid.size(), requested);
     const cv::Matx33d M = rectifyHomography(corners, dsize);
@@ -79,7 +79,7 @@ int rectify(int argc, const char** argv) {
     std::cout << "input   " << input << ": " << src.cols << "x" << src.rows << ", " << src.channels() << " channels, "
               << source.format.c_str() << ", " << mipLevelsInFile(source.levels) << "\n"
               << "output  " << output << ": " << dsize.width << "x" << dsize.height << ", " << held
-              << "\nfilter  " << options.filter.name << " (texels " << options.texels << ")\n"
+              << "\nfilter  " << options.filter.name << " (texels " << options.texels << ")\nlight   " << source.light << "\n"
               << "homography (input to output pixels):\n" << formatMatrix(M)
               << cv::format("time    read and pyramid %.1f ms, warp %.1f ms, write %.1f ms\n", ms(start, read), ms(read, warped),
                             ms(warped, written));

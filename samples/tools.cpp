@@ -2,6 +2,7 @@
 // and the warp call.
 #include "tools.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -237,19 +238,60 @@ cv::Mat premultiplied(const cv::Mat& level, int alpha, bool multiply) {
 
 } // namespace
 
-Source readSource(const std::string& path, size_t maxPixels) {
+namespace {
+
+//! Whether a colour space's name is sRGB's encoding ("sRGB", OpenImageIO 3's
+//! "srgb_rec709_scene"), not a linear one ("lin_srgb", "Linear") or another.
+bool namesSRGB(std::string name) {
+    std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return (char)std::tolower(c); });
+    return name.find("srgb") != std::string::npos && name.find("lin") == std::string::npos;
+}
+
+//! Whether a file's levels are decoded to linear light, and the report's words for why (or why not).
+std::pair<bool, std::string> linearLightFor(LinearLight light, const std::string& path, int depth,
+                                            const cv::mipwarp::io::ImageAlpha& alpha, int cn) {
+    if (light == LinearLight::OFF) return {false, "sRGB codes averaged as they are (--no-linear-light)"};
+    const bool codes = depth == CV_8U || depth == CV_16U;
+    const bool alphaLast = alpha.channel < 0 || (alpha.channel == cn - 1 && (cn == 2 || cn == 4) && alpha.unassociated);
+    const char* refusal = !codes      ? "its pixels are floats, linear light already"
+                          : !alphaLast ? "its alpha is not the last of 2 or 4 channels stored unassociated"
+                                       : nullptr;
+    if (light == LinearLight::ON) {
+        if (refusal) CV_Error(cv::Error::StsBadArg, "--linear-light decodes sRGB codes, but '" + path + "': " + refusal);
+        return {true, "linear light (--linear-light)"};
+    }
+    if (refusal) return {false, std::string("as stored: ") + refusal};
+    const std::string space = cv::mipwarp::io::colorSpace(path);
+    if (space.empty()) return {true, "linear light (no colour space in the file: sRGB assumed)"};
+    if (namesSRGB(space)) return {true, "linear light (the file says " + space + ")"};
+    return {false, "as stored (the file says " + space + ", not sRGB)"};
+}
+
+} // namespace
+
+Source readSource(const std::string& path, size_t maxPixels, LinearLight light) {
     OIIO::TypeDesc format;
     cv::mipwarp::io::ImageAlpha alpha;
     std::vector<cv::Mat> levels = cv::mipwarp::io::readLevels(path, &format, &alpha, maxPixels);
     const int depth = levels[0].depth(), count = (int)levels.size();
-    if (alpha.channel >= 0)
-        for (cv::Mat& level : levels) level = premultiplied(level, alpha.channel, alpha.unassociated);
-    return Source{cv::mipwarp::io::pyramidOf(levels, path), format, depth, alpha.channel, count};
+    const auto [linear, why] = linearLightFor(light, path, depth, alpha, levels[0].channels());
+    // In linear light the core premultiplies, and the file's own MIP levels are decoded alike.
+    for (cv::Mat& level : levels)
+        if (linear) cv::mipwarp::toLinearLight(level, level);
+        else if (alpha.channel >= 0) level = premultiplied(level, alpha.channel, alpha.unassociated);
+    return Source{cv::mipwarp::io::pyramidOf(levels, path), format, depth, alpha.channel, count, linear, why};
+}
+
+double pyramidTop(const Source& source) {
+    if (!source.linear) return topOf(source.depth);
+    return CV_MAT_DEPTH(source.pyramid.type()) == CV_16U ? 65535.0 : 1.0;
 }
 
 cv::Mat warp(const Source& source, const cv::Matx33d& M, cv::Size size, const WarpOptions& o) {
     cv::Scalar value = o.borderValue;
-    if (source.alpha >= 0 && source.alpha < 4)
+    if (source.linear)
+        value = cv::mipwarp::linearLightValue(value, CV_MAKETYPE(source.depth, source.pyramid.level(0).channels()));
+    else if (source.alpha >= 0 && source.alpha < 4)
         for (int k = 0; k < 4; ++k)
             if (k != source.alpha) value[k] = value[k] * value[source.alpha] / topOf(source.depth);
     // BORDER_TRANSPARENT keeps what dst held: start from zeros, not uninitialised memory.
@@ -265,17 +307,40 @@ cv::Mat warp(const Source& source, const cv::Matx33d& M, cv::Size size, const Wa
     return dst;
 }
 
+namespace {
+
+//! A warp of a linear pyramid encoded to the file's codes, unassociated (the
+//! alpha channel `overBlack` taken as 1: the premultiplied colour, over black).
+cv::Mat encoded(const cv::Mat& warped, const Source& source, int overBlack = -1) {
+    cv::Mat linear = warped, out;
+    if (overBlack >= 0) {
+        std::vector<cv::Mat> channels;
+        cv::split(warped, channels);
+        channels[overBlack].setTo(1.0);
+        cv::merge(channels, linear);
+    }
+    cv::mipwarp::fromLinearLight(linear, out, CV_MAKETYPE(source.depth, warped.channels()));
+    return out;
+}
+
+} // namespace
+
 cv::Mat stored(const cv::Mat& warped, const Source& source, const std::string& output) {
-    if (source.alpha < 0) return warped;
-    const cv::mipwarp::io::AlphaStorage storage = cv::mipwarp::io::alphaStorage(output);
-    const bool divide = storage == cv::mipwarp::io::AlphaStorage::UNASSOCIATED;
+    if (source.alpha < 0) return source.linear ? encoded(warped, source) : warped;
+    using cv::mipwarp::io::AlphaStorage;
+    const AlphaStorage storage = cv::mipwarp::io::alphaStorage(output);
     const double top = topOf(source.depth);
     const int cn = warped.channels(), a = source.alpha;
-    cv::Mat out = inDouble(warped, source.depth, [&](double* p) {
-        for (int k = 0; divide && k < cn; ++k)
-            if (k != a) p[k] = p[a] > 0 ? p[k] * top / p[a] : 0.0;
+    // Premultiplied in linear light: encoded unassociated, then premultiplied
+    // in codes for a format that stores it so (as from a pyramid of codes).
+    const bool divide = !source.linear && storage == AlphaStorage::UNASSOCIATED;
+    const bool multiply = source.linear && storage == AlphaStorage::ASSOCIATED;
+    const cv::Mat from = source.linear ? encoded(warped, source, storage == AlphaStorage::NONE ? a : -1) : warped;
+    cv::Mat out = inDouble(from, source.depth, [&](double* p) {
+        for (int k = 0; (divide || multiply) && k < cn; ++k)
+            if (k != a) p[k] = divide ? (p[a] > 0 ? p[k] * top / p[a] : 0.0) : p[k] * p[a] / top;
     });
-    if (storage != cv::mipwarp::io::AlphaStorage::NONE) return out;
+    if (storage != AlphaStorage::NONE) return out;
     std::vector<cv::Mat> channels;
     cv::split(out, channels);
     channels.erase(channels.begin() + a);
@@ -311,6 +376,11 @@ bool parseCommandLine(OIIO::ArgParse& ap, int argc, const char** argv, const std
               "limit (16384x16384)")
         .defaultval(std::to_string(cv::mipwarp::io::kMaxPixels));
     ap.arg("--overwrite").help("replace OUTPUT if it exists (never the input)");
+    ap.arg("--linear-light")
+        .help(std::string("filter in linear light: decode ") + source + "'s sRGB codes, average light, encode the "
+              "result (the default for 8- and 16-bit files whose metadata says sRGB or names no colour space; float "
+              "files such as OpenEXR are linear already)");
+    ap.arg("--no-linear-light").help("average the codes as they are stored, as OpenCV's warp does");
     // "--name=value" as "--name value": ArgParse takes only the latter, argparse both.
     std::vector<std::string> split;
     for (int i = 0; i < argc; ++i) {
@@ -330,7 +400,14 @@ bool parseCommandLine(OIIO::ArgParse& ap, int argc, const char** argv, const std
     if (files.size() != 2) fail(std::string("need ") + source + " and OUTPUT (see --help)");
     const int texels = ap["texels"].get<int>();
     if (texels < 1 || texels > 1024) fail(cv::format("--texels %d: the texel budget must be in [1, 1024]", texels));
+    linearLightOf(ap);
     return true;
+}
+
+LinearLight linearLightOf(OIIO::ArgParse& ap) {
+    const bool on = ap["linear-light"].get<int>() != 0, off = ap["no-linear-light"].get<int>() != 0;
+    if (on && off) fail("--linear-light and --no-linear-light contradict each other: give one");
+    return on ? LinearLight::ON : off ? LinearLight::OFF : LinearLight::FROM_FILE;
 }
 
 void prepareOutput(const std::string& output, const std::string& input, bool overwrite) {

@@ -93,6 +93,13 @@ cy - f tan(pitch). Points above it have w < 0 (behind the camera).
 */
 cv::Matx33d groundPlaneHomography(cv::Size texture, cv::Size output, const GroundCamera& camera);
 
+//! Whether a tool filters its source in linear light (--linear-light, --no-linear-light).
+enum class LinearLight {
+    FROM_FILE, //!< neither flag: in linear light where the file holds 8- or 16-bit codes its metadata calls sRGB, or names no colour space
+    ON,        //!< --linear-light: the file's codes are sRGB whatever its metadata says
+    OFF        //!< --no-linear-light: the codes are averaged as they are, as cv2 does
+};
+
 //! The options every warp of a tool takes.
 struct WarpOptions {
     Filter filter{"gaussian", cv::mipwarp::FILTER_GAUSSIAN};
@@ -115,10 +122,26 @@ struct Source {
     int depth = CV_8U;           //!< the depth the file's pixels read as (io::depthOf), the result's
     int alpha = -1;              //!< the alpha channel, or -1
     int levels = 1;              //!< MIP levels in the file
+    bool linear = false;         //!< the pyramid holds the file's levels decoded to linear light (cv::mipwarp::toLinearLight), premultiplied where there is alpha
+    std::string light = "as stored"; //!< how the pixels are filtered and why, for the report
 };
 
-//! Reads `path` into a Source; throws as cv::mipwarp::io::readImage does (beyond `maxPixels` too).
-Source readSource(const std::string& path, size_t maxPixels = cv::mipwarp::io::kMaxPixels);
+/** @brief Reads `path` into a Source; throws as cv::mipwarp::io::readImage does (beyond `maxPixels` too).
+
+In linear light (`light`, decided from the file for FROM_FILE) every level of
+the file is decoded by cv::mipwarp::toLinearLight, which premultiplies colour
+by alpha in linear light (alpha must then be the last of 2 or 4 channels, and
+stored unassociated). FROM_FILE decodes 8- and 16-bit files whose metadata
+says sRGB or names no colour space (the convention of photos, scans and the
+web), and leaves float files (linear light already: OpenEXR) and files that
+name another colour space; ON throws where the pixels are no codes.
+*/
+Source readSource(const std::string& path, size_t maxPixels = cv::mipwarp::io::kMaxPixels,
+                  LinearLight light = LinearLight::FROM_FILE);
+//! The largest value of a Source's pyramid: topOf(depth), or the linear working type's (65535 or 1).
+double pyramidTop(const Source& source);
+//! --linear-light and --no-linear-light as parsed by parseCommandLine (both at once throw).
+LinearLight linearLightOf(OIIO::ArgParse& ap);
 //! --max-pixels: a count of pixels, 0 for no limit.
 size_t parseMaxPixels(const std::string& text);
 

@@ -155,14 +155,20 @@ TEST_F(Alpha, AnExrOutputKeepsColourPremultiplied) {
 // failed before, the read-back finding 3 channels where 4 were written).
 TEST_F(Alpha, AJpegOutputHoldsColourOverBlackAndSaysSo) {
     writeRaw(path("in.png"), cv::Mat(24, 32, CV_8UC4, cv::Scalar(200, 100, 50, 128)), OIIO::TypeDesc::UINT8);
-    const Outcome r = run(MIPWARP_RECTIFY, path("in.png") + " " + path("out.jpg") + " --border replicate" +
-                                               " --corners 1,0,30,1,29,20,1,21", dir_);
-    ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_NE(r.out.find("out.jpg: 31x21, uint8, without alpha (the file format cannot hold it: colour over black)\n"),
-              std::string::npos) << r.out;
-    const cv::Mat got = readRaw(path("out.jpg"), CV_8UC3);
-    ASSERT_FALSE(got.empty());
-    EXPECT_EQ(maxDifference(got, cv::Mat(got.size(), CV_8UC3, cv::Scalar(100, 50, 25))), 0.0); // c 128 / 255, rounded
+    // Over black in codes, c 128 / 255 rounded; in linear light (the default
+    // for a PNG), the light of c times 128 / 255, encoded.
+    for (const auto& [flag, colour] : {std::pair<std::string, cv::Scalar>{" --no-linear-light", {100, 50, 25}},
+                                       std::pair<std::string, cv::Scalar>{"", {147, 72, 34}}}) {
+        const Outcome r = run(MIPWARP_RECTIFY, path("in.png") + " " + path("out.jpg") + " --border replicate" +
+                                                   " --corners 1,0,30,1,29,20,1,21 --overwrite" + flag, dir_);
+        ASSERT_EQ(r.code, 0) << r.err;
+        EXPECT_NE(r.out.find("out.jpg: 31x21, uint8, without alpha (the file format cannot hold it: colour over "
+                             "black)\n"), std::string::npos) << r.out;
+        const cv::Mat got = readRaw(path("out.jpg"), CV_8UC3);
+        ASSERT_FALSE(got.empty());
+        // JPEG's own YCbCr round trip moves the linear-light colour by a code.
+        EXPECT_LE(maxDifference(got, cv::Mat(got.size(), CV_8UC3, colour)), flag.empty() ? 1.0 : 0.0) << flag;
+    }
 }
 
 // The labels' shadow was drawn (0, 0, 0, max): on grey and alpha, (0, 0), a transparent hole.

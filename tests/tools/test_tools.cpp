@@ -82,7 +82,8 @@ TEST_F(Rectify, OptionsReachTheWarp) {
     WarpOptions options;
     options.filter = parseFilter("ewa");
     options.border = cv::BORDER_REPLICATE;
-    cv::Mat want = warp(readSource(path("in.png")), rectifyHomography(corners, size), size, options);
+    const Source source = readSource(path("in.png"));
+    cv::Mat want = stored(warp(source, rectifyHomography(corners, size), size, options), source, path("out.tif"));
     want.convertTo(want, CV_32F, 1 / 255.0); // uint8 written as float is scaled to [0, 1]
     EXPECT_LE(maxDifference(got, want), 1e-6);
 }
@@ -174,6 +175,41 @@ TEST(GroundPlaneHomography, RowsFollowTheAngleBelowTheHorizon) {
     }
 }
 
+// A one-texel checker shrunk 4x: half the light (188) by default for an 8-bit
+// PNG (sRGB by its metadata), the mean of the codes (128) with
+// --no-linear-light; a float file is linear already, and --linear-light on it
+// is refused with the reason.
+TEST_F(Rectify, FiltersSRGBCodesInLinearLightByDefault) {
+    cv::Mat checker(64, 64, CV_8UC3, cv::Scalar::all(0));
+    for (int y = 0; y < 64; ++y)
+        for (int x = y & 1; x < 64; x += 2) checker.at<cv::Vec3b>(y, x) = cv::Vec3b(255, 255, 255);
+    io::writeImage(path("in.png"), checker);
+    const std::string args = path("in.png") + " " + path("out.png") +
+                             " --corners -0.5,-0.5,63.5,-0.5,63.5,63.5,-0.5,63.5 --size 16x16 --border wrap --overwrite";
+    for (const auto& [flag, grey, says] :
+         {std::tuple<std::string, double, std::string>{"", 188, "light   linear light (the file says "},
+          std::tuple<std::string, double, std::string>{" --no-linear-light", 128, "light   sRGB codes averaged as they are"}}) {
+        const Outcome r = run(MIPWARP_RECTIFY, args + flag, dir_);
+        ASSERT_EQ(r.code, 0) << r.err;
+        EXPECT_NE(r.out.find(says), std::string::npos) << r.out;
+        EXPECT_LE(maxDifference(io::readImage(path("out.png")), cv::Mat(16, 16, CV_8UC3, cv::Scalar::all(grey))), 1.0)
+            << flag;
+    }
+    cv::Mat light;
+    checker.convertTo(light, CV_32F, 1 / 255.0);
+    io::writeImage(path("in.exr"), light);
+    const std::string exr = path("in.exr") + " " + path("out.exr") + " --corners -0.5,-0.5,63.5,-0.5,63.5,63.5,-0.5,63.5";
+    Outcome r = run(MIPWARP_RECTIFY, exr, dir_);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("light   as stored: its pixels are floats, linear light already"), std::string::npos) << r.out;
+    r = run(MIPWARP_RECTIFY, exr + " --overwrite --linear-light", dir_);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("--linear-light decodes sRGB codes"), std::string::npos) << r.err;
+    r = run(MIPWARP_RECTIFY, args + " --linear-light --no-linear-light", dir_);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("contradict"), std::string::npos) << r.err;
+}
+
 class Plane : public Scratch {};
 
 TEST_F(Plane, MontageHoldsEveryFilterAsTheLibraryRendersIt) {
@@ -188,7 +224,9 @@ TEST_F(Plane, MontageHoldsEveryFilterAsTheLibraryRendersIt) {
     const cv::Matx33d M = groundPlaneHomography({32, 32}, {80, 50}, cam);
     WarpOptions options;
     options.border = cv::BORDER_WRAP;
-    EXPECT_EQ(maxDifference(io::readImage(path("one.png")), warp(texture, M, {80, 50}, options)), 0.0);
+    EXPECT_EQ(maxDifference(io::readImage(path("one.png")),
+                            stored(warp(texture, M, {80, 50}, options), texture, path("one.png"))),
+              0.0);
 
     const Outcome all = run(MIPWARP_PLANE,
                         path("tex.png") + " " + path("all.exr") + " --size 80x50 --height 0.3 --pitch 15 --yaw 10 "
@@ -202,7 +240,7 @@ TEST_F(Plane, MontageHoldsEveryFilterAsTheLibraryRendersIt) {
     for (size_t i = 0; i < filters().size(); ++i) {
         options.filter = filters()[i];
         cv::Mat want;
-        warp(texture, M, {80, 50}, options).convertTo(want, CV_32F, 1 / 255.0);
+        stored(warp(texture, M, {80, 50}, options), texture, path("all.exr")).convertTo(want, CV_32F, 1 / 255.0);
         // Below the label, the panel is the filter's own rendering.
         const cv::Rect below(0, 25, 80, 25);
         EXPECT_LE(maxDifference(montage.colRange(80 * (int)i, 80 * (int)(i + 1))(below), want(below)), 1e-3)

@@ -286,6 +286,11 @@ int mipLevels(const std::string& path) {
     return n;
 }
 
+std::string colorSpace(const std::string& path) {
+    const DecoderStderr quiet;
+    return openInput(path, 0)->spec().get_string_attribute("oiio:ColorSpace");
+}
+
 Mipmap pyramidOf(const std::vector<Mat>& levels, const std::string& path) {
     if (levels.size() == 1) return Mipmap(levels[0]);
     for (size_t k = 1; k < levels.size(); ++k) {

@@ -106,6 +106,10 @@ Mipmap readMipmap(const std::string& path, OIIO::TypeDesc* format = nullptr);
 //! The number of MIP levels of a file's first subimage (1 for a plain image).
 int mipLevels(const std::string& path);
 
+//! The colour space a file's metadata names (OpenImageIO's "oiio:ColorSpace":
+//! "sRGB", "srgb_rec709_scene", "Linear", ...), "" where it names none.
+std::string colorSpace(const std::string& path);
+
 /** @brief Throws unless `path` can receive an image: a writer for its
 extension exists and its folder does. Call it before long work.
 */
