@@ -67,8 +67,9 @@ def test_rectify_options_reach_the_warp(tmp_path):
     got, fmt = _io.read_image(out)
     assert fmt == "float" and got.shape == (19, 30, 3)
     c = _common.parse_corners(CORNERS)
-    want = _common.warp(_common.read_source(src), _common.rectify_homography(c, (30, 19)), (30, 19),
-                        filter="ewa", border="replicate")
+    source = _common.read_source(src)
+    want = _common.stored(_common.warp(source, _common.rectify_homography(c, (30, 19)), (30, 19),
+                                       filter="ewa", border="replicate"), source, out)
     assert np.abs(got - want / 255.0).max() <= 1e-6  # uint8 written as float is scaled to [0, 1]
 
 
@@ -110,7 +111,7 @@ def test_plane_reads_the_levels_of_a_tx(tmp_path, capsys, custom_tx):
     tx, levels = custom_tx
     out = str(tmp_path / "out.png")
     camera = ["--size", "80x50", "--height", "0.3", "--pitch", "15", "--yaw", "10"]
-    assert plane.main([tx, out] + camera) == 0
+    assert plane.main([tx, out, "--no-linear-light"] + camera) == 0  # the levels' codes as maketx was given them
     assert "7 MIP levels" in capsys.readouterr().out
     got, _ = _io.read_image(out)
     M = plane.groundPlaneHomography((64, 32), (80, 50), height=0.3, pitch=15, yaw=10)
@@ -180,13 +181,14 @@ def test_plane_montage_holds_every_filter_as_the_library_renders_it(tmp_path):
     assert plane.main([tex, one] + camera) == 0
     source = _common.read_source(tex)
     M = plane.groundPlaneHomography((32, 32), (80, 50), height=0.3, pitch=15, yaw=10)
-    assert np.array_equal(_io.read_image(one)[0], _common.warp(source, M, (80, 50), border="wrap"))
+    assert np.array_equal(_io.read_image(one)[0],
+                          _common.stored(_common.warp(source, M, (80, 50), border="wrap"), source, one))
 
     assert plane.main([tex, allv, "--filter", "all", "--depth", "half"] + camera) == 0
     montage, fmt = _io.read_image(allv)
     assert fmt == "half" and montage.shape == (50, 320, 3)
     for i, name in enumerate(_common.FILTERS):
-        want = _common.warp(source, M, (80, 50), name, border="wrap") / 255.0
+        want = _common.stored(_common.warp(source, M, (80, 50), name, border="wrap"), source, allv) / 255.0
         # Below the label, the panel is the filter's own rendering.
         assert np.abs(montage[25:, 80 * i:80 * (i + 1)] - want[25:]).max() <= 1e-3, name
 
@@ -199,7 +201,8 @@ def test_plane_labels_a_montage_of_any_depth(tmp_path, name, dtype, fmt):
     assert plane.main([tex, allv, "--size", "80x50", "--filter", "all"]) == 0
     montage, _ = _io.read_image(allv)
     M = plane.groundPlaneHomography((32, 32), (80, 50))
-    want = _common.warp(_common.read_source(tex), M, (80, 50), border="wrap")
+    source = _common.read_source(tex)
+    want = _common.stored(_common.warp(source, M, (80, 50), border="wrap"), source, allv)
     assert np.array_equal(montage[25:, :80], want[25:])  # below the label, the filter's own rendering
     white = _common.top_of(dtype)
     assert (montage[:25, :80] == white).all(axis=2).any() and (montage[:25, :80] == 0).all(axis=2).any()  # text, shadow

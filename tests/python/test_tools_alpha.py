@@ -142,11 +142,16 @@ def test_a_jpeg_output_holds_colour_over_black_and_says_so(tmp_path, capsys):
     # JPEG holds no alpha (the read-back found 3 channels where 4 were written, and the tool failed).
     src, out = str(tmp_path / "in.png"), str(tmp_path / "out.jpg")
     write_raw(src, np.full((24, 32, 4), (200, 100, 50, 128), np.uint8))
-    assert rectify.main([src, out, "--corners", "1,0,30,1,29,20,1,21", "--border", "replicate"]) == 0
-    assert "out.jpg: 31x21, uint8, without alpha (the file format cannot hold it: colour over black)\n" in \
-        capsys.readouterr().out
-    got, _ = read_raw(out)
-    assert got.shape == (21, 31, 3) and (got == (100, 50, 25)).all()  # c 128 / 255, rounded
+    # Over black in codes, c 128 / 255 rounded; in linear light (the default
+    # for a PNG), the light of c times 128 / 255, encoded (JPEG's own YCbCr
+    # round trip moves that colour by a code).
+    for flag, colour, tolerance in [(["--no-linear-light"], (100, 50, 25), 0), ([], (147, 72, 34), 1)]:
+        assert rectify.main([src, out, "--corners", "1,0,30,1,29,20,1,21", "--border", "replicate",
+                             "--overwrite"] + flag) == 0
+        assert "out.jpg: 31x21, uint8, without alpha (the file format cannot hold it: colour over black)\n" in \
+            capsys.readouterr().out
+        got, _ = read_raw(out)
+        assert got.shape == (21, 31, 3) and np.abs(got.astype(int) - colour).max() <= tolerance, flag
 
 
 def test_the_plane_labels_are_opaque_on_a_grey_and_alpha_texture(tmp_path):

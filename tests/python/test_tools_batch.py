@@ -31,7 +31,7 @@ def make_inputs(folder, n=3):
 def expected(path, homography, size=None):
     source = _common.read_source(path)
     size = size or (source.level0.shape[1], source.level0.shape[0])
-    return _common.warp(source, np.reshape(homography, (3, 3)), size)
+    return _common.stored(_common.warp(source, np.reshape(homography, (3, 3)), size), source, path)
 
 
 def test_one_homography_for_many_files_in_a_process_pool(tmp_path, capsys):

@@ -18,8 +18,8 @@ import numpy as np
 import mipwarp
 
 from . import need
-from ._io import (MAX_PIXELS, NO_ALPHA, UNASSOCIATED, ToolError, ToolErrors, alpha_storage, check_writable,
-                  pyramid_of, read_levels, remove_stale_temporaries)
+from ._io import (ASSOCIATED, MAX_PIXELS, NO_ALPHA, UNASSOCIATED, ToolError, ToolErrors, alpha_storage,
+                  check_writable, color_space, pyramid_of, read_levels, remove_stale_temporaries)
 
 cv2 = need("cv2")
 
@@ -97,6 +97,11 @@ def add_common_tail(p: argparse.ArgumentParser, source: str) -> None:
     p.add_argument("--max-pixels", type=max_pixels, default=MAX_PIXELS, metavar="N",
                    help=f"refuse {source} where its header claims more pixels (a decompression bomb); 0 for no "
                         "limit; default %(default)s (16384x16384)")
+    p.add_argument("--linear-light", action=argparse.BooleanOptionalAction, default=None,
+                   help=f"filter in linear light: decode {source}'s sRGB codes, average light, encode the result "
+                        "(the default for 8- and 16-bit files whose metadata says sRGB or names no colour space; "
+                        "float files such as OpenEXR are linear already); --no-linear-light averages the codes "
+                        "as they are stored, as cv2's warp does")
 
 
 def add_overwrite(p: argparse.ArgumentParser, source: str) -> None:
@@ -290,6 +295,8 @@ class Source:
     dtype: np.dtype          # the dtype the file's pixels read as, the result's
     alpha: int = -1          # the alpha channel, or -1
     levels: int = 1          # MIP levels in the file
+    linear: bool = False     # the pyramid holds the levels decoded to linear light (mipwarp.toLinearLight)
+    light: str = "as stored"  # how the pixels are filtered and why, for the report
 
 
 #: Rows of an image converted to float64 at a time (_in_float64): no image-sized float64 copy.
@@ -321,13 +328,54 @@ def _premultiplied(level: np.ndarray, alpha: int, multiply: bool) -> np.ndarray:
     return _in_float64(level, np.float64 if level.dtype == np.float64 else np.float32, multiplied)
 
 
-def read_source(path: str, max_pixels: int = MAX_PIXELS) -> Source:
-    """Reads `path` into a Source; raises ToolError as _io.read_image does (beyond `max_pixels` too)."""
+def _names_srgb(name: str) -> bool:
+    """Whether a colour space's name is sRGB's encoding ("sRGB", OpenImageIO 3's
+    "srgb_rec709_scene"), not a linear one ("lin_srgb", "Linear") or another."""
+    return "srgb" in name.lower() and "lin" not in name.lower()
+
+
+def _linear_light_for(light: bool | None, path: str, dtype: np.dtype, alpha, channels: int) -> tuple[bool, str]:
+    """Whether a file's levels are decoded to linear light (`light`: the flag, None for the file's
+    metadata), and the report's words for why: samples/tools.cpp's linearLightFor."""
+    if light is False:
+        return False, "sRGB codes averaged as they are (--no-linear-light)"
+    codes = dtype in (np.uint8, np.uint16)
+    alpha_last = alpha.channel < 0 or (alpha.channel == channels - 1 and channels in (2, 4) and alpha.unassociated)
+    refusal = ("its pixels are floats, linear light already" if not codes else
+               "its alpha is not the last of 2 or 4 channels stored unassociated" if not alpha_last else None)
+    if light:
+        if refusal:
+            raise ToolError(f"--linear-light decodes sRGB codes, but '{path}': {refusal}")
+        return True, "linear light (--linear-light)"
+    if refusal:
+        return False, f"as stored: {refusal}"
+    space = color_space(path)
+    if not space:
+        return True, "linear light (no colour space in the file: sRGB assumed)"
+    if _names_srgb(space):
+        return True, f"linear light (the file says {space})"
+    return False, f"as stored (the file says {space}, not sRGB)"
+
+
+def read_source(path: str, max_pixels: int = MAX_PIXELS, linear_light: bool | None = None) -> Source:
+    """Reads `path` into a Source; raises ToolError as _io.read_image does (beyond `max_pixels` too).
+
+    In linear light (`linear_light`; None decides from the file as samples/tools.hpp's readSource
+    does) every level is decoded by mipwarp.toLinearLight, which premultiplies colour by alpha in
+    linear light; the file's own MIP levels are decoded alike."""
     levels, fmt, alpha = read_levels(path, max_pixels)
     dtype = levels[0].dtype
-    if alpha.channel >= 0:
+    linear, why = _linear_light_for(linear_light, path, dtype, alpha, levels[0].shape[2])
+    if linear:
+        levels = [mipwarp.toLinearLight(level) for level in levels]
+    elif alpha.channel >= 0:
         levels = [_premultiplied(level, alpha.channel, alpha.unassociated) for level in levels]
-    return Source(pyramid_of(levels, path), levels[0], fmt, dtype, alpha.channel, len(levels))
+    return Source(pyramid_of(levels, path), levels[0], fmt, dtype, alpha.channel, len(levels), linear, why)
+
+
+def pyramid_top(source: Source) -> float:
+    """The largest value of a Source's pyramid: top_of(dtype), or the linear working type's (65535 or 1)."""
+    return top_of(source.level0.dtype) if source.linear else top_of(source.dtype)
 
 
 def warp(source: Source, M: np.ndarray, size: tuple[int, int], filter: str = "gaussian", texels: int = 32,
@@ -336,7 +384,9 @@ def warp(source: Source, M: np.ndarray, size: tuple[int, int], filter: str = "ga
     pyramid's dtype (premultiplied where the source has alpha: see stored). cv2 warps level 0 for
     the linear filter, mipwarp the pyramid otherwise. BORDER_TRANSPARENT leaves zeros; a constant
     border's colour is premultiplied by its alpha as the source is."""
-    if 0 <= source.alpha < 4:
+    if source.linear:
+        value = mipwarp.linearLightValue(tuple(value), source.dtype, source.level0.shape[2])
+    elif 0 <= source.alpha < 4:
         value = [v * value[source.alpha] / top_of(source.dtype) if k != source.alpha else v
                  for k, v in enumerate(value)]
     dst = np.zeros((size[1], size[0], source.level0.shape[2]), source.level0.dtype)
@@ -360,17 +410,33 @@ def stored(warped: np.ndarray, source: Source, output: str) -> np.ndarray:
     to even and saturated. An identity warp of an 8- or 16-bit file thus gives
     back every pixel whose alpha is above 0, bit for bit."""
     if source.alpha < 0:
-        return warped
+        return _encoded(warped, source) if source.linear else warped
     storage = alpha_storage(output)
     colour, top = [k for k in range(warped.shape[2]) if k != source.alpha], top_of(source.dtype)
+    # Premultiplied in linear light: encoded unassociated, then premultiplied
+    # in codes for a format that stores it so (as from a pyramid of codes).
+    divide = not source.linear and storage == UNASSOCIATED
+    multiply = source.linear and storage == ASSOCIATED
 
     def divided(d: np.ndarray) -> None:
-        if storage == UNASSOCIATED:
-            a = d[..., source.alpha:source.alpha + 1]
+        a = d[..., source.alpha:source.alpha + 1]
+        if divide:
             d[..., colour] = np.divide(d[..., colour] * top, a, out=np.zeros(a.shape[:2] + (len(colour),)),
                                        where=a > 0)
-    out = _in_float64(warped, source.dtype, divided)
+        elif multiply:
+            d[..., colour] = d[..., colour] * a / top
+    over_black = source.alpha if storage == NO_ALPHA else None
+    out = _in_float64(_encoded(warped, source, over_black) if source.linear else warped, source.dtype, divided)
     return np.delete(out, source.alpha, axis=2) if storage == NO_ALPHA else out
+
+
+def _encoded(warped: np.ndarray, source: Source, over_black: int | None = None) -> np.ndarray:
+    """A warp of a linear pyramid encoded to the file's codes, unassociated (the alpha channel
+    `over_black` taken as 1: the premultiplied colour, over black): samples/tools.cpp's encoded."""
+    if over_black is not None:
+        warped = warped.copy()
+        warped[..., over_black] = 1
+    return mipwarp.fromLinearLight(warped, source.dtype)
 
 
 def alpha_dropped(source: Source, output: str) -> str:
@@ -412,6 +478,7 @@ def print_summary(role: str, path: str, source: Source, output: str, size: tuple
     say(f"{role:<7} {path}: {w}x{h}, {ch} channels, {source.format}, {mip_levels(source.levels)}\n"
         f"output  {output}: {size[0]}x{size[1]}, {held}\n"
         f"{detail}\n"
+        f"light   {source.light}\n"
         f"homography ({role} to output pixels):\n{format_matrix(M)}\n"
         f"time    {times}")
 

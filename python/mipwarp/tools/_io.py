@@ -174,6 +174,17 @@ def read_levels(path: str, max_pixels: int = MAX_PIXELS) -> tuple[list[np.ndarra
             inp.close()
 
 
+def color_space(path: str) -> str:
+    """The colour space the file's metadata names (OpenImageIO's "oiio:ColorSpace": "sRGB",
+    "srgb_rec709_scene", "Linear", ...), "" where it names none."""
+    with _decoder_stderr():
+        inp = _open(path)
+        try:
+            return inp.spec().get_string_attribute("oiio:ColorSpace")
+        finally:
+            inp.close()
+
+
 def pyramid_of(levels: list[np.ndarray], path: str) -> mipwarp.Mipmap:
     """A pyramid of a file's levels: built from level 0 where there is one,
     else the levels as they are, each of which must halve the one before

@@ -28,6 +28,7 @@ class Options:
     value: tuple = (0.0, 0.0, 0.0, 0.0)
     depth: str | None = None
     max_pixels: int = MAX_PIXELS  # a source's largest size (0: no limit)
+    linear_light: bool | None = None  # --linear-light, --no-linear-light, or None: from each file
 
 
 @dataclass
@@ -49,7 +50,7 @@ def run_jobs(group: Group, options: Options) -> Iterator[JobResult]:
     A top-level function, so that process pools and Dask can ship it."""
     start = time.perf_counter()
     try:
-        source = c.read_source(group.input, options.max_pixels)
+        source = c.read_source(group.input, options.max_pixels, options.linear_light)
     except (ToolError, ValueError, OSError) as e:
         why = " ".join(str(e).split())
         why = why if group.input in why else f"{group.input}: {why}"  # the input named once

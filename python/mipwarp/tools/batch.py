@@ -267,7 +267,8 @@ def _run(a, runner, options: Options, groups: list[Group], report: Report) -> in
 def batch(argv: list[str] | None) -> int:
     a = parser().parse_args(argv)
     groups = plan(a)
-    options = Options(a.filter, a.texels, a.border, c.border_value(a.border_value), c.DEPTHS[a.depth], a.max_pixels)
+    options = Options(a.filter, a.texels, a.border, c.border_value(a.border_value), c.DEPTHS[a.depth], a.max_pixels,
+                      a.linear_light)
     timeout = a.timeout or None
     if not a.scheduler:
         return _start(a, LocalPool(run_jobs, a.jobs, timeout), options, groups)

@@ -114,7 +114,7 @@ def plane(argv: list[str] | None) -> int:
     chosen = list(c.FILTERS) if a.filter == "all" else [a.filter]
     c.prepare_output(a.output, a.texture, a.overwrite)
 
-    source = c.read_source(a.texture, a.max_pixels)
+    source = c.read_source(a.texture, a.max_pixels, a.linear_light)
     th, tw, ch = source.level0.shape
     M = groundPlaneHomography((tw, th), size, a.height, a.pitch, a.yaw, a.fov)
     result = np.empty((size[1], size[0] * len(chosen), ch), source.level0.dtype)
@@ -125,7 +125,7 @@ def plane(argv: list[str] | None) -> int:
         panel[...] = c.warp(source, M, size, name, a.texels, "wrap")
         times.append(f"{name} {1e3 * (time.perf_counter() - start):.1f} ms")
         if len(chosen) > 1:
-            label(panel, name, c.top_of(source.dtype), source.alpha)
+            label(panel, name, c.pyramid_top(source), source.alpha)
     out_fmt = c.DEPTHS[a.depth] or source.format
     held = (c.written_format(out_fmt, write_image(a.output, c.stored(result, source, a.output), out_fmt))
             + c.alpha_dropped(source, a.output))

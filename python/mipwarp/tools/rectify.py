@@ -51,7 +51,7 @@ def rectify(argv: list[str] | None) -> int:
     c.prepare_output(a.output, a.input, a.overwrite)
 
     start = time.perf_counter()
-    source = c.read_source(a.input, a.max_pixels)
+    source = c.read_source(a.input, a.max_pixels, a.linear_light)
     read = time.perf_counter()
     size = c.rectified_size(corners, (source.level0.shape[1], source.level0.shape[0]), requested)
     M = c.rectify_homography(corners, size)
