@@ -81,10 +81,11 @@ std::vector<Method> warpMethods(const std::vector<std::string>& names, const cv:
                 for (const cv::Matx33d& H : w.H) cv::warpPerspective(tex, dst, H, w.dst, interp | inv, border);
             };
         };
-        const auto mwWarp = [&, inv, border](int filter, int texels, bool prebuilt) {
+        const auto mwWarp = [&, inv, border](int filter, int texels, bool prebuilt, bool linearLight) {
             mw::WarpParams p;
             p.filter = filter;
             p.texels = texels;
+            p.linearLight = linearLight;
             if (prebuilt)
                 return std::function<void()>([&, p, inv, border] {
                     for (const cv::Matx33d& H : w.H)
@@ -95,15 +96,22 @@ std::vector<Method> warpMethods(const std::vector<std::string>& names, const cv:
                     mw::warpPerspective(tex, dst, H, w.dst, cv::INTER_LINEAR | inv, border, {}, p);
             });
         };
-        const bool pre = name.size() > 4 && name.compare(name.size() - 4, 4, "_pre") == 0;
-        const std::string base = pre ? name.substr(0, name.size() - 4) : name;
+        // A method's suffixes: _lin in linear light (WarpParams::linearLight), then _pre on a prebuilt pyramid.
+        const auto endsWith = [](const std::string& s, const char* tail) {
+            const size_t n = std::strlen(tail);
+            return s.size() > n && s.compare(s.size() - n, n, tail) == 0;
+        };
+        const bool pre = endsWith(name, "_pre");
+        std::string base = pre ? name.substr(0, name.size() - 4) : name;
+        const bool lin = endsWith(base, "_lin");
+        if (lin) base.resize(base.size() - 4);
         if (base == "cv_nearest") f = cvWarp(cv::INTER_NEAREST);
         else if (base == "cv_linear") f = cvWarp(cv::INTER_LINEAR);
         else if (base == "cv_cubic") f = cvWarp(cv::INTER_CUBIC);
         else if (base == "cv_lanczos4") f = cvWarp(cv::INTER_LANCZOS4);
-        else if (base.rfind("mw_gauss", 0) == 0) f = mwWarp(mw::FILTER_GAUSSIAN, std::stoi(base.substr(8)), pre);
-        else if (base == "mw_trilinear") f = mwWarp(mw::FILTER_TRILINEAR, 32, pre);
-        else if (base == "mw_ewa") f = mwWarp(mw::FILTER_EWA, 32, pre);
+        else if (base.rfind("mw_gauss", 0) == 0) f = mwWarp(mw::FILTER_GAUSSIAN, std::stoi(base.substr(8)), pre, lin);
+        else if (base == "mw_trilinear") f = mwWarp(mw::FILTER_TRILINEAR, 32, pre, lin);
+        else if (base == "mw_ewa") f = mwWarp(mw::FILTER_EWA, 32, pre, lin);
         else throw std::runtime_error("unknown method " + name);
         out.push_back({name, f});
     }
