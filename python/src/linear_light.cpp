@@ -2,6 +2,7 @@
 
 #include "arguments.hpp"
 #include "arrays.hpp"
+#include "docs.hpp"
 
 using namespace nb::literals;
 
@@ -47,16 +48,21 @@ nb::tuple linearLightValue(nb::handle value, nb::handle dtype, int channels) {
 } // namespace
 
 void defineLinearLight(nb::module_ &m) {
-    m.def("toLinearLight", &toLinearLight, "src"_a,
+    const std::string codes = "numpy.typing.NDArray[numpy.uint8 | numpy.uint16]",
+                      linear = "numpy.typing.NDArray[numpy.uint16 | numpy.float32]";
+    m.def("toLinearLight", &toLinearLight, "src"_a, nb::sig(("def toLinearLight(src: " + codes + ") -> " + linear).c_str()),
           "Decodes an sRGB-encoded uint8 or uint16 image to linear light (IEC 61966-2-1), as the warps' "
           "linearLight=True does: uint16 (0 to 65535) for uint8 without alpha, float32 (0 to 1) otherwise, "
           "the same shape. The last of 2 or 4 channels is alpha: scaled linearly to [0, 1], and the colour "
           "is multiplied by it (premultiplied in linear light). fromLinearLight inverts it exactly.");
     m.def("fromLinearLight", &fromLinearLight, "src"_a, "dtype"_a,
+          nb::sig(("def fromLinearLight(src: " + linear + ", dtype: numpy.typing.DTypeLike) -> " + codes).c_str()),
           "Encodes a linear image made by toLinearLight (and warped) back to sRGB codes of dtype (uint8 or "
           "uint16), each the nearest code to the exact encoding; colour is divided by alpha first (alpha 0 "
           "gives colour 0).");
     m.def("linearLightValue", &linearLightValue, "value"_a, "dtype"_a, "channels"_a,
+          nb::sig(("def linearLightValue(value: " + kBorderValue +
+                   ", dtype: numpy.typing.DTypeLike, channels: int) -> tuple[float, float, float, float]").c_str()),
           "A borderValue in codes of dtype (uint8 or uint16) for an image of `channels` channels, decoded as "
           "toLinearLight decodes a pixel: the borderValue of the same warp of the linear image.");
 }

@@ -223,6 +223,11 @@ def test_defaults_are_cv2s():
     params = cv2.mipwarp.WarpParams()
     assert (params.filter, params.texels, params.alpha, params.lod) == (cv2.mipwarp.FILTER_GAUSSIAN, 32, 0.0,
                                                                         cv2.mipwarp.LOD_AREA)
+    assert params.linearLight is False
+    # In linear light too, cv2.mipwarp is the package to the bit (the C++ core decodes and encodes for both).
+    params.linearLight = True
+    assert_same_bits(cv2.mipwarp.warpPerspective(src, HF, DST, params=params),
+                     mipwarp.warpPerspective(src, HF, DST, linearLight=True))
     for name in ("FILTER_GAUSSIAN", "FILTER_TRILINEAR", "FILTER_EWA", "LOD_PAPER", "LOD_AREA"):
         assert getattr(cv2.mipwarp, name) == getattr(mipwarp, name), name
 

@@ -141,3 +141,11 @@ def test_default_is_cv2s_encoded_values_and_floats_are_refused():
         mipwarp.warpPerspective(np.zeros((8, 8, 3), np.float32), SHRINK4, (4, 4), linearLight=True)
     with pytest.raises(TypeError, match="linearLight must be of type bool"):
         mipwarp.warpPerspective(src, SHRINK4, (16, 16), linearLight="yes")
+
+
+def test_patch_cv2_passes_it_on():
+    import cv2
+    src = checker(64, 3)
+    with mipwarp.patch_cv2(linearLight=True):
+        inside = cv2.warpPerspective(src, SHRINK4, (16, 16), borderMode=cv2.BORDER_WRAP)
+    assert np.abs(inside.astype(int) - 188).max() <= 1

@@ -10,6 +10,7 @@ import pytest
 import mipwarp
 
 API = ["warpPerspective", "warpAffine", "remap", "Mipmap", "setNumThreads", "getNumThreads",
+       "toLinearLight", "fromLinearLight", "linearLightValue",  # linearLight's decode and encode
        "FootprintFilter", "LevelOfDetail"]  # the last two: the filter= and lod= constants' enums
 MIPMAP_API = ["__init__", "fromLevels", "level", "levels"]
 # Every warp: its positional arguments, cv2's names in cv2's order.

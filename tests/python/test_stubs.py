@@ -25,7 +25,8 @@ REQUIRED = {"warpPerspective": dict(src=IMAGE, M=scaling(0.3), dsize=(12, 10)),
             "warpAffine": dict(src=IMAGE, M=scaling(0.3)[:2], dsize=(12, 10)),
             "remap": dict(src=IMAGE, map1=XY, map2=None, interpolation=mipwarp.INTER_LINEAR)}
 OTHER = dict(dst=None, flags=mipwarp.INTER_CUBIC | mipwarp.WARP_INVERSE_MAP, borderMode=mipwarp.BORDER_REFLECT,
-             borderValue=(9, 80, 200), filter=mipwarp.FILTER_EWA, texels=1, alpha=1.5, lod=mipwarp.LOD_PAPER)
+             borderValue=(9, 80, 200), filter=mipwarp.FILTER_EWA, texels=1, alpha=1.5, lod=mipwarp.LOD_PAPER,
+             linearLight=True)
 
 
 def parameters(function):
@@ -85,7 +86,8 @@ def test_the_options_constants_have_types_of_their_own():
         for member in members:
             assert isinstance(getattr(mipwarp, member), getattr(mipwarp, enum)) and isinstance(getattr(mipwarp, member), int)
     annotations = {a.arg: ast.unparse(a.annotation) for a in DEFINED["warpPerspective"].args.kwonlyargs}
-    assert annotations == {"filter": "FootprintFilter", "texels": "int", "alpha": "float", "lod": "LevelOfDetail"}
+    assert annotations == {"filter": "FootprintFilter", "texels": "int", "alpha": "float", "lod": "LevelOfDetail",
+                           "linearLight": "bool"}
 
 
 def test_mipmaps_members_are_typed():
