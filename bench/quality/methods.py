@@ -113,15 +113,10 @@ def _write16(path, image):
     cv2.imwrite(path, np.round(np.clip(image, 0, 1) * 65535).astype(np.uint16))
 
 
-def imagemagick(scene, workdir):
-    """ImageMagick's -distort Perspective: EWA resampling with its default
-    (Robidoux) cylindrical filter. ImageMagick puts pixel centres at +1/2, so
-    the control points are OpenCV's plus 1/2. The time includes reading and
-    writing the 16-bit PNGs."""
-    src = os.path.join(workdir, f"{scene.name}_im_src.png")
-    dst = os.path.join(workdir, f"{scene.name}_im_dst.png")
-    if not os.path.exists(src):
-        _write16(src, scene.texture)
+def imagemagick_distort(scene):
+    """The arguments of ImageMagick's -distort Perspective for the scene: its
+    border, viewport and control points. ImageMagick puts pixel centres at
+    +1/2, so the control points are OpenCV's plus 1/2."""
     w, h = scene.dsize
     to_source = np.linalg.inv(scene.M)
     pairs = []
@@ -129,8 +124,19 @@ def imagemagick(scene, workdir):
         u, v, z = to_source @ np.array([x, y, 1.0])
         pairs.append(f"{u / z + 0.5:.12g},{v / z + 0.5:.12g} {x + 0.5:.12g},{y + 0.5:.12g}")
     virtual = "Tile" if scene.border == cv2.BORDER_WRAP else "Black"
-    cmd = ["convert", src, "-virtual-pixel", virtual, "-define", f"distort:viewport={w}x{h}+0+0",
-           "-distort", "Perspective", "  ".join(pairs), "-depth", "16", dst]
+    return ["-virtual-pixel", virtual, "-define", f"distort:viewport={w}x{h}+0+0",
+            "-distort", "Perspective", "  ".join(pairs)]
+
+
+def imagemagick(scene, workdir):
+    """ImageMagick's -distort Perspective: EWA resampling with its default
+    (Robidoux) cylindrical filter. The time includes reading and writing the
+    16-bit PNGs."""
+    src = os.path.join(workdir, f"{scene.name}_im_src.png")
+    dst = os.path.join(workdir, f"{scene.name}_im_dst.png")
+    if not os.path.exists(src):
+        _write16(src, scene.texture)
+    cmd = ["convert", src, *imagemagick_distort(scene), "-depth", "16", dst]
     _, seconds = best_time(lambda: subprocess.run(cmd, check=True), repeats=1)
     return cv2.imread(dst, cv2.IMREAD_UNCHANGED).astype(np.float32) / 65535, seconds
 

@@ -344,15 +344,20 @@ def check_reference(scene_list):
               f"PSNR {psnr(np.zeros_like(d), d):.2f} dB, max |difference| {np.abs(d).max():.2e}", flush=True)
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--out", default="docs/quality", help="directory for table.md, montage.png, psnr_vs_time.png")
+def add_common_arguments(parser):
+    """--cache, --samples, --scenes and --repeats, as this harness and linear_light.py take them."""
     parser.add_argument("--cache", default=".cache/quality", help="references and external tools' outputs")
     parser.add_argument("--samples", type=int, default=32, help="S: S x S samples per reference pixel (>= 32)")
     parser.add_argument("--scenes", nargs="*", help="only these scenes (default: all)")
+    parser.add_argument("--repeats", type=int, default=11, help="rounds of calls whose median times each method")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", default="docs/quality", help="directory for table.md, montage.png, psnr_vs_time.png")
+    add_common_arguments(parser)
     parser.add_argument("--methods", nargs="*", help="only the methods whose label contains one of these "
                         "(default: all, and the FILTER_GAUSSIAN sweep)")
-    parser.add_argument("--repeats", type=int, default=11, help="rounds of calls whose median times each method")
     parser.add_argument("--check-reference", action="store_true", help="measure the smooth reference's "
                         "quadrature error and exit")
     args = parser.parse_args()
