@@ -8,7 +8,9 @@ writes linear_light.md: PSNR (codes / 255, peak 1) of mipwarp's default in
 linear light (linearLight=True) and on the codes, cv2's INTER_LINEAR, and
 ImageMagick's EWA under `-colorspace RGB` (its linear-light resampling: decode,
 distort, encode), the peer the issue names; and the time per call of the
-in-process methods, one thread, as run.py times them. References and
+in-process methods, one thread, as run.py times them; and
+linear_light_text.png and linear_light_checker.png, crops of the text and
+checkerboard planes shrunk both ways. References and
 ImageMagick's outputs are cached under --cache as run.py caches its own.
 """
 import argparse
@@ -62,6 +64,8 @@ def imagemagick_linear(scene, workdir):
 LINEAR = "mipwarp GAUSSIAN M=32 (default), linear light"
 CODES = "mipwarp GAUSSIAN M=32 (default), codes"
 IM = "ImageMagick EWA, -colorspace RGB"
+REFERENCE = "reference (box, in linear light)"
+MONTAGES = {"text_plane": "linear_light_text.png", "checker_plane": "linear_light_checker.png"}
 IN_PROCESS = {"cv2 INTER_LINEAR, codes": methods.opencv(cv2.INTER_LINEAR), CODES: methods.ours(),
               LINEAR: methods.ours(linearLight=True),
               "mipwarp EWA, linear light": methods.ours(filter=mipwarp.FILTER_EWA, linearLight=True)}
@@ -78,7 +82,7 @@ def main():
     mipwarp.setNumThreads(1)
     scene_list = [as_codes(s) for s in scenes.make_scenes() if not args.scenes or s.name in args.scenes]
     labels = [*IN_PROCESS, IM]
-    rows, times = {}, {}
+    rows, times, shown = {}, {}, {}
     for s in scene_list:
         key = run.scene_key(s)
         ref = run.cached(args.cache, f"ref_box_linear_S{args.samples}_{key}",
@@ -88,6 +92,8 @@ def main():
         times[s.name] = methods.median_times(calls, args.repeats)
         images[IM] = run.cached(args.cache, f"{run.slug(IM)}_{key}", lambda: imagemagick_linear(s, args.cache))[0]
         rows[s.name] = {label: run.psnr(ref, images[label]) for label in labels}
+        shown[s.name] = {label: {"image": images[label], "psnr_box": rows[s.name][label]} for label in labels}
+        shown[s.name][REFERENCE] = {"image": ref}
         print(s.name, {label: round(v, 2) for label, v in rows[s.name].items()},
               {label: round(t * 1e3, 2) for label, t in times[s.name].items()}, flush=True)
     names = [s.name for s in scene_list]
@@ -113,6 +119,10 @@ def main():
                      f"{r[LINEAR] - r[CODES]:+.2f} | {t[LINEAR] / t[CODES]:.2f}x |")
     with open(os.path.join(args.out, "linear_light.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
+    for s in scene_list:
+        if s.name in MONTAGES:
+            run.montage(os.path.join(args.out, MONTAGES[s.name]), s, shown,
+                        [(label, "box") for label in (REFERENCE, "cv2 INTER_LINEAR, codes", CODES, LINEAR, IM)])
 
 
 if __name__ == "__main__":

@@ -271,15 +271,16 @@ def write_table(path, scene_list, method_list, results, samples, repeats, sweep_
         f.write("\n".join(parts))
 
 
-def montage(path, scene, results):
+def montage(path, scene, results, shown_list=MONTAGE):
+    """A crop of each (label, reference) of `shown_list` in `scene`, with its PSNR under that reference."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     x, y, w, h = scene.crop
     cols = 3
-    rows = (len(MONTAGE) + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(cols * 3.2, rows * 2.6))
-    for ax, shown in zip(axes.flat, MONTAGE + [None] * (rows * cols - len(MONTAGE))):
+    rows = (len(shown_list) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(cols * 3.2, rows * 2.6), squeeze=False)
+    for ax, shown in zip(axes.flat, shown_list + [None] * (rows * cols - len(shown_list))):
         ax.axis("off")
         if shown is None or shown[0] not in results[scene.name]:
             continue
