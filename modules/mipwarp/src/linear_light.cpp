@@ -15,7 +15,7 @@ namespace cv {
 namespace mipwarp {
 namespace {
 
-//! The decode of a code's share u of its maximum (IEC 61966-2-1, Eq. of the inverse transfer).
+//! The linear value of a code's share u of its maximum: IEC 61966-2-1's decoding.
 double decodeShare(double u) { return u <= 0.04045 ? u / 12.92 : std::pow((u + 0.055) / 1.055, 2.4); }
 
 //! One code depth's tables: the linear value of every code, in [0, 1], and
@@ -38,9 +38,14 @@ struct Codes {
     }
 };
 
+//! Each depth's tables, built on its first use (the 16-bit ones take 131071 pow calls).
 const Codes& codesOf(int depth) {
-    static const Codes codes8(CV_8U), codes16(CV_16U);
-    return depth == CV_8U ? codes8 : codes16;
+    if (depth == CV_8U) {
+        static const Codes codes8(CV_8U);
+        return codes8;
+    }
+    static const Codes codes16(CV_16U);
+    return codes16;
 }
 
 //! 8-bit codes in 16 bits of linear light and back: the fast pair of CV_8U
