@@ -271,15 +271,16 @@ def write_table(path, scene_list, method_list, results, samples, repeats, sweep_
         f.write("\n".join(parts))
 
 
-def montage(path, scene, results):
+def montage(path, scene, results, shown_list=MONTAGE):
+    """A crop of each (label, reference) of `shown_list` in `scene`, with its PSNR under that reference."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     x, y, w, h = scene.crop
     cols = 3
-    rows = (len(MONTAGE) + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(cols * 3.2, rows * 2.6))
-    for ax, shown in zip(axes.flat, MONTAGE + [None] * (rows * cols - len(MONTAGE))):
+    rows = (len(shown_list) + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(cols * 3.2, rows * 2.6), squeeze=False)
+    for ax, shown in zip(axes.flat, shown_list + [None] * (rows * cols - len(shown_list))):
         ax.axis("off")
         if shown is None or shown[0] not in results[scene.name]:
             continue
@@ -344,15 +345,20 @@ def check_reference(scene_list):
               f"PSNR {psnr(np.zeros_like(d), d):.2f} dB, max |difference| {np.abs(d).max():.2e}", flush=True)
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--out", default="docs/quality", help="directory for table.md, montage.png, psnr_vs_time.png")
+def add_common_arguments(parser):
+    """--cache, --samples, --scenes and --repeats, as this harness and linear_light.py take them."""
     parser.add_argument("--cache", default=".cache/quality", help="references and external tools' outputs")
     parser.add_argument("--samples", type=int, default=32, help="S: S x S samples per reference pixel (>= 32)")
     parser.add_argument("--scenes", nargs="*", help="only these scenes (default: all)")
+    parser.add_argument("--repeats", type=int, default=11, help="rounds of calls whose median times each method")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", default="docs/quality", help="directory for table.md, montage.png, psnr_vs_time.png")
+    add_common_arguments(parser)
     parser.add_argument("--methods", nargs="*", help="only the methods whose label contains one of these "
                         "(default: all, and the FILTER_GAUSSIAN sweep)")
-    parser.add_argument("--repeats", type=int, default=11, help="rounds of calls whose median times each method")
     parser.add_argument("--check-reference", action="store_true", help="measure the smooth reference's "
                         "quadrature error and exit")
     args = parser.parse_args()

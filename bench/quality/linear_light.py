@@ -1,0 +1,129 @@
+"""The linear-light view of bench/quality (issue 31): each scene's texture as
+8-bit sRGB codes, scored against the box reference supersampled in linear
+light (the codes decoded, the pixel's square averaged as light) and encoded.
+
+    python bench/quality/linear_light.py --out docs/quality
+
+writes linear_light.md: PSNR (codes / 255, peak 1) of mipwarp's default in
+linear light (linearLight=True) and on the codes, cv2's INTER_LINEAR, and
+ImageMagick's EWA under `-colorspace RGB` (its linear-light resampling: decode,
+distort, encode), the peer the issue names; and the time per call of the
+in-process methods, one thread, as run.py times them; and
+linear_light_text.png and linear_light_checker.png, crops of the text and
+checkerboard planes shrunk both ways. References and
+ImageMagick's outputs are cached under --cache as run.py caches its own.
+"""
+import argparse
+import dataclasses
+import functools
+import os
+import subprocess
+import sys
+
+import cv2
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import methods  # noqa: E402
+import reference  # noqa: E402
+import run  # noqa: E402
+import scenes  # noqa: E402
+from methods import mipwarp  # noqa: E402
+
+
+def encode(linear):
+    """IEC 61966-2-1's encode of linear values in [0, 1], as shares of the top code."""
+    linear = np.clip(np.asarray(linear, np.float64), 0, 1)
+    return np.where(linear <= 0.0031308, 12.92 * linear, 1.055 * linear ** (1 / 2.4) - 0.055)
+
+
+def as_codes(scene):
+    """The scene with its texture as 8-bit codes (uint8), the view's source."""
+    return dataclasses.replace(scene, texture=np.round(scene.texture * 255).astype(np.uint8))
+
+
+def linear_reference(scene, samples):
+    """The box reference of the decoded codes, encoded: float32 shares of the top code."""
+    light = mipwarp.toLinearLight(scene.texture).astype(np.float32) / 65535
+    return encode(reference.render(dataclasses.replace(scene, texture=light), "box", samples)).astype(np.float32)
+
+
+def imagemagick_linear(scene, workdir):
+    """ImageMagick's -distort Perspective (EWA, Robidoux) between -colorspace RGB
+    and -colorspace sRGB: the 8-bit PNG decoded to linear light, distorted,
+    encoded, written in 16 bits."""
+    src = os.path.join(workdir, f"{scene.name}_im_lin_src.png")
+    dst = os.path.join(workdir, f"{scene.name}_im_lin_dst.png")
+    cv2.imwrite(src, scene.texture)
+    cmd = ["convert", src, "-colorspace", "RGB", *methods.imagemagick_distort(scene), "-colorspace", "sRGB",
+           "-depth", "16", dst]
+    _, seconds = methods.best_time(lambda: subprocess.run(cmd, check=True), repeats=1)
+    return cv2.imread(dst, cv2.IMREAD_UNCHANGED).astype(np.float32) / 65535, seconds
+
+
+LINEAR = "mipwarp GAUSSIAN M=32 (default), linear light"
+CODES = "mipwarp GAUSSIAN M=32 (default), codes"
+IM = "ImageMagick EWA, -colorspace RGB"
+REFERENCE = "reference (box, in linear light)"
+MONTAGES = {"text_plane": "linear_light_text.png", "checker_plane": "linear_light_checker.png"}
+IN_PROCESS = {"cv2 INTER_LINEAR, codes": methods.opencv(cv2.INTER_LINEAR), CODES: methods.ours(),
+              LINEAR: methods.ours(linearLight=True),
+              "mipwarp EWA, linear light": methods.ours(filter=mipwarp.FILTER_EWA, linearLight=True)}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", default="docs/quality", help="directory for linear_light.md")
+    run.add_common_arguments(parser)
+    args = parser.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    os.makedirs(args.cache, exist_ok=True)
+    cv2.setNumThreads(1)
+    mipwarp.setNumThreads(1)
+    scene_list = [as_codes(s) for s in scenes.make_scenes() if not args.scenes or s.name in args.scenes]
+    labels = [*IN_PROCESS, IM]
+    rows, times, shown = {}, {}, {}
+    for s in scene_list:
+        key = run.scene_key(s)
+        ref = run.cached(args.cache, f"ref_box_linear_S{args.samples}_{key}",
+                         lambda: (linear_reference(s, args.samples), 0.0))[0]
+        calls = {label: functools.partial(f, s) for label, f in IN_PROCESS.items()}
+        images = {label: call().astype(np.float32) / 255 for label, call in calls.items()}
+        times[s.name] = methods.median_times(calls, args.repeats)
+        images[IM] = run.cached(args.cache, f"{run.slug(IM)}_{key}", lambda: imagemagick_linear(s, args.cache))[0]
+        rows[s.name] = {label: run.psnr(ref, images[label]) for label in labels}
+        shown[s.name] = {label: {"image": images[label], "psnr_box": rows[s.name][label]} for label in labels}
+        shown[s.name][REFERENCE] = {"image": ref}
+        print(s.name, {label: round(v, 2) for label, v in rows[s.name].items()},
+              {label: round(t * 1e3, 2) for label, t in times[s.name].items()}, flush=True)
+    names = [s.name for s in scene_list]
+    lines = ["# Linear light: PSNR (dB) against the box reference averaged in linear light", "",
+             "Generated by `python bench/quality/linear_light.py`. Each scene's texture as 8-bit sRGB codes; the "
+             f"reference is the pixel's square averaged as light ({args.samples}x{args.samples} jittered samples "
+             "of the bilinear texture of decoded codes), encoded. PSNR on codes / 255. Times: one thread, the "
+             f"median CPU time of {args.repeats} rounds in one process, the pyramid's build included.", "",
+             "| method | " + " | ".join(names) + " | ms per call (mean) |", "|---" * (len(names) + 2) + "|"]
+    for label in labels:
+        cells = []
+        for n in names:
+            best = max(rows[n].values())
+            cells.append(f"**{rows[n][label]:.2f}**" if rows[n][label] == best else f"{rows[n][label]:.2f}")
+        ms = f"{np.mean([times[n][label] for n in names]) * 1e3:.1f}" if label in IN_PROCESS else "-"
+        lines.append(f"| {label} | " + " | ".join(cells) + f" | {ms} |")
+    lines += ["", "| scene | linear light's lead over the best peer (dB) | over the codes' default (dB) | "
+              "cost, linear light / codes |", "|---|---|---|---|"]
+    for s in scene_list:
+        r, t = rows[s.name], times[s.name]
+        peer = max(v for label, v in r.items() if label not in (LINEAR, CODES, "mipwarp EWA, linear light"))
+        lines.append(f"| {s.title}{'' if s.minifies else ' (magnifies)'} | {r[LINEAR] - peer:+.2f} | "
+                     f"{r[LINEAR] - r[CODES]:+.2f} | {t[LINEAR] / t[CODES]:.2f}x |")
+    with open(os.path.join(args.out, "linear_light.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    for s in scene_list:
+        if s.name in MONTAGES:
+            run.montage(os.path.join(args.out, MONTAGES[s.name]), s, shown,
+                        [(label, "box") for label in (REFERENCE, "cv2 INTER_LINEAR, codes", CODES, LINEAR, IM)])
+
+
+if __name__ == "__main__":
+    main()
