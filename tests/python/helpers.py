@@ -1,7 +1,24 @@
-"""Helpers shared by the Python tests: seeded random images of every dtype
-and the matrices of common warps."""
+"""Helpers shared by the Python tests: seeded random images of every dtype,
+the matrices of common warps, and the C++ twin of the rectify tool."""
+
+import os
+import subprocess
 
 import numpy as np
+
+#: The C++ twin, where the build tree of tests/run_all.sh holds it.
+CPP_RECTIFY = os.path.join(os.path.dirname(__file__), "..", "..", "build", "samples", "mipwarp_rectify")
+
+
+def cpp_twin_runs():
+    """Whether the C++ twin is built and starts here: .ci/wheel-test.sh runs
+    this suite where Debian's OpenCV, which the build links, is hidden."""
+    if not os.access(CPP_RECTIFY, os.X_OK):
+        return False
+    try:
+        return subprocess.run([CPP_RECTIFY, "--help"], capture_output=True, timeout=120).returncode == 0
+    except (OSError, subprocess.TimeoutExpired):
+        return False
 
 DTYPES = [np.uint8, np.uint16, np.float32, np.float64]
 

@@ -2,28 +2,14 @@
 back (as the C++ twins do, bit for bit), so an identity warp returns its
 input and a half-transparent edge keeps the colour of its visible side."""
 
-import os
 import subprocess
 
 import numpy as np
 import OpenImageIO as oiio
 import pytest
 
+from helpers import CPP_RECTIFY, cpp_twin_runs
 from mipwarp.tools import _common, batch, plane, rectify
-
-#: The C++ twin, where the build tree of tests/run_all.sh holds it.
-CPP_RECTIFY = os.path.join(os.path.dirname(__file__), "..", "..", "build", "samples", "mipwarp_rectify")
-
-
-def cpp_twin_runs():
-    """Whether the C++ twin is built and starts here: .ci/wheel-test.sh runs
-    this suite where Debian's OpenCV, which the build links, is hidden."""
-    if not os.access(CPP_RECTIFY, os.X_OK):
-        return False
-    try:
-        return subprocess.run([CPP_RECTIFY, "--help"], capture_output=True, timeout=120).returncode == 0
-    except (OSError, subprocess.TimeoutExpired):
-        return False
 
 MIPWARP_FILTERS = ["gaussian", "trilinear", "ewa"]
 

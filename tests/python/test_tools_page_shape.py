@@ -14,10 +14,10 @@ import subprocess
 import numpy as np
 import pytest
 
+from helpers import CPP_RECTIFY, cpp_twin_runs
 from mipwarp.tools import _common, _io, rectify
 
 ROOT = os.path.join(os.path.dirname(__file__), "..", "..")
-CPP_RECTIFY = os.path.join(ROOT, "build", "samples", "mipwarp_rectify")
 
 
 def rotation(rx, ry, rz):
@@ -104,8 +104,8 @@ def test_both_twins_give_the_page_its_shape(tmp_path, size, capsys):
     want = _common.rectified_size(c, photo, _common.parse_size(size) if size else (0, 0))
     assert f"output  {tmp_path / 'py.png'}: {want[0]}x{want[1]}," in capsys.readouterr().out
     assert want[0] / want[1] == pytest.approx(850 / 1100, rel=0.01)
-    if not os.access(CPP_RECTIFY, os.X_OK):
-        pytest.skip("the C++ twin is not built in build/")
+    if not cpp_twin_runs():
+        pytest.skip("the C++ twin is not built in build/, or does not start here")
     r = subprocess.run([CPP_RECTIFY, source, str(tmp_path / "cpp.png")] + args, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert f"output  {tmp_path / 'cpp.png'}: {want[0]}x{want[1]}," in r.stdout
