@@ -26,7 +26,16 @@ target_include_directories(mipwarp_test PRIVATE ${PROJECT_SOURCE_DIR}/modules/mi
 target_link_libraries(mipwarp_test PRIVATE glm::glm)
 target_compile_options(mipwarp_test PRIVATE -Wall -Wextra)
 include(GoogleTest)
-gtest_discover_tests(mipwarp_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+# A test's time limit: 120 s natively, four times that where the tests run
+# under an emulator (the aarch64 cross build under qemu, 10-20x slower) or
+# under a sanitizer's instrumentation: the path tests that compare every
+# build with a per-pixel reference (TrilinearPaths) took 100-120 s there on a
+# loaded 2-core machine. A limit, not a timing assertion.
+set(mipwarp_test_timeout 120)
+if(CMAKE_CROSSCOMPILING_EMULATOR OR CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  set(mipwarp_test_timeout 480)
+endif()
+gtest_discover_tests(mipwarp_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${mipwarp_test_timeout})
 
 # find_package(mipwarp) from another project (tests/consumer), as the README
 # says: from an install into a scratch prefix, and from this build tree; a
