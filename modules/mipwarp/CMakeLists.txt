@@ -34,8 +34,8 @@ endif()
 
 # src/ by room (docs/architecture.md): entry points and validation, the
 # destination, the pyramid, the footprint sources, INTER_NEAREST, the
-# dispatcher (render.cpp), and the kernels' builds (warp_kernels.cpp,
-# compiled once per instruction set).
+# dispatcher (render.cpp), and the kernels' builds (warp_kernels.cpp and
+# one file per filter, each compiled once per instruction set).
 add_library(mipwarp
   src/arguments.cpp
   src/destination.cpp
@@ -54,6 +54,9 @@ add_library(mipwarp
   src/opencv_interpolation.cpp
   src/render.cpp
   src/warp_kernels.cpp
+  src/kernels_gaussian.cpp
+  src/kernels_ewa.cpp
+  src/kernels_trilinear.cpp
 )
 add_library(mipwarp::mipwarp ALIAS mipwarp)
 target_include_directories(mipwarp PUBLIC

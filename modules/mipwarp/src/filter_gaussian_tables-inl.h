@@ -11,6 +11,7 @@
 #include "edge_functions-inl.h"
 #include "filter_setup.hpp"
 #include "footprint_areas.hpp"
+#include "footprint_source.hpp"
 #include "level_access-inl.h"
 #include "level_of_detail-inl.h"
 

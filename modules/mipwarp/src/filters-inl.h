@@ -2,7 +2,7 @@
 // (filter_gaussian-inl.h, filter_trilinear-inl.h, filter_ewa-inl.h): what
 // they have in common is said here once. Each is constructed from the
 // level's Texture and the call's FilterSetup and offers kHandover,
-// apply(quad, out) and the hooks of FilterHooks (warp_kernels.cpp).
+// apply(quad, out) and the hooks of FilterHooks (the row driver, warp_rows-inl.h).
 #include "footprint_source.hpp"
 #include "simd_build.hpp"
 #include "work_type.hpp"

@@ -1,5 +1,5 @@
 // The seam between the dispatcher (render.cpp), compiled once, and the
-// kernels' builds (warp_kernels.cpp), compiled once per instruction set.
+// kernels' builds (warp_kernels.cpp, kernels_*.cpp), compiled once per instruction set.
 #ifndef MIPWARP_KERNEL_BUILDS_HPP
 #define MIPWARP_KERNEL_BUILDS_HPP
 

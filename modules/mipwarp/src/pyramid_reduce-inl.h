@@ -15,6 +15,7 @@
 // reduceParents, one element at a time, is the rest and the reference
 // (tests/test_mipmap.cpp).
 #include "precomp.hpp"
+#include "simd_build.hpp"
 #include "valid_mean.hpp"
 #include "work_type.hpp"
 

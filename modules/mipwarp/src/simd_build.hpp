@@ -1,6 +1,6 @@
 // The per-build part of the library: the row driver, the filters and their
 // kernels, written once and compiled once per instruction set by Highway's
-// hwy/foreach_target.h (warp_kernels.cpp), each build in a namespace of its
+// hwy/foreach_target.h (warp_kernels.cpp and kernels_*.cpp), each build in a namespace of its
 // own, HWY_NAMESPACE, so that their inline helpers never meet (the
 // one-definition rule). Highway is used for its headers alone: the build is
 // picked by chooseKernels (docs/architecture.md), so no libhwy is linked.
