@@ -7,10 +7,10 @@
 #   2. the library and its tests (cmake/aarch64-linux-gnu.cmake), its code
 #      checked for the +crypto instructions that Highway's NEON target may
 #      use and the kernels must not (the Raspberry Pi 4 has none);
-#   3. the whole CTest suite, once per build the emulated CPU runs
-#      (MIPWARP_KERNELS=NEON, =SCALAR), the exclusion below named with its
-#      reason; in it each build against the SCALAR build (KernelPaths.*) and
-#      the golden check of each build (bench/golden/hashes-aarch64.txt);
+#   3. the whole CTest suite on the build chosen (NEON), as on x86-64: in it
+#      each build against the SCALAR build (KernelPaths.* and the other
+#      EveryBuild tests) and the golden check of each build, NEON and SCALAR
+#      side by side (Golden.*, bench/golden/hashes-aarch64.txt);
 #   4. OPENCV_CPU_DISABLE=NEON leaves SCALAR alone;
 #   5. the aarch64 release wheel (.ci/release-wheel.sh, MIPWARP_ARCH=aarch64),
 #      with Debian's arm64 CPython (.ci/arm-python.sh): `auditwheel show`,
@@ -56,14 +56,9 @@ builds=$( (MIPWARP_KERNELS=none emulate "$build/bench/mipwarp_golden" --list 2>&
          sed -n 's/.*the builds: \(.*\) in function.*/\1/p')
 [ "$builds" = "NEON, SCALAR" ] || { echo "the aarch64 builds are '$builds', not NEON, SCALAR" >&2 && exit 1; }
 
-# Each build in turn, the whole suite, the golden check (Golden.*,
-# bench/golden/hashes-aarch64.txt) included.
-for kernels in NEON SCALAR; do
-  echo "== CTest under emulation, MIPWARP_KERNELS=$kernels"
-  MIPWARP_KERNELS=$kernels ctest --test-dir "$build" -j"$jobs" --output-on-failure \
-    >"$build/ctest-$kernels.log" || { cat "$build/ctest-$kernels.log" && exit 1; }
-  grep -E "tests passed|Golden" "$build/ctest-$kernels.log"
-done
+echo "== CTest under emulation"
+ctest --test-dir "$build" -j"$jobs" --output-on-failure >"$build/ctest.log" || { cat "$build/ctest.log" && exit 1; }
+grep -E "tests passed|Golden.*(Passed|Skipped)" "$build/ctest.log"
 echo "== NEON off (OPENCV_CPU_DISABLE=NEON): SCALAR alone runs"
 out=$(OPENCV_CPU_DISABLE=NEON emulate "$build/tests/mipwarp_test" --gtest_filter='KernelPaths.EveryBuild*' 2>&1)
 grep "this CPU runs only the fallback build" <<<"$out" || { echo "$out" && echo "OPENCV_CPU_DISABLE=NEON left NEON on" >&2 && exit 1; }

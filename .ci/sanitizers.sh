@@ -9,11 +9,11 @@ jobs=${MIPWARP_JOBS:-2}
 steps=("$@")
 [ ${#steps[@]} -gt 0 ] || steps=(asan tsan)
 
-configure_and_build() { # dir, sanitizer flags
+configure_and_build() { # dir, sanitizer flags, [target]
   cmake -S "$root" -B "$1" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DMIPWARP_BUILD_SAMPLES=OFF -DMIPWARP_BUILD_BENCH=OFF -DMIPWARP_BUILD_PYTHON=OFF \
     -DCMAKE_CXX_FLAGS="$2 -fno-omit-frame-pointer" >/dev/null
-  cmake --build "$1" -j "$jobs"
+  cmake --build "$1" -j "$jobs" ${3:+--target "$3"}
 }
 
 for step in "${steps[@]}"; do
@@ -39,7 +39,7 @@ for step in "${steps[@]}"; do
     # the SerialPool case keeps OpenCV's pool serial (cv::setNumThreads(1)) and
     # the threads are the test's own std::threads, all instrumented. No suppressions.
     export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
-    configure_and_build "$dir" "-fsanitize=thread"
+    configure_and_build "$dir" "-fsanitize=thread" mipwarp_test
     "$dir/tests/mipwarp_test" --gtest_filter='*ReliabilityConcurrency.*/SerialPool'
     ;;
   *) echo "unknown step $step (asan or tsan)" >&2; exit 2 ;;

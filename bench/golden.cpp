@@ -3,6 +3,8 @@
 // no bit of any output.
 //
 //   mipwarp_golden --check bench/golden/hashes.txt   exit 1 and name every case that differs
+//   mipwarp_golden --check FILE --only AVX2          one kernels' build alone (or "nearest"), as CTest
+//                                                    runs each (exit 77 where this CPU does not run it)
 //   mipwarp_golden --write bench/golden/hashes.txt   record this machine's paths' hashes
 //   mipwarp_golden --list                             every case and its hash on every path, to stdout
 //
@@ -32,6 +34,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -381,14 +384,23 @@ std::string nearestPath() { return cv::checkHardwareSupport(CV_CPU_AVX2) ? "near
 
 std::string kernelsPath(const char* build) { return std::string("kernels-") + build; }
 
-//! The kernels' builds to run: the one MIPWARP_KERNELS picks where it is
-//! set, else every build this CPU runs; the lines of those skipped are said.
-std::vector<const char*> buildsToRun() {
-    const char* forced = std::getenv("MIPWARP_KERNELS");
-    if (forced && *forced) return {mw::chooseKernels().name};
+//! What a run computes (--only): every path this CPU runs, one kernels'
+//! build (its Highway name), or INTER_NEAREST's path ("nearest").
+struct Selection {
+    std::string only; //!< empty: every path
+    bool nearest() const { return only.empty() || only == "nearest"; }
+};
+
+//! The kernels' builds to run: the one `selection` names, else the one
+//! MIPWARP_KERNELS picks where it is set, else every build this CPU runs;
+//! the lines of those skipped are said.
+std::vector<const char*> buildsToRun(const Selection& selection) {
+    if (selection.only == "nearest") return {};
     std::vector<const char*> builds;
+    const char* forced = std::getenv("MIPWARP_KERNELS");
+    if (selection.only.empty() && forced && *forced) return {mw::chooseKernels().name};
     for (const mw::KernelBuild& b : mw::kernelBuilds())
-        if (b.supported) builds.push_back(b.name);
+        if (b.supported && (selection.only.empty() || selection.only == b.name)) builds.push_back(b.name);
     return builds;
 }
 
@@ -402,15 +414,16 @@ using Hashes = std::map<std::string, std::string>; //!< case -> hash
 
 //! Every case's hash on every path this run takes, the kernels' builds best
 //! first, then INTER_NEAREST's path.
-std::vector<std::pair<std::string, Hashes>> computeAll(const Corpus& corpus) {
+std::vector<std::pair<std::string, Hashes>> computeAll(const Corpus& corpus, const Selection& selection = {}) {
     std::vector<std::pair<std::string, Hashes>> computed;
-    for (const char* build : buildsToRun()) {
+    for (const char* build : buildsToRun(selection)) {
         mw::capKernelsOnThisThread(build);
         computed.emplace_back(kernelsPath(build), Hashes());
         for (const auto& c : corpus.cases)
             if (!isNearest(c.first)) computed.back().second[c.first] = hexOf(c.second());
     }
     mw::capKernelsOnThisThread(nullptr);
+    if (!selection.nearest()) return computed;
     computed.emplace_back(nearestPath(), Hashes());
     for (const auto& c : corpus.cases)
         if (isNearest(c.first)) computed.back().second[c.first] = hexOf(c.second());
@@ -496,14 +509,29 @@ int write(const Corpus& corpus, const std::string& file) {
     return 0;
 }
 
-int check(const Corpus& corpus, const std::string& file) {
+//! Whether `name` is "nearest" or a kernels' build; throws, listing them, where it is neither.
+void checkSelectable(const std::string& name) {
+    std::string names = "nearest";
+    for (const mw::KernelBuild& b : mw::kernelBuilds()) {
+        if (name == b.name) return;
+        names += std::string(", ") + b.name;
+    }
+    if (name != "nearest") throw std::runtime_error("--only " + name + " names no path; the paths: " + names);
+}
+
+int check(const Corpus& corpus, const std::string& file, const Selection& selection) {
     if (!cv::checkHardwareSupport(kRecordedOn)) {
         std::printf("skipped: the record holds the hashes of CPUs with %s, whose OpenCV kernels round otherwise\n",
                     kRecordedOnName);
         return kSkipped;
     }
+    if (!selection.only.empty()) checkSelectable(selection.only);
     const GoldenRecord record = GoldenRecord::read(file);
-    const auto computed = computeAll(corpus);
+    const auto computed = computeAll(corpus, selection);
+    if (computed.empty()) {
+        std::printf("skipped: this CPU does not run the %s build\n", selection.only.c_str());
+        return kSkipped;
+    }
     int differ = 0, missing = 0, same = 0;
     for (const auto& path : computed) {
         if (!record.records(path.first)) {
@@ -521,7 +549,7 @@ int check(const Corpus& corpus, const std::string& file) {
         }
     }
     for (const std::string& p : record.paths())
-        std::printf("%s path %s\n", ran(computed, p) ? "checked" : "skipped (this CPU or MIPWARP_KERNELS does not run it)",
+        std::printf("%s path %s\n", ran(computed, p) ? "checked" : "skipped (this CPU, MIPWARP_KERNELS or --only does not run it)",
                     p.c_str());
     std::printf("%d case hashes on %zu paths: %d same, %d differ, %d not recorded\n", same + differ + missing,
                 computed.size(), same, differ, missing);
@@ -533,8 +561,11 @@ int check(const Corpus& corpus, const std::string& file) {
 int main(int argc, char** argv) {
     const std::string mode = argc > 1 ? argv[1] : "--list";
     const std::string file = argc > 2 ? argv[2] : "";
-    if ((mode != "--list" && mode != "--check" && mode != "--write") || (mode != "--list" && file.empty())) {
-        std::fprintf(stderr, "usage: mipwarp_golden --check FILE | --write FILE | --list\n");
+    Selection selection;
+    if (mode == "--check" && argc == 5 && std::string(argv[3]) == "--only") selection.only = argv[4];
+    if ((mode != "--list" && mode != "--check" && mode != "--write") || (mode != "--list" && file.empty()) ||
+        argc > (selection.only.empty() ? 3 : 5)) {
+        std::fprintf(stderr, "usage: mipwarp_golden --check FILE [--only BUILD|nearest] | --write FILE | --list\n");
         return 2;
     }
     Corpus corpus;
@@ -544,7 +575,7 @@ int main(int argc, char** argv) {
     addDegenerate(corpus);
     try {
         if (mode == "--list") return list(corpus);
-        return mode == "--write" ? write(corpus, file) : check(corpus, file);
+        return mode == "--write" ? write(corpus, file) : check(corpus, file, selection);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "mipwarp_golden: %s\n", e.what());
         return 2;
