@@ -7,6 +7,7 @@
 #include "filter_setup.hpp"
 #include "homography_footprints.hpp"
 #include "kernel_builds.hpp"
+#include "footprint_source.hpp"
 #include "padded_levels.hpp"
 
 #include <opencv2/imgproc.hpp>
@@ -118,16 +119,18 @@ TEST(PaddedLevels, WarpEqualsTheWarpOfTheExtendedImage) {
 // an affine map reads its one level (the area rule: the finest level holding
 // at most 32 texels, so a shrink by 2^m reads level m - 2 from m = 3 on, and
 // a rotation at 0.7 level 0), FILTER_TRILINEAR the two it blends (a shrink
-// by 0.7: lambda 0.51, levels 0 and 1), and a homography, whose footprints
-// grow towards its horizon, every level.
+// by 0.7: lambda 0.51, levels 0 and 1), and a homography the levels of the
+// footprint that bounds its pixels' (largestFootprint): a mild perspective
+// at 0.7 level 0 alone, a strong one that shrinks 6-20x level 2 at least,
+// and one with its horizon in view every level.
 TEST(PaddedLevels, ACallReadsTheLevelsItsFootprintsPick) {
     const mw::Mipmap pyramid(randomImage(cv::Size(256, 256), CV_8UC3));
     ASSERT_EQ(pyramid.levels(), 9);
     const auto levels = [&](const cv::Matx33d& toSource, int filter) {
         const mw::HomographyFootprints footprints(toSource, cv::Size(256, 256), cv::BORDER_REFLECT);
         // The best build this CPU runs (the first listed may not run here: AVX3).
-        return mw::chooseKernels().probes->levelsRead(pyramid, footprints,
-                                                             mw::FilterSetup(withFilter(filter), cv::INTER_LINEAR));
+        return mw::chooseKernels().probes->levelsRead(pyramid, footprints, cv::Size(180, 180),
+                                                      mw::FilterSetup(withFilter(filter), cv::INTER_LINEAR));
     };
     const double c = std::cos(0.3) / 0.7, s = std::sin(0.3) / 0.7;
     const cv::Matx33d rotation(c, -s, 40, s, c, -20, 0, 0, 1);
@@ -135,7 +138,95 @@ TEST(PaddedLevels, ACallReadsTheLevelsItsFootprintsPick) {
     EXPECT_EQ(levels(rotation, mw::FILTER_TRILINEAR), 2);
     for (int m = 3; m <= 6; ++m)
         EXPECT_EQ(levels(cv::Matx33d(1 << m, 0, 0, 0, 1 << m, 0, 0, 0, 1), mw::FILTER_GAUSSIAN), m - 1) << "shrink 2^" << m;
-    EXPECT_EQ(levels(cv::Matx33d(1, 0.1, 0, 0, 1, 0, 0, 0.002, 1), mw::FILTER_GAUSSIAN), 9);
+    const std::vector<cv::Point2f> corners = {{0, 0}, {255, 0}, {255, 255}, {0, 255}};
+    const cv::Matx33d mild = cv::getPerspectiveTransform(
+        std::vector<cv::Point2f>{{20, 10}, {170, 25}, {180, 175}, {5, 160}}, corners);
+    EXPECT_EQ(levels(mild, mw::FILTER_GAUSSIAN), 1);
+    EXPECT_EQ(levels(mild, mw::FILTER_EWA), 1);
+    EXPECT_LE(levels(mild, mw::FILTER_TRILINEAR), 3); // lambda up to 1.05 at the bound
+    const cv::Matx33d strong(6, 0.1, 0, 0, 6, 0, 0, -0.004, 1); // w from 1 down to 0.28
+    EXPECT_GE(levels(strong, mw::FILTER_GAUSSIAN), 3);
+    EXPECT_LT(levels(strong, mw::FILTER_GAUSSIAN), 9);
+    EXPECT_EQ(levels(cv::Matx33d(1, 0.1, 0, 0, 1, 0, 0, -0.01, 1), mw::FILTER_GAUSSIAN), 9); // w = 0 at y = 100
+}
+
+// largestFootprint bounds every pixel's footprint: on random homographies
+// in front of the camera (perspectives of 0-60% corner jitter, shrinks and
+// rotations), each pixel's quad has bounding-box sides and area within the
+// bound's square, and the bound is tight to within 4x on mild perspectives
+// (so that it picks no level that the pixels do not read, or one more).
+TEST(PaddedLevels, TheLargestFootprintBoundsEveryPixels) {
+    cv::RNG rng(7);
+    const std::vector<cv::Point2f> corners = {{0, 0}, {255, 0}, {255, 255}, {0, 255}};
+    for (int trial = 0; trial < 60; ++trial) {
+        const double jitter = trial < 30 ? 0.15 : 0.6, scale = rng.uniform(0.3, 1.5);
+        std::vector<cv::Point2f> moved;
+        for (const cv::Point2f& c : corners)
+            moved.emplace_back((float)(scale * (c.x + 256 * jitter * rng.uniform(-0.5, 0.5))),
+                               (float)(scale * (c.y + 256 * jitter * rng.uniform(-0.5, 0.5))));
+        const cv::Matx33d toSource = cv::getPerspectiveTransform(moved, corners);
+        const cv::Size dsize(rng.uniform(1, 300), rng.uniform(1, 300));
+        const glm::dmat3 H = glm::transpose(glm::make_mat3(toSource.val));
+        mw::Quad_<double> bound;
+        if (!mw::largestFootprint(H, dsize, 1.0, bound)) continue; // a horizon in view
+        const double side = bound.p[2].x - bound.p[0].x;
+        const mw::HomographyFootprints footprints(toSource, cv::Size(256, 256), cv::BORDER_REFLECT);
+        std::vector<mw::Quad_<double>> quads(dsize.width);
+        std::vector<uchar> status(dsize.width);
+        double largest = 0;
+        for (int y = 0; y < dsize.height; ++y) {
+            footprints.row(y, cv::Range(0, dsize.width), quads.data(), status.data());
+            for (int x = 0; x < dsize.width; ++x) {
+                if (status[x] != mw::FOOTPRINT_FILTER) continue;
+                const mw::Quad_<double>& q = quads[x];
+                double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL}, area = 0;
+                for (int i = 0; i < 4; ++i) {
+                    const glm::dvec2 &a = q.p[i], &b = q.p[(i + 1) % 4];
+                    for (int axis = 0; axis < 2; ++axis)
+                        lo[axis] = std::min(lo[axis], a[axis]), hi[axis] = std::max(hi[axis], a[axis]);
+                    area += 0.5 * (a.x * b.y - b.x * a.y); // the shoelace
+                }
+                const double w = hi[0] - lo[0], h = hi[1] - lo[1];
+                EXPECT_LE(std::max(w, h), side * (1 + 1e-9)) << "trial " << trial << " pixel " << x << ", " << y;
+                EXPECT_LE(std::abs(area), side * side * (1 + 1e-9)) << "trial " << trial;
+                largest = std::max({largest, w, h});
+            }
+        }
+        if (jitter < 0.2 && largest > 0) {
+            EXPECT_LE(side, 4 * largest) << "trial " << trial;
+        }
+    }
+}
+
+// A homography under a mode that extends the image pads level 0 as far as
+// its destination reaches past the source, as an affine warp does: a mild
+// perspective at a 1.4x shrink whose corners read up to 40 texels past the
+// source equals the warp of the explicitly extended image to the bit (before,
+// the pixels past the 20-texel margin took the exact filter).
+TEST(PaddedLevels, AHomographyReadsFarPastTheEdgeFromItsMargin) {
+    const int pad = 128;
+    const cv::Size size(96, 80), dsize(100, 90);
+    // The destination's corners to source points up to 40 texels past the source.
+    const cv::Matx33d toSource = cv::getPerspectiveTransform(
+        std::vector<cv::Point2f>{{0, 0}, {99, 0}, {99, 89}, {0, 89}},
+        std::vector<cv::Point2f>{{-30, -20}, {120, -35}, {130, 110}, {-40, 100}});
+    const glm::dmat3 map = glm::transpose(glm::make_mat3(toSource.val));
+    EXPECT_GE(mw::levelMargin(&map, size, dsize, cv::BORDER_REFLECT, 0), mw::kLevelMargin + 35);
+    for (const int mode : {cv::BORDER_REPLICATE, cv::BORDER_REFLECT, cv::BORDER_REFLECT_101, cv::BORDER_WRAP}) {
+        const cv::Mat image = randomImage(size, CV_8UC3, mode);
+        cv::Mat extended;
+        cv::copyMakeBorder(image, extended, pad, pad, pad, pad, mode);
+        const cv::Matx33d shifted = cv::Matx33d(1, 0, pad, 0, 1, pad, 0, 0, 1) * toSource;
+        cv::Mat ours, theirs;
+        mw::warpPerspective(image, ours, toSource, dsize, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, mode);
+        mw::warpPerspective(extended, theirs, shifted, dsize, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+                            cv::BORDER_CONSTANT);
+        EXPECT_LE(maxDiff(ours, theirs), 1) << "mode " << mode;
+        // (The shifted matrix rounds a few footprints' float corners otherwise.)
+        cv::Mat differs;
+        cv::absdiff(ours.reshape(1), theirs.reshape(1), differs);
+        EXPECT_LE(cv::countNonZero(differs), (int)differs.total() / 1000) << "mode " << mode;
+    }
 }
 
 // An affine warp under a mode that extends the image pads its level as far

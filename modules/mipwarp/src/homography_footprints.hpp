@@ -25,6 +25,7 @@ public:
     const glm::dmat3* affineMap() const override {
         return H_[0].z == 0 && H_[1].z == 0 && H_[2].z == 1 ? &H_ : nullptr;
     }
+    const glm::dmat3* pointMap() const override { return &H_; }
     SourceRun nearSource(int y, Range xs) const override;
     const FootprintAreas& areas() const { return areas_; }
 

@@ -55,8 +55,9 @@ struct KernelProbes {
     void (*trilinear)(const Mipmap& pyramid, const FilterSetup& setup, int borderMode, const Quad* footprints,
                       int count, float* values, float* lambdas);
     //! The levels of `pyramid` that a call through setup.params.filter reads
-    //! (and pads) for `footprints`: the count runWarp's texture holds.
-    int (*levelsRead)(const Mipmap& pyramid, const FootprintSource& footprints, const FilterSetup& setup);
+    //! (and pads) for `footprints` on a destination of `dsize`: the count
+    //! runWarp's texture holds.
+    int (*levelsRead)(const Mipmap& pyramid, const FootprintSource& footprints, Size dsize, const FilterSetup& setup);
 };
 
 struct KernelBuild {

@@ -242,16 +242,19 @@ void dilutePartial(Mat& inside, int k, Size image, const Scalar& borderValue) {
 
 } // namespace
 
-int levelMargin(const glm::dmat3* affine, Size srcSize, Size dsize, int borderMode, int last) {
+int levelMargin(const glm::dmat3* toSource, Size srcSize, Size dsize, int borderMode, int last) {
     if ((size_t)srcSize.area() > kExactEdgePixels) return 0;
     const bool extends = borderMode != BORDER_CONSTANT && borderMode != BORDER_TRANSPARENT;
-    if (!affine || !extends || last > 0) return kLevelMargin;
+    if (!toSource || !extends || last > 0) return kLevelMargin;
     double past = 0; // level-0 texels past the source's edges, [-1/2, size - 1/2)
     for (const double X : {-0.5, dsize.width - 0.5})
         for (const double Y : {-0.5, dsize.height - 0.5}) {
-            const glm::dvec3 p = *affine * glm::dvec3(X, Y, 1.0);
+            const glm::dvec3 h = *toSource * glm::dvec3(X, Y, 1.0);
+            if (!(h.z > 0)) return kLevelMargin; // the horizon in view: no bound
+            const glm::dvec2 p(h.x / h.z, h.y / h.z);
             past = std::max({past, -0.5 - p.x, p.x - (srcSize.width - 0.5), -0.5 - p.y, p.y - (srcSize.height - 0.5)});
         }
+    if (!std::isfinite(past)) return kLevelMargin;
     // The padded copy is written on every call: at most kPaddedShare times
     // the texels of the source and the destination together, the largest
     // margin m with (W + 2m)(H + 2m) within it (a thin source under a wide

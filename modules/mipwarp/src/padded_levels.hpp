@@ -47,17 +47,19 @@ constexpr size_t kExactEdgePixels = size_t(1) << 21;
 constexpr double kPaddedShare = 16.0;
 
 //! The margin of a call's levels 0 .. last: kLevelMargin, and under the
-//! modes that extend the image (REPLICATE, REFLECT, REFLECT_101, WRAP) with an
-//! affine map `affine` (destination to level 0; null for none) that reads
-//! level 0 alone, as far again as the destination's corners reach past the
-//! source, at most its larger side and within kPaddedShare: a footprint past
-//! the edge is then read from the rows as one inside is, rather than texel by
-//! texel through borderIndex (augmentation's shrinks, which the default
-//! filters on level 0, put up to a side's worth of the destination past the
-//! source). A coarser
+//! modes that extend the image (REPLICATE, REFLECT, REFLECT_101, WRAP) with a
+//! map `toSource` (destination to level 0, affine or projective: a
+//! FootprintSource::pointMap; null for none) that reads level 0 alone, as
+//! far again as the destination's corners reach past the source (the image
+//! of the destination's rectangle, where w > 0 at its corners, is the convex
+//! quad of theirs), at most its larger side and within kPaddedShare: a
+//! footprint past the edge is then read from the rows as one inside is,
+//! rather than texel by texel through borderIndex (augmentation's shrinks
+//! and mild perspectives, which the default filters on level 0, put up to a
+//! side's worth of the destination past the source). A coarser
 //! level's margin is made texel by texel from the image (EdgeLevel), at a
 //! cost that would outweigh what it saves.
-int levelMargin(const glm::dmat3* affine, Size srcSize, Size dsize, int borderMode, int last);
+int levelMargin(const glm::dmat3* toSource, Size srcSize, Size dsize, int borderMode, int last);
 //! (0, no padding, for a source past kExactEdgePixels.)
 
 class PaddedLevels {

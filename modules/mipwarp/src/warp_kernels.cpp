@@ -53,8 +53,8 @@ void probeLanes(const Mipmap& pyramid, const FilterSetup& setup, const Quad* foo
     probedKernels(setup).lanes(pyramid, setup, footprints, count, values, plains, done, interpolated);
 }
 
-int probeLevelsRead(const Mipmap& pyramid, const FootprintSource& footprints, const FilterSetup& setup) {
-    return kernelsOf(setup.params.filter).levelsRead(pyramid, footprints, setup);
+int probeLevelsRead(const Mipmap& pyramid, const FootprintSource& footprints, Size dsize, const FilterSetup& setup) {
+    return kernelsOf(setup.params.filter).levelsRead(pyramid, footprints, dsize, setup);
 }
 
 } // namespace

@@ -33,7 +33,7 @@ MIPWARP_SIMD_BEGIN
 struct FilterKernels {
     RunWarp run;
     //! KernelProbes::levelsRead for this filter.
-    int (*levelsRead)(const Mipmap& pyramid, const FootprintSource& footprints, const FilterSetup& setup);
+    int (*levelsRead)(const Mipmap& pyramid, const FootprintSource& footprints, Size dsize, const FilterSetup& setup);
     //! KernelProbes::blocksAndRows and KernelProbes::lanes for this filter;
     //! null where it has no block kernel or lanes (FILTER_TRILINEAR).
     void (*blocksAndRows)(const Mipmap& pyramid, const FilterSetup& setup, const Quad* footprints, int count,
@@ -229,26 +229,31 @@ private:
     Mat& dst_;
 };
 
-//! The last level that a call through Filter reads: where every footprint
-//! is one quad moved (an affine map, FootprintSource::affineMap), the level
-//! its filter reads it at, the quad grown by kLevelSlack, so that no pixel's
-//! rounding (about 1e-7 of its size) takes it further; the pyramid's top
-//! elsewhere.
+//! The last level that a call through Filter reads on a destination of
+//! `dsize`: where every footprint is one quad moved (an affine map,
+//! FootprintSource::affineMap), the level its filter reads it at; where one
+//! homography maps them (FootprintSource::pointMap), the level of a
+//! footprint that bounds them all (largestFootprint); each grown by
+//! kLevelSlack, so that no pixel's rounding (about 1e-7 of its size) takes
+//! it further; the pyramid's top elsewhere (remap's maps, a horizon in view).
 template <class Filter, typename R>
-int lastLevelRead(const FootprintSource& footprints, const FilterSetup& setup, int top) {
+int lastLevelRead(const FootprintSource& footprints, Size dsize, const FilterSetup& setup, int top) {
     constexpr double kLevelSlack = 1.001;
-    const glm::dmat3* affine = footprints.affineMap();
-    if (!affine) return top;
-    return levelOf(Filter::levelRead(affineFootprint<R>(*affine, kLevelSlack), setup), top);
+    if (const glm::dmat3* affine = footprints.affineMap())
+        return levelOf(Filter::levelRead(affineFootprint<R>(*affine, kLevelSlack), setup), top);
+    Quad_<R> largest;
+    const glm::dmat3* map = footprints.pointMap();
+    if (map && largestFootprint(*map, dsize, kLevelSlack, largest)) return levelOf(Filter::levelRead(largest, setup), top);
+    return top;
 }
 
 //! The rows of dst under Filter, on the levels the call reads.
 template <typename T, int CN, template <typename, int> class Filter>
 void runFiltered(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst, int borderMode,
                  const Scalar& borderValue, const FilterSetup& setup) {
-    const int last = lastLevelRead<Filter<T, CN>, WorkType<T>>(footprints, setup, pyramid.levels() - 1);
+    const int last = lastLevelRead<Filter<T, CN>, WorkType<T>>(footprints, dst.size(), setup, pyramid.levels() - 1);
     const Texture<T, CN> tex(pyramid, borderMode, borderValue, last,
-                             levelMargin(footprints.affineMap(), pyramid.level(0).size(), dst.size(), borderMode, last));
+                             levelMargin(footprints.pointMap(), pyramid.level(0).size(), dst.size(), borderMode, last));
     const double stripes = std::max(1.0, dst.total() / 16384.0);
     parallel_for_(Range(0, dst.rows), WarpRows<T, CN, Filter>(tex, setup, footprints, dst), stripes);
 }
@@ -277,12 +282,12 @@ void runWith(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst,
 }
 
 template <template <typename, int> class Filter>
-int levelsReadWith(const Mipmap& pyramid, const FootprintSource& footprints, const FilterSetup& setup) {
+int levelsReadWith(const Mipmap& pyramid, const FootprintSource& footprints, Size dsize, const FilterSetup& setup) {
     const int top = pyramid.levels() - 1;
     int last = top;
     withDepth(CV_MAT_DEPTH(pyramid.type()), [&](auto t) {
         using T = decltype(t);
-        last = lastLevelRead<Filter<T, 1>, WorkType<T>>(footprints, setup, top);
+        last = lastLevelRead<Filter<T, 1>, WorkType<T>>(footprints, dsize, setup, top);
     });
     return last + 1;
 }
