@@ -135,10 +135,7 @@ nb::object warpInLinearLight(const Image &source, const Matrix &matrix, const mw
         mw::toLinearLight(source.mat, linear);
         if (out.intoDst && plan.borderMode() == cv::BORDER_TRANSPARENT) mw::toLinearLight(out.mat, linearDst);
     });
-    mw::WarpParams params = plan.params();
-    params.linearLight = false;
-    const mw::WarpPlan linearPlan(linear.size(), linear.type(), matrix.mat, size, flags, borderMode, params,
-                                  transform == Transform::Affine);
+    const mw::WarpPlan linearPlan = plan.inLinearLight();
     const nb::object linearSrc = ownedArray(linear);
     const nb::object linearInto = linearDst.empty() ? nb::none() : ownedArray(linearDst);
     const Image linearResult = readImage(warpSource<transform>(linearSrc, readImage(linearSrc), nullptr, matrix,

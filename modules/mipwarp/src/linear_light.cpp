@@ -174,13 +174,12 @@ void fromLinearLight(InputArray src, OutputArray dst, int type) {
     else encodeFromFloat<ushort>(linear, encoded);
 }
 
-WarpPlan linearLightPlan(const WarpPlan& plan) {
-    WarpParams params = plan.params();
-    params.linearLight = false;
-    const Matx33d& toSource = plan.toSource();
-    const Mat M = plan.affine() ? Mat(Matx23d(toSource.val)) : Mat(toSource);
-    return WarpPlan(plan.srcSize(), linearLightType(plan.srcType()), M, plan.dsize(),
-                    plan.interpolation() | WARP_INVERSE_MAP, plan.borderMode(), params, plan.affine());
+WarpPlan WarpPlan::inLinearLight() const {
+    WarpParams linear = params_;
+    linear.linearLight = false;
+    const Mat M = affine_ ? Mat(Matx23d(toSource_.val)) : Mat(toSource_);
+    return WarpPlan(srcSize(), linearLightType(srcType()), M, dsize(), interpolation() | WARP_INVERSE_MAP, borderMode_,
+                    linear, affine_);
 }
 
 } // namespace mipwarp

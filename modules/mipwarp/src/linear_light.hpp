@@ -9,11 +9,6 @@
 namespace cv {
 namespace mipwarp {
 
-//! `plan` remade for its source decoded to linear light (linearLightType),
-//! with linearLight cleared: the same map, size, flags and border. Its path
-//! may differ from `plan`'s, as the paths depend on the type.
-WarpPlan linearLightPlan(const WarpPlan& plan);
-
 //! Runs `warp(linear, linearDst, linearBorderValue)` on `src` decoded to
 //! linear light and encodes linearDst back into `dst` (of size `dsize` and
 //! src's type). Under BORDER_TRANSPARENT a `dst` of that size and type is

@@ -29,7 +29,7 @@ void run(const Source& src, OutputArray dst, const WarpPlan& plan, const Scalar&
                                    "OpenCV decodes (toLinearLight) and plans the linear image without linearLight");
         return warpInLinearLight(image, dst, plan.dsize(), plan.borderMode(), borderValue,
                                  [&](const Mat& linear, Mat& linearDst, const Scalar& linearBorderValue) {
-                                     run(linear, linearDst, linearLightPlan(plan), linearBorderValue, false);
+                                     run(linear, linearDst, plan.inLinearLight(), linearBorderValue, false);
                                  });
     }
     switch (plan.path()) {

@@ -256,6 +256,11 @@ public:
     int borderMode() const { return borderMode_; }
     bool affine() const { return affine_; }
     const WarpParams& params() const { return params_; }
+    //! This plan for its source decoded to linear light (linearLightType),
+    //! with linearLight cleared: the same map, size, flags and border, the
+    //! plan that WarpParams::linearLight runs. Its path may differ from this
+    //! one's, as the paths depend on the type.
+    WarpPlan inLinearLight() const;
     //! Destination to source as cv2 warps with it.
     const Matx33d& toSource() const { return toSource_; }
     //! toSource() signed so that w > 0 in front of the camera: the footprints' map.
