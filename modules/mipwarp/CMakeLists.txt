@@ -35,7 +35,8 @@ endif()
 # src/ by room (docs/architecture.md): entry points and validation, the
 # destination, the pyramid, the footprint sources, INTER_NEAREST, the
 # dispatcher (render.cpp), and the kernels' builds (warp_kernels.cpp and
-# one file per filter, each compiled once per instruction set).
+# one file per filter and one for the pyramid's means, each compiled once
+# per instruction set).
 add_library(mipwarp
   src/arguments.cpp
   src/destination.cpp
@@ -57,6 +58,7 @@ add_library(mipwarp
   src/kernels_gaussian.cpp
   src/kernels_ewa.cpp
   src/kernels_trilinear.cpp
+  src/kernels_pyramid.cpp
 )
 add_library(mipwarp::mipwarp ALIAS mipwarp)
 target_include_directories(mipwarp PUBLIC

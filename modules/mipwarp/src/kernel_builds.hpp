@@ -19,7 +19,7 @@ struct FilterSetup;
 using RunWarp = void (*)(const Mipmap& pyramid, const FootprintSource& footprints, Mat& dst, int borderMode,
                          const Scalar& borderValue, const FilterSetup& setup);
 
-//! The pyramid's 2x2 mean of a row (pyramid_reduce-inl.h): parents 0 .. n - 1
+//! The pyramid's 2x2 mean of a row (pyramid_reduce-inl.h, kernels_pyramid.cpp): parents 0 .. n - 1
 //! of `type` into `out` from their children in rows `top` and `bottom`, where
 //! all four children of each cover equal areas; every build gives the same.
 using ReduceRow = void (*)(int type, const uchar* top, const uchar* bottom, uchar* out, int n);

@@ -1,7 +1,7 @@
 // The instruction sets the kernels' builds are compiled for, set before
 // hwy/foreach_target.h in every file compiled once per build
 // (warp_kernels.cpp, kernels_gaussian.cpp, kernels_ewa.cpp,
-// kernels_trilinear.cpp), so that each compiles the same builds, whose
+// kernels_trilinear.cpp, kernels_pyramid.cpp), so that each compiles the same builds, whose
 // entries the table of builds (warp_kernels.cpp) joins.
 #ifndef MIPWARP_KERNEL_TARGETS_HPP
 #define MIPWARP_KERNEL_TARGETS_HPP

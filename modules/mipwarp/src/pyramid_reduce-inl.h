@@ -172,20 +172,6 @@ inline int reduceByVectors(int type, const uchar* top, const uchar* bottom, ucha
 
 } // namespace reduce
 
-//! This build's ReduceRow (kernel_builds.hpp).
-inline void reduceRow(int type, const uchar* top, const uchar* bottom, uchar* out, int n) {
-    int done = 0;
-#if HWY_TARGET != HWY_SCALAR
-    done = reduce::reduceByVectors(type, top, bottom, out, n);
-#endif
-    const int cn = CV_MAT_CN(type);
-    const auto rest = [&](auto t) {
-        using T = decltype(t);
-        reduce::reduceParents<T>((const T*)top, (const T*)bottom, (T*)out, cn, done, n);
-    };
-    withDepth(CV_MAT_DEPTH(type), rest);
-}
-
 MIPWARP_SIMD_END
 
 #endif

@@ -1,20 +1,20 @@
 // The kernels' dispatch, compiled once per build by Highway's
 // foreach_target.h: this build's RunWarp and probes, each the entry of the
-// call's filter (FilterKernels, warp_rows-inl.h: each filter compiled in a
-// file of its own), the pyramid's row of 2x2 means (pyramid_reduce-inl.h, for
-// mipmap.cpp); and, once, the table of the builds and chooseKernels, which
-// picks one.
+// call's filter (FilterKernels, kernel_entries-inl.h: each filter compiled in
+// a file of its own, as the pyramid's row of means is, kernels_pyramid.cpp);
+// and, once, the table of the builds and chooseKernels, which picks one.
 #include "kernel_targets.hpp"
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "warp_kernels.cpp"
 #include <hwy/foreach_target.h>
 
+#include "filter_setup.hpp"
 #include "kernel_builds.hpp"
+#include "kernel_entries-inl.h"
 
-#include "pyramid_reduce-inl.h"
-#include "warp_rows-inl.h"
-
+#include <algorithm>
 #include <string>
+#include <vector>
 
 MIPWARP_SIMD_BEGIN
 namespace {

@@ -1,15 +1,16 @@
 // The row driver shared by every filter (WarpRows: a filter's row kernel
 // where it offers one, then per pixel its status, the hand-over between
-// interpolation and footprint filtering, and the saturating store), and each
-// filter's entries into it (FilterKernels), compiled once per build in the
-// filter's own file (kernels_gaussian.cpp, kernels_ewa.cpp,
-// kernels_trilinear.cpp), so that the builds of the three filters compile
-// side by side; warp_kernels.cpp dispatches to them.
+// interpolation and footprint filtering, and the saturating store), and the
+// generic parts of each filter's entries (FilterKernels, kernel_entries-inl.h),
+// compiled once per build in the filter's own file (kernels_gaussian.cpp,
+// kernels_ewa.cpp, kernels_trilinear.cpp), so that the builds of the three
+// filters compile side by side; warp_kernels.cpp dispatches to them.
 #include "filter_setup.hpp"
 #include "filters-inl.h"
 #include "footprint_areas.hpp"
 #include "footprint_source.hpp"
 #include "kernel_builds.hpp"
+#include "kernel_entries-inl.h"
 #include "level_access-inl.h"
 #include "level_of_detail-inl.h"
 #include "padded_levels.hpp"
@@ -28,29 +29,6 @@
 #endif
 
 MIPWARP_SIMD_BEGIN
-
-//! One filter's kernels in this build (KernelProbes says what the probes do).
-struct FilterKernels {
-    RunWarp run;
-    //! KernelProbes::levelsRead for this filter.
-    int (*levelsRead)(const Mipmap& pyramid, const FootprintSource& footprints, Size dsize, const FilterSetup& setup);
-    //! KernelProbes::blocksAndRows and KernelProbes::lanes for this filter;
-    //! null where it has no block kernel or lanes (FILTER_TRILINEAR).
-    void (*blocksAndRows)(const Mipmap& pyramid, const FilterSetup& setup, const Quad* footprints, int count,
-                          float* blocks, float* rows);
-    void (*lanes)(const Mipmap& pyramid, const FilterSetup& setup, const Quad* footprints, int count, float* values,
-                  float* plains, uchar* done, float* interpolated);
-};
-
-extern const FilterKernels kGaussianKernels;  //!< kernels_gaussian.cpp
-extern const FilterKernels kEwaKernels;       //!< kernels_ewa.cpp
-extern const FilterKernels kTrilinearKernels; //!< kernels_trilinear.cpp
-
-//! The probes that only one filter has (KernelProbes::coverageRow, KernelProbes::trilinear).
-bool probeCoverageRow(const Quad& q, float v, int u0, int stride, int n, const WeightTable& profile, float* fast,
-                      float* reference); //!< kernels_gaussian.cpp
-void probeTrilinear(const Mipmap& pyramid, const FilterSetup& setup, int borderMode, const Quad* footprints,
-                    int count, float* values, float* lambdas); //!< kernels_trilinear.cpp
 
 namespace {
 
