@@ -34,6 +34,20 @@ cv::Mat levelOfExtended(const cv::Mat& image, int k, int margin, int mode, const
     return extended;
 }
 
+//! `image` extended by `pad` texels on every side under `mode`
+//! (copyMakeBorder), and `toSource` moved onto it: the warp of it under
+//! BORDER_CONSTANT that a warp of `image` under `mode` must equal.
+struct ExtendedImage {
+    cv::Mat image;
+    cv::Matx33d toSource;
+};
+ExtendedImage extendedBy(const cv::Mat& image, int pad, int mode, const cv::Matx33d& toSource) {
+    ExtendedImage e;
+    cv::copyMakeBorder(image, e.image, pad, pad, pad, pad, mode);
+    e.toSource = cv::Matx33d(1, 0, pad, 0, 1, pad, 0, 0, 1) * toSource;
+    return e;
+}
+
 //! The padded level k with its margin, as one image.
 cv::Mat withMargin(const mw::PaddedLevels& padded, int k) {
     const cv::Mat& inside = padded.level(k);
@@ -97,18 +111,17 @@ TEST(PaddedLevels, WarpEqualsTheWarpOfTheExtendedImage) {
             for (const int filter : {mw::FILTER_GAUSSIAN, mw::FILTER_TRILINEAR})
                 for (const double shrink : {1.5, 3.0, 7.0}) {
                     const cv::Mat image = randomImage(size, CV_32FC3, size.width + mode);
-                    cv::Mat extended;
-                    cv::copyMakeBorder(image, extended, pad, pad, pad, pad, mode);
                     // Destination (x, y) reads (shrink x - 4, shrink y - 3) about; a few
                     // texels past each edge, inside the margin at every level.
                     const cv::Size dsize((int)((size.width + 8) / shrink), (int)((size.height + 6) / shrink));
                     const cv::Matx33d toSource(shrink, 0.2, -4, -0.15, shrink, -3, 0, 0, 1);
-                    const cv::Matx33d shifted = cv::Matx33d(1, 0, pad, 0, 1, pad, 0, 0, 1) * toSource;
+                    const ExtendedImage extended = extendedBy(image, pad, mode, toSource);
                     cv::Mat ours, theirs;
                     mw::warpPerspective(image, ours, toSource, dsize, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, mode,
                                         cv::Scalar(), withFilter(filter));
-                    mw::warpPerspective(extended, theirs, shifted, dsize, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
-                                        cv::BORDER_CONSTANT, cv::Scalar(), withFilter(filter));
+                    mw::warpPerspective(extended.image, theirs, extended.toSource, dsize,
+                                        cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT, cv::Scalar(),
+                                        withFilter(filter));
                     EXPECT_LE(maxDiff(ours, theirs), 1e-4)
                         << size << " mode " << mode << " filter " << filter << " shrink " << shrink;
                 }
@@ -200,9 +213,10 @@ TEST(PaddedLevels, TheLargestFootprintBoundsEveryPixels) {
 
 // A homography under a mode that extends the image pads level 0 as far as
 // its destination reaches past the source, as an affine warp does: a mild
-// perspective at a 1.4x shrink whose corners read up to 40 texels past the
-// source equals the warp of the explicitly extended image to the bit (before,
-// the pixels past the 20-texel margin took the exact filter).
+// perspective whose corners read up to 40 texels past the source equals the
+// warp of the explicitly extended image within one 8-bit level, on at most
+// 0.1% of the values (before, the pixels past the 20-texel margin took the
+// exact filter).
 TEST(PaddedLevels, AHomographyReadsFarPastTheEdgeFromItsMargin) {
     const int pad = 128;
     const cv::Size size(96, 80), dsize(100, 90);
@@ -214,12 +228,10 @@ TEST(PaddedLevels, AHomographyReadsFarPastTheEdgeFromItsMargin) {
     EXPECT_GE(mw::levelMargin(&map, size, dsize, cv::BORDER_REFLECT, 0), mw::kLevelMargin + 35);
     for (const int mode : {cv::BORDER_REPLICATE, cv::BORDER_REFLECT, cv::BORDER_REFLECT_101, cv::BORDER_WRAP}) {
         const cv::Mat image = randomImage(size, CV_8UC3, mode);
-        cv::Mat extended;
-        cv::copyMakeBorder(image, extended, pad, pad, pad, pad, mode);
-        const cv::Matx33d shifted = cv::Matx33d(1, 0, pad, 0, 1, pad, 0, 0, 1) * toSource;
+        const ExtendedImage extended = extendedBy(image, pad, mode, toSource);
         cv::Mat ours, theirs;
         mw::warpPerspective(image, ours, toSource, dsize, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, mode);
-        mw::warpPerspective(extended, theirs, shifted, dsize, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+        mw::warpPerspective(extended.image, theirs, extended.toSource, dsize, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
                             cv::BORDER_CONSTANT);
         EXPECT_LE(maxDiff(ours, theirs), 1) << "mode " << mode;
         // (The shifted matrix rounds a few footprints' float corners otherwise.)
@@ -246,13 +258,11 @@ TEST(PaddedLevels, AnAffineWarpReadsFarPastTheEdgeFromItsMargin) {
     EXPECT_EQ(mw::levelMargin(nullptr, size, size, cv::BORDER_REFLECT, 0), mw::kLevelMargin);
     for (const int mode : {cv::BORDER_REPLICATE, cv::BORDER_REFLECT, cv::BORDER_REFLECT_101, cv::BORDER_WRAP}) {
         const cv::Mat image = randomImage(size, CV_8UC3, mode);
-        cv::Mat extended;
-        cv::copyMakeBorder(image, extended, pad, pad, pad, pad, mode);
-        const cv::Matx33d shifted = cv::Matx33d(1, 0, pad, 0, 1, pad, 0, 0, 1) * toSource;
+        const ExtendedImage extended = extendedBy(image, pad, mode, toSource);
         cv::Mat ours, theirs;
         mw::warpAffine(image, ours, cv::Mat(toSource).rowRange(0, 2), size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
                        mode);
-        mw::warpAffine(extended, theirs, cv::Mat(shifted).rowRange(0, 2), size,
+        mw::warpAffine(extended.image, theirs, cv::Mat(extended.toSource).rowRange(0, 2), size,
                        cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT);
         EXPECT_EQ(maxDiff(ours, theirs), 0) << "mode " << mode;
     }
